@@ -1,0 +1,155 @@
+//! Inverse kinematics by damped least squares (Wampler 1986; Nakamura and Hanafusa 1986):
+//! `dq = J^T (J J^T + lambda^2 I)^-1 e`, with e the world-aligned pose error (position, and the
+//! rotation vector `log(R_target R^T)`), clamped to the joint limits, restarted from seeded random
+//! configurations when an attempt stalls.
+
+use super::jacobian::{ReferenceFrame, frame_jacobian};
+use super::kinematics::frame_placement;
+use crate::{Data, Model, spatial::Se3};
+use nalgebra::{Matrix3, Matrix6, Rotation3, Vector3, Vector6};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct IkOptions {
+    /// Match the frame origin only, not its orientation.
+    pub position_only: bool,
+    pub max_iterations: usize,
+    /// Convergence tolerance on the position error (m).
+    pub position_tolerance: f64,
+    /// Convergence tolerance on the rotation error (rad).
+    pub rotation_tolerance: f64,
+    /// Damping lambda^2 of the least-squares step.
+    pub damping: f64,
+    /// Largest joint step per iteration (rad or m, infinity norm).
+    pub max_step: f64,
+    /// Attempts from random configurations after the first, from q0.
+    pub restarts: usize,
+    pub seed: u64,
+}
+
+impl Default for IkOptions {
+    fn default() -> Self {
+        Self {
+            position_only: false,
+            max_iterations: 200,
+            position_tolerance: 1e-6,
+            rotation_tolerance: 1e-6,
+            damping: 1e-6,
+            max_step: 0.5,
+            restarts: 20,
+            seed: 0,
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct IkResult {
+    pub q: Vec<f64>,
+    pub success: bool,
+    pub position_error: f64,
+    pub rotation_error: f64,
+    /// Iterations summed over all attempts.
+    pub iterations: usize,
+    /// Attempts made (1 + restarts used).
+    pub attempts: usize,
+}
+
+fn pose_error(target: &Se3, current: &Se3) -> (Vector3<f64>, Vector3<f64>) {
+    let ep = target.translation - current.translation;
+    let rerr = target.rotation * current.rotation.transpose();
+    let er = Rotation3::from_matrix_unchecked(rerr).scaled_axis();
+    (ep, er)
+}
+
+fn sample_in_limits(model: &Model, rng: &mut ChaCha8Rng, q: &mut [f64]) {
+    for (i, qi) in q.iter_mut().enumerate() {
+        let l = &model.limits[i + 1];
+        let (lo, hi) = if l.lower.is_finite() && l.upper.is_finite() {
+            (l.lower, l.upper)
+        } else {
+            (-std::f64::consts::PI, std::f64::consts::PI)
+        };
+        *qi = if hi > lo { rng.random_range(lo..=hi) } else { lo };
+    }
+}
+
+fn clamp_to_limits(model: &Model, q: &mut [f64]) {
+    for (i, qi) in q.iter_mut().enumerate() {
+        let l = &model.limits[i + 1];
+        *qi = qi.clamp(l.lower, l.upper);
+    }
+}
+
+/// Solve for q such that frame `frame` reaches `target`, starting from `q0`.
+pub fn ik(model: &Model, data: &mut Data, target: &Se3, frame: usize, q0: &[f64], opts: &IkOptions) -> IkResult {
+    let dof = model.dof();
+    let mut rng = ChaCha8Rng::seed_from_u64(opts.seed);
+    let mut jac = vec![0.0; 6 * dof];
+    let mut q = q0.to_vec();
+    let mut best: Option<IkResult> = None;
+    let mut iterations = 0;
+    for attempt in 0..=opts.restarts {
+        if attempt > 0 {
+            sample_in_limits(model, &mut rng, &mut q);
+        } else {
+            clamp_to_limits(model, &mut q);
+        }
+        let mut converged = false;
+        let (mut pe, mut re) = (f64::INFINITY, f64::INFINITY);
+        for _ in 0..opts.max_iterations {
+            frame_jacobian(model, data, &q, frame, ReferenceFrame::LocalWorldAligned, &mut jac);
+            let (ep, er) = pose_error(target, &frame_placement(model, data, frame));
+            pe = ep.norm();
+            re = if opts.position_only { 0.0 } else { er.norm() };
+            if pe <= opts.position_tolerance && re <= opts.rotation_tolerance {
+                converged = true;
+                break;
+            }
+            iterations += 1;
+            let dq = if opts.position_only {
+                let mut jjt = Matrix3::identity() * opts.damping;
+                for c in 0..dof {
+                    let col = Vector3::from_column_slice(&jac[6 * c..6 * c + 3]);
+                    jjt += col * col.transpose();
+                }
+                let y = jjt.cholesky().map(|ch| ch.solve(&ep)).unwrap_or(ep);
+                (0..dof).map(|c| Vector3::from_column_slice(&jac[6 * c..6 * c + 3]).dot(&y)).collect::<Vec<_>>()
+            } else {
+                let e = Vector6::new(ep.x, ep.y, ep.z, er.x, er.y, er.z);
+                let mut jjt = Matrix6::identity() * opts.damping;
+                for c in 0..dof {
+                    let col = Vector6::from_column_slice(&jac[6 * c..6 * c + 6]);
+                    jjt += col * col.transpose();
+                }
+                let y = jjt.cholesky().map(|ch| ch.solve(&e)).unwrap_or(e);
+                (0..dof).map(|c| Vector6::from_column_slice(&jac[6 * c..6 * c + 6]).dot(&y)).collect::<Vec<_>>()
+            };
+            let step = dq.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            let scale = if step > opts.max_step { opts.max_step / step } else { 1.0 };
+            for (qi, d) in q.iter_mut().zip(&dq) {
+                *qi += scale * d;
+            }
+            clamp_to_limits(model, &mut q);
+        }
+        let res = IkResult {
+            q: q.clone(),
+            success: converged,
+            position_error: pe,
+            rotation_error: re,
+            iterations,
+            attempts: attempt + 1,
+        };
+        if converged {
+            return res;
+        }
+        let better = best.as_ref().is_none_or(|b| pe + re < b.position_error + b.rotation_error);
+        if better {
+            best = Some(res);
+        }
+    }
+    let mut b = best.expect("at least one attempt is made");
+    b.iterations = iterations;
+    b.attempts = opts.restarts + 1;
+    b
+}

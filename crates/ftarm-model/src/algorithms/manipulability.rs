@@ -1,0 +1,35 @@
+//! Yoshikawa's manipulability `w = sqrt(det(J J^T))` of a frame (Yoshikawa, 1985).
+
+use super::jacobian::{ReferenceFrame, frame_jacobian};
+use crate::{Data, Model};
+use nalgebra::{Matrix3, Matrix6};
+
+/// Manipulability of `frame` at q; `position_only` uses the 3 linear rows of the Jacobian.
+/// `jac` is a 6 x dof column-major scratch buffer.
+pub fn manipulability(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    frame: usize,
+    position_only: bool,
+    jac: &mut [f64],
+) -> f64 {
+    frame_jacobian(model, data, q, frame, ReferenceFrame::LocalWorldAligned, jac);
+    let dof = model.dof();
+    let det = if position_only {
+        let mut jjt = Matrix3::zeros();
+        for c in 0..dof {
+            let col = nalgebra::Vector3::from_column_slice(&jac[6 * c..6 * c + 3]);
+            jjt += col * col.transpose();
+        }
+        jjt.determinant()
+    } else {
+        let mut jjt = Matrix6::zeros();
+        for c in 0..dof {
+            let col = nalgebra::Vector6::from_column_slice(&jac[6 * c..6 * c + 6]);
+            jjt += col * col.transpose();
+        }
+        jjt.determinant()
+    };
+    det.max(0.0).sqrt()
+}
