@@ -6,7 +6,7 @@
 use super::jacobian::{ReferenceFrame, frame_jacobian};
 use super::kinematics::frame_placement;
 use crate::{Data, Model, spatial::Se3};
-use nalgebra::{Matrix3, Matrix6, Rotation3, Vector3, Vector6};
+use nalgebra::{Matrix6, Rotation3, Vector3, Vector6};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -81,6 +81,27 @@ fn clamp_to_limits(model: &Model, q: &mut [f64]) {
     }
 }
 
+/// One damped least-squares step on the first `rows` rows of the error, free columns only.
+fn dls_step(jac: &[f64], e: &Vector6<f64>, rows: usize, damping: f64, free: &[bool]) -> Vec<f64> {
+    let col = |c: usize| {
+        let mut v = Vector6::from_column_slice(&jac[6 * c..6 * c + 6]);
+        if !free[c] {
+            v.fill(0.0);
+        }
+        v.rows_mut(rows, 6 - rows).fill(0.0);
+        v
+    };
+    let mut jjt = Matrix6::identity() * damping;
+    for c in 0..free.len() {
+        let v = col(c);
+        jjt += v * v.transpose();
+    }
+    let mut e = *e;
+    e.rows_mut(rows, 6 - rows).fill(0.0);
+    let y = jjt.cholesky().map(|ch| ch.solve(&e)).unwrap_or(e);
+    (0..free.len()).map(|c| col(c).dot(&y)).collect()
+}
+
 /// Solve for q such that frame `frame` reaches `target`, starting from `q0`.
 pub fn ik(model: &Model, data: &mut Data, target: &Se3, frame: usize, q0: &[f64], opts: &IkOptions) -> IkResult {
     let dof = model.dof();
@@ -88,6 +109,7 @@ pub fn ik(model: &Model, data: &mut Data, target: &Se3, frame: usize, q0: &[f64]
     let mut jac = vec![0.0; 6 * dof];
     let mut q = q0.to_vec();
     let mut best: Option<IkResult> = None;
+    let mut free = vec![true; dof];
     let mut iterations = 0;
     for attempt in 0..=opts.restarts {
         if attempt > 0 {
@@ -107,23 +129,25 @@ pub fn ik(model: &Model, data: &mut Data, target: &Se3, frame: usize, q0: &[f64]
                 break;
             }
             iterations += 1;
-            let dq = if opts.position_only {
-                let mut jjt = Matrix3::identity() * opts.damping;
-                for c in 0..dof {
-                    let col = Vector3::from_column_slice(&jac[6 * c..6 * c + 3]);
-                    jjt += col * col.transpose();
+            let rows = if opts.position_only { 3 } else { 6 };
+            let e = Vector6::new(ep.x, ep.y, ep.z, er.x, er.y, er.z);
+            // Joints at a limit that the step would push further are taken out of the
+            // least-squares problem (an active set), so the others carry the motion.
+            free.iter_mut().for_each(|f| *f = true);
+            let dq = loop {
+                let dq = dls_step(&jac, &e, rows, opts.damping, &free);
+                let mut changed = false;
+                for (k, d) in dq.iter().enumerate() {
+                    let l = &model.limits[k + 1];
+                    let blocked = (q[k] <= l.lower && *d < 0.0) || (q[k] >= l.upper && *d > 0.0);
+                    if free[k] && blocked {
+                        free[k] = false;
+                        changed = true;
+                    }
                 }
-                let y = jjt.cholesky().map(|ch| ch.solve(&ep)).unwrap_or(ep);
-                (0..dof).map(|c| Vector3::from_column_slice(&jac[6 * c..6 * c + 3]).dot(&y)).collect::<Vec<_>>()
-            } else {
-                let e = Vector6::new(ep.x, ep.y, ep.z, er.x, er.y, er.z);
-                let mut jjt = Matrix6::identity() * opts.damping;
-                for c in 0..dof {
-                    let col = Vector6::from_column_slice(&jac[6 * c..6 * c + 6]);
-                    jjt += col * col.transpose();
+                if !changed {
+                    break dq;
                 }
-                let y = jjt.cholesky().map(|ch| ch.solve(&e)).unwrap_or(e);
-                (0..dof).map(|c| Vector6::from_column_slice(&jac[6 * c..6 * c + 6]).dot(&y)).collect::<Vec<_>>()
             };
             let step = dq.iter().fold(0.0f64, |m, x| m.max(x.abs()));
             let scale = if step > opts.max_step { opts.max_step / step } else { 1.0 };

@@ -1,0 +1,87 @@
+//! Bad URDFs are clear errors naming the file and element.
+
+use ftarm_model::*;
+use std::path::PathBuf;
+
+fn load(xml: &str) -> Result<Model> {
+    model_from_urdf_str(xml, "test.urdf", &MeshResolver::default())
+}
+
+#[test]
+fn malformed_xml_names_the_source() {
+    let e = load("<robot name='x'><link name='a'>").unwrap_err().to_string();
+    assert!(e.contains("test.urdf"), "{e}");
+}
+
+#[test]
+fn missing_link_names_the_joint() {
+    let e = load(r#"<robot name="x"><link name="a"/><joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>"#)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("joint 'j'") && e.contains("child link 'b'"), "{e}");
+}
+
+#[test]
+fn unsupported_joint_type_is_named() {
+    let e = load(r#"<robot name="x"><link name="a"/><link name="b"/><joint name="float" type="floating"><parent link="a"/><child link="b"/></joint></robot>"#)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("joint 'float'") && e.contains("not supported"), "{e}");
+}
+
+#[test]
+fn two_roots_is_an_error() {
+    let e = load(r#"<robot name="x"><link name="a"/><link name="b"/></robot>"#).unwrap_err().to_string();
+    assert!(e.contains("more than one root"), "{e}");
+}
+
+#[test]
+fn zero_axis_and_negative_mass_are_rejected() {
+    let e = load(r#"<robot name="x"><link name="a"/><link name="b"/><joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>"#)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("joint 'j'") && e.contains("axis"), "{e}");
+    let e = load(r#"<robot name="x"><link name="a"><inertial><mass value="-1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link></robot>"#)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("link 'a'") && e.contains("negative"), "{e}");
+}
+
+#[test]
+fn missing_mesh_names_link_and_path() {
+    let xml = r#"<robot name="x"><link name="shell"><collision><geometry><mesh filename="package://pkg/meshes/shell.stl"/></geometry></collision></link></robot>"#;
+    let r = MeshResolver { package_dirs: vec![PathBuf::from("/nonexistent")], base_dir: None };
+    let e = model_from_urdf_str(xml, "m.urdf", &r).unwrap_err().to_string();
+    assert!(e.contains("link 'shell'") && e.contains("package://pkg/meshes/shell.stl"), "{e}");
+}
+
+#[test]
+fn meshes_resolve_through_package_dirs_and_relative_paths() {
+    let dir = std::env::temp_dir().join(format!("ftarm-mesh-test-{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("pkg/meshes")).unwrap();
+    std::fs::write(dir.join("pkg/meshes/a.stl"), b"solid a\nendsolid a\n").unwrap();
+    let xml = r#"<robot name="x"><link name="l"><visual><geometry><mesh filename="package://pkg/meshes/a.stl"/></geometry></visual><collision><geometry><mesh filename="meshes/a.stl" scale="2 2 2"/></geometry></collision></link></robot>"#;
+    let r = MeshResolver { package_dirs: vec![dir.clone()], base_dir: Some(dir.join("pkg")) };
+    let m = model_from_urdf_str(xml, "m.urdf", &r).unwrap();
+    assert_eq!(m.visuals.len(), 1);
+    match &m.collisions[0].shape {
+        geometry::Shape::Mesh { path, scale } => {
+            assert_eq!(path, &dir.join("pkg/meshes/a.stl"));
+            assert_eq!(scale, &[2.0; 3]);
+        }
+        s => panic!("{s:?}"),
+    }
+    std::fs::remove_dir_all(dir).ok();
+}
+
+#[test]
+fn unreadable_file_names_the_path() {
+    let e = model_from_urdf_file(std::path::Path::new("/no/such/robot.urdf"), &[]).unwrap_err().to_string();
+    assert!(e.contains("/no/such/robot.urdf"), "{e}");
+}
+
+#[test]
+fn unknown_builtin_lists_the_available_ones() {
+    let e = builtin("ur10").unwrap_err().to_string();
+    assert!(e.contains("ur10") && e.contains("ur5"), "{e}");
+}
