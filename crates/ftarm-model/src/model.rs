@@ -94,11 +94,12 @@ impl Model {
             .ok_or_else(|| ModelError::UnknownJoint(name.to_string()))
     }
 
-    /// Index of a frame by name.
+    /// Index of a frame by name; where a link and a joint share a name, the link's frame.
     pub fn frame_id(&self, name: &str) -> Result<usize> {
         self.frames
             .iter()
-            .position(|f| f.name == name)
+            .position(|f| f.name == name && f.kind == FrameKind::Body)
+            .or_else(|| self.frames.iter().position(|f| f.name == name))
             .ok_or_else(|| ModelError::UnknownFrame(name.to_string()))
     }
 

@@ -1,1 +1,25 @@
+//! `ftarm._core`: the Python bindings of ftarm. Conversion and validation only; every
+//! algorithm lives in the other crates.
 
+mod arrays;
+mod errors;
+mod ik;
+mod robot;
+
+use pyo3::prelude::*;
+
+/// The URDF text of a built-in robot (`"ur5"`).
+#[pyfunction]
+#[pyo3(signature = (name = "ur5"))]
+fn builtin_urdf(name: &str) -> PyResult<&'static str> {
+    ftarm_model::builtin_urdf(name).map_err(errors::to_py)
+}
+
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add_class::<robot::Robot>()?;
+    m.add_class::<ik::IkResult>()?;
+    m.add_function(wrap_pyfunction!(builtin_urdf, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,113 @@
+//! numpy in, numpy out: shape and value checks that name the argument at fault.
+
+use crate::errors::input_error;
+use numpy::{PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+/// A float64 array read from Python: one vector (`rows == None`) or a batch of rows.
+pub struct States {
+    pub data: Vec<f64>,
+    pub rows: Option<usize>,
+}
+
+impl States {
+    #[inline]
+    pub fn row(&self, k: usize, width: usize) -> &[f64] {
+        &self.data[k * width..(k + 1) * width]
+    }
+}
+
+/// `obj` as a float64 numpy array (converting lists and other dtypes).
+fn as_f64_array<'py>(obj: &Bound<'py, PyAny>, arg: &str) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    if let Ok(a) = obj.cast::<PyArrayDyn<f64>>() {
+        return Ok(a.clone());
+    }
+    let py = obj.py();
+    let kwargs = PyDict::new(py);
+    kwargs.set_item("dtype", "float64")?;
+    let converted = py
+        .import("numpy")?
+        .call_method("asarray", (obj,), Some(&kwargs))
+        .map_err(|e| input_error(format!("{arg}: cannot be read as a float64 array ({e})")))?;
+    converted
+        .cast_into::<PyArrayDyn<f64>>()
+        .map_err(|_| input_error(format!("{arg}: cannot be read as a float64 array")))
+}
+
+fn copy_out(a: &Bound<'_, PyArrayDyn<f64>>) -> PyResult<Vec<f64>> {
+    let ro = a.try_readonly().map_err(|e| input_error(format!("array is not readable: {e}")))?;
+    Ok(match ro.as_slice() {
+        Ok(s) => s.to_vec(),
+        Err(_) => ro.as_array().iter().copied().collect(),
+    })
+}
+
+fn check_finite(arg: &str, data: &[f64], width: usize, batched: bool) -> PyResult<()> {
+    if let Some(i) = data.iter().position(|v| !v.is_finite()) {
+        let at = if batched { format!("[{}, {}]", i / width, i % width) } else { format!("[{i}]") };
+        return Err(input_error(format!("{arg}{at} is not finite ({})", data[i])));
+    }
+    Ok(())
+}
+
+/// Read `(width,)` or `(N, width)` finite float64 values.
+pub fn read_states(obj: &Bound<'_, PyAny>, arg: &str, width: usize) -> PyResult<States> {
+    let a = as_f64_array(obj, arg)?;
+    let shape = a.shape().to_vec();
+    let rows = match shape.as_slice() {
+        [n] if *n == width => None,
+        [r, n] if *n == width => Some(*r),
+        _ => {
+            return Err(input_error(format!(
+                "{arg}: expected shape ({width},) or (N, {width}), got {shape:?}"
+            )));
+        }
+    };
+    let data = copy_out(&a)?;
+    check_finite(arg, &data, width, rows.is_some())?;
+    Ok(States { data, rows })
+}
+
+/// Read an array of exactly `shape`, finite.
+pub fn read_exact(obj: &Bound<'_, PyAny>, arg: &str, shape: &[usize]) -> PyResult<Vec<f64>> {
+    let a = as_f64_array(obj, arg)?;
+    if a.shape() != shape {
+        return Err(input_error(format!("{arg}: expected shape {shape:?}, got {:?}", a.shape())));
+    }
+    let data = copy_out(&a)?;
+    check_finite(arg, &data, shape.last().copied().unwrap_or(1).max(1), false)?;
+    Ok(data)
+}
+
+/// The common batch size of several inputs: all single, or all with the same N.
+pub fn common_rows(inputs: &[(&str, &States)]) -> PyResult<Option<usize>> {
+    let first = inputs[0].1.rows;
+    for (name, s) in &inputs[1..] {
+        if s.rows != first {
+            let show = |r: Option<usize>| r.map_or("a single vector".to_string(), |n| format!("{n} rows"));
+            return Err(input_error(format!(
+                "{name}: has {} but {} has {}",
+                show(s.rows),
+                inputs[0].0,
+                show(first)
+            )));
+        }
+    }
+    Ok(first)
+}
+
+/// A new C-ordered float64 array of `shape`, filled by `fill` (which must write every entry).
+pub fn new_array<'py>(py: Python<'py>, shape: &[usize], fill: impl FnOnce(&mut [f64])) -> Bound<'py, PyAny> {
+    // SAFETY: the array is fresh, contiguous and not yet shared; `fill` writes all of it.
+    unsafe {
+        let arr = PyArrayDyn::<f64>::new(py, shape, false);
+        fill(arr.as_slice_mut().expect("a new array is contiguous"));
+        arr.into_any()
+    }
+}
+
+/// A float64 array of `shape` holding `data` (row-major), without copying.
+pub fn from_vec<'py>(py: Python<'py>, data: Vec<f64>, shape: &[usize]) -> PyResult<Bound<'py, PyAny>> {
+    Ok(numpy::PyArray1::from_vec(py, data).reshape(shape)?.into_any())
+}

@@ -1,0 +1,34 @@
+//! Rust errors to Python exceptions: the tree under `ftarm.Error` defined in `ftarm/errors.py`.
+
+use ftarm_model::ModelError;
+use pyo3::prelude::*;
+use pyo3::sync::PyOnceLock;
+use pyo3::types::PyType;
+
+/// Raise `ftarm.errors.<name>(msg)`.
+pub fn ftarm_error(py: Python<'_>, name: &'static str, msg: String) -> PyErr {
+    static MODULE: PyOnceLock<Py<PyModule>> = PyOnceLock::new();
+    let cls = MODULE
+        .get_or_try_init(py, || py.import("ftarm.errors").map(Bound::unbind))
+        .and_then(|m| m.bind(py).getattr(name))
+        .and_then(|c| c.cast_into::<PyType>().map_err(PyErr::from));
+    match cls {
+        Ok(cls) => PyErr::from_type(cls, msg),
+        Err(e) => e,
+    }
+}
+
+/// A bad argument: `ftarm.InputError`, a `ValueError`.
+pub fn input_error(msg: impl Into<String>) -> PyErr {
+    Python::attach(|py| ftarm_error(py, "InputError", msg.into()))
+}
+
+pub fn to_py(e: ModelError) -> PyErr {
+    let msg = e.to_string();
+    let kind = match e {
+        ModelError::UrdfRead { .. } | ModelError::MeshNotFound { .. } => "UrdfFileError",
+        ModelError::UrdfParse { .. } | ModelError::UrdfElement { .. } => "UrdfError",
+        _ => "InputError",
+    };
+    Python::attach(|py| ftarm_error(py, kind, msg))
+}

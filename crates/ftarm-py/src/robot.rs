@@ -1,0 +1,507 @@
+//! `ftarm.Robot`: the model and a workspace behind a thin, validating Python surface.
+
+use crate::arrays::{States, common_rows, from_vec, new_array, read_exact, read_states};
+use crate::errors::{input_error, to_py};
+use ftarm_model::batch::for_each_row;
+use ftarm_model::geometry::{GeometryObject, Shape};
+use ftarm_model::spatial::Se3;
+use ftarm_model::{self as fm, Data, Model, ReferenceFrame};
+use nalgebra::{DMatrix, Matrix3, Matrix4};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use std::path::PathBuf;
+use std::sync::{Arc, Mutex, MutexGuard};
+
+/// A robot arm: an immutable kinematic and inertial model (from a URDF or built in) with the
+/// kinematics and dynamics algorithms. Joint-space arrays are float64 of shape (dof,), or
+/// (N, dof) for a batch evaluated in parallel without the GIL.
+#[pyclass(module = "ftarm._core", frozen)]
+pub struct Robot {
+    pub model: Arc<Model>,
+    data: Mutex<Data>,
+    default_frame: usize,
+}
+
+fn copy_matrix(m: &DMatrix<f64>, out: &mut [f64]) {
+    let n = m.ncols();
+    for r in 0..m.nrows() {
+        for c in 0..n {
+            out[r * n + c] = m[(r, c)];
+        }
+    }
+}
+
+fn copy_pose(x: &Se3, out: &mut [f64]) {
+    let h = x.to_homogeneous();
+    for r in 0..4 {
+        for c in 0..4 {
+            out[4 * r + c] = h[(r, c)];
+        }
+    }
+}
+
+fn copy_jacobian(jac: &[f64], dof: usize, out: &mut [f64]) {
+    for c in 0..dof {
+        for r in 0..6 {
+            out[r * dof + c] = jac[6 * c + r];
+        }
+    }
+}
+
+fn parse_reference(reference: &str) -> PyResult<ReferenceFrame> {
+    match reference {
+        "world_aligned" | "local_world_aligned" => Ok(ReferenceFrame::LocalWorldAligned),
+        "local" => Ok(ReferenceFrame::Local),
+        "world" => Ok(ReferenceFrame::World),
+        other => Err(input_error(format!(
+            "reference: '{other}' is not one of 'world_aligned', 'local', 'world'"
+        ))),
+    }
+}
+
+/// A pose as a rigid transform: (4, 4) homogeneous, rotation orthonormal to 1e-6.
+pub fn read_pose(obj: &Bound<'_, PyAny>, arg: &str) -> PyResult<Se3> {
+    let v = read_exact(obj, arg, &[4, 4])?;
+    let h = Matrix4::from_row_slice(&v);
+    let x = Se3::from_homogeneous(&h);
+    let r: Matrix3<f64> = x.rotation;
+    let err = (r.transpose() * r - Matrix3::identity()).amax();
+    if err > 1e-6 || r.determinant() < 0.0 {
+        return Err(input_error(format!("{arg}: the rotation block is not a rotation (|R^T R - I| = {err:.2e})")));
+    }
+    let bottom = [h[(3, 0)], h[(3, 1)], h[(3, 2)], h[(3, 3)]];
+    if bottom != [0.0, 0.0, 0.0, 1.0] {
+        return Err(input_error(format!("{arg}: the last row must be [0, 0, 0, 1], got {bottom:?}")));
+    }
+    Ok(x)
+}
+
+impl Robot {
+    pub fn new(model: Model) -> Self {
+        let default_frame = model.default_frame();
+        let data = Mutex::new(Data::new(&model));
+        Self { model: Arc::new(model), data, default_frame }
+    }
+
+    fn lock(&self) -> MutexGuard<'_, Data> {
+        self.data.lock().unwrap_or_else(|p| p.into_inner())
+    }
+
+    fn frame(&self, frame: Option<&str>) -> PyResult<usize> {
+        match frame {
+            None => Ok(self.default_frame),
+            Some(name) => self.model.frame_id(name).map_err(|_| {
+                let names: Vec<&str> = self.model.frames.iter().map(|f| f.name.as_str()).collect();
+                input_error(format!("frame: unknown frame '{name}' (frames: {})", names.join(", ")))
+            }),
+        }
+    }
+
+    fn states(&self, obj: &Bound<'_, PyAny>, arg: &str) -> PyResult<States> {
+        read_states(obj, arg, self.model.dof())
+    }
+
+    /// Evaluate `f` on one state or on every row of a batch (rayon, GIL released). The
+    /// output has `shape` per state, with a leading N for a batch.
+    fn eval<'py, const K: usize, F>(
+        &self,
+        py: Python<'py>,
+        inputs: [(&str, &States); K],
+        shape: &[usize],
+        f: F,
+    ) -> PyResult<Bound<'py, PyAny>>
+    where
+        F: Fn(&Model, &mut Data, [&[f64]; K], &mut [f64]) + Sync,
+    {
+        let dof = self.model.dof();
+        let rows = common_rows(&inputs)?;
+        let model = &*self.model;
+        match rows {
+            None => {
+                let args: [&[f64]; K] = std::array::from_fn(|i| inputs[i].1.data.as_slice());
+                let mut data = self.lock();
+                Ok(new_array(py, shape, |out| f(model, &mut data, args, out)))
+            }
+            Some(n) => {
+                let stride: usize = shape.iter().product();
+                let mut out = vec![0.0; n * stride];
+                let states: [&States; K] = std::array::from_fn(|i| inputs[i].1);
+                py.detach(|| {
+                    for_each_row(model, n, stride, &mut out, |data, k, row| {
+                        let args: [&[f64]; K] = std::array::from_fn(|i| states[i].row(k, dof));
+                        f(model, data, args, row)
+                    })
+                });
+                let mut full = vec![n];
+                full.extend_from_slice(shape);
+                from_vec(py, out, &full)
+            }
+        }
+    }
+}
+
+fn geometry_dict<'py>(py: Python<'py>, model: &Model, g: &GeometryObject) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("name", &g.name)?;
+    d.set_item("link", &g.link)?;
+    d.set_item("parent_joint", &model.joint_names[g.parent_joint])?;
+    d.set_item("placement", new_array(py, &[4, 4], |o| copy_pose(&g.placement, o)))?;
+    match &g.shape {
+        Shape::Box { size } => {
+            d.set_item("type", "box")?;
+            d.set_item("size", size.to_vec())?;
+        }
+        Shape::Cylinder { radius, length } => {
+            d.set_item("type", "cylinder")?;
+            d.set_item("radius", radius)?;
+            d.set_item("length", length)?;
+        }
+        Shape::Capsule { radius, length } => {
+            d.set_item("type", "capsule")?;
+            d.set_item("radius", radius)?;
+            d.set_item("length", length)?;
+        }
+        Shape::Sphere { radius } => {
+            d.set_item("type", "sphere")?;
+            d.set_item("radius", radius)?;
+        }
+        Shape::Mesh { path, scale } => {
+            d.set_item("type", "mesh")?;
+            d.set_item("path", path.display().to_string())?;
+            d.set_item("scale", scale.to_vec())?;
+        }
+    }
+    Ok(d)
+}
+
+#[pymethods]
+impl Robot {
+    /// Load a URDF file. `package_dirs` are folders holding ROS packages, against which
+    /// `package://NAME/...` mesh paths are resolved; relative paths resolve against the URDF's
+    /// folder.
+    #[staticmethod]
+    #[pyo3(signature = (path, package_dirs = None))]
+    fn from_urdf(py: Python<'_>, path: PathBuf, package_dirs: Option<Vec<PathBuf>>) -> PyResult<Self> {
+        let dirs = package_dirs.unwrap_or_default();
+        let model = py.detach(|| fm::model_from_urdf_file(&path, &dirs)).map_err(to_py)?;
+        Ok(Self::new(model))
+    }
+
+    /// Load a URDF from its XML text.
+    #[staticmethod]
+    #[pyo3(signature = (xml, package_dirs = None, base_dir = None))]
+    fn from_urdf_string(xml: &str, package_dirs: Option<Vec<PathBuf>>, base_dir: Option<PathBuf>) -> PyResult<Self> {
+        let resolver = fm::MeshResolver { package_dirs: package_dirs.unwrap_or_default(), base_dir };
+        fm::model_from_urdf_str(xml, "<string>", &resolver).map(Self::new).map_err(to_py)
+    }
+
+    /// A robot shipped with ftarm: `"ur5"` (UR5 kinematics and inertias, capsule geometry).
+    #[staticmethod]
+    #[pyo3(signature = (name = "ur5"))]
+    fn builtin(name: &str) -> PyResult<Self> {
+        fm::builtin(name).map(Self::new).map_err(to_py)
+    }
+
+    /// A copy with the named joints locked at their values in `q_ref` (a joint that seized):
+    /// their bodies merge into the moving parent; frames and geometry are kept.
+    fn reduced(&self, locked: Vec<String>, q_ref: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let q = read_exact(q_ref, "q_ref", &[self.model.dof()])?;
+        let names: Vec<&str> = locked.iter().map(String::as_str).collect();
+        self.model.reduced_by_name(&names, &q).map(Self::new).map_err(to_py)
+    }
+
+    /// A copy with another gravity vector (m/s^2, base frame).
+    fn with_gravity(&self, gravity: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let g = read_exact(gravity, "gravity", &[3])?;
+        let mut m = (*self.model).clone();
+        m.gravity = nalgebra::Vector3::new(g[0], g[1], g[2]);
+        Ok(Self::new(m))
+    }
+
+    #[getter]
+    fn name(&self) -> &str {
+        &self.model.name
+    }
+
+    /// Degrees of freedom (the length of q, qd, qdd and tau).
+    #[getter]
+    fn dof(&self) -> usize {
+        self.model.dof()
+    }
+
+    /// Names of the moving joints, in the order of q.
+    #[getter]
+    fn joint_names(&self) -> Vec<String> {
+        self.model.joint_names[1..].to_vec()
+    }
+
+    /// Names of every frame (links, joints, fixed joints, added frames).
+    #[getter]
+    fn frame_names(&self) -> Vec<String> {
+        self.model.frames.iter().map(|f| f.name.clone()).collect()
+    }
+
+    /// The frame used when none is named: `tool0` if present, else the last frame of the
+    /// last joint.
+    #[getter]
+    fn default_frame(&self) -> String {
+        self.model.frames[self.default_frame].name.clone()
+    }
+
+    /// Joint limits: a dict of (dof,) arrays `lower`, `upper` (rad or m; infinite for
+    /// continuous joints), `velocity` (rad/s or m/s) and `effort` (N m or N).
+    #[getter]
+    fn limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        let l = &self.model.limits[1..];
+        let n = l.len();
+        d.set_item("lower", new_array(py, &[n], |o| o.iter_mut().zip(l).for_each(|(x, l)| *x = l.lower)))?;
+        d.set_item("upper", new_array(py, &[n], |o| o.iter_mut().zip(l).for_each(|(x, l)| *x = l.upper)))?;
+        d.set_item("velocity", new_array(py, &[n], |o| o.iter_mut().zip(l).for_each(|(x, l)| *x = l.velocity)))?;
+        d.set_item("effort", new_array(py, &[n], |o| o.iter_mut().zip(l).for_each(|(x, l)| *x = l.effort)))?;
+        Ok(d)
+    }
+
+    /// Gravity vector in the base frame (m/s^2).
+    #[getter]
+    fn gravity_vector<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+        let g = self.model.gravity;
+        new_array(py, &[3], |o| o.copy_from_slice(g.as_slice()))
+    }
+
+    /// Total mass of the moving bodies (kg).
+    #[getter]
+    fn mass(&self) -> f64 {
+        self.model.inertias[1..].iter().map(|y| y.mass).sum()
+    }
+
+    /// Collision (`kind="collision"`) or visual (`kind="visual"`) geometry: a list of dicts
+    /// with name, link, parent_joint, placement (4x4 in the parent joint frame), type and sizes.
+    #[pyo3(signature = (kind = "collision"))]
+    fn geometries<'py>(&self, py: Python<'py>, kind: &str) -> PyResult<Vec<Bound<'py, PyDict>>> {
+        let list = match kind {
+            "collision" => &self.model.collisions,
+            "visual" => &self.model.visuals,
+            other => return Err(input_error(format!("kind: '{other}' is not 'collision' or 'visual'"))),
+        };
+        list.iter().map(|g| geometry_dict(py, &self.model, g)).collect()
+    }
+
+    /// Pose (4, 4) of `frame` in the base frame at q; (N, 4, 4) for a batch.
+    #[pyo3(signature = (q, frame = None))]
+    fn fk<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, frame: Option<&str>) -> PyResult<Bound<'py, PyAny>> {
+        let fid = self.frame(frame)?;
+        let q = self.states(q, "q")?;
+        self.eval(py, [("q", &q)], &[4, 4], |m, d, [q], out| {
+            copy_pose(&fm::frame_forward_kinematics(m, d, q, fid), out)
+        })
+    }
+
+    /// Poses of every link at q (one state): a dict link name -> (4, 4).
+    fn link_poses<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
+        let q = read_exact(q, "q", &[self.model.dof()])?;
+        let mut data = self.lock();
+        fm::forward_kinematics(&self.model, &mut data, &q);
+        let d = PyDict::new(py);
+        for (k, f) in self.model.frames.iter().enumerate() {
+            if f.kind == fm::FrameKind::Body {
+                let x = fm::frame_placement(&self.model, &data, k);
+                d.set_item(&f.name, new_array(py, &[4, 4], |o| copy_pose(&x, o)))?;
+            }
+        }
+        Ok(d)
+    }
+
+    /// Geometric Jacobian (6, dof) of `frame`, rows linear then angular. `reference`:
+    /// "world_aligned" (origin velocity and angular velocity in base axes, the default),
+    /// "local" (the same in the frame's axes) or "world" (spatial twist at the base origin).
+    #[pyo3(signature = (q, frame = None, reference = "world_aligned"))]
+    fn jacobian<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        frame: Option<&str>,
+        reference: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let fid = self.frame(frame)?;
+        let rf = parse_reference(reference)?;
+        let q = self.states(q, "q")?;
+        let dof = self.model.dof();
+        self.eval(py, [("q", &q)], &[6, dof], |m, d, [q], out| {
+            let mut jac = [0.0; 6 * 64];
+            if dof <= 64 {
+                fm::frame_jacobian(m, d, q, fid, rf, &mut jac[..6 * dof]);
+                copy_jacobian(&jac[..6 * dof], dof, out);
+            } else {
+                let mut jac = vec![0.0; 6 * dof];
+                fm::frame_jacobian(m, d, q, fid, rf, &mut jac);
+                copy_jacobian(&jac, dof, out);
+            }
+        })
+    }
+
+    /// Yoshikawa manipulability sqrt(det(J J^T)) of `frame` (position rows only if
+    /// `position_only`); a float, or (N,) for a batch.
+    #[pyo3(signature = (q, frame = None, position_only = false))]
+    fn manipulability<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        frame: Option<&str>,
+        position_only: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let fid = self.frame(frame)?;
+        let q = self.states(q, "q")?;
+        let dof = self.model.dof();
+        let single = q.rows.is_none();
+        let r = self.eval(py, [("q", &q)], &[1], |m, d, [q], out| {
+            let mut jac = vec![0.0; 6 * dof];
+            out[0] = fm::manipulability(m, d, q, fid, position_only, &mut jac);
+        })?;
+        if single { r.get_item(0) } else { r.call_method1("reshape", (-1,)) }
+    }
+
+    /// Inverse kinematics by damped least squares within the joint limits: `pose` is a (4, 4)
+    /// target for `frame`, or a (3,) position with `position_only=True`. Starts from `q0`
+    /// (default: mid-range), then up to `restarts` seeded random starts. Returns an IkResult.
+    #[pyo3(signature = (pose, q0 = None, frame = None, seed = 0, position_only = false, restarts = 20,
+                        max_iterations = 200, tolerance = 1e-6, damping = 1e-6))]
+    #[allow(clippy::too_many_arguments)]
+    fn ik(
+        &self,
+        py: Python<'_>,
+        pose: &Bound<'_, PyAny>,
+        q0: Option<&Bound<'_, PyAny>>,
+        frame: Option<&str>,
+        seed: u64,
+        position_only: bool,
+        restarts: usize,
+        max_iterations: usize,
+        tolerance: f64,
+        damping: f64,
+    ) -> PyResult<crate::ik::IkResult> {
+        let fid = self.frame(frame)?;
+        let dof = self.model.dof();
+        let target = if position_only && read_exact(pose, "pose", &[3]).is_ok() {
+            let p = read_exact(pose, "pose", &[3])?;
+            Se3::new(Matrix3::identity(), nalgebra::Vector3::new(p[0], p[1], p[2]))
+        } else {
+            read_pose(pose, "pose")?
+        };
+        if !(tolerance > 0.0 && tolerance.is_finite()) {
+            return Err(input_error(format!("tolerance: must be positive, got {tolerance}")));
+        }
+        if !(damping >= 0.0 && damping.is_finite()) {
+            return Err(input_error(format!("damping: must be >= 0, got {damping}")));
+        }
+        if max_iterations == 0 {
+            return Err(input_error("max_iterations: must be at least 1"));
+        }
+        let q0 = match q0 {
+            Some(q) => read_exact(q, "q0", &[dof])?,
+            None => self.model.limits[1..]
+                .iter()
+                .map(|l| if l.lower.is_finite() && l.upper.is_finite() { 0.5 * (l.lower + l.upper) } else { 0.0 })
+                .collect(),
+        };
+        let opts = fm::IkOptions {
+            position_only,
+            max_iterations,
+            position_tolerance: tolerance,
+            rotation_tolerance: tolerance,
+            damping,
+            restarts,
+            seed,
+            ..fm::IkOptions::default()
+        };
+        let model = &*self.model;
+        let res = py.detach(|| {
+            let mut data = Data::new(model);
+            fm::ik(model, &mut data, &target, fid, &q0, &opts)
+        });
+        Ok(crate::ik::IkResult::from(res))
+    }
+
+    /// Inverse dynamics (RNEA): tau = M(q) qdd + C(q, qd) qd + G(q).
+    fn rnea<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        qdd: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (q, qd, qdd) = (self.states(q, "q")?, self.states(qd, "qd")?, self.states(qdd, "qdd")?);
+        let dof = self.model.dof();
+        self.eval(py, [("q", &q), ("qd", &qd), ("qdd", &qdd)], &[dof], |m, d, [q, qd, qdd], out| {
+            out.copy_from_slice(fm::rnea(m, d, q, qd, qdd))
+        })
+    }
+
+    /// Nonlinear effects C(q, qd) qd + G(q).
+    fn nle<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, qd: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        let (q, qd) = (self.states(q, "q")?, self.states(qd, "qd")?);
+        let dof = self.model.dof();
+        self.eval(py, [("q", &q), ("qd", &qd)], &[dof], |m, d, [q, qd], out| {
+            out.copy_from_slice(fm::nonlinear_effects(m, d, q, qd))
+        })
+    }
+
+    /// Joint-space mass matrix M(q) (CRBA), (dof, dof).
+    fn mass_matrix<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        let q = self.states(q, "q")?;
+        let dof = self.model.dof();
+        self.eval(py, [("q", &q)], &[dof, dof], |m, d, [q], out| copy_matrix(fm::crba(m, d, q), out))
+    }
+
+    /// M(q)^-1, (dof, dof).
+    fn mass_matrix_inverse<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        let q = self.states(q, "q")?;
+        let dof = self.model.dof();
+        self.eval(py, [("q", &q)], &[dof, dof], |m, d, [q], out| copy_matrix(fm::minverse(m, d, q), out))
+    }
+
+    /// Coriolis matrix C(q, qd), (dof, dof), with dM/dt - 2C skew-symmetric (Pinocchio's).
+    fn coriolis<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, qd: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        let (q, qd) = (self.states(q, "q")?, self.states(qd, "qd")?);
+        let dof = self.model.dof();
+        self.eval(py, [("q", &q), ("qd", &qd)], &[dof, dof], |m, d, [q, qd], out| {
+            copy_matrix(fm::coriolis_matrix(m, d, q, qd), out)
+        })
+    }
+
+    /// Generalised gravity G(q).
+    fn gravity<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        let q = self.states(q, "q")?;
+        let dof = self.model.dof();
+        self.eval(py, [("q", &q)], &[dof], |m, d, [q], out| out.copy_from_slice(fm::gravity(m, d, q)))
+    }
+
+    /// Forward dynamics (ABA): qdd = M(q)^-1 (tau - C(q, qd) qd - G(q)).
+    fn aba<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        tau: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (q, qd, tau) = (self.states(q, "q")?, self.states(qd, "qd")?, self.states(tau, "tau")?);
+        let dof = self.model.dof();
+        self.eval(py, [("q", &q), ("qd", &qd), ("tau", &tau)], &[dof], |m, d, [q, qd, tau], out| {
+            out.copy_from_slice(fm::aba(m, d, q, qd, tau))
+        })
+    }
+
+    /// Kinetic plus potential energy (J) at (q, qd); a float, or (N,) for a batch.
+    fn energy<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, qd: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        let (q, qd) = (self.states(q, "q")?, self.states(qd, "qd")?);
+        let single = q.rows.is_none();
+        let r = self.eval(py, [("q", &q), ("qd", &qd)], &[1], |m, d, [q, qd], out| {
+            out[0] = fm::kinetic_energy(m, d, q, qd) + fm::potential_energy(m, d, q)
+        })?;
+        if single { r.get_item(0) } else { r.call_method1("reshape", (-1,)) }
+    }
+
+    fn __repr__(&self) -> String {
+        format!("Robot(name='{}', dof={}, frames={})", self.model.name, self.model.dof(), self.model.frames.len())
+    }
+}

@@ -1,0 +1,65 @@
+"""`ftarm` / `python -m ftarm`: the main job. For now it loads an arm (the built-in UR5 unless a
+URDF is given) and prints its kinematics and dynamics at a pose."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+import numpy as np
+
+from . import Error, Robot
+
+
+def _fmt(a: np.ndarray) -> str:
+    return np.array2string(np.asarray(a), precision=4, suppress_small=True, max_line_width=110)
+
+
+def describe(robot: Robot, q: np.ndarray, qd: np.ndarray, frame: str | None) -> str:
+    frame = frame or robot.default_frame
+    lim = robot.limits
+    lines = [
+        f"robot {robot.name}: {robot.dof} joints, {robot.mass:.3f} kg moving mass",
+        "joints: " + ", ".join(robot.joint_names),
+        f"limits lower {_fmt(lim['lower'])}",
+        f"       upper {_fmt(lim['upper'])}",
+        f"q  = {_fmt(q)} rad",
+        f"qd = {_fmt(qd)} rad/s",
+        f"pose of {frame} (base frame):\n{_fmt(robot.fk(q, frame))}",
+        f"Jacobian of {frame} (world-aligned, rows v then w):\n{_fmt(robot.jacobian(q, frame))}",
+        f"manipulability: {robot.manipulability(q, frame):.5f}",
+        f"M(q):\n{_fmt(robot.mass_matrix(q))}",
+        f"C(q, qd):\n{_fmt(robot.coriolis(q, qd))}",
+        f"G(q) = {_fmt(robot.gravity(q))} N m",
+        f"tau to hold qdd = 0: {_fmt(robot.rnea(q, qd, np.zeros(robot.dof)))} N m",
+        f"qdd under zero torque (ABA): {_fmt(robot.aba(q, qd, np.zeros(robot.dof)))} rad/s^2",
+    ]
+    ik = robot.ik(robot.fk(q, frame), frame=frame, seed=0)
+    lines.append(f"IK back to that pose: {ik!r}")
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(prog="ftarm", description=__doc__)
+    p.add_argument("--urdf", help="URDF file (default: the built-in UR5)")
+    p.add_argument("--package-dir", action="append", default=[], help="folder holding ROS packages (repeatable)")
+    p.add_argument("--q", type=float, nargs="+", help="joint positions (rad); default a fixed pose")
+    p.add_argument("--frame", help="frame to report (default: tool0 or the last frame)")
+    args = p.parse_args(argv)
+    try:
+        robot = Robot.from_urdf(args.urdf, args.package_dir) if args.urdf else Robot.builtin("ur5")
+        if args.q is not None:
+            q = np.asarray(args.q, dtype=float)
+        else:
+            base = np.array([0.3, -1.2, 1.5, -1.9, -1.57, 0.4])
+            q = np.resize(base, robot.dof)
+        qd = np.full(robot.dof, 0.2)
+        print(describe(robot, q, qd, args.frame))
+    except Error as e:
+        print(f"ftarm: {e}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

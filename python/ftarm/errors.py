@@ -1,0 +1,20 @@
+"""The exceptions ftarm raises. Each names the argument, file or element at fault."""
+
+
+class Error(Exception):
+    """Base class of every ftarm error."""
+
+
+class InputError(Error, ValueError):
+    """A bad argument: wrong shape, a NaN or infinite value, an unknown joint or frame name."""
+
+
+class UrdfError(Error, ValueError):
+    """A URDF that cannot be used: malformed XML, a missing link, an unsupported joint."""
+
+
+class UrdfFileError(UrdfError, OSError):
+    """A URDF file or one of its meshes that cannot be found or read."""
+
+
+__all__ = ["Error", "InputError", "UrdfError", "UrdfFileError"]
