@@ -1,0 +1,199 @@
+"""The Python surface: shapes, batches, errors that name the argument, determinism."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import ftarm
+
+Q = np.array([0.3, -1.2, 1.5, -1.9, -1.57, 0.4])
+
+
+def test_builtin_metadata(ur5):
+    assert ur5.dof == 6
+    assert ur5.joint_names[0] == "shoulder_pan_joint" and ur5.joint_names[-1] == "wrist_3_joint"
+    assert ur5.default_frame == "tool0"
+    lim = ur5.limits
+    assert set(lim) == {"lower", "upper", "velocity", "effort"}
+    np.testing.assert_array_equal(lim["effort"], [150, 150, 150, 28, 28, 28])
+    np.testing.assert_array_equal(ur5.gravity_vector, [0, 0, -9.81])
+    assert abs(ur5.mass - (3.7 + 8.393 + 2.275 + 1.219 + 1.219 + 0.1879)) < 1e-12
+    shapes = {g["type"] for g in ur5.geometries()}
+    assert shapes <= {"capsule", "cylinder"} and len(ur5.geometries()) >= 7
+    assert "<robot" in ftarm.builtin_urdf("ur5")
+
+
+def test_lists_are_accepted_and_outputs_are_float64(ur5):
+    t = ur5.rnea(Q.tolist(), [0.0] * 6, [0] * 6)
+    assert t.dtype == np.float64 and t.shape == (6,)
+    np.testing.assert_allclose(t, ur5.gravity(Q), atol=1e-12)
+    np.testing.assert_allclose(ur5.rnea(Q[None, :], np.zeros((1, 6)), np.zeros((1, 6)))[0], t, atol=0)
+
+
+def test_non_contiguous_input(ur5):
+    big = np.zeros((6, 2))
+    big[:, 0] = Q
+    np.testing.assert_array_equal(ur5.gravity(big[:, 0]), ur5.gravity(Q))
+
+
+@pytest.mark.parametrize(
+    "call, arg",
+    [
+        (lambda r: r.rnea(np.zeros(5), np.zeros(6), np.zeros(6)), "q"),
+        (lambda r: r.rnea(np.zeros(6), np.zeros(7), np.zeros(6)), "qd"),
+        (lambda r: r.aba(np.zeros(6), np.zeros(6), np.zeros((2, 6))), "tau"),
+        (lambda r: r.mass_matrix(np.zeros((3, 6, 1))), "q"),
+        (lambda r: r.fk("abc"), "q"),
+        (lambda r: r.coriolis(np.zeros((4, 6)), np.zeros((3, 6))), "qd"),
+    ],
+)
+def test_bad_shapes_name_the_argument(ur5, call, arg):
+    with pytest.raises(ftarm.InputError, match=rf"^{arg}\b") as e:
+        call(ur5)
+    assert isinstance(e.value, ValueError)
+
+
+def test_nan_and_inf_are_rejected_with_their_index(ur5):
+    q = Q.copy()
+    q[2] = np.nan
+    with pytest.raises(ValueError, match=r"q\[2\] is not finite"):
+        ur5.gravity(q)
+    qd = np.zeros((3, 6))
+    qd[1, 4] = np.inf
+    with pytest.raises(ValueError, match=r"qd\[1, 4\] is not finite"):
+        ur5.nle(np.zeros((3, 6)), qd)
+
+
+def test_unknown_frame_and_reference(ur5):
+    with pytest.raises(ftarm.InputError, match="frame: unknown frame 'flange'.*tool0"):
+        ur5.fk(Q, "flange")
+    with pytest.raises(ftarm.InputError, match="reference"):
+        ur5.jacobian(Q, reference="body")
+
+
+def test_bad_pose_for_ik(ur5):
+    pose = ur5.fk(Q)
+    bad = pose.copy()
+    bad[:3, :3] *= 2
+    with pytest.raises(ftarm.InputError, match="pose: the rotation block"):
+        ur5.ik(bad)
+    bad = pose.copy()
+    bad[3, 0] = 1
+    with pytest.raises(ftarm.InputError, match="pose: the last row"):
+        ur5.ik(bad)
+    with pytest.raises(ftarm.InputError, match="q0"):
+        ur5.ik(pose, q0=np.zeros(3))
+    with pytest.raises(ftarm.InputError, match="tolerance"):
+        ur5.ik(pose, tolerance=-1)
+
+
+def test_ik_full_pose_and_position_only(ur5):
+    target = ur5.fk(Q)
+    res = ur5.ik(target, seed=3)
+    assert res.success and res.position_error < 1e-6 and res.rotation_error < 1e-6
+    np.testing.assert_allclose(ur5.fk(res.q), target, atol=1e-6)
+    res = ur5.ik(target[:3, 3], position_only=True, seed=3)
+    assert res.success
+    np.testing.assert_allclose(ur5.fk(res.q)[:3, 3], target[:3, 3], atol=1e-6)
+    a, b = ur5.ik(target, q0=np.full(6, 2.0), seed=11), ur5.ik(target, q0=np.full(6, 2.0), seed=11)
+    np.testing.assert_array_equal(a.q, b.q)
+
+
+def test_ik_unreachable_reports_failure(ur5):
+    far = np.eye(4)
+    far[:3, 3] = [3.0, 0.0, 0.0]
+    res = ur5.ik(far, restarts=2, max_iterations=50)
+    assert not res.success and res.position_error > 1.0 and res.attempts == 3
+
+
+def test_bad_urdfs_raise_ftarm_errors(tmp_path):
+    with pytest.raises(ftarm.UrdfFileError, match="nope.urdf") as e:
+        ftarm.Robot.from_urdf(tmp_path / "nope.urdf")
+    assert isinstance(e.value, OSError)
+    with pytest.raises(ftarm.UrdfError, match="<string>"):
+        ftarm.Robot.from_urdf_string("<robot name='x'><link name='a'>")
+    xml = '<robot name="x"><link name="a"/><link name="b"/><joint name="j" type="planar"><parent link="a"/><child link="b"/></joint></robot>'
+    with pytest.raises(ftarm.UrdfError, match="joint 'j'.*not supported"):
+        ftarm.Robot.from_urdf_string(xml)
+    mesh = '<robot name="x"><link name="hull"><collision><geometry><mesh filename="package://p/m.stl"/></geometry></collision></link></robot>'
+    with pytest.raises(ftarm.UrdfFileError, match="link 'hull'.*package://p/m.stl"):
+        ftarm.Robot.from_urdf_string(mesh, package_dirs=[str(tmp_path)])
+    with pytest.raises(ftarm.InputError, match="ur7.*ur5"):
+        ftarm.Robot.builtin("ur7")
+
+
+def test_urdf_file_with_relative_mesh(tmp_path):
+    (tmp_path / "meshes").mkdir()
+    (tmp_path / "meshes" / "m.stl").write_text("solid m\nendsolid m\n")
+    (tmp_path / "r.urdf").write_text(
+        '<robot name="r"><link name="a"><visual><geometry><mesh filename="meshes/m.stl"/></geometry></visual></link></robot>'
+    )
+    r = ftarm.Robot.from_urdf(tmp_path / "r.urdf")
+    assert r.dof == 0
+    (g,) = r.geometries("visual")
+    assert g["type"] == "mesh" and g["path"] == str(tmp_path / "meshes" / "m.stl")
+
+
+def test_reduced_robot(ur5):
+    red = ur5.reduced(["elbow_joint"], Q)
+    assert red.dof == 5 and "elbow_joint" not in red.joint_names
+    keep = [0, 1, 3, 4, 5]
+    np.testing.assert_allclose(red.fk(Q[keep]), ur5.fk(Q), atol=1e-12)
+    np.testing.assert_allclose(red.mass_matrix(Q[keep]), ur5.mass_matrix(Q)[np.ix_(keep, keep)], atol=1e-12)
+    with pytest.raises(ftarm.InputError, match="unknown joint 'knee'"):
+        ur5.reduced(["knee"], Q)
+
+
+def test_with_gravity(ur5):
+    zero_g = ur5.with_gravity([0, 0, 0])
+    np.testing.assert_array_equal(zero_g.gravity(Q), np.zeros(6))
+    np.testing.assert_allclose(ur5.with_gravity([0, 0, -19.62]).gravity(Q), 2 * ur5.gravity(Q), atol=1e-12)
+
+
+def test_batch_shapes(ur5, rng):
+    q = rng.uniform(-2, 2, (5, 6))
+    assert ur5.fk(q).shape == (5, 4, 4)
+    assert ur5.jacobian(q).shape == (5, 6, 6)
+    assert ur5.mass_matrix(q).shape == (5, 6, 6)
+    assert ur5.coriolis(q, q).shape == (5, 6, 6)
+    assert ur5.manipulability(q).shape == (5,)
+    assert isinstance(ur5.manipulability(q[0]), float)
+    assert ur5.energy(q, q).shape == (5,)
+    assert ur5.rnea(np.zeros((0, 6)), np.zeros((0, 6)), np.zeros((0, 6))).shape == (0, 6)
+
+
+def test_energy_matches_mass_matrix(ur5, rng):
+    q, qd = rng.uniform(-2, 2, 6), rng.uniform(-1, 1, 6)
+    kinetic = ur5.energy(q, qd) - ur5.energy(q, np.zeros(6))
+    assert abs(kinetic - 0.5 * qd @ ur5.mass_matrix(q) @ qd) < 1e-10
+
+
+def test_batches_do_not_depend_on_thread_count(tmp_path):
+    script = (
+        "import numpy as np, ftarm, sys\n"
+        "r = ftarm.Robot.builtin()\n"
+        "x = np.random.default_rng(5).uniform(-2, 2, (3000, 6))\n"
+        "out = np.concatenate([r.rnea(x, x, x).ravel(), r.mass_matrix(x).ravel(), r.aba(x, x, x).ravel()])\n"
+        "sys.stdout.buffer.write(out.tobytes())\n"
+    )
+    outs = []
+    for threads in ("1", "2"):
+        env = dict(os.environ, RAYON_NUM_THREADS=threads)
+        outs.append(subprocess.run([sys.executable, "-c", script], env=env, capture_output=True, check=True).stdout)
+    assert len(outs[0]) == 8 * 3000 * (6 + 36 + 6)
+    assert outs[0] == outs[1]
+
+
+def test_cli_main_job_runs():
+    out = subprocess.run([sys.executable, "-m", "ftarm"], capture_output=True, text=True, check=True).stdout
+    assert "robot ur5: 6 joints" in out and "IK back to that pose: IkResult(success=True" in out
+
+
+def test_cli_reports_bad_urdf_cleanly(tmp_path):
+    p = subprocess.run([sys.executable, "-m", "ftarm", "--urdf", str(tmp_path / "x.urdf")], capture_output=True, text=True)
+    assert p.returncode == 2 and "x.urdf" in p.stderr and "Traceback" not in p.stderr
