@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+from pathlib import Path
 import subprocess
 import sys
 
@@ -197,3 +198,13 @@ def test_cli_main_job_runs():
 def test_cli_reports_bad_urdf_cleanly(tmp_path):
     p = subprocess.run([sys.executable, "-m", "ftarm", "--urdf", str(tmp_path / "x.urdf")], capture_output=True, text=True)
     assert p.returncode == 2 and "x.urdf" in p.stderr and "Traceback" not in p.stderr
+
+
+EXAMPLES = sorted((Path(__file__).resolve().parent.parent / "examples").glob("*.py"))
+
+
+@pytest.mark.parametrize("script", EXAMPLES, ids=lambda p: p.name)
+def test_examples_run(script):
+    out = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert "False" not in out.stdout, out.stdout

@@ -18,12 +18,14 @@ where
     if stride == 0 {
         return;
     }
-    out.par_chunks_mut(stride * CHUNK).enumerate().for_each_init(
-        || Data::new(model),
-        |data, (c, block)| {
-            for (r, row) in block.chunks_mut(stride).enumerate() {
-                f(data, c * CHUNK + r, row);
-            }
-        },
-    );
+    out.par_chunks_mut(stride * CHUNK)
+        .enumerate()
+        .for_each_init(
+            || Data::new(model),
+            |data, (c, block)| {
+                for (r, row) in block.chunks_mut(stride).enumerate() {
+                    f(data, c * CHUNK + r, row);
+                }
+            },
+        );
 }

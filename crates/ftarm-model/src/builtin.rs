@@ -9,12 +9,18 @@ pub const BUILTINS: &[(&str, &str)] = &[("ur5", include_str!("../assets/ur5.urdf
 
 /// The URDF text of a built-in robot.
 pub fn builtin_urdf(name: &str) -> Result<&'static str> {
-    BUILTINS.iter().find(|(n, _)| *n == name).map(|(_, u)| *u).ok_or_else(|| {
-        ModelError::UnknownBuiltin {
+    BUILTINS
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, u)| *u)
+        .ok_or_else(|| ModelError::UnknownBuiltin {
             name: name.to_string(),
-            available: BUILTINS.iter().map(|(n, _)| *n).collect::<Vec<_>>().join(", "),
-        }
-    })
+            available: BUILTINS
+                .iter()
+                .map(|(n, _)| *n)
+                .collect::<Vec<_>>()
+                .join(", "),
+        })
 }
 
 /// Load a built-in robot by name (`"ur5"`).

@@ -9,14 +9,27 @@ use std::path::PathBuf;
 #[derive(Clone, Debug, PartialEq)]
 pub enum Shape {
     /// Full side lengths along x, y, z.
-    Box { size: [f64; 3] },
+    Box {
+        size: [f64; 3],
+    },
     /// Axis along z, centred on the origin.
-    Cylinder { radius: f64, length: f64 },
+    Cylinder {
+        radius: f64,
+        length: f64,
+    },
     /// Axis along z, centred on the origin; `length` excludes the hemispherical caps.
-    Capsule { radius: f64, length: f64 },
-    Sphere { radius: f64 },
+    Capsule {
+        radius: f64,
+        length: f64,
+    },
+    Sphere {
+        radius: f64,
+    },
     /// A resolved, existing mesh file, with its scale.
-    Mesh { path: PathBuf, scale: [f64; 3] },
+    Mesh {
+        path: PathBuf,
+        scale: [f64; 3],
+    },
 }
 
 /// One shape placed on the kinematic tree.

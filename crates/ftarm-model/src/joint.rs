@@ -44,9 +44,15 @@ impl Axis {
         let (s, c) = q.sin_cos();
         let (c0, c1, c2) = (r.column(0), r.column(1), r.column(2));
         match self {
-            Axis::X => Matrix3::from_columns(&[c0.into_owned(), (c1 * c + c2 * s), (c2 * c - c1 * s)]),
-            Axis::Y => Matrix3::from_columns(&[(c0 * c - c2 * s), c1.into_owned(), (c2 * c + c0 * s)]),
-            Axis::Z => Matrix3::from_columns(&[(c0 * c + c1 * s), (c1 * c - c0 * s), c2.into_owned()]),
+            Axis::X => {
+                Matrix3::from_columns(&[c0.into_owned(), (c1 * c + c2 * s), (c2 * c - c1 * s)])
+            }
+            Axis::Y => {
+                Matrix3::from_columns(&[(c0 * c - c2 * s), c1.into_owned(), (c2 * c + c0 * s)])
+            }
+            Axis::Z => {
+                Matrix3::from_columns(&[(c0 * c + c1 * s), (c1 * c - c0 * s), c2.into_owned()])
+            }
             Axis::Unaligned(a) => r * rodrigues(a, s, c),
         }
     }

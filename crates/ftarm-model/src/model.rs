@@ -110,7 +110,10 @@ impl Model {
             return id;
         }
         let last = self.dof();
-        self.frames.iter().rposition(|f| f.parent_joint == last).unwrap_or(0)
+        self.frames
+            .iter()
+            .rposition(|f| f.parent_joint == last)
+            .unwrap_or(0)
     }
 
     /// Whether joint `j` is `i` or one of its ancestors.
@@ -143,7 +146,10 @@ impl Model {
         if parent_joint >= self.njoints() {
             return Err(ModelError::InvalidArgument {
                 arg: "parent_joint".into(),
-                message: format!("joint index {parent_joint} out of range 0..{}", self.njoints()),
+                message: format!(
+                    "joint index {parent_joint} out of range 0..{}",
+                    self.njoints()
+                ),
             });
         }
         self.frames.push(Frame {

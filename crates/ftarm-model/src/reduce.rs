@@ -61,7 +61,11 @@ impl Model {
         }
         for f in &self.frames {
             let j = f.parent_joint;
-            let kind = if f.kind == FrameKind::Joint && is_locked[j] { FrameKind::FixedJoint } else { f.kind };
+            let kind = if f.kind == FrameKind::Joint && is_locked[j] {
+                FrameKind::FixedJoint
+            } else {
+                f.kind
+            };
             out.frames.push(Frame {
                 name: f.name.clone(),
                 parent_joint: anchor[j],
@@ -83,7 +87,10 @@ impl Model {
 
     /// [`Model::reduced`] with joints given by name.
     pub fn reduced_by_name(&self, locked: &[&str], q_ref: &[f64]) -> Result<Model> {
-        let ids = locked.iter().map(|n| self.joint_id(n)).collect::<Result<Vec<_>>>()?;
+        let ids = locked
+            .iter()
+            .map(|n| self.joint_id(n))
+            .collect::<Result<Vec<_>>>()?;
         self.reduced(&ids, q_ref)
     }
 }

@@ -55,16 +55,26 @@ impl MeshResolver {
         let searched = if cands.is_empty() {
             "no package_dirs were given".to_string()
         } else {
-            cands.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", ")
+            cands
+                .iter()
+                .map(|p| p.display().to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
         };
-        Err(ModelError::MeshNotFound { link: link.into(), path: filename.into(), searched })
+        Err(ModelError::MeshNotFound {
+            link: link.into(),
+            path: filename.into(),
+            searched,
+        })
     }
 }
 
 /// Load a URDF file; package_dirs resolve `package://` mesh paths.
 pub fn model_from_urdf_file(path: &Path, package_dirs: &[PathBuf]) -> Result<Model> {
-    let xml = std::fs::read_to_string(path)
-        .map_err(|e| ModelError::UrdfRead { path: path.to_path_buf(), message: e.to_string() })?;
+    let xml = std::fs::read_to_string(path).map_err(|e| ModelError::UrdfRead {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })?;
     let resolver = MeshResolver {
         package_dirs: package_dirs.to_vec(),
         base_dir: path.parent().map(Path::to_path_buf),
@@ -119,7 +129,12 @@ impl<'a> Builder<'a> {
                 kinds: vec![JointKind::Revolute(Axis::Z)],
                 placements: vec![Se3::identity()],
                 inertias: vec![Inertia::zero()],
-                limits: vec![JointLimits { lower: 0.0, upper: 0.0, velocity: 0.0, effort: 0.0 }],
+                limits: vec![JointLimits {
+                    lower: 0.0,
+                    upper: 0.0,
+                    velocity: 0.0,
+                    effort: 0.0,
+                }],
                 joint_dynamics: vec![JointDynamics::default()],
                 frames: Vec::new(),
                 visuals: Vec::new(),
@@ -144,16 +159,28 @@ impl<'a> Builder<'a> {
                 return Err(b.err(el, "defined twice"));
             }
             let Some(&_p) = b.links.get(joint.parent.link.as_str()) else {
-                return Err(b.err(el, format!("parent link '{}' does not exist", joint.parent.link)));
+                return Err(b.err(
+                    el,
+                    format!("parent link '{}' does not exist", joint.parent.link),
+                ));
             };
             let Some(&c) = b.links.get(joint.child.link.as_str()) else {
-                return Err(b.err(el, format!("child link '{}' does not exist", joint.child.link)));
+                return Err(b.err(
+                    el,
+                    format!("child link '{}' does not exist", joint.child.link),
+                ));
             };
             if has_parent[c] {
-                return Err(b.err(el, format!("link '{}' has two parent joints", joint.child.link)));
+                return Err(b.err(
+                    el,
+                    format!("link '{}' has two parent joints", joint.child.link),
+                ));
             }
             has_parent[c] = true;
-            b.children.entry(joint.parent.link.as_str()).or_default().push(j);
+            b.children
+                .entry(joint.parent.link.as_str())
+                .or_default()
+                .push(j);
         }
         for list in b.children.values_mut() {
             list.sort_by(|&x, &y| robot.joints[x].name.cmp(&robot.joints[y].name));
@@ -188,7 +215,13 @@ impl<'a> Builder<'a> {
     }
 
     /// Attach `link` (posed `placement` in joint `joint`'s frame) and recurse into its children.
-    fn visit_link(&mut self, link: &'a urdf_rs::Link, joint: usize, placement: Se3, depth: usize) -> Result<()> {
+    fn visit_link(
+        &mut self,
+        link: &'a urdf_rs::Link,
+        joint: usize,
+        placement: Se3,
+        depth: usize,
+    ) -> Result<()> {
         if depth > 10_000 {
             return Err(self.err(format!("link '{}'", link.name), "tree too deep"));
         }
@@ -203,7 +236,11 @@ impl<'a> Builder<'a> {
         self.model.inertias[joint] = self.model.inertias[joint].add(&y);
         self.add_geometry(link, joint, &placement)?;
 
-        let children = self.children.get(link.name.as_str()).cloned().unwrap_or_default();
+        let children = self
+            .children
+            .get(link.name.as_str())
+            .cloned()
+            .unwrap_or_default();
         for j in children {
             let uj = &self.robot.joints[j];
             let el = format!("joint '{}'", uj.name);
@@ -235,7 +272,10 @@ impl<'a> Builder<'a> {
                     let dynamics = uj
                         .dynamics
                         .as_ref()
-                        .map(|d| JointDynamics { damping: d.damping, friction: d.friction })
+                        .map(|d| JointDynamics {
+                            damping: d.damping,
+                            friction: d.friction,
+                        })
                         .unwrap_or_default();
                     let id = self.model.parents.len();
                     self.model.joint_names.push(uj.name.clone());
@@ -274,13 +314,21 @@ impl<'a> Builder<'a> {
             (l.lower, l.upper)
         };
         if lower.is_nan() || upper.is_nan() || lower > upper {
-            return Err(self.err(el.to_string(), format!("limit lower={lower} upper={upper} is not an interval")));
+            return Err(self.err(
+                el.to_string(),
+                format!("limit lower={lower} upper={upper} is not an interval"),
+            ));
         }
-        if !(l.velocity >= 0.0) || !(l.effort >= 0.0) {
+        if l.velocity.is_nan() || l.effort.is_nan() || l.velocity < 0.0 || l.effort < 0.0 {
             return Err(self.err(el.to_string(), "limit velocity and effort must be >= 0"));
         }
         let unbounded = |x: f64| if x > 0.0 { x } else { f64::INFINITY };
-        Ok(JointLimits { lower, upper, velocity: unbounded(l.velocity), effort: unbounded(l.effort) })
+        Ok(JointLimits {
+            lower,
+            upper,
+            velocity: unbounded(l.velocity),
+            effort: unbounded(l.effort),
+        })
     }
 
     fn link_inertia(&self, link: &urdf_rs::Link) -> Result<Inertia> {
@@ -296,8 +344,14 @@ impl<'a> Builder<'a> {
             return Err(self.err(el, format!("mass {m} is negative")));
         }
         let frame = self.pose(&el, &i.origin)?;
-        let ic = Matrix3::new(t.ixx, t.ixy, t.ixz, t.ixy, t.iyy, t.iyz, t.ixz, t.iyz, t.izz);
-        Ok(Inertia::new(m, frame.translation, frame.rotation * ic * frame.rotation.transpose()))
+        let ic = Matrix3::new(
+            t.ixx, t.ixy, t.ixz, t.ixy, t.iyy, t.iyz, t.ixz, t.iyz, t.izz,
+        );
+        Ok(Inertia::new(
+            m,
+            frame.translation,
+            frame.rotation * ic * frame.rotation.transpose(),
+        ))
     }
 
     fn shape(&self, link: &str, g: &urdf_rs::Geometry) -> Result<Shape> {
@@ -305,19 +359,24 @@ impl<'a> Builder<'a> {
         let positive = |x: f64| x.is_finite() && x > 0.0;
         let s = match g {
             urdf_rs::Geometry::Box { size } => Shape::Box { size: size.0 },
-            urdf_rs::Geometry::Cylinder { radius, length } => {
-                Shape::Cylinder { radius: *radius, length: *length }
-            }
-            urdf_rs::Geometry::Capsule { radius, length } => {
-                Shape::Capsule { radius: *radius, length: *length }
-            }
+            urdf_rs::Geometry::Cylinder { radius, length } => Shape::Cylinder {
+                radius: *radius,
+                length: *length,
+            },
+            urdf_rs::Geometry::Capsule { radius, length } => Shape::Capsule {
+                radius: *radius,
+                length: *length,
+            },
             urdf_rs::Geometry::Sphere { radius } => Shape::Sphere { radius: *radius },
             urdf_rs::Geometry::Mesh { filename, scale } => {
                 let scale = scale.map(|s| s.0).unwrap_or([1.0; 3]);
                 if !finite3(&scale) {
                     return Err(self.err(el, "mesh scale is not finite"));
                 }
-                Shape::Mesh { path: self.resolver.resolve(link, filename)?, scale }
+                Shape::Mesh {
+                    path: self.resolver.resolve(link, filename)?,
+                    scale,
+                }
             }
         };
         let ok = match &s {

@@ -1,6 +1,8 @@
 //! Properties every correct rigid-body implementation has, on the UR5 and on a tree with every
 //! joint kind.
 
+#![allow(clippy::needless_range_loop)]
+
 mod common;
 use common::*;
 use ftarm_model::*;
@@ -27,7 +29,10 @@ fn mass_matrix_is_symmetric_positive_definite() {
         for _ in 0..50 {
             let (q, _, _) = random_state(&model, &mut r);
             let m = crba(&model, &mut data, &q).clone();
-            assert!((&m - m.transpose()).amax() < 1e-14, "{name}: M not symmetric");
+            assert!(
+                (&m - m.transpose()).amax() < 1e-14,
+                "{name}: M not symmetric"
+            );
             let eig = m.symmetric_eigenvalues();
             assert!(eig.min() > 0.0, "{name}: M not positive definite: {eig}");
         }
@@ -45,16 +50,28 @@ fn rnea_equals_m_qdd_plus_nle_and_aba_inverts_it() {
             let m = crba(&model, &mut data, &q).clone();
             let nle = DVector::from_column_slice(nonlinear_effects(&model, &mut data, &q, &qd));
             let via_m = &m * DVector::from_column_slice(&qdd) + &nle;
-            assert!((via_m - DVector::from_column_slice(&tau)).amax() < 1e-10, "{name}: M qdd + nle != rnea");
+            assert!(
+                (via_m - DVector::from_column_slice(&tau)).amax() < 1e-10,
+                "{name}: M qdd + nle != rnea"
+            );
             let c = coriolis_matrix(&model, &mut data, &q, &qd).clone();
             let g = DVector::from_column_slice(gravity(&model, &mut data, &q));
-            assert!((&c * DVector::from_column_slice(&qd) + &g - &nle).amax() < 1e-10, "{name}: C qd + G != nle");
+            assert!(
+                (&c * DVector::from_column_slice(&qd) + &g - &nle).amax() < 1e-10,
+                "{name}: C qd + G != nle"
+            );
             let back = aba(&model, &mut data, &q, &qd, &tau);
             for k in 0..model.dof() {
-                assert!((back[k] - qdd[k]).abs() < 1e-9, "{name}: ABA(RNEA(qdd)) != qdd at {k}");
+                assert!(
+                    (back[k] - qdd[k]).abs() < 1e-9,
+                    "{name}: ABA(RNEA(qdd)) != qdd at {k}"
+                );
             }
             let minv = minverse(&model, &mut data, &q).clone();
-            assert!((&minv * &m - DMatrix::identity(model.dof(), model.dof())).amax() < 1e-10, "{name}: Minv M != I");
+            assert!(
+                (&minv * &m - DMatrix::identity(model.dof(), model.dof())).amax() < 1e-10,
+                "{name}: Minv M != I"
+            );
         }
     }
 }
@@ -77,7 +94,10 @@ fn dm_dt_minus_two_c_is_skew_symmetric() {
             let asym = (&n + n.transpose()).amax();
             assert!(asym < 1e-6, "{name}: dM/dt - 2C not skew: {asym:e}");
             // and dM/dt = C + C^T, a stronger statement of the same property
-            assert!((&mdot - (&c + c.transpose())).amax() < 1e-6, "{name}: dM/dt != C + C^T");
+            assert!(
+                (&mdot - (&c + c.transpose())).amax() < 1e-6,
+                "{name}: dM/dt != C + C^T"
+            );
         }
     }
 }
@@ -93,9 +113,23 @@ fn jacobian_matches_finite_differences_of_fk() {
         for _ in 0..20 {
             let (q, _, _) = random_state(&model, &mut r);
             let mut jac = vec![0.0; 6 * dof];
-            frame_jacobian(&model, &mut data, &q, frame, ReferenceFrame::LocalWorldAligned, &mut jac);
+            frame_jacobian(
+                &model,
+                &mut data,
+                &q,
+                frame,
+                ReferenceFrame::LocalWorldAligned,
+                &mut jac,
+            );
             let mut jloc = vec![0.0; 6 * dof];
-            frame_jacobian(&model, &mut data, &q, frame, ReferenceFrame::Local, &mut jloc);
+            frame_jacobian(
+                &model,
+                &mut data,
+                &q,
+                frame,
+                ReferenceFrame::Local,
+                &mut jloc,
+            );
             let x0 = frame_forward_kinematics(&model, &mut data, &q, frame);
             for k in 0..dof {
                 let mut qp = q.clone();
@@ -108,12 +142,21 @@ fn jacobian_matches_finite_differences_of_fk() {
                 let dr = (xp.rotation - xm.rotation) / (2.0 * h) * x0.rotation.transpose();
                 let w = nalgebra::Vector3::new(dr[(2, 1)], dr[(0, 2)], dr[(1, 0)]);
                 for a in 0..3 {
-                    assert!((jac[6 * k + a] - dp[a]).abs() < 1e-6, "{name}: J linear [{a},{k}]");
-                    assert!((jac[6 * k + 3 + a] - w[a]).abs() < 1e-6, "{name}: J angular [{a},{k}]");
+                    assert!(
+                        (jac[6 * k + a] - dp[a]).abs() < 1e-6,
+                        "{name}: J linear [{a},{k}]"
+                    );
+                    assert!(
+                        (jac[6 * k + 3 + a] - w[a]).abs() < 1e-6,
+                        "{name}: J angular [{a},{k}]"
+                    );
                 }
                 let lin_local = x0.rotation.transpose() * dp;
                 for a in 0..3 {
-                    assert!((jloc[6 * k + a] - lin_local[a]).abs() < 1e-6, "{name}: LOCAL J [{a},{k}]");
+                    assert!(
+                        (jloc[6 * k + a] - lin_local[a]).abs() < 1e-6,
+                        "{name}: LOCAL J [{a},{k}]"
+                    );
                 }
             }
         }
@@ -123,8 +166,11 @@ fn jacobian_matches_finite_differences_of_fk() {
 fn rk4_step(model: &Model, data: &mut Data, q: &mut [f64], qd: &mut [f64], dt: f64) {
     let n = model.dof();
     let tau = vec![0.0; n];
-    let f = |data: &mut Data, q: &[f64], qd: &[f64]| (qd.to_vec(), aba(model, data, q, qd, &tau).to_vec());
-    let add = |x: &[f64], k: &[f64], s: f64| x.iter().zip(k).map(|(a, b)| a + s * b).collect::<Vec<_>>();
+    let f = |data: &mut Data, q: &[f64], qd: &[f64]| {
+        (qd.to_vec(), aba(model, data, q, qd, &tau).to_vec())
+    };
+    let add =
+        |x: &[f64], k: &[f64], s: f64| x.iter().zip(k).map(|(a, b)| a + s * b).collect::<Vec<_>>();
     let (k1q, k1v) = f(data, q, qd);
     let (k2q, k2v) = f(data, &add(q, &k1q, dt / 2.0), &add(qd, &k1v, dt / 2.0));
     let (k3q, k3v) = f(data, &add(q, &k2q, dt / 2.0), &add(qd, &k2v, dt / 2.0));
@@ -152,7 +198,10 @@ fn energy_is_conserved_in_free_motion() {
         let t0 = kinetic_energy(&model, &mut data, &q, &qd);
         let m = crba(&model, &mut data, &q).clone();
         let qdv = DVector::from_column_slice(&qd);
-        assert!((0.5 * qdv.dot(&(&m * &qdv)) - t0).abs() < 1e-10, "{name}: T != qd^T M qd / 2");
+        assert!(
+            (0.5 * qdv.dot(&(&m * &qdv)) - t0).abs() < 1e-10,
+            "{name}: T != qd^T M qd / 2"
+        );
         let mut scale = e0.abs();
         for _ in 0..2000 {
             rk4_step(&model, &mut data, &mut q, &mut qd, 1e-3);
@@ -160,7 +209,10 @@ fn energy_is_conserved_in_free_motion() {
         }
         let e1 = energy(&mut data, &q, &qd);
         let rel = (e1 - e0).abs() / scale;
-        assert!(rel < 1e-6, "{name}: energy drift {rel:e} over 2 s (E0 = {e0}, E1 = {e1})");
+        assert!(
+            rel < 1e-6,
+            "{name}: energy drift {rel:e} over 2 s (E0 = {e0}, E1 = {e1})"
+        );
     }
 }
 
@@ -175,7 +227,10 @@ fn ik_round_trip() {
             let (q_true, _, _) = random_state(&model, &mut r);
             let target = frame_forward_kinematics(&model, &mut data, &q_true, frame);
             let q0 = vec![0.1; model.dof()];
-            let opts = IkOptions { seed: trial, ..IkOptions::default() };
+            let opts = IkOptions {
+                seed: trial,
+                ..IkOptions::default()
+            };
             let res = ik(&model, &mut data, &target, frame, &q0, &opts);
             if model.dof() >= 6 {
                 assert!(res.success, "{name}: IK failed: {res:?}");
@@ -188,14 +243,21 @@ fn ik_round_trip() {
                     assert!((got.rotation - target.rotation).amax() < 1e-5);
                 }
             }
-            let pos = IkOptions { position_only: true, seed: trial, ..IkOptions::default() };
+            let pos = IkOptions {
+                position_only: true,
+                seed: trial,
+                ..IkOptions::default()
+            };
             let res = ik(&model, &mut data, &target, frame, &q0, &pos);
             assert!(res.success, "{name}: position-only IK failed: {res:?}");
             let got = frame_forward_kinematics(&model, &mut data, &res.q, frame);
             assert!((got.translation - target.translation).norm() < 1e-6);
             for (k, qk) in res.q.iter().enumerate() {
                 let l = &model.limits[k + 1];
-                assert!(*qk >= l.lower && *qk <= l.upper, "{name}: IK left the joint limits");
+                assert!(
+                    *qk >= l.lower && *qk <= l.upper,
+                    "{name}: IK left the joint limits"
+                );
             }
         }
         assert!(ok > 0, "{name}: no full-pose IK succeeded");
@@ -207,10 +269,29 @@ fn ik_is_deterministic_for_a_seed() {
     let model = builtin("ur5").unwrap();
     let mut data = Data::new(&model);
     let frame = model.default_frame();
-    let target = frame_forward_kinematics(&model, &mut data, &[0.3, -1.0, 1.2, -0.5, 1.0, 0.2], frame);
-    let opts = IkOptions { seed: 42, restarts: 5, ..IkOptions::default() };
-    let a = ik(&model, &mut data, &target, frame, &[3.0, 3.0, 3.0, 3.0, 3.0, 3.0], &opts);
-    let b = ik(&model, &mut data, &target, frame, &[3.0, 3.0, 3.0, 3.0, 3.0, 3.0], &opts);
+    let target =
+        frame_forward_kinematics(&model, &mut data, &[0.3, -1.0, 1.2, -0.5, 1.0, 0.2], frame);
+    let opts = IkOptions {
+        seed: 42,
+        restarts: 5,
+        ..IkOptions::default()
+    };
+    let a = ik(
+        &model,
+        &mut data,
+        &target,
+        frame,
+        &[3.0, 3.0, 3.0, 3.0, 3.0, 3.0],
+        &opts,
+    );
+    let b = ik(
+        &model,
+        &mut data,
+        &target,
+        frame,
+        &[3.0, 3.0, 3.0, 3.0, 3.0, 3.0],
+        &opts,
+    );
     assert_eq!(a, b);
 }
 
@@ -222,7 +303,15 @@ fn reduced_model_matches_the_full_model_with_joints_held() {
     let locked = [3usize, 5];
     let red = model.reduced(&locked, &q).unwrap();
     assert_eq!(red.dof(), 4);
-    assert_eq!(&red.joint_names[1..], &["shoulder_pan_joint", "shoulder_lift_joint", "wrist_1_joint", "wrist_3_joint"]);
+    assert_eq!(
+        &red.joint_names[1..],
+        &[
+            "shoulder_pan_joint",
+            "shoulder_lift_joint",
+            "wrist_1_joint",
+            "wrist_3_joint"
+        ]
+    );
     let free: Vec<usize> = (0..6).filter(|k| !locked.contains(&(k + 1))).collect();
     let qr: Vec<f64> = free.iter().map(|&k| q[k]).collect();
     let mut qd_full = qd.clone();
@@ -261,8 +350,22 @@ fn manipulability_vanishes_at_a_singularity() {
     let frame = model.default_frame();
     let mut jac = vec![0.0; 36];
     // wrist_2 = 0 aligns the wrist_1 and wrist_3 axes: a wrist singularity
-    let w_sing = manipulability(&model, &mut data, &[0.1, -1.0, 1.0, -1.0, 0.0, 0.3], frame, false, &mut jac);
-    let w_ok = manipulability(&model, &mut data, &[0.1, -1.0, 1.0, -1.0, 1.2, 0.3], frame, false, &mut jac);
+    let w_sing = manipulability(
+        &model,
+        &mut data,
+        &[0.1, -1.0, 1.0, -1.0, 0.0, 0.3],
+        frame,
+        false,
+        &mut jac,
+    );
+    let w_ok = manipulability(
+        &model,
+        &mut data,
+        &[0.1, -1.0, 1.0, -1.0, 1.2, 0.3],
+        frame,
+        false,
+        &mut jac,
+    );
     assert!(w_sing < 1e-6 * w_ok, "{w_sing} vs {w_ok}");
     assert!(w_ok > 1e-3, "{w_ok}");
 }

@@ -1,5 +1,7 @@
 //! The built-in UR5 against Pinocchio 4.1.0's values for example-robot-data's ur5_robot.urdf.
 
+#![allow(clippy::needless_range_loop)]
+
 use ftarm_model::*;
 use serde_json::Value;
 
@@ -11,7 +13,11 @@ fn reference() -> Value {
 }
 
 fn vecf(v: &Value) -> Vec<f64> {
-    v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
 }
 
 fn mat(v: &Value) -> Vec<Vec<f64>> {
@@ -19,7 +25,11 @@ fn mat(v: &Value) -> Vec<Vec<f64>> {
 }
 
 fn assert_close(what: &str, state: &str, got: f64, want: f64) {
-    assert!((got - want).abs() <= TOL, "{state}: {what}: got {got}, want {want} (diff {:e})", (got - want).abs());
+    assert!(
+        (got - want).abs() <= TOL,
+        "{state}: {what}: got {got}, want {want} (diff {:e})",
+        (got - want).abs()
+    );
 }
 
 fn assert_mat(what: &str, state: &str, got: &nalgebra::DMatrix<f64>, want: &[Vec<f64>]) {
@@ -43,23 +53,46 @@ fn model_parameters_match_pinocchio_parse() {
         let rr = mat(&j["placement_in_parent_R"]);
         let p = vecf(&j["placement_in_parent_p"]);
         for a in 0..3 {
-            assert_close("placement p", &model.joint_names[i], model.placements[i].translation[a], p[a]);
+            assert_close(
+                "placement p",
+                &model.joint_names[i],
+                model.placements[i].translation[a],
+                p[a],
+            );
             for b in 0..3 {
-                assert_close("placement R", &model.joint_names[i], model.placements[i].rotation[(a, b)], rr[a][b]);
+                assert_close(
+                    "placement R",
+                    &model.joint_names[i],
+                    model.placements[i].rotation[(a, b)],
+                    rr[a][b],
+                );
             }
         }
         let y = &model.inertias[i];
-        assert_close("mass", &model.joint_names[i], y.mass, j["inertia_mass"].as_f64().unwrap());
+        assert_close(
+            "mass",
+            &model.joint_names[i],
+            y.mass,
+            j["inertia_mass"].as_f64().unwrap(),
+        );
         let c = vecf(&j["inertia_com_in_joint_frame"]);
         let ic = mat(&j["inertia_rotational_about_com_in_joint_frame"]);
         for a in 0..3 {
             assert_close("com", &model.joint_names[i], y.com[a], c[a]);
             for b in 0..3 {
-                assert_close("inertia", &model.joint_names[i], y.rot_inertia[(a, b)], ic[a][b]);
+                assert_close(
+                    "inertia",
+                    &model.joint_names[i],
+                    y.rot_inertia[(a, b)],
+                    ic[a][b],
+                );
             }
         }
         assert_eq!(model.limits[i].effort, j["effort_limit"].as_f64().unwrap());
-        assert_eq!(model.limits[i].velocity, j["velocity_limit"].as_f64().unwrap());
+        assert_eq!(
+            model.limits[i].velocity,
+            j["velocity_limit"].as_f64().unwrap()
+        );
         assert_eq!(model.limits[i].lower, j["lower"].as_f64().unwrap());
         assert_eq!(model.limits[i].upper, j["upper"].as_f64().unwrap());
     }
@@ -75,21 +108,46 @@ fn dynamics_match_pinocchio() {
         let name = s["name"].as_str().unwrap();
         let (q, qd, tau) = (vecf(&s["q"]), vecf(&s["qd"]), vecf(&s["tau"]));
         assert_mat("M", name, crba(&model, &mut data, &q), &mat(&s["M"]));
-        assert_mat("C", name, coriolis_matrix(&model, &mut data, &q, &qd), &mat(&s["C"]));
+        assert_mat(
+            "C",
+            name,
+            coriolis_matrix(&model, &mut data, &q, &qd),
+            &mat(&s["C"]),
+        );
         let cqd = &data.c * nalgebra::DVector::from_column_slice(&qd);
         for (k, w) in vecf(&s["C_qd"]).iter().enumerate() {
             assert_close(&format!("C qd[{k}]"), name, cqd[k], *w);
         }
         for (k, w) in vecf(&s["G"]).iter().enumerate() {
-            assert_close(&format!("G[{k}]"), name, gravity(&model, &mut data, &q)[k], *w);
+            assert_close(
+                &format!("G[{k}]"),
+                name,
+                gravity(&model, &mut data, &q)[k],
+                *w,
+            );
         }
         for (k, w) in vecf(&s["nle"]).iter().enumerate() {
-            assert_close(&format!("nle[{k}]"), name, nonlinear_effects(&model, &mut data, &q, &qd)[k], *w);
+            assert_close(
+                &format!("nle[{k}]"),
+                name,
+                nonlinear_effects(&model, &mut data, &q, &qd)[k],
+                *w,
+            );
         }
         for (k, w) in vecf(&s["qdd_aba"]).iter().enumerate() {
-            assert_close(&format!("ABA[{k}]"), name, aba(&model, &mut data, &q, &qd, &tau)[k], *w);
+            assert_close(
+                &format!("ABA[{k}]"),
+                name,
+                aba(&model, &mut data, &q, &qd, &tau)[k],
+                *w,
+            );
         }
-        assert_mat("Minv", name, minverse(&model, &mut data, &q), &mat(&s["Minv"]));
+        assert_mat(
+            "Minv",
+            name,
+            minverse(&model, &mut data, &q),
+            &mat(&s["Minv"]),
+        );
         let pose = frame_forward_kinematics(&model, &mut data, &q, tool);
         let (rr, p) = (mat(&s["tool0_oMf_R"]), vecf(&s["tool0_oMf_p"]));
         for a in 0..3 {
@@ -99,7 +157,14 @@ fn dynamics_match_pinocchio() {
             }
         }
         let mut jac = vec![0.0; 6 * model.dof()];
-        frame_jacobian(&model, &mut data, &q, tool, ReferenceFrame::LocalWorldAligned, &mut jac);
+        frame_jacobian(
+            &model,
+            &mut data,
+            &q,
+            tool,
+            ReferenceFrame::LocalWorldAligned,
+            &mut jac,
+        );
         let jw = mat(&s["J_tool0_LWA"]);
         for (row, wr) in jw.iter().enumerate() {
             for (col, w) in wr.iter().enumerate() {

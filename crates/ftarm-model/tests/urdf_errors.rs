@@ -9,7 +9,9 @@ fn load(xml: &str) -> Result<Model> {
 
 #[test]
 fn malformed_xml_names_the_source() {
-    let e = load("<robot name='x'><link name='a'>").unwrap_err().to_string();
+    let e = load("<robot name='x'><link name='a'>")
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("test.urdf"), "{e}");
 }
 
@@ -18,7 +20,10 @@ fn missing_link_names_the_joint() {
     let e = load(r#"<robot name="x"><link name="a"/><joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>"#)
         .unwrap_err()
         .to_string();
-    assert!(e.contains("joint 'j'") && e.contains("child link 'b'"), "{e}");
+    assert!(
+        e.contains("joint 'j'") && e.contains("child link 'b'"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -26,12 +31,17 @@ fn unsupported_joint_type_is_named() {
     let e = load(r#"<robot name="x"><link name="a"/><link name="b"/><joint name="float" type="floating"><parent link="a"/><child link="b"/></joint></robot>"#)
         .unwrap_err()
         .to_string();
-    assert!(e.contains("joint 'float'") && e.contains("not supported"), "{e}");
+    assert!(
+        e.contains("joint 'float'") && e.contains("not supported"),
+        "{e}"
+    );
 }
 
 #[test]
 fn two_roots_is_an_error() {
-    let e = load(r#"<robot name="x"><link name="a"/><link name="b"/></robot>"#).unwrap_err().to_string();
+    let e = load(r#"<robot name="x"><link name="a"/><link name="b"/></robot>"#)
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("more than one root"), "{e}");
 }
 
@@ -50,9 +60,17 @@ fn zero_axis_and_negative_mass_are_rejected() {
 #[test]
 fn missing_mesh_names_link_and_path() {
     let xml = r#"<robot name="x"><link name="shell"><collision><geometry><mesh filename="package://pkg/meshes/shell.stl"/></geometry></collision></link></robot>"#;
-    let r = MeshResolver { package_dirs: vec![PathBuf::from("/nonexistent")], base_dir: None };
-    let e = model_from_urdf_str(xml, "m.urdf", &r).unwrap_err().to_string();
-    assert!(e.contains("link 'shell'") && e.contains("package://pkg/meshes/shell.stl"), "{e}");
+    let r = MeshResolver {
+        package_dirs: vec![PathBuf::from("/nonexistent")],
+        base_dir: None,
+    };
+    let e = model_from_urdf_str(xml, "m.urdf", &r)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("link 'shell'") && e.contains("package://pkg/meshes/shell.stl"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -61,7 +79,10 @@ fn meshes_resolve_through_package_dirs_and_relative_paths() {
     std::fs::create_dir_all(dir.join("pkg/meshes")).unwrap();
     std::fs::write(dir.join("pkg/meshes/a.stl"), b"solid a\nendsolid a\n").unwrap();
     let xml = r#"<robot name="x"><link name="l"><visual><geometry><mesh filename="package://pkg/meshes/a.stl"/></geometry></visual><collision><geometry><mesh filename="meshes/a.stl" scale="2 2 2"/></geometry></collision></link></robot>"#;
-    let r = MeshResolver { package_dirs: vec![dir.clone()], base_dir: Some(dir.join("pkg")) };
+    let r = MeshResolver {
+        package_dirs: vec![dir.clone()],
+        base_dir: Some(dir.join("pkg")),
+    };
     let m = model_from_urdf_str(xml, "m.urdf", &r).unwrap();
     assert_eq!(m.visuals.len(), 1);
     match &m.collisions[0].shape {
@@ -76,7 +97,9 @@ fn meshes_resolve_through_package_dirs_and_relative_paths() {
 
 #[test]
 fn unreadable_file_names_the_path() {
-    let e = model_from_urdf_file(std::path::Path::new("/no/such/robot.urdf"), &[]).unwrap_err().to_string();
+    let e = model_from_urdf_file(std::path::Path::new("/no/such/robot.urdf"), &[])
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("/no/such/robot.urdf"), "{e}");
 }
 

@@ -36,7 +36,9 @@ fn as_f64_array<'py>(obj: &Bound<'py, PyAny>, arg: &str) -> PyResult<Bound<'py, 
 }
 
 fn copy_out(a: &Bound<'_, PyArrayDyn<f64>>) -> PyResult<Vec<f64>> {
-    let ro = a.try_readonly().map_err(|e| input_error(format!("array is not readable: {e}")))?;
+    let ro = a
+        .try_readonly()
+        .map_err(|e| input_error(format!("array is not readable: {e}")))?;
     Ok(match ro.as_slice() {
         Ok(s) => s.to_vec(),
         Err(_) => ro.as_array().iter().copied().collect(),
@@ -45,8 +47,15 @@ fn copy_out(a: &Bound<'_, PyArrayDyn<f64>>) -> PyResult<Vec<f64>> {
 
 fn check_finite(arg: &str, data: &[f64], width: usize, batched: bool) -> PyResult<()> {
     if let Some(i) = data.iter().position(|v| !v.is_finite()) {
-        let at = if batched { format!("[{}, {}]", i / width, i % width) } else { format!("[{i}]") };
-        return Err(input_error(format!("{arg}{at} is not finite ({})", data[i])));
+        let at = if batched {
+            format!("[{}, {}]", i / width, i % width)
+        } else {
+            format!("[{i}]")
+        };
+        return Err(input_error(format!(
+            "{arg}{at} is not finite ({})",
+            data[i]
+        )));
     }
     Ok(())
 }
@@ -73,7 +82,10 @@ pub fn read_states(obj: &Bound<'_, PyAny>, arg: &str, width: usize) -> PyResult<
 pub fn read_exact(obj: &Bound<'_, PyAny>, arg: &str, shape: &[usize]) -> PyResult<Vec<f64>> {
     let a = as_f64_array(obj, arg)?;
     if a.shape() != shape {
-        return Err(input_error(format!("{arg}: expected shape {shape:?}, got {:?}", a.shape())));
+        return Err(input_error(format!(
+            "{arg}: expected shape {shape:?}, got {:?}",
+            a.shape()
+        )));
     }
     let data = copy_out(&a)?;
     check_finite(arg, &data, shape.last().copied().unwrap_or(1).max(1), false)?;
@@ -85,7 +97,8 @@ pub fn common_rows(inputs: &[(&str, &States)]) -> PyResult<Option<usize>> {
     let first = inputs[0].1.rows;
     for (name, s) in &inputs[1..] {
         if s.rows != first {
-            let show = |r: Option<usize>| r.map_or("a single vector".to_string(), |n| format!("{n} rows"));
+            let show =
+                |r: Option<usize>| r.map_or("a single vector".to_string(), |n| format!("{n} rows"));
             return Err(input_error(format!(
                 "{name}: has {} but {} has {}",
                 show(s.rows),
@@ -98,7 +111,11 @@ pub fn common_rows(inputs: &[(&str, &States)]) -> PyResult<Option<usize>> {
 }
 
 /// A new C-ordered float64 array of `shape`, filled by `fill` (which must write every entry).
-pub fn new_array<'py>(py: Python<'py>, shape: &[usize], fill: impl FnOnce(&mut [f64])) -> Bound<'py, PyAny> {
+pub fn new_array<'py>(
+    py: Python<'py>,
+    shape: &[usize],
+    fill: impl FnOnce(&mut [f64]),
+) -> Bound<'py, PyAny> {
     // SAFETY: the array is fresh, contiguous and not yet shared; `fill` writes all of it.
     unsafe {
         let arr = PyArrayDyn::<f64>::new(py, shape, false);
@@ -108,6 +125,12 @@ pub fn new_array<'py>(py: Python<'py>, shape: &[usize], fill: impl FnOnce(&mut [
 }
 
 /// A float64 array of `shape` holding `data` (row-major), without copying.
-pub fn from_vec<'py>(py: Python<'py>, data: Vec<f64>, shape: &[usize]) -> PyResult<Bound<'py, PyAny>> {
-    Ok(numpy::PyArray1::from_vec(py, data).reshape(shape)?.into_any())
+pub fn from_vec<'py>(
+    py: Python<'py>,
+    data: Vec<f64>,
+    shape: &[usize],
+) -> PyResult<Bound<'py, PyAny>> {
+    Ok(numpy::PyArray1::from_vec(py, data)
+        .reshape(shape)?
+        .into_any())
 }

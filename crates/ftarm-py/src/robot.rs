@@ -67,11 +67,15 @@ pub fn read_pose(obj: &Bound<'_, PyAny>, arg: &str) -> PyResult<Se3> {
     let r: Matrix3<f64> = x.rotation;
     let err = (r.transpose() * r - Matrix3::identity()).amax();
     if err > 1e-6 || r.determinant() < 0.0 {
-        return Err(input_error(format!("{arg}: the rotation block is not a rotation (|R^T R - I| = {err:.2e})")));
+        return Err(input_error(format!(
+            "{arg}: the rotation block is not a rotation (|R^T R - I| = {err:.2e})"
+        )));
     }
     let bottom = [h[(3, 0)], h[(3, 1)], h[(3, 2)], h[(3, 3)]];
     if bottom != [0.0, 0.0, 0.0, 1.0] {
-        return Err(input_error(format!("{arg}: the last row must be [0, 0, 0, 1], got {bottom:?}")));
+        return Err(input_error(format!(
+            "{arg}: the last row must be [0, 0, 0, 1], got {bottom:?}"
+        )));
     }
     Ok(x)
 }
@@ -80,7 +84,11 @@ impl Robot {
     pub fn new(model: Model) -> Self {
         let default_frame = model.default_frame();
         let data = Mutex::new(Data::new(&model));
-        Self { model: Arc::new(model), data, default_frame }
+        Self {
+            model: Arc::new(model),
+            data,
+            default_frame,
+        }
     }
 
     fn lock(&self) -> MutexGuard<'_, Data> {
@@ -92,7 +100,10 @@ impl Robot {
             None => Ok(self.default_frame),
             Some(name) => self.model.frame_id(name).map_err(|_| {
                 let names: Vec<&str> = self.model.frames.iter().map(|f| f.name.as_str()).collect();
-                input_error(format!("frame: unknown frame '{name}' (frames: {})", names.join(", ")))
+                input_error(format!(
+                    "frame: unknown frame '{name}' (frames: {})",
+                    names.join(", ")
+                ))
             }),
         }
     }
@@ -140,12 +151,19 @@ impl Robot {
     }
 }
 
-fn geometry_dict<'py>(py: Python<'py>, model: &Model, g: &GeometryObject) -> PyResult<Bound<'py, PyDict>> {
+fn geometry_dict<'py>(
+    py: Python<'py>,
+    model: &Model,
+    g: &GeometryObject,
+) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("name", &g.name)?;
     d.set_item("link", &g.link)?;
     d.set_item("parent_joint", &model.joint_names[g.parent_joint])?;
-    d.set_item("placement", new_array(py, &[4, 4], |o| copy_pose(&g.placement, o)))?;
+    d.set_item(
+        "placement",
+        new_array(py, &[4, 4], |o| copy_pose(&g.placement, o)),
+    )?;
     match &g.shape {
         Shape::Box { size } => {
             d.set_item("type", "box")?;
@@ -181,18 +199,33 @@ impl Robot {
     /// folder.
     #[staticmethod]
     #[pyo3(signature = (path, package_dirs = None))]
-    fn from_urdf(py: Python<'_>, path: PathBuf, package_dirs: Option<Vec<PathBuf>>) -> PyResult<Self> {
+    fn from_urdf(
+        py: Python<'_>,
+        path: PathBuf,
+        package_dirs: Option<Vec<PathBuf>>,
+    ) -> PyResult<Self> {
         let dirs = package_dirs.unwrap_or_default();
-        let model = py.detach(|| fm::model_from_urdf_file(&path, &dirs)).map_err(to_py)?;
+        let model = py
+            .detach(|| fm::model_from_urdf_file(&path, &dirs))
+            .map_err(to_py)?;
         Ok(Self::new(model))
     }
 
     /// Load a URDF from its XML text.
     #[staticmethod]
     #[pyo3(signature = (xml, package_dirs = None, base_dir = None))]
-    fn from_urdf_string(xml: &str, package_dirs: Option<Vec<PathBuf>>, base_dir: Option<PathBuf>) -> PyResult<Self> {
-        let resolver = fm::MeshResolver { package_dirs: package_dirs.unwrap_or_default(), base_dir };
-        fm::model_from_urdf_str(xml, "<string>", &resolver).map(Self::new).map_err(to_py)
+    fn from_urdf_string(
+        xml: &str,
+        package_dirs: Option<Vec<PathBuf>>,
+        base_dir: Option<PathBuf>,
+    ) -> PyResult<Self> {
+        let resolver = fm::MeshResolver {
+            package_dirs: package_dirs.unwrap_or_default(),
+            base_dir,
+        };
+        fm::model_from_urdf_str(xml, "<string>", &resolver)
+            .map(Self::new)
+            .map_err(to_py)
     }
 
     /// A robot shipped with ftarm: `"ur5"` (UR5 kinematics and inertias, capsule geometry).
@@ -207,7 +240,10 @@ impl Robot {
     fn reduced(&self, locked: Vec<String>, q_ref: &Bound<'_, PyAny>) -> PyResult<Self> {
         let q = read_exact(q_ref, "q_ref", &[self.model.dof()])?;
         let names: Vec<&str> = locked.iter().map(String::as_str).collect();
-        self.model.reduced_by_name(&names, &q).map(Self::new).map_err(to_py)
+        self.model
+            .reduced_by_name(&names, &q)
+            .map(Self::new)
+            .map_err(to_py)
     }
 
     /// A copy with another gravity vector (m/s^2, base frame).
@@ -255,10 +291,30 @@ impl Robot {
         let d = PyDict::new(py);
         let l = &self.model.limits[1..];
         let n = l.len();
-        d.set_item("lower", new_array(py, &[n], |o| o.iter_mut().zip(l).for_each(|(x, l)| *x = l.lower)))?;
-        d.set_item("upper", new_array(py, &[n], |o| o.iter_mut().zip(l).for_each(|(x, l)| *x = l.upper)))?;
-        d.set_item("velocity", new_array(py, &[n], |o| o.iter_mut().zip(l).for_each(|(x, l)| *x = l.velocity)))?;
-        d.set_item("effort", new_array(py, &[n], |o| o.iter_mut().zip(l).for_each(|(x, l)| *x = l.effort)))?;
+        d.set_item(
+            "lower",
+            new_array(py, &[n], |o| {
+                o.iter_mut().zip(l).for_each(|(x, l)| *x = l.lower)
+            }),
+        )?;
+        d.set_item(
+            "upper",
+            new_array(py, &[n], |o| {
+                o.iter_mut().zip(l).for_each(|(x, l)| *x = l.upper)
+            }),
+        )?;
+        d.set_item(
+            "velocity",
+            new_array(py, &[n], |o| {
+                o.iter_mut().zip(l).for_each(|(x, l)| *x = l.velocity)
+            }),
+        )?;
+        d.set_item(
+            "effort",
+            new_array(py, &[n], |o| {
+                o.iter_mut().zip(l).for_each(|(x, l)| *x = l.effort)
+            }),
+        )?;
         Ok(d)
     }
 
@@ -282,14 +338,25 @@ impl Robot {
         let list = match kind {
             "collision" => &self.model.collisions,
             "visual" => &self.model.visuals,
-            other => return Err(input_error(format!("kind: '{other}' is not 'collision' or 'visual'"))),
+            other => {
+                return Err(input_error(format!(
+                    "kind: '{other}' is not 'collision' or 'visual'"
+                )));
+            }
         };
-        list.iter().map(|g| geometry_dict(py, &self.model, g)).collect()
+        list.iter()
+            .map(|g| geometry_dict(py, &self.model, g))
+            .collect()
     }
 
     /// Pose (4, 4) of `frame` in the base frame at q; (N, 4, 4) for a batch.
     #[pyo3(signature = (q, frame = None))]
-    fn fk<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, frame: Option<&str>) -> PyResult<Bound<'py, PyAny>> {
+    fn fk<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        frame: Option<&str>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let fid = self.frame(frame)?;
         let q = self.states(q, "q")?;
         self.eval(py, [("q", &q)], &[4, 4], |m, d, [q], out| {
@@ -298,7 +365,11 @@ impl Robot {
     }
 
     /// Poses of every link at q (one state): a dict link name -> (4, 4).
-    fn link_poses<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
+    fn link_poses<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyDict>> {
         let q = read_exact(q, "q", &[self.model.dof()])?;
         let mut data = self.lock();
         fm::forward_kinematics(&self.model, &mut data, &q);
@@ -358,7 +429,11 @@ impl Robot {
             let mut jac = vec![0.0; 6 * dof];
             out[0] = fm::manipulability(m, d, q, fid, position_only, &mut jac);
         })?;
-        if single { r.get_item(0) } else { r.call_method1("reshape", (-1,)) }
+        if single {
+            r.get_item(0)
+        } else {
+            r.call_method1("reshape", (-1,))
+        }
     }
 
     /// Inverse kinematics by damped least squares within the joint limits: `pose` is a (4, 4)
@@ -384,12 +459,17 @@ impl Robot {
         let dof = self.model.dof();
         let target = if position_only && read_exact(pose, "pose", &[3]).is_ok() {
             let p = read_exact(pose, "pose", &[3])?;
-            Se3::new(Matrix3::identity(), nalgebra::Vector3::new(p[0], p[1], p[2]))
+            Se3::new(
+                Matrix3::identity(),
+                nalgebra::Vector3::new(p[0], p[1], p[2]),
+            )
         } else {
             read_pose(pose, "pose")?
         };
         if !(tolerance > 0.0 && tolerance.is_finite()) {
-            return Err(input_error(format!("tolerance: must be positive, got {tolerance}")));
+            return Err(input_error(format!(
+                "tolerance: must be positive, got {tolerance}"
+            )));
         }
         if !(damping >= 0.0 && damping.is_finite()) {
             return Err(input_error(format!("damping: must be >= 0, got {damping}")));
@@ -401,7 +481,13 @@ impl Robot {
             Some(q) => read_exact(q, "q0", &[dof])?,
             None => self.model.limits[1..]
                 .iter()
-                .map(|l| if l.lower.is_finite() && l.upper.is_finite() { 0.5 * (l.lower + l.upper) } else { 0.0 })
+                .map(|l| {
+                    if l.lower.is_finite() && l.upper.is_finite() {
+                        0.5 * (l.lower + l.upper)
+                    } else {
+                        0.0
+                    }
+                })
                 .collect(),
         };
         let opts = fm::IkOptions {
@@ -430,50 +516,87 @@ impl Robot {
         qd: &Bound<'py, PyAny>,
         qdd: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let (q, qd, qdd) = (self.states(q, "q")?, self.states(qd, "qd")?, self.states(qdd, "qdd")?);
+        let (q, qd, qdd) = (
+            self.states(q, "q")?,
+            self.states(qd, "qd")?,
+            self.states(qdd, "qdd")?,
+        );
         let dof = self.model.dof();
-        self.eval(py, [("q", &q), ("qd", &qd), ("qdd", &qdd)], &[dof], |m, d, [q, qd, qdd], out| {
-            out.copy_from_slice(fm::rnea(m, d, q, qd, qdd))
-        })
+        self.eval(
+            py,
+            [("q", &q), ("qd", &qd), ("qdd", &qdd)],
+            &[dof],
+            |m, d, [q, qd, qdd], out| out.copy_from_slice(fm::rnea(m, d, q, qd, qdd)),
+        )
     }
 
     /// Nonlinear effects C(q, qd) qd + G(q).
-    fn nle<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, qd: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    fn nle<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let (q, qd) = (self.states(q, "q")?, self.states(qd, "qd")?);
         let dof = self.model.dof();
-        self.eval(py, [("q", &q), ("qd", &qd)], &[dof], |m, d, [q, qd], out| {
-            out.copy_from_slice(fm::nonlinear_effects(m, d, q, qd))
-        })
+        self.eval(
+            py,
+            [("q", &q), ("qd", &qd)],
+            &[dof],
+            |m, d, [q, qd], out| out.copy_from_slice(fm::nonlinear_effects(m, d, q, qd)),
+        )
     }
 
     /// Joint-space mass matrix M(q) (CRBA), (dof, dof).
-    fn mass_matrix<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    fn mass_matrix<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let q = self.states(q, "q")?;
         let dof = self.model.dof();
-        self.eval(py, [("q", &q)], &[dof, dof], |m, d, [q], out| copy_matrix(fm::crba(m, d, q), out))
+        self.eval(py, [("q", &q)], &[dof, dof], |m, d, [q], out| {
+            copy_matrix(fm::crba(m, d, q), out)
+        })
     }
 
     /// M(q)^-1, (dof, dof).
-    fn mass_matrix_inverse<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    fn mass_matrix_inverse<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let q = self.states(q, "q")?;
         let dof = self.model.dof();
-        self.eval(py, [("q", &q)], &[dof, dof], |m, d, [q], out| copy_matrix(fm::minverse(m, d, q), out))
+        self.eval(py, [("q", &q)], &[dof, dof], |m, d, [q], out| {
+            copy_matrix(fm::minverse(m, d, q), out)
+        })
     }
 
     /// Coriolis matrix C(q, qd), (dof, dof), with dM/dt - 2C skew-symmetric (Pinocchio's).
-    fn coriolis<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, qd: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    fn coriolis<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let (q, qd) = (self.states(q, "q")?, self.states(qd, "qd")?);
         let dof = self.model.dof();
-        self.eval(py, [("q", &q), ("qd", &qd)], &[dof, dof], |m, d, [q, qd], out| {
-            copy_matrix(fm::coriolis_matrix(m, d, q, qd), out)
-        })
+        self.eval(
+            py,
+            [("q", &q), ("qd", &qd)],
+            &[dof, dof],
+            |m, d, [q, qd], out| copy_matrix(fm::coriolis_matrix(m, d, q, qd), out),
+        )
     }
 
     /// Generalised gravity G(q).
     fn gravity<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
         let q = self.states(q, "q")?;
         let dof = self.model.dof();
-        self.eval(py, [("q", &q)], &[dof], |m, d, [q], out| out.copy_from_slice(fm::gravity(m, d, q)))
+        self.eval(py, [("q", &q)], &[dof], |m, d, [q], out| {
+            out.copy_from_slice(fm::gravity(m, d, q))
+        })
     }
 
     /// Forward dynamics (ABA): qdd = M(q)^-1 (tau - C(q, qd) qd - G(q)).
@@ -484,24 +607,45 @@ impl Robot {
         qd: &Bound<'py, PyAny>,
         tau: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let (q, qd, tau) = (self.states(q, "q")?, self.states(qd, "qd")?, self.states(tau, "tau")?);
+        let (q, qd, tau) = (
+            self.states(q, "q")?,
+            self.states(qd, "qd")?,
+            self.states(tau, "tau")?,
+        );
         let dof = self.model.dof();
-        self.eval(py, [("q", &q), ("qd", &qd), ("tau", &tau)], &[dof], |m, d, [q, qd, tau], out| {
-            out.copy_from_slice(fm::aba(m, d, q, qd, tau))
-        })
+        self.eval(
+            py,
+            [("q", &q), ("qd", &qd), ("tau", &tau)],
+            &[dof],
+            |m, d, [q, qd, tau], out| out.copy_from_slice(fm::aba(m, d, q, qd, tau)),
+        )
     }
 
     /// Kinetic plus potential energy (J) at (q, qd); a float, or (N,) for a batch.
-    fn energy<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, qd: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    fn energy<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let (q, qd) = (self.states(q, "q")?, self.states(qd, "qd")?);
         let single = q.rows.is_none();
         let r = self.eval(py, [("q", &q), ("qd", &qd)], &[1], |m, d, [q, qd], out| {
             out[0] = fm::kinetic_energy(m, d, q, qd) + fm::potential_energy(m, d, q)
         })?;
-        if single { r.get_item(0) } else { r.call_method1("reshape", (-1,)) }
+        if single {
+            r.get_item(0)
+        } else {
+            r.call_method1("reshape", (-1,))
+        }
     }
 
     fn __repr__(&self) -> String {
-        format!("Robot(name='{}', dof={}, frames={})", self.model.name, self.model.dof(), self.model.frames.len())
+        format!(
+            "Robot(name='{}', dof={}, frames={})",
+            self.model.name,
+            self.model.dof(),
+            self.model.frames.len()
+        )
     }
 }

@@ -32,20 +32,45 @@ fn coriolis_factor(y: &InertiaSum, v: &Motion) -> Matrix6<f64> {
 
 #[inline(always)]
 fn mat_mul_motion(b: &Matrix6<f64>, m: &Motion) -> Force {
-    let x = Vector6::new(m.linear.x, m.linear.y, m.linear.z, m.angular.x, m.angular.y, m.angular.z);
+    let x = Vector6::new(
+        m.linear.x,
+        m.linear.y,
+        m.linear.z,
+        m.angular.x,
+        m.angular.y,
+        m.angular.z,
+    );
     let r = b * x;
-    Force::new(r.fixed_rows::<3>(0).into_owned(), r.fixed_rows::<3>(3).into_owned())
+    Force::new(
+        r.fixed_rows::<3>(0).into_owned(),
+        r.fixed_rows::<3>(3).into_owned(),
+    )
 }
 
 #[inline(always)]
 fn mat_tr_mul_motion(b: &Matrix6<f64>, m: &Motion) -> Force {
-    let x = Vector6::new(m.linear.x, m.linear.y, m.linear.z, m.angular.x, m.angular.y, m.angular.z);
+    let x = Vector6::new(
+        m.linear.x,
+        m.linear.y,
+        m.linear.z,
+        m.angular.x,
+        m.angular.y,
+        m.angular.z,
+    );
     let r = b.tr_mul(&x);
-    Force::new(r.fixed_rows::<3>(0).into_owned(), r.fixed_rows::<3>(3).into_owned())
+    Force::new(
+        r.fixed_rows::<3>(0).into_owned(),
+        r.fixed_rows::<3>(3).into_owned(),
+    )
 }
 
 /// `C(q, qd)` into `data.c` (returned).
-pub fn coriolis_matrix<'d>(model: &Model, data: &'d mut Data, q: &[f64], qd: &[f64]) -> &'d DMatrix<f64> {
+pub fn coriolis_matrix<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    q: &[f64],
+    qd: &[f64],
+) -> &'d DMatrix<f64> {
     let n = model.njoints();
     for i in 1..n {
         let kind = &model.kinds[i];

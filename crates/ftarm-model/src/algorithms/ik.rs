@@ -70,7 +70,11 @@ fn sample_in_limits(model: &Model, rng: &mut ChaCha8Rng, q: &mut [f64]) {
         } else {
             (-std::f64::consts::PI, std::f64::consts::PI)
         };
-        *qi = if hi > lo { rng.random_range(lo..=hi) } else { lo };
+        *qi = if hi > lo {
+            rng.random_range(lo..=hi)
+        } else {
+            lo
+        };
     }
 }
 
@@ -103,7 +107,14 @@ fn dls_step(jac: &[f64], e: &Vector6<f64>, rows: usize, damping: f64, free: &[bo
 }
 
 /// Solve for q such that frame `frame` reaches `target`, starting from `q0`.
-pub fn ik(model: &Model, data: &mut Data, target: &Se3, frame: usize, q0: &[f64], opts: &IkOptions) -> IkResult {
+pub fn ik(
+    model: &Model,
+    data: &mut Data,
+    target: &Se3,
+    frame: usize,
+    q0: &[f64],
+    opts: &IkOptions,
+) -> IkResult {
     let dof = model.dof();
     let mut rng = ChaCha8Rng::seed_from_u64(opts.seed);
     let mut jac = vec![0.0; 6 * dof];
@@ -120,7 +131,14 @@ pub fn ik(model: &Model, data: &mut Data, target: &Se3, frame: usize, q0: &[f64]
         let mut converged = false;
         let (mut pe, mut re) = (f64::INFINITY, f64::INFINITY);
         for _ in 0..opts.max_iterations {
-            frame_jacobian(model, data, &q, frame, ReferenceFrame::LocalWorldAligned, &mut jac);
+            frame_jacobian(
+                model,
+                data,
+                &q,
+                frame,
+                ReferenceFrame::LocalWorldAligned,
+                &mut jac,
+            );
             let (ep, er) = pose_error(target, &frame_placement(model, data, frame));
             pe = ep.norm();
             re = if opts.position_only { 0.0 } else { er.norm() };
@@ -150,7 +168,11 @@ pub fn ik(model: &Model, data: &mut Data, target: &Se3, frame: usize, q0: &[f64]
                 }
             };
             let step = dq.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-            let scale = if step > opts.max_step { opts.max_step / step } else { 1.0 };
+            let scale = if step > opts.max_step {
+                opts.max_step / step
+            } else {
+                1.0
+            };
             for (qi, d) in q.iter_mut().zip(&dq) {
                 *qi += scale * d;
             }
@@ -167,7 +189,9 @@ pub fn ik(model: &Model, data: &mut Data, target: &Se3, frame: usize, q0: &[f64]
         if converged {
             return res;
         }
-        let better = best.as_ref().is_none_or(|b| pe + re < b.position_error + b.rotation_error);
+        let better = best
+            .as_ref()
+            .is_none_or(|b| pe + re < b.position_error + b.rotation_error);
         if better {
             best = Some(res);
         }

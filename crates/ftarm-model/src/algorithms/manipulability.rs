@@ -14,7 +14,14 @@ pub fn manipulability(
     position_only: bool,
     jac: &mut [f64],
 ) -> f64 {
-    frame_jacobian(model, data, q, frame, ReferenceFrame::LocalWorldAligned, jac);
+    frame_jacobian(
+        model,
+        data,
+        q,
+        frame,
+        ReferenceFrame::LocalWorldAligned,
+        jac,
+    );
     let dof = model.dof();
     let det = if position_only {
         let mut jjt = Matrix3::zeros();

@@ -4,7 +4,13 @@
 use crate::{Data, Model, spatial::Motion};
 
 /// Joint torques for (q, qd, qdd), into `data.tau` (returned).
-pub fn rnea<'d>(model: &Model, data: &'d mut Data, q: &[f64], qd: &[f64], qdd: &[f64]) -> &'d [f64] {
+pub fn rnea<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+) -> &'d [f64] {
     data.v[0] = Motion::zero();
     data.a[0] = Motion::new(-model.gravity, nalgebra::Vector3::zeros());
     for i in 1..model.njoints() {
@@ -25,7 +31,12 @@ pub fn rnea<'d>(model: &Model, data: &'d mut Data, q: &[f64], qd: &[f64], qdd: &
 }
 
 /// Nonlinear effects `C(q, qd) qd + G(q)` (RNEA with qdd = 0), into `data.tau`.
-pub fn nonlinear_effects<'d>(model: &Model, data: &'d mut Data, q: &[f64], qd: &[f64]) -> &'d [f64] {
+pub fn nonlinear_effects<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    q: &[f64],
+    qd: &[f64],
+) -> &'d [f64] {
     data.v[0] = Motion::zero();
     data.a[0] = Motion::new(-model.gravity, nalgebra::Vector3::zeros());
     for i in 1..model.njoints() {

@@ -12,7 +12,11 @@ pub struct ArticulatedInertia {
 
 impl ArticulatedInertia {
     pub fn zero() -> Self {
-        Self { a: Matrix3::zeros(), b: Matrix3::zeros(), c: Matrix3::zeros() }
+        Self {
+            a: Matrix3::zeros(),
+            b: Matrix3::zeros(),
+            c: Matrix3::zeros(),
+        }
     }
 
     /// The rigid-body inertia as a 6x6 block matrix.

@@ -18,7 +18,10 @@ impl Force {
 
     #[inline(always)]
     pub fn zero() -> Self {
-        Self { linear: Vector3::zeros(), angular: Vector3::zeros() }
+        Self {
+            linear: Vector3::zeros(),
+            angular: Vector3::zeros(),
+        }
     }
 
     /// Power pairing `f . m`.
@@ -32,7 +35,10 @@ impl Add for Force {
     type Output = Force;
     #[inline(always)]
     fn add(self, o: Force) -> Force {
-        Force { linear: self.linear + o.linear, angular: self.angular + o.angular }
+        Force {
+            linear: self.linear + o.linear,
+            angular: self.angular + o.angular,
+        }
     }
 }
 
@@ -40,7 +46,10 @@ impl Sub for Force {
     type Output = Force;
     #[inline(always)]
     fn sub(self, o: Force) -> Force {
-        Force { linear: self.linear - o.linear, angular: self.angular - o.angular }
+        Force {
+            linear: self.linear - o.linear,
+            angular: self.angular - o.angular,
+        }
     }
 }
 
@@ -64,7 +73,10 @@ impl Neg for Force {
     type Output = Force;
     #[inline(always)]
     fn neg(self) -> Force {
-        Force { linear: -self.linear, angular: -self.angular }
+        Force {
+            linear: -self.linear,
+            angular: -self.angular,
+        }
     }
 }
 
@@ -72,6 +84,9 @@ impl Mul<f64> for Force {
     type Output = Force;
     #[inline(always)]
     fn mul(self, s: f64) -> Force {
-        Force { linear: self.linear * s, angular: self.angular * s }
+        Force {
+            linear: self.linear * s,
+            angular: self.angular * s,
+        }
     }
 }

@@ -1,4 +1,4 @@
-use super::{Force, Inertia, Motion, Se3, skew};
+use super::{Force, Inertia, Motion, Se3};
 use nalgebra::{Matrix3, Vector3};
 use std::ops::AddAssign;
 
@@ -13,7 +13,11 @@ pub struct InertiaSum {
 
 impl InertiaSum {
     pub fn zero() -> Self {
-        Self { mass: 0.0, h: Vector3::zeros(), ibar: Matrix3::zeros() }
+        Self {
+            mass: 0.0,
+            h: Vector3::zeros(),
+            ibar: Matrix3::zeros(),
+        }
     }
 
     /// Inertia `y` given in frame b, expressed in frame a through `a_m_b`.
@@ -21,8 +25,13 @@ impl InertiaSum {
     pub fn from_transformed(a_m_b: &Se3, y: &Inertia) -> Self {
         let c = a_m_b.rotation * y.com + a_m_b.translation;
         let ic = a_m_b.rotation * y.rot_inertia * a_m_b.rotation.transpose();
-        let sc = skew(&c);
-        Self { mass: y.mass, h: c * y.mass, ibar: ic - sc * sc * y.mass }
+        // -[c]x^2 = |c|^2 I - c c^T (parallel-axis theorem)
+        let ibar = ic + (Matrix3::identity() * c.norm_squared() - c * c.transpose()) * y.mass;
+        Self {
+            mass: y.mass,
+            h: c * y.mass,
+            ibar,
+        }
     }
 
     /// Momentum `I v`: f = m v - h x w, n = Ibar w + h x v.

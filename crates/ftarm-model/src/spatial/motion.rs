@@ -18,7 +18,10 @@ impl Motion {
 
     #[inline(always)]
     pub fn zero() -> Self {
-        Self { linear: Vector3::zeros(), angular: Vector3::zeros() }
+        Self {
+            linear: Vector3::zeros(),
+            angular: Vector3::zeros(),
+        }
     }
 
     /// Motion cross product `self x m` (RBDA Eq. 2.31).
@@ -41,7 +44,14 @@ impl Motion {
 
     /// Convert to the `[linear; angular]` 6-vector.
     pub fn to_array(&self) -> [f64; 6] {
-        [self.linear.x, self.linear.y, self.linear.z, self.angular.x, self.angular.y, self.angular.z]
+        [
+            self.linear.x,
+            self.linear.y,
+            self.linear.z,
+            self.angular.x,
+            self.angular.y,
+            self.angular.z,
+        ]
     }
 }
 
@@ -49,7 +59,10 @@ impl Add for Motion {
     type Output = Motion;
     #[inline(always)]
     fn add(self, o: Motion) -> Motion {
-        Motion { linear: self.linear + o.linear, angular: self.angular + o.angular }
+        Motion {
+            linear: self.linear + o.linear,
+            angular: self.angular + o.angular,
+        }
     }
 }
 
@@ -57,7 +70,10 @@ impl Sub for Motion {
     type Output = Motion;
     #[inline(always)]
     fn sub(self, o: Motion) -> Motion {
-        Motion { linear: self.linear - o.linear, angular: self.angular - o.angular }
+        Motion {
+            linear: self.linear - o.linear,
+            angular: self.angular - o.angular,
+        }
     }
 }
 
@@ -73,7 +89,10 @@ impl Neg for Motion {
     type Output = Motion;
     #[inline(always)]
     fn neg(self) -> Motion {
-        Motion { linear: -self.linear, angular: -self.angular }
+        Motion {
+            linear: -self.linear,
+            angular: -self.angular,
+        }
     }
 }
 
@@ -81,6 +100,9 @@ impl Mul<f64> for Motion {
     type Output = Motion;
     #[inline(always)]
     fn mul(self, s: f64) -> Motion {
-        Motion { linear: self.linear * s, angular: self.angular * s }
+        Motion {
+            linear: self.linear * s,
+            angular: self.angular * s,
+        }
     }
 }

@@ -17,12 +17,18 @@ impl Default for Se3 {
 impl Se3 {
     #[inline(always)]
     pub fn new(rotation: Matrix3<f64>, translation: Vector3<f64>) -> Self {
-        Self { rotation, translation }
+        Self {
+            rotation,
+            translation,
+        }
     }
 
     #[inline(always)]
     pub fn identity() -> Self {
-        Self { rotation: Matrix3::identity(), translation: Vector3::zeros() }
+        Self {
+            rotation: Matrix3::identity(),
+            translation: Vector3::zeros(),
+        }
     }
 
     /// From URDF's roll-pitch-yaw (fixed axes X, Y, Z: R = Rz(yaw) Ry(pitch) Rx(roll)) and xyz.
@@ -41,7 +47,10 @@ impl Se3 {
             cp * sr,
             cp * cr,
         );
-        Self { rotation, translation: Vector3::from(xyz) }
+        Self {
+            rotation,
+            translation: Vector3::from(xyz),
+        }
     }
 
     /// Composition `self * other` (aMb * bMc = aMc).
@@ -56,7 +65,10 @@ impl Se3 {
     #[inline(always)]
     pub fn inverse(&self) -> Se3 {
         let rt = self.rotation.transpose();
-        Se3 { rotation: rt, translation: -(rt * self.translation) }
+        Se3 {
+            rotation: rt,
+            translation: -(rt * self.translation),
+        }
     }
 
     #[inline(always)]
@@ -68,7 +80,10 @@ impl Se3 {
     #[inline(always)]
     pub fn act_motion(&self, m: &Motion) -> Motion {
         let w = self.rotation * m.angular;
-        Motion { linear: self.rotation * m.linear + self.translation.cross(&w), angular: w }
+        Motion {
+            linear: self.rotation * m.linear + self.translation.cross(&w),
+            angular: w,
+        }
     }
 
     /// Inverse motion transform, from a to b.
@@ -85,7 +100,10 @@ impl Se3 {
     #[inline(always)]
     pub fn act_force(&self, f: &Force) -> Force {
         let l = self.rotation * f.linear;
-        Force { linear: l, angular: self.rotation * f.angular + self.translation.cross(&l) }
+        Force {
+            linear: l,
+            angular: self.rotation * f.angular + self.translation.cross(&l),
+        }
     }
 
     /// Inverse force transform, from a to b.
