@@ -208,3 +208,24 @@ def test_examples_run(script):
     out = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr
     assert "False" not in out.stdout, out.stdout
+
+
+def test_singular_mass_matrix_raises_instead_of_nan():
+    xml = (
+        '<robot name="m"><link name="a"/><link name="b"/>'
+        '<joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>'
+        '<limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>'
+    )
+    r = ftarm.Robot.from_urdf_string(xml)
+    assert r.dof == 1
+    np.testing.assert_array_equal(r.mass_matrix([0.0]), [[0.0]])
+    with pytest.raises(ftarm.NumericalError, match="singular") as e:
+        r.aba([0.0], [0.0], [1.0])
+    assert isinstance(e.value, ArithmeticError)
+    with pytest.raises(ftarm.NumericalError, match="row 0"):
+        r.mass_matrix_inverse(np.zeros((2, 1)))
+
+
+def test_overflow_raises(ur5):
+    with pytest.raises(ftarm.NumericalError):
+        ur5.rnea(Q, np.full(6, 1e200), np.zeros(6))

@@ -6,12 +6,13 @@ quantities with the linear part first; M(q) qdd + C(q, qd) qd + G(q) = tau.
 """
 
 from ._core import IkResult, Robot, __version__, builtin_urdf
-from .errors import Error, InputError, UrdfError, UrdfFileError
+from .errors import Error, InputError, NumericalError, UrdfError, UrdfFileError
 
 __all__ = [
     "Error",
     "IkResult",
     "InputError",
+    "NumericalError",
     "Robot",
     "UrdfError",
     "UrdfFileError",

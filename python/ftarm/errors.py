@@ -17,4 +17,9 @@ class UrdfFileError(UrdfError, OSError):
     """A URDF file or one of its meshes that cannot be found or read."""
 
 
-__all__ = ["Error", "InputError", "UrdfError", "UrdfFileError"]
+class NumericalError(Error, ArithmeticError):
+    """A result that would not be finite: a singular mass matrix (a joint that moves no inertia)
+    or values that overflow. Raised instead of returning NaN or infinity."""
+
+
+__all__ = ["Error", "InputError", "NumericalError", "UrdfError", "UrdfFileError"]

@@ -2,7 +2,7 @@
 //! algorithm allocates nothing.
 
 use crate::model::Model;
-use crate::spatial::{ArticulatedInertia, Force, InertiaSum, Motion, Se3};
+use crate::spatial::{ArticulatedInertia, Force, Inertia, InertiaSum, Motion, Se3};
 use nalgebra::{DMatrix, Matrix6};
 
 #[derive(Clone, Debug)]
@@ -35,6 +35,8 @@ pub struct Data {
     pub dj: Vec<Motion>,
     /// World-frame twists.
     pub ov: Vec<Motion>,
+    /// Composite inertias, joint frames (CRBA).
+    pub ycrb: Vec<Inertia>,
     /// Composite inertias, world frame.
     pub oycrb: Vec<InertiaSum>,
     /// Composite Coriolis factors B (Coriolis matrix algorithm), world frame.
@@ -70,6 +72,7 @@ impl Data {
             j: vec![Motion::zero(); n],
             dj: vec![Motion::zero(); n],
             ov: vec![Motion::zero(); n],
+            ycrb: vec![Inertia::zero(); n],
             oycrb: vec![InertiaSum::zero(); n],
             b: vec![Matrix6::zeros(); n],
             dfdv: vec![Force::zero(); n],

@@ -1,7 +1,7 @@
 //! One-degree-of-freedom joints: their transform `X_J(q)` and motion subspace `S`
 //! (RBDA Table 4.1), specialised for the coordinate axes as Pinocchio's RX/RY/RZ joints are.
 
-use crate::spatial::{Force, Motion, Se3};
+use crate::spatial::{Force, Inertia, Motion, Se3};
 use nalgebra::{Matrix3, Vector3};
 
 /// Axis of a joint, in the joint frame. Coordinate axes get cheaper transforms.
@@ -126,6 +126,44 @@ impl JointKind {
             JointKind::Prismatic(Axis::Y) => f.linear.y,
             JointKind::Prismatic(Axis::Z) => f.linear.z,
             JointKind::Prismatic(Axis::Unaligned(a)) => a.dot(&f.linear),
+        }
+    }
+
+    /// `I S`: the spatial force of unit joint motion through the rigid inertia `y`
+    /// (revolute: f = m (a x c), n = Ic a + c x f; prismatic: f = m a, n = c x f).
+    #[inline(always)]
+    pub fn inertia_times_subspace(&self, y: &Inertia) -> Force {
+        let m = y.mass;
+        let c = &y.com;
+        match self {
+            JointKind::Revolute(axis) => {
+                let (f, ia) = match axis {
+                    Axis::X => (
+                        Vector3::new(0.0, -m * c.z, m * c.y),
+                        y.rot_inertia.column(0).into_owned(),
+                    ),
+                    Axis::Y => (
+                        Vector3::new(m * c.z, 0.0, -m * c.x),
+                        y.rot_inertia.column(1).into_owned(),
+                    ),
+                    Axis::Z => (
+                        Vector3::new(-m * c.y, m * c.x, 0.0),
+                        y.rot_inertia.column(2).into_owned(),
+                    ),
+                    Axis::Unaligned(a) => (a.cross(c) * m, y.rot_inertia * a),
+                };
+                Force {
+                    linear: f,
+                    angular: ia + c.cross(&f),
+                }
+            }
+            JointKind::Prismatic(axis) => {
+                let f = axis.vector() * m;
+                Force {
+                    linear: f,
+                    angular: c.cross(&f),
+                }
+            }
         }
     }
 

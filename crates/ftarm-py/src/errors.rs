@@ -32,3 +32,8 @@ pub fn to_py(e: ModelError) -> PyErr {
     };
     Python::attach(|py| ftarm_error(py, kind, msg))
 }
+
+/// A non-finite result: `ftarm.NumericalError`, an `ArithmeticError`.
+pub fn numerical_error(msg: impl Into<String>) -> PyErr {
+    Python::attach(|py| ftarm_error(py, "NumericalError", msg.into()))
+}

@@ -1,7 +1,7 @@
 //! `ftarm.Robot`: the model and a workspace behind a thin, validating Python surface.
 
 use crate::arrays::{States, common_rows, from_vec, new_array, read_exact, read_states};
-use crate::errors::{input_error, to_py};
+use crate::errors::{input_error, numerical_error, to_py};
 use ftarm_model::batch::for_each_row;
 use ftarm_model::geometry::{GeometryObject, Shape};
 use ftarm_model::spatial::Se3;
@@ -131,7 +131,15 @@ impl Robot {
             None => {
                 let args: [&[f64]; K] = std::array::from_fn(|i| inputs[i].1.data.as_slice());
                 let mut data = self.lock();
-                Ok(new_array(py, shape, |out| f(model, &mut data, args, out)))
+                let mut finite = true;
+                let out = new_array(py, shape, |out| {
+                    f(model, &mut data, args, out);
+                    finite = out.iter().all(|x| x.is_finite());
+                });
+                if !finite {
+                    return Err(not_finite(None));
+                }
+                Ok(out)
             }
             Some(n) => {
                 let stride: usize = shape.iter().product();
@@ -143,12 +151,23 @@ impl Robot {
                         f(model, data, args, row)
                     })
                 });
+                if let Some(i) = out.iter().position(|x| !x.is_finite()) {
+                    return Err(not_finite(Some(i / stride.max(1))));
+                }
                 let mut full = vec![n];
                 full.extend_from_slice(shape);
                 from_vec(py, out, &full)
             }
         }
     }
+}
+
+fn not_finite(row: Option<usize>) -> PyErr {
+    let at = row.map_or(String::new(), |r| format!(" at row {r}"));
+    numerical_error(format!(
+        "the result is not finite{at}: the mass matrix is singular (a joint that moves no \
+         inertia) or the inputs overflow"
+    ))
 }
 
 fn geometry_dict<'py>(

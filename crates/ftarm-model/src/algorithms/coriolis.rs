@@ -90,7 +90,7 @@ pub fn coriolis_matrix<'d>(
         data.dj[i] = ov.cross(&jcol);
         data.b[i] = coriolis_factor(&y, &ov);
     }
-    data.c.fill(0.0);
+    data.c.as_mut_slice().fill(0.0);
     for i in (1..n).rev() {
         let (ji, dji) = (data.j[i], data.dj[i]);
         let y = data.oycrb[i];

@@ -1,4 +1,4 @@
-use super::{Force, Motion, skew};
+use super::{Force, Motion, Se3, skew};
 use nalgebra::{Matrix3, Matrix6, Vector3};
 
 /// Spatial inertia of a rigid body: mass, centre of mass and rotational inertia about the centre
@@ -61,6 +61,40 @@ impl Inertia {
             com: c,
             rot_inertia: rot,
         }
+    }
+
+    /// The inertia expressed in b re-expressed in a through `a_m_b`: c' = R c + p,
+    /// I' = R I R^T, computed on the 6 distinct entries of the symmetric result.
+    #[inline(always)]
+    pub fn transformed(&self, a_m_b: &Se3) -> Inertia {
+        let r = &a_m_b.rotation;
+        let a = r * self.rot_inertia;
+        let e = |i: usize, j: usize| {
+            a[(i, 0)] * r[(j, 0)] + a[(i, 1)] * r[(j, 1)] + a[(i, 2)] * r[(j, 2)]
+        };
+        let (xx, xy, xz, yy, yz, zz) = (e(0, 0), e(0, 1), e(0, 2), e(1, 1), e(1, 2), e(2, 2));
+        Inertia {
+            mass: self.mass,
+            com: r * self.com + a_m_b.translation,
+            rot_inertia: Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz),
+        }
+    }
+
+    /// `self += o` (same frame): the combined centre of mass and the parallel-axis term
+    /// `m1 m2 / (m1 + m2) (|d|^2 E - d d^T)` with d the offset between the two centres.
+    #[inline(always)]
+    pub fn add_assign(&mut self, o: &Inertia) {
+        let m = self.mass + o.mass;
+        if m > 0.0 {
+            let d = self.com - o.com;
+            let k = self.mass * o.mass / m;
+            self.com = (self.com * self.mass + o.com * o.mass) / m;
+            self.rot_inertia +=
+                o.rot_inertia + (Matrix3::identity() * d.norm_squared() - d * d.transpose()) * k;
+        } else {
+            self.rot_inertia += o.rot_inertia;
+        }
+        self.mass = m;
     }
 
     /// The 6x6 matrix acting on `[linear; angular]` motion vectors.

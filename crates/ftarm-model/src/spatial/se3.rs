@@ -1,4 +1,4 @@
-use super::{Force, Inertia, Motion};
+use super::{Force, Inertia, Motion, cross, mat3_mul, rot_mul, rot_tr_mul};
 use nalgebra::{Matrix3, Matrix4, Vector3};
 
 /// A rigid transform `aMb`: the pose of frame b in frame a, `x_a = R x_b + p`.
@@ -57,8 +57,8 @@ impl Se3 {
     #[inline(always)]
     pub fn compose(&self, other: &Se3) -> Se3 {
         Se3 {
-            rotation: self.rotation * other.rotation,
-            translation: self.rotation * other.translation + self.translation,
+            rotation: mat3_mul(&self.rotation, &other.rotation),
+            translation: rot_mul(&self.rotation, &other.translation) + self.translation,
         }
     }
 
@@ -89,10 +89,12 @@ impl Se3 {
     /// Inverse motion transform, from a to b.
     #[inline(always)]
     pub fn act_inv_motion(&self, m: &Motion) -> Motion {
-        let rt = self.rotation.transpose();
         Motion {
-            linear: rt * (m.linear - self.translation.cross(&m.angular)),
-            angular: rt * m.angular,
+            linear: rot_tr_mul(
+                &self.rotation,
+                &(m.linear - cross(&self.translation, &m.angular)),
+            ),
+            angular: rot_tr_mul(&self.rotation, &m.angular),
         }
     }
 
@@ -109,10 +111,12 @@ impl Se3 {
     /// Inverse force transform, from a to b.
     #[inline(always)]
     pub fn act_inv_force(&self, f: &Force) -> Force {
-        let rt = self.rotation.transpose();
         Force {
-            linear: rt * f.linear,
-            angular: rt * (f.angular - self.translation.cross(&f.linear)),
+            linear: rot_tr_mul(&self.rotation, &f.linear),
+            angular: rot_tr_mul(
+                &self.rotation,
+                &(f.angular - cross(&self.translation, &f.linear)),
+            ),
         }
     }
 
