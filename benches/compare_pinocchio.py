@@ -45,6 +45,11 @@ KERNELS = [
 ]
 
 
+# Python-only rows: ftarm's fk writing into a preallocated pose (out=), and the same job as
+# ftarm's fk for Pinocchio (forwardKinematics + updateFramePlacement + the 4x4 pose: 2 calls).
+PYTHON_ONLY = [("FK, out=", None, []), ("tool pose", None, [])]
+
+
 def ur5_urdf() -> tuple[Path, Path]:
     dist = metadata.distribution("example-robot-data")
     for f in dist.files or []:
@@ -82,8 +87,16 @@ def python_timings(urdf: Path, share: Path, n_inner: int, n_rep: int) -> dict[st
     Q = [pin.randomConfiguration(model) for _ in range(256)]
     V = [rng.uniform(-1, 1, 6) for _ in range(256)]
     T = [rng.uniform(-10, 10, 6) for _ in range(256)]
+    pose = np.empty((4, 4))
+
+    def pin_tool_pose(k):
+        pin.forwardKinematics(model, data, Q[k])
+        return pin.updateFramePlacement(model, data, fid).homogeneous
+
     pairs = {
         "FK": (lambda k: robot.fk(Q[k], "tool0"), lambda k: pin.forwardKinematics(model, data, Q[k])),
+        "FK, out=": (lambda k: robot.fk(Q[k], "tool0", out=pose), lambda k: pin.forwardKinematics(model, data, Q[k])),
+        "tool pose": (lambda k: robot.fk(Q[k], "tool0"), pin_tool_pose),
         "RNEA": (lambda k: robot.rnea(Q[k], V[k], V[k]), lambda k: pin.rnea(model, data, Q[k], V[k], V[k])),
         "CRBA": (lambda k: robot.mass_matrix(Q[k]), lambda k: pin.crba(model, data, Q[k])),
         "Coriolis matrix": (
@@ -142,14 +155,18 @@ def main() -> int:
     head += f" {'ftarm Py':>9s} {'Pin Py':>8s} {'ratio':>6s}"
     print(head)
     rows = {}
-    for label, rkey, ckeys in KERNELS:
-        ours = rust[rkey]["median"]
-        line = f"{label:16s} {ours:10.3f}"
-        row = {"ftarm_rust": ours}
-        for kind, timings in cpp.items():
-            theirs = min(timings[k]["median"] for k in ckeys if k in timings)
-            line += f" {theirs:16.3f} {ours / theirs:6.2f}"
-            row[f"pinocchio_cpp_{kind}"] = theirs
+    for label, rkey, ckeys in KERNELS + PYTHON_ONLY:
+        row = {}
+        if rkey is None:
+            line = f"{label:16s} {'':>10s}" + "".join(f" {'':>16s} {'':>6s}" for _ in cpp)
+        else:
+            ours = rust[rkey]["median"]
+            line = f"{label:16s} {ours:10.3f}"
+            row["ftarm_rust"] = ours
+            for kind, timings in cpp.items():
+                theirs = min(timings[k]["median"] for k in ckeys if k in timings)
+                line += f" {theirs:16.3f} {ours / theirs:6.2f}"
+                row[f"pinocchio_cpp_{kind}"] = theirs
         pa, pb = py[label]
         line += f" {pa:9.3f} {pb:8.3f} {pa / pb:6.2f}"
         row.update(ftarm_python=pa, pinocchio_python=pb)

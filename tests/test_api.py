@@ -229,3 +229,34 @@ def test_singular_mass_matrix_raises_instead_of_nan():
 def test_overflow_raises(ur5):
     with pytest.raises(ftarm.NumericalError):
         ur5.rnea(Q, np.full(6, 1e200), np.zeros(6))
+
+
+def test_out_arrays_are_filled_in_place(ur5, rng):
+    pose = np.empty((4, 4))
+    got = ur5.fk(Q, "tool0", out=pose)
+    assert got is pose
+    np.testing.assert_array_equal(pose, ur5.fk(Q, "tool0"))
+    g = np.empty(6)
+    ur5.gravity(Q, out=g)
+    np.testing.assert_array_equal(g, ur5.gravity(Q))
+    q = rng.uniform(-2, 2, (4, 6))
+    mm = np.empty((4, 6, 6))
+    ur5.mass_matrix(q, out=mm)
+    np.testing.assert_array_equal(mm, ur5.mass_matrix(q))
+    # the same array as input and output is fine: inputs are read first
+    x = Q.copy()
+    ur5.gravity(x, out=x)
+    np.testing.assert_array_equal(x, ur5.gravity(Q))
+
+
+def test_bad_out_arrays(ur5):
+    with pytest.raises(ftarm.InputError, match=r"out: expected shape \[4, 4\]"):
+        ur5.fk(Q, out=np.empty((3, 4)))
+    with pytest.raises(ftarm.InputError, match="out: must be a float64"):
+        ur5.gravity(Q, out=np.empty(6, dtype=np.float32))
+    ro = np.empty(6)
+    ro.flags.writeable = False
+    with pytest.raises(ftarm.InputError, match="out: is read-only"):
+        ur5.gravity(Q, out=ro)
+    with pytest.raises(ftarm.InputError, match="out: must be C-contiguous"):
+        ur5.gravity(Q, out=np.empty((6, 2))[:, 0])

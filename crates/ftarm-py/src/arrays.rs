@@ -4,10 +4,11 @@ use crate::errors::input_error;
 use numpy::{PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use smallvec::SmallVec;
 
 /// A float64 array read from Python: one vector (`rows == None`) or a batch of rows.
 pub struct States {
-    pub data: Vec<f64>,
+    pub data: SmallVec<[f64; 16]>,
     pub rows: Option<usize>,
 }
 
@@ -35,14 +36,17 @@ fn as_f64_array<'py>(obj: &Bound<'py, PyAny>, arg: &str) -> PyResult<Bound<'py, 
         .map_err(|_| input_error(format!("{arg}: cannot be read as a float64 array")))
 }
 
-fn copy_out(a: &Bound<'_, PyArrayDyn<f64>>) -> PyResult<Vec<f64>> {
-    let ro = a
-        .try_readonly()
-        .map_err(|e| input_error(format!("array is not readable: {e}")))?;
-    Ok(match ro.as_slice() {
-        Ok(s) => s.to_vec(),
-        Err(_) => ro.as_array().iter().copied().collect(),
-    })
+fn copy_out(a: &Bound<'_, PyArrayDyn<f64>>) -> PyResult<SmallVec<[f64; 16]>> {
+    // SAFETY: the GIL is held for the whole copy and no Rust code in ftarm holds a mutable view
+    // of a caller's array, so nothing writes to it meanwhile; the values are copied out before
+    // any computation or release of the GIL. This skips numpy's borrow tracker, which costs
+    // more than the copy itself for a 6-vector.
+    unsafe {
+        match a.as_slice() {
+            Ok(s) => Ok(SmallVec::from_slice(s)),
+            Err(_) => Ok(a.as_array().iter().copied().collect()),
+        }
+    }
 }
 
 fn check_finite(arg: &str, data: &[f64], width: usize, batched: bool) -> PyResult<()> {
@@ -89,7 +93,7 @@ pub fn read_exact(obj: &Bound<'_, PyAny>, arg: &str, shape: &[usize]) -> PyResul
     }
     let data = copy_out(&a)?;
     check_finite(arg, &data, shape.last().copied().unwrap_or(1).max(1), false)?;
-    Ok(data)
+    Ok(data.into_vec())
 }
 
 /// The common batch size of several inputs: all single, or all with the same N.
@@ -133,4 +137,37 @@ pub fn from_vec<'py>(
     Ok(numpy::PyArray1::from_vec(py, data)
         .reshape(shape)?
         .into_any())
+}
+
+/// Fill the caller's `out` array (float64, C-contiguous, writeable, exactly `shape`).
+pub fn write_into(
+    out: &Bound<'_, PyAny>,
+    shape: &[usize],
+    fill: impl FnOnce(&mut [f64]),
+) -> PyResult<()> {
+    let arr = out
+        .cast::<PyArrayDyn<f64>>()
+        .map_err(|_| input_error("out: must be a float64 numpy array"))?;
+    if arr.shape() != shape {
+        return Err(input_error(format!(
+            "out: expected shape {shape:?}, got {:?}",
+            arr.shape()
+        )));
+    }
+    if !arr.is_c_contiguous() {
+        return Err(input_error("out: must be C-contiguous"));
+    }
+    // SAFETY: a raw flags read of a live array object.
+    let writeable =
+        unsafe { (*arr.as_array_ptr()).flags & numpy::npyffi::NPY_ARRAY_WRITEABLE != 0 };
+    if !writeable {
+        return Err(input_error("out: is read-only"));
+    }
+    // SAFETY: contiguous and writeable (checked above); the GIL is held throughout and ftarm
+    // keeps no other view of the caller's arrays (inputs were copied out before), so this is
+    // the only access while `fill` runs.
+    let dst =
+        unsafe { arr.as_slice_mut() }.map_err(|_| input_error("out: must be C-contiguous"))?;
+    fill(dst);
+    Ok(())
 }

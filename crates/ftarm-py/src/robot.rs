@@ -1,6 +1,8 @@
 //! `ftarm.Robot`: the model and a workspace behind a thin, validating Python surface.
 
-use crate::arrays::{States, common_rows, from_vec, new_array, read_exact, read_states};
+use crate::arrays::{
+    States, common_rows, from_vec, new_array, read_exact, read_states, write_into,
+};
 use crate::errors::{input_error, numerical_error, to_py};
 use ftarm_model::batch::for_each_row;
 use ftarm_model::geometry::{GeometryObject, Shape};
@@ -20,6 +22,8 @@ pub struct Robot {
     pub model: Arc<Model>,
     data: Mutex<Data>,
     default_frame: usize,
+    /// (name, frame id) pairs, looked up linearly: faster than hashing for a few dozen names.
+    frame_ids: Vec<(String, usize)>,
 }
 
 fn copy_matrix(m: &DMatrix<f64>, out: &mut [f64]) {
@@ -84,10 +88,18 @@ impl Robot {
     pub fn new(model: Model) -> Self {
         let default_frame = model.default_frame();
         let data = Mutex::new(Data::new(&model));
+        let mut frame_ids: Vec<(String, usize)> = Vec::new();
+        for f in &model.frames {
+            if !frame_ids.iter().any(|(n, _)| *n == f.name) {
+                let id = model.frame_id(&f.name).expect("a frame of the model");
+                frame_ids.push((f.name.clone(), id));
+            }
+        }
         Self {
             model: Arc::new(model),
             data,
             default_frame,
+            frame_ids,
         }
     }
 
@@ -98,13 +110,19 @@ impl Robot {
     fn frame(&self, frame: Option<&str>) -> PyResult<usize> {
         match frame {
             None => Ok(self.default_frame),
-            Some(name) => self.model.frame_id(name).map_err(|_| {
-                let names: Vec<&str> = self.model.frames.iter().map(|f| f.name.as_str()).collect();
-                input_error(format!(
-                    "frame: unknown frame '{name}' (frames: {})",
-                    names.join(", ")
-                ))
-            }),
+            Some(name) => self
+                .frame_ids
+                .iter()
+                .find(|(n, _)| n == name)
+                .map(|(_, id)| *id)
+                .ok_or_else(|| {
+                    let names: Vec<&str> =
+                        self.model.frames.iter().map(|f| f.name.as_str()).collect();
+                    input_error(format!(
+                        "frame: unknown frame '{name}' (frames: {})",
+                        names.join(", ")
+                    ))
+                }),
         }
     }
 
@@ -113,12 +131,14 @@ impl Robot {
     }
 
     /// Evaluate `f` on one state or on every row of a batch (rayon, GIL released). The
-    /// output has `shape` per state, with a leading N for a batch.
+    /// output has `shape` per state, with a leading N for a batch; it is written into `out`
+    /// when the caller gives one (float64, C-contiguous, writeable, of that shape).
     fn eval<'py, const K: usize, F>(
         &self,
         py: Python<'py>,
         inputs: [(&str, &States); K],
         shape: &[usize],
+        out: Option<&Bound<'py, PyAny>>,
         f: F,
     ) -> PyResult<Bound<'py, PyAny>>
     where
@@ -132,16 +152,24 @@ impl Robot {
                 let args: [&[f64]; K] = std::array::from_fn(|i| inputs[i].1.data.as_slice());
                 let mut data = self.lock();
                 let mut finite = true;
-                let out = new_array(py, shape, |out| {
-                    f(model, &mut data, args, out);
-                    finite = out.iter().all(|x| x.is_finite());
-                });
+                let mut run = |o: &mut [f64]| {
+                    f(model, &mut data, args, o);
+                    finite = o.iter().all(|x| x.is_finite());
+                };
+                let result = match out {
+                    Some(o) => {
+                        write_into(o, shape, &mut run)?;
+                        o.clone()
+                    }
+                    None => new_array(py, shape, run),
+                };
                 if !finite {
                     return Err(not_finite(None));
                 }
-                Ok(out)
+                Ok(result)
             }
             Some(n) => {
+                let out_arg = out;
                 let stride: usize = shape.iter().product();
                 let mut out = vec![0.0; n * stride];
                 let states: [&States; K] = std::array::from_fn(|i| inputs[i].1);
@@ -156,7 +184,13 @@ impl Robot {
                 }
                 let mut full = vec![n];
                 full.extend_from_slice(shape);
-                from_vec(py, out, &full)
+                match out_arg {
+                    Some(o) => {
+                        write_into(o, &full, |dst| dst.copy_from_slice(&out))?;
+                        Ok(o.clone())
+                    }
+                    None => from_vec(py, out, &full),
+                }
             }
         }
     }
@@ -369,16 +403,17 @@ impl Robot {
     }
 
     /// Pose (4, 4) of `frame` in the base frame at q; (N, 4, 4) for a batch.
-    #[pyo3(signature = (q, frame = None))]
+    #[pyo3(signature = (q, frame = None, out = None))]
     fn fk<'py>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         frame: Option<&str>,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let fid = self.frame(frame)?;
         let q = self.states(q, "q")?;
-        self.eval(py, [("q", &q)], &[4, 4], |m, d, [q], out| {
+        self.eval(py, [("q", &q)], &[4, 4], out, |m, d, [q], out| {
             copy_pose(&fm::frame_forward_kinematics(m, d, q, fid), out)
         })
     }
@@ -405,19 +440,20 @@ impl Robot {
     /// Geometric Jacobian (6, dof) of `frame`, rows linear then angular. `reference`:
     /// "world_aligned" (origin velocity and angular velocity in base axes, the default),
     /// "local" (the same in the frame's axes) or "world" (spatial twist at the base origin).
-    #[pyo3(signature = (q, frame = None, reference = "world_aligned"))]
+    #[pyo3(signature = (q, frame = None, reference = "world_aligned", out = None))]
     fn jacobian<'py>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         frame: Option<&str>,
         reference: &str,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let fid = self.frame(frame)?;
         let rf = parse_reference(reference)?;
         let q = self.states(q, "q")?;
         let dof = self.model.dof();
-        self.eval(py, [("q", &q)], &[6, dof], |m, d, [q], out| {
+        self.eval(py, [("q", &q)], &[6, dof], out, |m, d, [q], out| {
             let mut jac = [0.0; 6 * 64];
             if dof <= 64 {
                 fm::frame_jacobian(m, d, q, fid, rf, &mut jac[..6 * dof]);
@@ -444,7 +480,7 @@ impl Robot {
         let q = self.states(q, "q")?;
         let dof = self.model.dof();
         let single = q.rows.is_none();
-        let r = self.eval(py, [("q", &q)], &[1], |m, d, [q], out| {
+        let r = self.eval(py, [("q", &q)], &[1], None, |m, d, [q], out| {
             let mut jac = vec![0.0; 6 * dof];
             out[0] = fm::manipulability(m, d, q, fid, position_only, &mut jac);
         })?;
@@ -528,12 +564,14 @@ impl Robot {
     }
 
     /// Inverse dynamics (RNEA): tau = M(q) qdd + C(q, qd) qd + G(q).
+    #[pyo3(signature = (q, qd, qdd, out = None))]
     fn rnea<'py>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
         qdd: &Bound<'py, PyAny>,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let (q, qd, qdd) = (
             self.states(q, "q")?,
@@ -545,16 +583,19 @@ impl Robot {
             py,
             [("q", &q), ("qd", &qd), ("qdd", &qdd)],
             &[dof],
+            out,
             |m, d, [q, qd, qdd], out| out.copy_from_slice(fm::rnea(m, d, q, qd, qdd)),
         )
     }
 
     /// Nonlinear effects C(q, qd) qd + G(q).
+    #[pyo3(signature = (q, qd, out = None))]
     fn nle<'py>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let (q, qd) = (self.states(q, "q")?, self.states(qd, "qd")?);
         let dof = self.model.dof();
@@ -562,42 +603,49 @@ impl Robot {
             py,
             [("q", &q), ("qd", &qd)],
             &[dof],
+            out,
             |m, d, [q, qd], out| out.copy_from_slice(fm::nonlinear_effects(m, d, q, qd)),
         )
     }
 
     /// Joint-space mass matrix M(q) (CRBA), (dof, dof).
+    #[pyo3(signature = (q, out = None))]
     fn mass_matrix<'py>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let q = self.states(q, "q")?;
         let dof = self.model.dof();
-        self.eval(py, [("q", &q)], &[dof, dof], |m, d, [q], out| {
+        self.eval(py, [("q", &q)], &[dof, dof], out, |m, d, [q], out| {
             copy_matrix(fm::crba(m, d, q), out)
         })
     }
 
     /// M(q)^-1, (dof, dof).
+    #[pyo3(signature = (q, out = None))]
     fn mass_matrix_inverse<'py>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let q = self.states(q, "q")?;
         let dof = self.model.dof();
-        self.eval(py, [("q", &q)], &[dof, dof], |m, d, [q], out| {
+        self.eval(py, [("q", &q)], &[dof, dof], out, |m, d, [q], out| {
             copy_matrix(fm::minverse(m, d, q), out)
         })
     }
 
     /// Coriolis matrix C(q, qd), (dof, dof), with dM/dt - 2C skew-symmetric (Pinocchio's).
+    #[pyo3(signature = (q, qd, out = None))]
     fn coriolis<'py>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let (q, qd) = (self.states(q, "q")?, self.states(qd, "qd")?);
         let dof = self.model.dof();
@@ -605,26 +653,35 @@ impl Robot {
             py,
             [("q", &q), ("qd", &qd)],
             &[dof, dof],
+            out,
             |m, d, [q, qd], out| copy_matrix(fm::coriolis_matrix(m, d, q, qd), out),
         )
     }
 
     /// Generalised gravity G(q).
-    fn gravity<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    #[pyo3(signature = (q, out = None))]
+    fn gravity<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        out: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let q = self.states(q, "q")?;
         let dof = self.model.dof();
-        self.eval(py, [("q", &q)], &[dof], |m, d, [q], out| {
+        self.eval(py, [("q", &q)], &[dof], out, |m, d, [q], out| {
             out.copy_from_slice(fm::gravity(m, d, q))
         })
     }
 
     /// Forward dynamics (ABA): qdd = M(q)^-1 (tau - C(q, qd) qd - G(q)).
+    #[pyo3(signature = (q, qd, tau, out = None))]
     fn aba<'py>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
         tau: &Bound<'py, PyAny>,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let (q, qd, tau) = (
             self.states(q, "q")?,
@@ -636,6 +693,7 @@ impl Robot {
             py,
             [("q", &q), ("qd", &qd), ("tau", &tau)],
             &[dof],
+            out,
             |m, d, [q, qd, tau], out| out.copy_from_slice(fm::aba(m, d, q, qd, tau)),
         )
     }
@@ -649,9 +707,15 @@ impl Robot {
     ) -> PyResult<Bound<'py, PyAny>> {
         let (q, qd) = (self.states(q, "q")?, self.states(qd, "qd")?);
         let single = q.rows.is_none();
-        let r = self.eval(py, [("q", &q), ("qd", &qd)], &[1], |m, d, [q, qd], out| {
-            out[0] = fm::kinetic_energy(m, d, q, qd) + fm::potential_energy(m, d, q)
-        })?;
+        let r = self.eval(
+            py,
+            [("q", &q), ("qd", &qd)],
+            &[1],
+            None,
+            |m, d, [q, qd], out| {
+                out[0] = fm::kinetic_energy(m, d, q, qd) + fm::potential_energy(m, d, q)
+            },
+        )?;
         if single {
             r.get_item(0)
         } else {
