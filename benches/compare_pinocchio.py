@@ -137,18 +137,34 @@ def cpp_timings(build: Path, urdf: Path, n_rep: int) -> dict[str, dict]:
     return out
 
 
+def median_of(runs: list[dict]) -> dict:
+    """Per-kernel median of the per-run medians."""
+    return {k: {"median": statistics.median(r[k]["median"] for r in runs)} for k in runs[0]}
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--cpp-build", type=Path, help="folder with bench_native, bench_wheel, ur5.txt")
     ap.add_argument("--n-inner", type=int, default=20000)
     ap.add_argument("--n-rep", type=int, default=21)
+    ap.add_argument("--rounds", type=int, default=3, help="alternate the Rust and C++ runs this many times")
     ap.add_argument("--json", type=Path, help="write all figures here")
     args = ap.parse_args()
     urdf, share = ur5_urdf()
-    rust = rust_timings(urdf, share, args.n_rep)
-    cpp = cpp_timings(args.cpp_build, urdf, args.n_rep) if args.cpp_build else {}
+    # Rust and C++ runs alternate, and each figure is the median over the rounds, so that a
+    # burst of load on this shared machine does not land on one side only.
+    rust_runs, cpp_runs = [], []
+    for _ in range(args.rounds):
+        rust_runs.append(rust_timings(urdf, share, args.n_rep))
+        if args.cpp_build:
+            cpp_runs.append(cpp_timings(args.cpp_build, urdf, args.n_rep))
+    rust = median_of(rust_runs)
+    cpp = {kind: median_of([r[kind] for r in cpp_runs]) for kind in (cpp_runs[0] if cpp_runs else {})}
     py = python_timings(urdf, share, args.n_inner, args.n_rep)
-    print(f"UR5 ({urdf.name}), median us per call; ratio = ftarm / Pinocchio; load {os.getloadavg()[0]:.2f}")
+    print(
+        f"UR5 ({urdf.name}), median us per call over {args.rounds} rounds; ratio = ftarm / Pinocchio; "
+        f"load {os.getloadavg()[0]:.2f}"
+    )
     head = f"{'kernel':16s} {'ftarm Rust':>10s}"
     for kind in cpp:
         head += f" {'Pin C++ ' + kind:>16s} {'ratio':>6s}"
