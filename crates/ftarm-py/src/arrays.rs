@@ -4,6 +4,7 @@ use crate::errors::input_error;
 use numpy::{PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use rayon::prelude::*;
 use smallvec::SmallVec;
 
 /// A float64 array read from Python: one vector (`rows == None`) or a batch of rows.
@@ -43,14 +44,34 @@ fn copy_out(a: &Bound<'_, PyArrayDyn<f64>>) -> PyResult<SmallVec<[f64; 16]>> {
     // more than the copy itself for a 6-vector.
     unsafe {
         match a.as_slice() {
+            Ok(s) if s.len() >= PARALLEL_COPY => {
+                let mut v = SmallVec::with_capacity(s.len());
+                v.resize(s.len(), 0.0);
+                v.par_chunks_mut(PARALLEL_COPY)
+                    .zip(s.par_chunks(PARALLEL_COPY))
+                    .for_each(|(d, s)| d.copy_from_slice(s));
+                Ok(v)
+            }
             Ok(s) => Ok(SmallVec::from_slice(s)),
             Err(_) => Ok(a.as_array().iter().copied().collect()),
         }
     }
 }
 
+/// Arrays at least this long are copied and checked on all cores.
+const PARALLEL_COPY: usize = 1 << 16;
+
+/// Index of the first non-finite value, scanning large slices in parallel.
+pub fn first_non_finite(data: &[f64]) -> Option<usize> {
+    if data.len() >= PARALLEL_COPY {
+        data.par_iter().position_first(|v| !v.is_finite())
+    } else {
+        data.iter().position(|v| !v.is_finite())
+    }
+}
+
 fn check_finite(arg: &str, data: &[f64], width: usize, batched: bool) -> PyResult<()> {
-    if let Some(i) = data.iter().position(|v| !v.is_finite()) {
+    if let Some(i) = first_non_finite(data) {
         let at = if batched {
             format!("[{}, {}]", i / width, i % width)
         } else {
@@ -126,17 +147,6 @@ pub fn new_array<'py>(
         fill(arr.as_slice_mut().expect("a new array is contiguous"));
         arr.into_any()
     }
-}
-
-/// A float64 array of `shape` holding `data` (row-major), without copying.
-pub fn from_vec<'py>(
-    py: Python<'py>,
-    data: Vec<f64>,
-    shape: &[usize],
-) -> PyResult<Bound<'py, PyAny>> {
-    Ok(numpy::PyArray1::from_vec(py, data)
-        .reshape(shape)?
-        .into_any())
 }
 
 /// Fill the caller's `out` array (float64, C-contiguous, writeable, exactly `shape`).

@@ -1,7 +1,7 @@
 //! `ftarm.Robot`: the model and a workspace behind a thin, validating Python surface.
 
 use crate::arrays::{
-    States, common_rows, from_vec, new_array, read_exact, read_states, write_into,
+    States, common_rows, first_non_finite, new_array, read_exact, read_states, write_into,
 };
 use crate::errors::{input_error, numerical_error, to_py};
 use ftarm_model::batch::for_each_row;
@@ -9,6 +9,7 @@ use ftarm_model::geometry::{GeometryObject, Shape};
 use ftarm_model::spatial::Se3;
 use ftarm_model::{self as fm, Data, Model, ReferenceFrame};
 use nalgebra::{DMatrix, Matrix3, Matrix4};
+use numpy::PyArrayMethods;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::path::PathBuf;
@@ -169,27 +170,33 @@ impl Robot {
                 Ok(result)
             }
             Some(n) => {
-                let out_arg = out;
                 let stride: usize = shape.iter().product();
-                let mut out = vec![0.0; n * stride];
-                let states: [&States; K] = std::array::from_fn(|i| inputs[i].1);
-                py.detach(|| {
-                    for_each_row(model, n, stride, &mut out, |data, k, row| {
-                        let args: [&[f64]; K] = std::array::from_fn(|i| states[i].row(k, dof));
-                        f(model, data, args, row)
-                    })
-                });
-                if let Some(i) = out.iter().position(|x| !x.is_finite()) {
-                    return Err(not_finite(Some(i / stride.max(1))));
-                }
                 let mut full = vec![n];
                 full.extend_from_slice(shape);
-                match out_arg {
+                // A fresh array that no Python code can see yet: filled without the GIL.
+                let result = numpy::PyArrayDyn::<f64>::zeros(py, full.as_slice(), false);
+                {
+                    // SAFETY: `result` is new, contiguous and referenced only here.
+                    let dst = unsafe { result.as_slice_mut() }.expect("a new array is contiguous");
+                    let states: [&States; K] = std::array::from_fn(|i| inputs[i].1);
+                    py.detach(|| {
+                        for_each_row(model, n, stride, dst, |data, k, row| {
+                            let args: [&[f64]; K] = std::array::from_fn(|i| states[i].row(k, dof));
+                            f(model, data, args, row)
+                        })
+                    });
+                    if let Some(i) = first_non_finite(dst) {
+                        return Err(not_finite(Some(i / stride.max(1))));
+                    }
+                }
+                match out {
                     Some(o) => {
-                        write_into(o, &full, |dst| dst.copy_from_slice(&out))?;
+                        // SAFETY: as above, `result` is still private to this call.
+                        let src = unsafe { result.as_slice() }.expect("contiguous");
+                        write_into(o, &full, |dst| dst.copy_from_slice(src))?;
                         Ok(o.clone())
                     }
-                    None => from_vec(py, out, &full),
+                    None => Ok(result.into_any()),
                 }
             }
         }
