@@ -260,3 +260,19 @@ def test_bad_out_arrays(ur5):
         ur5.gravity(Q, out=ro)
     with pytest.raises(ftarm.InputError, match="out: must be C-contiguous"):
         ur5.gravity(Q, out=np.empty((6, 2))[:, 0])
+
+
+def test_large_batches_read_in_place_and_strided(ur5, rng):
+    q = rng.uniform(-2, 2, (12_000, 6))  # 72,000 values: read in place
+    ref = np.array([ur5.gravity(x) for x in q[:50]])
+    np.testing.assert_array_equal(ur5.gravity(q)[:50], ref)
+    wide = np.zeros((12_000, 12))
+    wide[:, ::2] = q  # strided: copied
+    np.testing.assert_array_equal(ur5.gravity(wide[:, ::2]), ur5.gravity(q))
+    x = q.copy()
+    ur5.gravity(x, out=x)  # in place, output into the input
+    np.testing.assert_array_equal(x, ur5.gravity(q))
+    bad = q.copy()
+    bad[11_999, 5] = np.nan
+    with pytest.raises(ftarm.InputError, match=r"q\[11999, 5\] is not finite"):
+        ur5.gravity(bad)

@@ -1,22 +1,28 @@
 //! numpy in, numpy out: shape and value checks that name the argument at fault.
 
 use crate::errors::input_error;
-use numpy::{PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
+use numpy::{PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rayon::prelude::*;
 use smallvec::SmallVec;
 
-/// A float64 array read from Python: one vector (`rows == None`) or a batch of rows.
-pub struct States {
-    pub data: SmallVec<[f64; 16]>,
+/// A float64 array read from Python: one vector (`rows == None`) or a batch of rows. Small
+/// inputs are copied; a large contiguous batch is read in place under numpy's read borrow.
+pub struct States<'py> {
+    owned: SmallVec<[f64; 16]>,
+    view: Option<PyReadonlyArrayDyn<'py, f64>>,
     pub rows: Option<usize>,
 }
 
-impl States {
+impl States<'_> {
+    /// All values, row-major.
     #[inline]
-    pub fn row(&self, k: usize, width: usize) -> &[f64] {
-        &self.data[k * width..(k + 1) * width]
+    pub fn data(&self) -> &[f64] {
+        match &self.view {
+            Some(v) => v.as_slice().expect("checked contiguous when read"),
+            None => &self.owned,
+        }
     }
 }
 
@@ -37,29 +43,41 @@ fn as_f64_array<'py>(obj: &Bound<'py, PyAny>, arg: &str) -> PyResult<Bound<'py, 
         .map_err(|_| input_error(format!("{arg}: cannot be read as a float64 array")))
 }
 
-fn copy_out(a: &Bound<'_, PyArrayDyn<f64>>) -> PyResult<SmallVec<[f64; 16]>> {
+fn copy_out(a: &Bound<'_, PyArrayDyn<f64>>) -> SmallVec<[f64; 16]> {
     // SAFETY: the GIL is held for the whole copy and no Rust code in ftarm holds a mutable view
     // of a caller's array, so nothing writes to it meanwhile; the values are copied out before
     // any computation or release of the GIL. This skips numpy's borrow tracker, which costs
     // more than the copy itself for a 6-vector.
     unsafe {
         match a.as_slice() {
-            Ok(s) if s.len() >= PARALLEL_COPY => {
-                let mut v = SmallVec::with_capacity(s.len());
-                v.resize(s.len(), 0.0);
-                v.par_chunks_mut(PARALLEL_COPY)
-                    .zip(s.par_chunks(PARALLEL_COPY))
-                    .for_each(|(d, s)| d.copy_from_slice(s));
-                Ok(v)
-            }
-            Ok(s) => Ok(SmallVec::from_slice(s)),
-            Err(_) => Ok(a.as_array().iter().copied().collect()),
+            Ok(s) => SmallVec::from_slice(s),
+            Err(_) => a.as_array().iter().copied().collect(),
         }
     }
 }
 
-/// Arrays at least this long are copied and checked on all cores.
+/// Arrays at least this long are read in place and checked on all cores.
 const PARALLEL_COPY: usize = 1 << 16;
+
+/// The values of `a`: a borrowed view for a large contiguous array (numpy's read borrow is
+/// held until the call ends), a copy otherwise.
+fn read_values<'py>(a: Bound<'py, PyArrayDyn<f64>>) -> PyResult<States<'py>> {
+    if a.len() >= PARALLEL_COPY && a.is_c_contiguous() {
+        let view = a
+            .try_readonly()
+            .map_err(|e| input_error(format!("array is not readable: {e}")))?;
+        return Ok(States {
+            owned: SmallVec::new(),
+            view: Some(view),
+            rows: None,
+        });
+    }
+    Ok(States {
+        owned: copy_out(&a),
+        view: None,
+        rows: None,
+    })
+}
 
 /// Index of the first non-finite value, scanning large slices in parallel.
 pub fn first_non_finite(data: &[f64]) -> Option<usize> {
@@ -86,7 +104,7 @@ fn check_finite(arg: &str, data: &[f64], width: usize, batched: bool) -> PyResul
 }
 
 /// Read `(width,)` or `(N, width)` finite float64 values.
-pub fn read_states(obj: &Bound<'_, PyAny>, arg: &str, width: usize) -> PyResult<States> {
+pub fn read_states<'py>(obj: &Bound<'py, PyAny>, arg: &str, width: usize) -> PyResult<States<'py>> {
     let a = as_f64_array(obj, arg)?;
     let shape = a.shape().to_vec();
     let rows = match shape.as_slice() {
@@ -98,9 +116,10 @@ pub fn read_states(obj: &Bound<'_, PyAny>, arg: &str, width: usize) -> PyResult<
             )));
         }
     };
-    let data = copy_out(&a)?;
-    check_finite(arg, &data, width, rows.is_some())?;
-    Ok(States { data, rows })
+    let mut states = read_values(a)?;
+    states.rows = rows;
+    check_finite(arg, states.data(), width, rows.is_some())?;
+    Ok(states)
 }
 
 /// Read an array of exactly `shape`, finite.
@@ -112,13 +131,13 @@ pub fn read_exact(obj: &Bound<'_, PyAny>, arg: &str, shape: &[usize]) -> PyResul
             a.shape()
         )));
     }
-    let data = copy_out(&a)?;
+    let data = copy_out(&a);
     check_finite(arg, &data, shape.last().copied().unwrap_or(1).max(1), false)?;
     Ok(data.into_vec())
 }
 
 /// The common batch size of several inputs: all single, or all with the same N.
-pub fn common_rows(inputs: &[(&str, &States)]) -> PyResult<Option<usize>> {
+pub fn common_rows(inputs: &[(&str, &States<'_>)]) -> PyResult<Option<usize>> {
     let first = inputs[0].1.rows;
     for (name, s) in &inputs[1..] {
         if s.rows != first {

@@ -127,7 +127,7 @@ impl Robot {
         }
     }
 
-    fn states(&self, obj: &Bound<'_, PyAny>, arg: &str) -> PyResult<States> {
+    fn states<'py>(&self, obj: &Bound<'py, PyAny>, arg: &str) -> PyResult<States<'py>> {
         read_states(obj, arg, self.model.dof())
     }
 
@@ -137,7 +137,7 @@ impl Robot {
     fn eval<'py, const K: usize, F>(
         &self,
         py: Python<'py>,
-        inputs: [(&str, &States); K],
+        inputs: [(&str, &States<'py>); K],
         shape: &[usize],
         out: Option<&Bound<'py, PyAny>>,
         f: F,
@@ -150,7 +150,7 @@ impl Robot {
         let model = &*self.model;
         match rows {
             None => {
-                let args: [&[f64]; K] = std::array::from_fn(|i| inputs[i].1.data.as_slice());
+                let args: [&[f64]; K] = std::array::from_fn(|i| inputs[i].1.data());
                 let mut data = self.lock();
                 let mut finite = true;
                 let mut run = |o: &mut [f64]| {
@@ -178,10 +178,13 @@ impl Robot {
                 {
                     // SAFETY: `result` is new, contiguous and referenced only here.
                     let dst = unsafe { result.as_slice_mut() }.expect("a new array is contiguous");
-                    let states: [&States; K] = std::array::from_fn(|i| inputs[i].1);
+                    // Read in place without the GIL: a caller must not write to an input array
+                    // from another thread during the call (as with numpy's own functions).
+                    let values: [&[f64]; K] = std::array::from_fn(|i| inputs[i].1.data());
                     py.detach(|| {
                         for_each_row(model, n, stride, dst, |data, k, row| {
-                            let args: [&[f64]; K] = std::array::from_fn(|i| states[i].row(k, dof));
+                            let args: [&[f64]; K] =
+                                std::array::from_fn(|i| &values[i][k * dof..(k + 1) * dof]);
                             f(model, data, args, row)
                         })
                     });
