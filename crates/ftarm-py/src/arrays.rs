@@ -106,13 +106,13 @@ fn check_finite(arg: &str, data: &[f64], width: usize, batched: bool) -> PyResul
 /// Read `(width,)` or `(N, width)` finite float64 values.
 pub fn read_states<'py>(obj: &Bound<'py, PyAny>, arg: &str, width: usize) -> PyResult<States<'py>> {
     let a = as_f64_array(obj, arg)?;
-    let shape = a.shape().to_vec();
-    let rows = match shape.as_slice() {
+    let rows = match a.shape() {
         [n] if *n == width => None,
         [r, n] if *n == width => Some(*r),
         _ => {
             return Err(input_error(format!(
-                "{arg}: expected shape ({width},) or (N, {width}), got {shape:?}"
+                "{arg}: expected shape ({width},) or (N, {width}), got {:?}",
+                a.shape()
             )));
         }
     };

@@ -111,6 +111,10 @@ impl Robot {
     fn frame(&self, frame: Option<&str>) -> PyResult<usize> {
         match frame {
             None => Ok(self.default_frame),
+            // the default frame (tool0 on most arms) is by far the most asked for
+            Some(name) if name == self.model.frames[self.default_frame].name => {
+                Ok(self.default_frame)
+            }
             Some(name) => self
                 .frame_ids
                 .iter()
