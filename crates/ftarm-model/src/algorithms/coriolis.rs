@@ -31,33 +31,19 @@ fn coriolis_factor(y: &InertiaSum, v: &Motion) -> Matrix6<f64> {
 }
 
 #[inline(always)]
-fn mat_mul_motion(b: &Matrix6<f64>, m: &Motion) -> Force {
-    let x = Vector6::new(
+fn vec6(m: &Motion) -> Vector6<f64> {
+    Vector6::new(
         m.linear.x,
         m.linear.y,
         m.linear.z,
         m.angular.x,
         m.angular.y,
         m.angular.z,
-    );
-    let r = b * x;
-    Force::new(
-        r.fixed_rows::<3>(0).into_owned(),
-        r.fixed_rows::<3>(3).into_owned(),
     )
 }
 
 #[inline(always)]
-fn mat_tr_mul_motion(b: &Matrix6<f64>, m: &Motion) -> Force {
-    let x = Vector6::new(
-        m.linear.x,
-        m.linear.y,
-        m.linear.z,
-        m.angular.x,
-        m.angular.y,
-        m.angular.z,
-    );
-    let r = b.tr_mul(&x);
+fn force6(r: &Vector6<f64>) -> Force {
     Force::new(
         r.fixed_rows::<3>(0).into_owned(),
         r.fixed_rows::<3>(3).into_owned(),
@@ -95,12 +81,12 @@ pub fn coriolis_matrix<'d>(
         let (ji, dji) = (data.j[i], data.dj[i]);
         let y = data.oycrb[i];
         let bi = data.b[i];
-        data.dfdv[i] = y.mul_motion(&dji) + mat_mul_motion(&bi, &ji);
+        data.dfdv[i] = y.mul_motion(&dji) + force6(&(bi * vec6(&ji)));
         for k in i..=model.subtree_end[i] {
             data.c[(i - 1, k - 1)] = data.dfdv[k].dot(&ji);
         }
         let ag = y.mul_motion(&ji);
-        let jb = mat_tr_mul_motion(&bi, &ji);
+        let jb = force6(&bi.tr_mul(&vec6(&ji)));
         let mut j = model.parents[i];
         while j > 0 {
             data.c[(i - 1, j - 1)] = ag.dot(&data.dj[j]) + jb.dot(&data.j[j]);

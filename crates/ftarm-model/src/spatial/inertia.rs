@@ -116,3 +116,61 @@ impl Inertia {
         0.5 * self.mul_motion(v).dot(v)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{Matrix3, Vector6};
+
+    fn sample() -> Inertia {
+        let i = Matrix3::new(0.3, 0.01, -0.02, 0.01, 0.2, 0.03, -0.02, 0.03, 0.1);
+        Inertia::new(2.5, Vector3::new(0.1, -0.2, 0.3), i)
+    }
+
+    #[test]
+    fn matrix_form_agrees_with_the_structured_product() {
+        let y = sample();
+        let v = Motion::new(Vector3::new(0.3, -1.0, 2.0), Vector3::new(-0.7, 0.4, 1.1));
+        let f = y.mul_motion(&v);
+        let m = y.to_matrix() * Vector6::new(0.3, -1.0, 2.0, -0.7, 0.4, 1.1);
+        let want = [
+            f.linear.x,
+            f.linear.y,
+            f.linear.z,
+            f.angular.x,
+            f.angular.y,
+            f.angular.z,
+        ];
+        for k in 0..6 {
+            assert!((m[k] - want[k]).abs() < 1e-14);
+        }
+        assert!((y.to_matrix() - y.to_matrix().transpose()).amax() < 1e-15);
+    }
+
+    #[test]
+    fn transform_then_add_matches_the_matrix_forms() {
+        let (a, b) = (
+            sample(),
+            Inertia::new(
+                1.0,
+                Vector3::new(-0.3, 0.0, 0.2),
+                Matrix3::identity() * 0.05,
+            ),
+        );
+        let x = Se3::from_rpy_xyz([0.3, -0.5, 1.2], [0.2, 0.1, -0.4]);
+        let moved = a.transformed(&x);
+        // X*^T-free check: I_moved v = X* (I (X^-1 v))
+        let v = Motion::new(Vector3::new(1.0, 2.0, -0.5), Vector3::new(0.2, -0.3, 0.9));
+        let direct = moved.mul_motion(&v);
+        let via = x.act_force(&a.mul_motion(&x.act_inv_motion(&v)));
+        assert!(
+            (direct.linear - via.linear).amax() < 1e-12
+                && (direct.angular - via.angular).amax() < 1e-12
+        );
+        let mut sum = a;
+        sum.add_assign(&b);
+        let s = sum.to_matrix() - a.to_matrix() - b.to_matrix();
+        assert!(s.amax() < 1e-12);
+        assert!((sum.to_matrix() - a.add(&b).to_matrix()).amax() < 1e-12);
+    }
+}
