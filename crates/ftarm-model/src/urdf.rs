@@ -200,9 +200,39 @@ impl<'a> Builder<'a> {
         Ok(b)
     }
 
+    /// Walk the tree depth-first from the root (an explicit stack, so no depth can overflow
+    /// the call stack), creating a model joint for each moving joint as its child is reached.
     fn build(mut self) -> Result<Model> {
-        let root = &self.robot.links[self.root];
-        self.visit_link(root, 0, Se3::identity(), 0)?;
+        // (link, parent model joint, pose of the URDF joint's frame in it, URDF joint reached by)
+        let mut stack: Vec<(usize, usize, Se3, Option<usize>)> =
+            vec![(self.root, 0, Se3::identity(), None)];
+        let mut visited = 0usize;
+        while let Some((li, parent, origin, via)) = stack.pop() {
+            visited += 1;
+            let (joint, placement) = match via {
+                None => (0, Se3::identity()),
+                Some(j) => self.add_joint(j, parent, origin)?,
+            };
+            let link = &self.robot.links[li];
+            self.visit_link(link, joint, placement)?;
+            let children = self
+                .children
+                .get(link.name.as_str())
+                .cloned()
+                .unwrap_or_default();
+            for &j in children.iter().rev() {
+                let uj = &self.robot.joints[j];
+                let el = format!("joint '{}'", uj.name);
+                let origin = placement.compose(&self.pose(&el, &uj.origin)?);
+                stack.push((self.links[uj.child.link.as_str()], joint, origin, Some(j)));
+            }
+        }
+        if visited < self.robot.links.len() {
+            return Err(self.err(
+                "robot".into(),
+                "some links are not connected to the root (a loop of joints?)",
+            ));
+        }
         self.model.subtree_end = Model::compute_subtrees(&self.model.parents);
         Ok(self.model)
     }
@@ -214,17 +244,8 @@ impl<'a> Builder<'a> {
         Ok(Se3::from_rpy_xyz(p.rpy.0, p.xyz.0))
     }
 
-    /// Attach `link` (posed `placement` in joint `joint`'s frame) and recurse into its children.
-    fn visit_link(
-        &mut self,
-        link: &'a urdf_rs::Link,
-        joint: usize,
-        placement: Se3,
-        depth: usize,
-    ) -> Result<()> {
-        if depth > 10_000 {
-            return Err(self.err(format!("link '{}'", link.name), "tree too deep"));
-        }
+    /// Attach `link`, posed `placement` in model joint `joint`'s frame.
+    fn visit_link(&mut self, link: &'a urdf_rs::Link, joint: usize, placement: Se3) -> Result<()> {
         self.model.frames.push(Frame {
             name: link.name.clone(),
             parent_joint: joint,
@@ -234,76 +255,67 @@ impl<'a> Builder<'a> {
         let y = self.link_inertia(link)?;
         let y = placement.act_inertia(&y);
         self.model.inertias[joint] = self.model.inertias[joint].add(&y);
-        self.add_geometry(link, joint, &placement)?;
+        self.add_geometry(link, joint, &placement)
+    }
 
-        let children = self
-            .children
-            .get(link.name.as_str())
-            .cloned()
-            .unwrap_or_default();
-        for j in children {
-            let uj = &self.robot.joints[j];
-            let el = format!("joint '{}'", uj.name);
-            let origin = placement.compose(&self.pose(&el, &uj.origin)?);
-            let child = &self.robot.links[self.links[uj.child.link.as_str()]];
-            use urdf_rs::JointType as T;
-            match uj.joint_type {
-                T::Fixed => {
-                    self.model.frames.push(Frame {
-                        name: uj.name.clone(),
-                        parent_joint: joint,
-                        placement: origin,
-                        kind: FrameKind::FixedJoint,
-                    });
-                    self.visit_link(child, joint, origin, depth + 1)?;
+    /// Add URDF joint `j`, whose frame sits at `origin` in model joint `joint`'s frame: a
+    /// moving joint becomes a model joint, a fixed one a frame. Returns the model joint and pose
+    /// at which its child link attaches.
+    fn add_joint(&mut self, j: usize, joint: usize, origin: Se3) -> Result<(usize, Se3)> {
+        let uj = &self.robot.joints[j];
+        let el = format!("joint '{}'", uj.name);
+        use urdf_rs::JointType as T;
+        match uj.joint_type {
+            T::Fixed => {
+                self.model.frames.push(Frame {
+                    name: uj.name.clone(),
+                    parent_joint: joint,
+                    placement: origin,
+                    kind: FrameKind::FixedJoint,
+                });
+                Ok((joint, origin))
+            }
+            T::Revolute | T::Continuous | T::Prismatic => {
+                let a = Vector3::from(uj.axis.xyz.0);
+                if !finite3(&uj.axis.xyz.0) || a.norm() < 1e-12 {
+                    return Err(self.err(el, "axis must be a finite non-zero vector"));
                 }
-                T::Revolute | T::Continuous | T::Prismatic => {
-                    let a = Vector3::from(uj.axis.xyz.0);
-                    if !finite3(&uj.axis.xyz.0) || a.norm() < 1e-12 {
-                        return Err(self.err(el, "axis must be a finite non-zero vector"));
-                    }
-                    let axis = Axis::from_unit(a / a.norm());
-                    let kind = if matches!(uj.joint_type, T::Prismatic) {
-                        JointKind::Prismatic(axis)
-                    } else {
-                        JointKind::Revolute(axis)
-                    };
-                    let limits = self.limits(uj, &el)?;
-                    let dynamics = uj
-                        .dynamics
-                        .as_ref()
-                        .map(|d| JointDynamics {
-                            damping: d.damping,
-                            friction: d.friction,
-                        })
-                        .unwrap_or_default();
-                    let id = self.model.parents.len();
-                    self.model.joint_names.push(uj.name.clone());
-                    self.model.parents.push(joint);
-                    self.model.kinds.push(kind);
-                    self.model.placements.push(origin);
-                    self.model.inertias.push(Inertia::zero());
-                    self.model.limits.push(limits);
-                    self.model.joint_dynamics.push(dynamics);
-                    self.model.frames.push(Frame {
-                        name: uj.name.clone(),
-                        parent_joint: id,
-                        placement: Se3::identity(),
-                        kind: FrameKind::Joint,
-                    });
-                    self.visit_link(child, id, Se3::identity(), depth + 1)?;
-                }
-                ref other => {
-                    return Err(self.err(
-                        el,
-                        format!(
-                            "type {other:?} is not supported (revolute, continuous, prismatic and fixed are)"
-                        ),
-                    ));
-                }
+                let axis = Axis::from_unit(a / a.norm());
+                let kind = if matches!(uj.joint_type, T::Prismatic) {
+                    JointKind::Prismatic(axis)
+                } else {
+                    JointKind::Revolute(axis)
+                };
+                let limits = self.limits(uj, &el)?;
+                let dynamics = uj
+                    .dynamics
+                    .as_ref()
+                    .map(|d| JointDynamics {
+                        damping: d.damping,
+                        friction: d.friction,
+                    })
+                    .unwrap_or_default();
+                let id = self.model.parents.len();
+                self.model.joint_names.push(uj.name.clone());
+                self.model.parents.push(joint);
+                self.model.kinds.push(kind);
+                self.model.placements.push(origin);
+                self.model.inertias.push(Inertia::zero());
+                self.model.limits.push(limits);
+                self.model.joint_dynamics.push(dynamics);
+                self.model.frames.push(Frame {
+                    name: uj.name.clone(),
+                    parent_joint: id,
+                    placement: Se3::identity(),
+                    kind: FrameKind::Joint,
+                });
+                Ok((id, Se3::identity()))
+            }
+            ref other => {
+                let msg = format!("type {other:?} is not supported");
+                Err(self.err(el, msg + " (revolute, continuous, prismatic and fixed are)"))
             }
         }
-        Ok(())
     }
 
     fn limits(&self, uj: &urdf_rs::Joint, el: &str) -> Result<JointLimits> {

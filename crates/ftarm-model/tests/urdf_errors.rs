@@ -108,3 +108,28 @@ fn unknown_builtin_lists_the_available_ones() {
     let e = builtin("ur10").unwrap_err().to_string();
     assert!(e.contains("ur10") && e.contains("ur5"), "{e}");
 }
+
+#[test]
+fn deep_chains_load_without_overflowing_the_stack() {
+    let mut xml = String::from(r#"<robot name="deep"><link name="l0"/>"#);
+    for i in 1..=5000 {
+        let kind = if i % 2 == 0 { "fixed" } else { "revolute" };
+        xml.push_str(&format!(
+            r#"<link name="l{i}"/><joint name="j{i}" type="{kind}"><parent link="l{}"/><child link="l{i}"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>"#,
+            i - 1
+        ));
+    }
+    xml.push_str("</robot>");
+    let m = load(&xml).unwrap();
+    assert_eq!(m.dof(), 2500);
+    assert_eq!(m.parents[2500], 2499);
+}
+
+#[test]
+fn links_cut_off_from_the_root_are_an_error() {
+    let xml = r#"<robot name="x"><link name="r"/><link name="a"/><link name="b"/>
+      <joint name="ab" type="fixed"><parent link="a"/><child link="b"/></joint>
+      <joint name="ba" type="fixed"><parent link="b"/><child link="a"/></joint></robot>"#;
+    let e = load(xml).unwrap_err().to_string();
+    assert!(e.contains("not connected to the root"), "{e}");
+}
