@@ -24,6 +24,7 @@ fn main() {
         let qi = &q[i & 255];
         match which {
             "crba" => black_box(crba(&model, &mut data, qi)[(0, 0)]),
+            "fk" => black_box(frame_forward_kinematics(&model, &mut data, qi, 20).translation[0]),
             "aba" => black_box(aba(&model, &mut data, qi, qi, qi)[0]),
             "minverse" => black_box(minverse(&model, &mut data, qi)[(0, 0)]),
             "coriolis" => black_box(coriolis_matrix(&model, &mut data, qi, qi)[(0, 0)]),

@@ -3,12 +3,11 @@
 
 use crate::{Data, Model, spatial::Se3};
 
-/// Poses of every joint frame (`data.li_m_i`, `data.o_m_i`).
+/// Poses of every joint frame in the world (`data.o_m_i`).
 #[inline]
 pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) {
     for i in 1..model.njoints() {
         let li = model.kinds[i].placement(&model.placements[i], q[i - 1]);
-        data.li_m_i[i] = li;
         data.o_m_i[i] = data.o_m_i[model.parents[i]].compose(&li);
     }
 }
@@ -21,8 +20,16 @@ pub fn frame_placement(model: &Model, data: &Data, frame: usize) -> Se3 {
     data.o_m_i[f.parent_joint].compose(&f.placement)
 }
 
-/// Forward kinematics, then the pose of one frame.
+/// The pose of one frame: forward kinematics along the joints that support it only (on a tree,
+/// the other branches are skipped), then `oMf = oMi iMf`. Only those joints' `data.o_m_i` are
+/// updated.
 pub fn frame_forward_kinematics(model: &Model, data: &mut Data, q: &[f64], frame: usize) -> Se3 {
-    forward_kinematics(model, data, q);
+    let last = model.frames[frame].parent_joint;
+    for i in 1..=last {
+        if model.supports(i, last) {
+            let li = model.kinds[i].placement(&model.placements[i], q[i - 1]);
+            data.o_m_i[i] = data.o_m_i[model.parents[i]].compose(&li);
+        }
+    }
     frame_placement(model, data, frame)
 }
