@@ -276,3 +276,27 @@ def test_large_batches_read_in_place_and_strided(ur5, rng):
     bad[11_999, 5] = np.nan
     with pytest.raises(ftarm.InputError, match=r"q\[11999, 5\] is not finite"):
         ur5.gravity(bad)
+
+
+def test_remaining_entry_points_reject_bad_values(ur5):
+    with pytest.raises(ftarm.InputError, match=r"gravity\[2\] is not finite"):
+        ur5.with_gravity([0, 0, np.nan])
+    with pytest.raises(ftarm.InputError, match=r"gravity: expected shape \[3\]"):
+        ur5.with_gravity([0, 0])
+    with pytest.raises(ftarm.InputError, match="kind: 'mesh'"):
+        ur5.geometries("mesh")
+    with pytest.raises(ftarm.InputError, match=r"^q: expected shape \[6\]"):
+        ur5.link_poses(np.zeros(5))
+    with pytest.raises(ftarm.InputError, match=r"q_ref\[0\] is not finite"):
+        ur5.reduced(["elbow_joint"], np.full(6, np.inf))
+    pose = ur5.fk(Q)
+    with pytest.raises(ftarm.InputError, match="max_iterations"):
+        ur5.ik(pose, max_iterations=0)
+    with pytest.raises(ftarm.InputError, match="max_iterations"):
+        ur5.ik(pose, max_iterations=10**9)
+    with pytest.raises(ftarm.InputError, match="restarts"):
+        ur5.ik(pose, restarts=10**7)
+    with pytest.raises(ftarm.InputError, match="damping"):
+        ur5.ik(pose, damping=np.nan)
+    with pytest.raises(OverflowError):
+        ur5.ik(pose, restarts=-1)

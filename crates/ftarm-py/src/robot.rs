@@ -543,8 +543,16 @@ impl Robot {
         if !(damping >= 0.0 && damping.is_finite()) {
             return Err(input_error(format!("damping: must be >= 0, got {damping}")));
         }
-        if max_iterations == 0 {
-            return Err(input_error("max_iterations: must be at least 1"));
+        // bounded so that a typo cannot turn one call into an hours-long hang
+        if max_iterations == 0 || max_iterations > 100_000 {
+            return Err(input_error(format!(
+                "max_iterations: must be in 1..=100000, got {max_iterations}"
+            )));
+        }
+        if restarts > 10_000 {
+            return Err(input_error(format!(
+                "restarts: must be at most 10000, got {restarts}"
+            )));
         }
         let q0 = match q0 {
             Some(q) => read_exact(q, "q0", &[dof])?,
