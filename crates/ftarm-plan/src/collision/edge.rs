@@ -1,0 +1,193 @@
+//! Edge validity: is the straight joint-space segment between two configurations free?
+//!
+//! Two modes. `Sampled` checks configurations spaced at most `resolution` apart (the usual
+//! motion validator of sampling planners; it can miss a thin collision between samples).
+//! `Certified` proves the whole segment free: along q(s) = qa + s (qb - qa), a point of object
+//! k moves at most `rate_k |s' - s|` with `rate_k = sum_j |qb_j - qa_j| reach_kj` (see
+//! `reach_table`), so a pair at distance d at s stays apart over `|s' - s| < d / (rate_a +
+//! rate_b)`. Pieces not yet covered are measured at their midpoints, breadth first, until the
+//! whole segment is covered or a configuration in collision is found.
+
+use super::world::{CollisionData, CollisionWorld};
+use std::collections::VecDeque;
+
+/// How an edge is checked.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum EdgeMode {
+    /// Configurations at most `resolution` apart in every joint (rad or m).
+    Sampled { resolution: f64 },
+    /// Proven free between the samples as well (the default).
+    Certified,
+}
+
+impl Default for EdgeMode {
+    fn default() -> Self {
+        EdgeMode::Certified
+    }
+}
+
+/// The outcome of an edge check.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EdgeCheck {
+    pub free: bool,
+    /// Where along the edge (0..1) the collision was found (meaningless when free).
+    pub s: f64,
+    /// The colliding pair (objects) when not free.
+    pub pair: (usize, usize),
+    /// Configurations evaluated.
+    pub evaluations: usize,
+}
+
+/// Pieces shorter than this motion (m) that still cannot be proven free count as touching.
+const TOUCH: f64 = 1e-9;
+
+impl CollisionData {
+    /// Check the segment from `qa` to `qb` (both of the model's length).
+    pub fn check_edge(
+        &mut self,
+        world: &CollisionWorld,
+        qa: &[f64],
+        qb: &[f64],
+        mode: EdgeMode,
+    ) -> EdgeCheck {
+        match mode {
+            EdgeMode::Sampled { resolution } => self.check_sampled(world, qa, qb, resolution),
+            EdgeMode::Certified => self.check_certified(world, qa, qb),
+        }
+    }
+
+    fn set_q(&mut self, qa: &[f64], qb: &[f64], s: f64) {
+        for ((x, a), b) in self.q.iter_mut().zip(qa).zip(qb) {
+            *x = a + s * (b - a);
+        }
+    }
+
+    fn check_sampled(
+        &mut self,
+        world: &CollisionWorld,
+        qa: &[f64],
+        qb: &[f64],
+        resolution: f64,
+    ) -> EdgeCheck {
+        let span = qa
+            .iter()
+            .zip(qb)
+            .map(|(a, b)| (b - a).abs())
+            .fold(0.0, f64::max);
+        let n = ((span / resolution).ceil() as usize).max(1);
+        let mut evaluations = 0;
+        // Endpoints first, then halving strides, so a collision is found early.
+        let mut stride = n.next_power_of_two();
+        let mut order = vec![0, n];
+        while stride > 1 {
+            stride /= 2;
+            order.extend((stride..n).step_by(2 * stride).filter(|k| k % stride == 0));
+        }
+        for k in order {
+            let s = k as f64 / n as f64;
+            self.set_q(qa, qb, s);
+            let q = std::mem::take(&mut self.q);
+            let hit = self.first_collision(world, &q);
+            self.q = q;
+            evaluations += 1;
+            if let Some(pair) = hit {
+                return EdgeCheck {
+                    free: false,
+                    s,
+                    pair,
+                    evaluations,
+                };
+            }
+        }
+        EdgeCheck {
+            free: true,
+            s: 1.0,
+            pair: (usize::MAX, usize::MAX),
+            evaluations,
+        }
+    }
+
+    fn check_certified(&mut self, world: &CollisionWorld, qa: &[f64], qb: &[f64]) -> EdgeCheck {
+        if let Some(&pair) = world.static_collisions.first() {
+            return EdgeCheck {
+                free: false,
+                s: 0.0,
+                pair,
+                evaluations: 0,
+            };
+        }
+        for k in 0..world.objects.len() {
+            self.rate[k] = world
+                .reach_of_object(k)
+                .iter()
+                .zip(qa.iter().zip(qb))
+                .map(|(r, (a, b))| r * (b - a).abs())
+                .sum();
+        }
+        let pair_rate: Vec<f64> = world
+            .pairs
+            .iter()
+            .map(|&(i, j)| self.rate[i] + self.rate[j])
+            .collect();
+        let max_rate = pair_rate.iter().copied().fold(0.0, f64::max);
+        let min_piece = if max_rate > 0.0 {
+            TOUCH / max_rate
+        } else {
+            1.0
+        };
+        let mut queue = VecDeque::from([(0.0f64, 1.0f64)]);
+        let mut evaluations = 0;
+        let mut exact_below = vec![0.0; world.pairs.len()];
+        let mut bound = Vec::with_capacity(world.pairs.len());
+        while let Some((lo, hi)) = queue.pop_front() {
+            let s = 0.5 * (lo + hi);
+            let half = 0.5 * (hi - lo);
+            self.set_q(qa, qb, s);
+            let q = std::mem::take(&mut self.q);
+            self.update(world, &q);
+            self.q = q;
+            evaluations += 1;
+            for (t, r) in exact_below.iter_mut().zip(&pair_rate) {
+                *t = world.padding + r * half;
+            }
+            self.pair_bounds(world, &exact_below, &mut bound);
+            // The free radius around s: the smallest over pairs of (d - padding) / rate.
+            let mut radius = f64::INFINITY;
+            let mut limiting = 0;
+            for (p, (&d, &r)) in bound.iter().zip(&pair_rate).enumerate() {
+                let slack = d - world.padding;
+                let t = if slack <= 0.0 {
+                    -1.0
+                } else if r > 0.0 {
+                    slack / r
+                } else {
+                    f64::INFINITY
+                };
+                if t < radius {
+                    radius = t;
+                    limiting = p;
+                }
+            }
+            if radius < 0.0 || (radius < half && half < min_piece) {
+                return EdgeCheck {
+                    free: false,
+                    s,
+                    pair: world.pairs[limiting],
+                    evaluations,
+                };
+            }
+            if s - radius > lo {
+                queue.push_back((lo, s - radius));
+            }
+            if s + radius < hi {
+                queue.push_back((s + radius, hi));
+            }
+        }
+        EdgeCheck {
+            free: true,
+            s: 1.0,
+            pair: (usize::MAX, usize::MAX),
+            evaluations,
+        }
+    }
+}

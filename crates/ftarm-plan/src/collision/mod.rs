@@ -1,0 +1,16 @@
+//! The collision world of a robot and a scene, on parry: configuration queries and edge
+//! validity (sampled or certified).
+
+pub mod convert;
+pub mod edge;
+pub mod mesh_io;
+pub mod obstacle;
+pub mod query;
+pub mod shape;
+pub mod world;
+
+pub use edge::{EdgeCheck, EdgeMode};
+pub use obstacle::Obstacle;
+pub use query::Clearance;
+pub use shape::ShapeSpec;
+pub use world::{CollisionData, CollisionWorld, Object, WorldOptions};

@@ -1,0 +1,134 @@
+//! Configuration queries: is the arm in collision at q, and how far is it from touching.
+
+use super::world::{CollisionData, CollisionWorld};
+use parry3d_f64::query;
+
+/// The closest pair at a configuration.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Clearance {
+    /// Signed distance (m): the gap between the closest pair, or minus the penetration depth
+    /// of the deepest contact found when the arm collides. Padding is not subtracted.
+    pub distance: f64,
+    /// The pair, as indices into the world's objects.
+    pub pair: (usize, usize),
+}
+
+impl CollisionData {
+    /// The first colliding pair at q (distance <= the world's padding), if any.
+    pub fn first_collision(&mut self, world: &CollisionWorld, q: &[f64]) -> Option<(usize, usize)> {
+        if let Some(&p) = world.static_collisions.first() {
+            return Some(p);
+        }
+        self.update(world, q);
+        world
+            .pairs
+            .iter()
+            .copied()
+            .find(|&(i, j)| self.pair_collides(world, i, j))
+    }
+
+    /// Whether the arm collides at q (self-collision included).
+    #[inline]
+    pub fn in_collision(&mut self, world: &CollisionWorld, q: &[f64]) -> bool {
+        self.first_collision(world, q).is_some()
+    }
+
+    #[inline]
+    pub(crate) fn pair_collides(&mut self, world: &CollisionWorld, i: usize, j: usize) -> bool {
+        let gap = self.box_gap(i, j);
+        if gap > world.padding {
+            return false;
+        }
+        let (pa, pb) = (self.parry_pose(i), self.parry_pose(j));
+        let (a, b) = (&*world.objects[i].shape, &*world.objects[j].shape);
+        if world.padding == 0.0 {
+            query::intersection_test(&pa, a, &pb, b)
+                .map(|r| r.intersecting)
+                .unwrap_or(true)
+        } else {
+            query::distance(&pa, a, &pb, b)
+                .map(|d| d.distance <= world.padding)
+                .unwrap_or(true)
+        }
+    }
+
+    /// Exact distance of a pair at the current poses (0 when they overlap).
+    #[inline]
+    pub(crate) fn exact_distance(&mut self, world: &CollisionWorld, i: usize, j: usize) -> f64 {
+        let (pa, pb) = (self.parry_pose(i), self.parry_pose(j));
+        query::distance(&pa, &*world.objects[i].shape, &pb, &*world.objects[j].shape)
+            .map(|d| d.distance)
+            .unwrap_or(0.0)
+    }
+
+    /// Signed distance of a pair: the gap, or minus the penetration depth when they overlap.
+    pub(crate) fn signed_distance(&mut self, world: &CollisionWorld, i: usize, j: usize) -> f64 {
+        let d = self.exact_distance(world, i, j);
+        if d > 0.0 {
+            return d;
+        }
+        let (pa, pb) = (self.parry_pose(i), self.parry_pose(j));
+        match query::contact(
+            &pa,
+            &*world.objects[i].shape,
+            &pb,
+            &*world.objects[j].shape,
+            0.0,
+        ) {
+            Ok(Some(c)) => c.dist.min(0.0),
+            _ => 0.0,
+        }
+    }
+
+    /// The closest pair at q and its signed distance. Pairs whose boxes are farther apart than
+    /// the best distance found so far are not measured exactly.
+    pub fn clearance(&mut self, world: &CollisionWorld, q: &[f64]) -> Clearance {
+        self.update(world, q);
+        let mut order: Vec<(f64, usize)> = world
+            .pairs
+            .iter()
+            .enumerate()
+            .map(|(p, &(i, j))| (self.box_gap(i, j), p))
+            .collect();
+        order.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let mut best = Clearance {
+            distance: f64::INFINITY,
+            pair: (usize::MAX, usize::MAX),
+        };
+        let static_pairs = world.static_collisions.iter().map(|&p| (0.0, p));
+        let candidates = static_pairs.chain(order.iter().map(|&(gap, p)| (gap, world.pairs[p])));
+        for (gap, (i, j)) in candidates {
+            // A pair whose boxes are apart is at least that far: no closer than the best.
+            if gap > 0.0 && gap >= best.distance {
+                break;
+            }
+            let d = self.signed_distance(world, i, j);
+            if d < best.distance {
+                best = Clearance {
+                    distance: d,
+                    pair: (i, j),
+                };
+            }
+        }
+        best
+    }
+
+    /// For every checked pair, a lower bound on its distance at the current poses, exact
+    /// (measured) where the boxes are closer than `exact_below`. Written into `out`.
+    pub(crate) fn pair_bounds(
+        &mut self,
+        world: &CollisionWorld,
+        exact_below: &[f64],
+        out: &mut Vec<f64>,
+    ) {
+        out.clear();
+        for (p, &(i, j)) in world.pairs.iter().enumerate() {
+            let gap = self.box_gap(i, j);
+            out.push(if gap >= exact_below[p] {
+                gap
+            } else {
+                self.exact_distance(world, i, j)
+            });
+        }
+    }
+}

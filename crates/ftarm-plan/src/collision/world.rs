@@ -1,0 +1,343 @@
+//! The collision world: the robot's collision bodies (from the URDF, meshes as convex hulls)
+//! and a scene's obstacles, with the pairs that are checked: every moving body against every
+//! obstacle, and robot bodies against each other except those on the same or on adjacent joints
+//! and the pairs a caller disables.
+
+use super::convert::{se3_to_pose, vec_from_parry};
+use super::mesh_io::read_mesh;
+use super::obstacle::Obstacle;
+use super::shape::ShapeSpec;
+use crate::error::{PlanError, Result};
+use ftarm_model::geometry::Shape;
+use ftarm_model::joint::JointKind;
+use ftarm_model::spatial::Se3;
+use ftarm_model::{Data, Model, forward_kinematics};
+use nalgebra::Vector3;
+use parry3d_f64::math::Pose;
+use parry3d_f64::shape::SharedShape;
+use std::sync::Arc;
+
+/// One rigid shape of the world: a robot link's collision geometry or an obstacle.
+#[derive(Clone)]
+pub struct Object {
+    /// The geometry's own name (`<link>_collision_<k>`, or the obstacle's name).
+    pub name: String,
+    /// The link it belongs to, or the obstacle's name: what a collision report names.
+    pub owner: String,
+    pub is_robot: bool,
+    /// The joint that carries it (0: fixed to the base or the world).
+    pub joint: usize,
+    /// Pose of the parry shape in the joint frame (for static objects: in the base frame).
+    pub local: Se3,
+    pub shape: SharedShape,
+    /// Local (parry-frame) bounding box: centre and half extents.
+    pub(crate) box_center: Vector3<f64>,
+    pub(crate) box_half: Vector3<f64>,
+    /// Largest distance from the joint frame's origin to a point of the shape.
+    pub(crate) radius_about_joint: f64,
+}
+
+/// Options of a collision world.
+#[derive(Clone, Debug, Default)]
+pub struct WorldOptions {
+    /// Robot pairs not to check, by link names (either order), on top of adjacent links.
+    pub disabled_pairs: Vec<(String, String)>,
+    /// Distance below which two shapes count as colliding (m, >= 0).
+    pub padding: f64,
+}
+
+/// An immutable collision world. Queries take a [`CollisionData`] workspace.
+#[derive(Clone)]
+pub struct CollisionWorld {
+    pub model: Arc<Model>,
+    pub objects: Vec<Object>,
+    /// Checked pairs (i, j) of `objects`; at least one of each pair moves.
+    pub pairs: Vec<(usize, usize)>,
+    /// Pairs of objects that never move relative to each other (both fixed), found in
+    /// collision (distance <= padding) when the world was built: every configuration collides.
+    pub static_collisions: Vec<(usize, usize)>,
+    /// `reach[k * dof + j]`: how far any point of object k can move per radian (or metre) of
+    /// joint j+1, whatever the configuration (0 where joint j+1 does not move it).
+    pub(crate) reach: Vec<f64>,
+    pub padding: f64,
+}
+
+impl CollisionWorld {
+    /// The robot's collision bodies and the obstacles. Mesh geometry of the robot becomes its
+    /// convex hull.
+    pub fn new(model: Arc<Model>, obstacles: &[Obstacle], options: &WorldOptions) -> Result<Self> {
+        let padding = options.padding;
+        if !(padding.is_finite() && padding >= 0.0) {
+            return Err(crate::error::input(
+                "padding",
+                format!("must be >= 0 and finite, got {padding}"),
+            ));
+        }
+        let mut objects = Vec::new();
+        for g in &model.collisions {
+            let spec = match &g.shape {
+                Shape::Box { size } => ShapeSpec::Box {
+                    half_extents: [size[0] / 2.0, size[1] / 2.0, size[2] / 2.0],
+                },
+                Shape::Sphere { radius } => ShapeSpec::Sphere { radius: *radius },
+                Shape::Cylinder { radius, length } => ShapeSpec::Cylinder {
+                    radius: *radius,
+                    half_length: length / 2.0,
+                },
+                Shape::Capsule { radius, length } => ShapeSpec::Capsule {
+                    radius: *radius,
+                    half_length: length / 2.0,
+                },
+                Shape::Mesh { path, scale } => ShapeSpec::ConvexMesh {
+                    points: read_mesh(path, *scale)?.0,
+                },
+            };
+            let what = format!("link '{}' collision geometry '{}'", g.link, g.name);
+            let (shape, offset) = spec.build(&what)?;
+            objects.push(Object::new(
+                g.name.clone(),
+                g.link.clone(),
+                true,
+                g.parent_joint,
+                g.placement.compose(&offset),
+                shape,
+            ));
+        }
+        let n_robot = objects.len();
+        for (i, o) in obstacles.iter().enumerate() {
+            if objects[n_robot..].iter().any(|x| x.name == o.name) {
+                return Err(PlanError::Scene {
+                    field: format!("obstacles[{i}].name"),
+                    message: format!("'{}' is used by two obstacles", o.name),
+                });
+            }
+            let (shape, offset) = o.shape.build(&format!("obstacles[{i}] ('{}')", o.name))?;
+            objects.push(Object::new(
+                o.name.clone(),
+                o.name.clone(),
+                false,
+                0,
+                o.pose.compose(&offset),
+                shape,
+            ));
+        }
+        let links: Vec<&str> = model.collisions.iter().map(|g| g.link.as_str()).collect();
+        for (k, (a, b)) in options.disabled_pairs.iter().enumerate() {
+            for name in [a, b] {
+                if !links.contains(&name.as_str()) {
+                    return Err(crate::error::input(
+                        &format!("disabled_pairs[{k}]"),
+                        format!(
+                            "'{name}' is not a link with collision geometry (links: {})",
+                            {
+                                let mut l = links.clone();
+                                l.dedup();
+                                l.join(", ")
+                            }
+                        ),
+                    ));
+                }
+            }
+        }
+        let disabled = |a: &Object, b: &Object| {
+            options
+                .disabled_pairs
+                .iter()
+                .any(|(x, y)| (a.owner == *x && b.owner == *y) || (a.owner == *y && b.owner == *x))
+        };
+        let adjacent = |i: usize, j: usize| {
+            i == j || (i > 0 && model.parents[i] == j) || (j > 0 && model.parents[j] == i)
+        };
+        let mut pairs = Vec::new();
+        let mut static_pairs = Vec::new();
+        for i in 0..objects.len() {
+            for j in (i + 1)..objects.len() {
+                let (a, b) = (&objects[i], &objects[j]);
+                if !a.is_robot && !b.is_robot {
+                    continue; // obstacles do not collide with each other
+                }
+                if a.is_robot && b.is_robot && (adjacent(a.joint, b.joint) || disabled(a, b)) {
+                    continue;
+                }
+                if a.joint == 0 && b.joint == 0 {
+                    static_pairs.push((i, j));
+                } else {
+                    pairs.push((i, j));
+                }
+            }
+        }
+        let reach = reach_table(&model, &objects);
+        let mut world = CollisionWorld {
+            model,
+            objects,
+            pairs,
+            static_collisions: Vec::new(),
+            reach,
+            padding,
+        };
+        let cd = CollisionData::new(&world);
+        world.static_collisions = static_pairs
+            .into_iter()
+            .filter(|&(i, j)| cd.pair_distance(&world, i, j) <= padding)
+            .collect();
+        Ok(world)
+    }
+
+    pub fn dof(&self) -> usize {
+        self.model.dof()
+    }
+
+    /// The names a report gives for a pair: link or obstacle names.
+    pub fn pair_names(&self, (i, j): (usize, usize)) -> (String, String) {
+        (self.objects[i].owner.clone(), self.objects[j].owner.clone())
+    }
+
+    /// The reach bounds of object k, one per joint (see `reach_table`).
+    pub fn reach_of_object(&self, k: usize) -> &[f64] {
+        let d = self.dof();
+        &self.reach[k * d..(k + 1) * d]
+    }
+}
+
+impl Object {
+    fn new(
+        name: String,
+        owner: String,
+        is_robot: bool,
+        joint: usize,
+        local: Se3,
+        shape: SharedShape,
+    ) -> Object {
+        let aabb = shape.compute_local_aabb();
+        let (mins, maxs) = (vec_from_parry(aabb.mins), vec_from_parry(aabb.maxs));
+        let sphere = shape.compute_local_bounding_sphere();
+        let center = local.act_point(&vec_from_parry(sphere.center));
+        Object {
+            name,
+            owner,
+            is_robot,
+            joint,
+            local,
+            shape,
+            box_center: (mins + maxs) / 2.0,
+            box_half: (maxs - mins) / 2.0,
+            radius_about_joint: center.norm() + sphere.radius,
+        }
+    }
+}
+
+/// For each object k and joint j: a bound on |dp/dq_j| over every point p of k and every
+/// configuration. A revolute joint moves p by at most |dq| times p's distance to the joint's
+/// origin, itself at most the lengths of the links between them (plus the full travel of any
+/// prismatic joint on the way) and the object's radius about its own joint; a prismatic joint
+/// moves every point by |dq|.
+fn reach_table(model: &Model, objects: &[Object]) -> Vec<f64> {
+    let dof = model.dof();
+    let mut reach = vec![0.0; objects.len() * dof];
+    for (k, o) in objects.iter().enumerate() {
+        let mut lever = o.radius_about_joint;
+        let mut j = o.joint;
+        while j > 0 {
+            reach[k * dof + j - 1] = match model.kinds[j] {
+                JointKind::Revolute(_) => lever,
+                JointKind::Prismatic(_) => 1.0,
+            };
+            lever += model.placements[j].translation.norm();
+            if let JointKind::Prismatic(_) = model.kinds[j] {
+                let l = &model.limits[j - 1];
+                lever += l.lower.abs().max(l.upper.abs());
+            }
+            j = model.parents[j];
+        }
+    }
+    reach
+}
+
+/// The reusable workspace of collision queries: joint poses, the objects' world poses and
+/// boxes at the last configuration.
+#[derive(Clone)]
+pub struct CollisionData {
+    pub(crate) fk: Data,
+    pub(crate) world: Vec<Se3>,
+    pub(crate) pose: Vec<Pose>,
+    pub(crate) pose_ready: Vec<bool>,
+    pub(crate) box_min: Vec<Vector3<f64>>,
+    pub(crate) box_max: Vec<Vector3<f64>>,
+    /// Scratch: per-object motion rates of an edge.
+    pub(crate) rate: Vec<f64>,
+    /// Scratch: the configuration being checked.
+    pub(crate) q: Vec<f64>,
+}
+
+impl CollisionData {
+    pub fn new(world: &CollisionWorld) -> CollisionData {
+        let n = world.objects.len();
+        let mut cd = CollisionData {
+            fk: Data::new(&world.model),
+            world: vec![Se3::identity(); n],
+            pose: vec![Pose::IDENTITY; n],
+            pose_ready: vec![false; n],
+            box_min: vec![Vector3::zeros(); n],
+            box_max: vec![Vector3::zeros(); n],
+            rate: vec![0.0; n],
+            q: vec![0.0; world.dof()],
+        };
+        for k in 0..n {
+            cd.place(world, k);
+            cd.pose_ready[k] = false;
+        }
+        cd
+    }
+
+    /// Pose every moving object at q (FK once). `q` must have the model's length.
+    pub fn update(&mut self, world: &CollisionWorld, q: &[f64]) {
+        forward_kinematics(&world.model, &mut self.fk, q);
+        for (k, o) in world.objects.iter().enumerate() {
+            if o.joint != 0 {
+                self.place(world, k);
+            }
+        }
+    }
+
+    fn place(&mut self, world: &CollisionWorld, k: usize) {
+        let o = &world.objects[k];
+        let x = self.fk.o_m_i[o.joint].compose(&o.local);
+        let c = x.act_point(&o.box_center);
+        let r = x.rotation.abs() * o.box_half;
+        self.box_min[k] = c - r;
+        self.box_max[k] = c + r;
+        self.world[k] = x;
+        self.pose_ready[k] = false;
+    }
+
+    #[inline]
+    pub(crate) fn parry_pose(&mut self, k: usize) -> Pose {
+        if !self.pose_ready[k] {
+            self.pose[k] = se3_to_pose(&self.world[k]);
+            self.pose_ready[k] = true;
+        }
+        self.pose[k]
+    }
+
+    /// A lower bound on the distance between objects i and j: the gap between their boxes.
+    #[inline]
+    pub(crate) fn box_gap(&self, i: usize, j: usize) -> f64 {
+        let mut s = 0.0;
+        for a in 0..3 {
+            let g = (self.box_min[j][a] - self.box_max[i][a])
+                .max(self.box_min[i][a] - self.box_max[j][a])
+                .max(0.0);
+            s += g * g;
+        }
+        s.sqrt()
+    }
+
+    /// Exact distance between objects i and j at the current poses (0 when they overlap).
+    pub(crate) fn pair_distance(&self, world: &CollisionWorld, i: usize, j: usize) -> f64 {
+        let (a, b) = (&world.objects[i], &world.objects[j]);
+        let (pa, pb) = (se3_to_pose(&self.world[i]), se3_to_pose(&self.world[j]));
+        parry3d_f64::query::distance(&pa, &*a.shape, &pb, &*b.shape)
+            .map(|d| d.distance)
+            .unwrap_or(0.0)
+    }
+}

@@ -1,0 +1,14 @@
+//! # ftarm-plan
+//!
+//! The collision world and motion planners of ftarm: whole-arm collision checks on parry with
+//! certified edges, scenes with radiation sources, the improved A* of the paper (Eq. 1), its
+//! baselines, Bezier smoothing (Eqs. 2-4) and time parameterisation.
+
+pub mod collision;
+pub mod error;
+
+pub use collision::{
+    Clearance, CollisionData, CollisionWorld, EdgeCheck, EdgeMode, Obstacle, ShapeSpec,
+    WorldOptions,
+};
+pub use error::{PlanError, Result};

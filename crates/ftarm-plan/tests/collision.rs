@@ -1,0 +1,291 @@
+//! Collision queries and edge checks on the built-in UR5 and the paper's three boxes.
+
+mod common;
+use common::*;
+use ftarm_model::spatial::Se3;
+use ftarm_plan::{CollisionData, CollisionWorld, EdgeMode, Obstacle, ShapeSpec, WorldOptions};
+use nalgebra::Vector3;
+use std::sync::Arc;
+
+fn lerp(a: &[f64], b: &[f64], s: f64) -> Vec<f64> {
+    a.iter().zip(b).map(|(x, y)| x + s * (y - x)).collect()
+}
+
+#[test]
+fn the_papers_start_and_goal_are_free_and_the_straight_line_is_not() {
+    let w = ur5_world(&three_boxes());
+    let mut cd = CollisionData::new(&w);
+    assert!(!cd.in_collision(&w, &START));
+    assert!(!cd.in_collision(&w, &GOAL));
+    let e = cd.check_edge(&w, &START, &GOAL, EdgeMode::Certified);
+    assert!(!e.free);
+    // The reported place really collides.
+    assert!(cd.in_collision(&w, &lerp(&START, &GOAL, e.s)));
+    let names = w.pair_names(e.pair);
+    assert!(names.1.starts_with("box_"), "{names:?}");
+}
+
+#[test]
+fn in_collision_agrees_with_the_sign_of_the_clearance() {
+    let w = ur5_world(&three_boxes());
+    let mut cd = CollisionData::new(&w);
+    let (mut hits, mut free) = (0, 0);
+    for q in random_configs(600, 7) {
+        let c = cd.clearance(&w, &q);
+        let hit = cd.in_collision(&w, &q);
+        if hit {
+            hits += 1;
+            assert!(
+                c.distance <= 1e-9,
+                "{q:?}: colliding but clearance {}",
+                c.distance
+            );
+        } else {
+            free += 1;
+            assert!(
+                c.distance > -1e-9,
+                "{q:?}: free but clearance {}",
+                c.distance
+            );
+        }
+    }
+    assert!(hits > 50 && free > 50, "{hits} colliding, {free} free");
+}
+
+#[test]
+fn clearance_is_the_minimum_over_every_pair() {
+    let w = ur5_world(&three_boxes());
+    let mut cd = CollisionData::new(&w);
+    for q in random_configs(200, 3) {
+        let c = cd.clearance(&w, &q);
+        if c.distance <= 0.0 {
+            continue;
+        }
+        // Brute force: the exact distance of every pair, with parry directly.
+        cd.update(&w, &q);
+        let poses: Vec<_> = (0..w.objects.len())
+            .map(|k| {
+                let x = cd_world_pose(&w, &q, k);
+                ftarm_plan::collision::convert::se3_to_pose(&x)
+            })
+            .collect();
+        let (best, pair) = w
+            .pairs
+            .iter()
+            .map(|&(i, j)| {
+                let d = parry3d_f64::query::distance(
+                    &poses[i],
+                    &*w.objects[i].shape,
+                    &poses[j],
+                    &*w.objects[j].shape,
+                )
+                .unwrap()
+                .distance;
+                (d, (i, j))
+            })
+            .min_by(|a, b| a.0.total_cmp(&b.0))
+            .unwrap();
+        assert!(
+            (best - c.distance).abs() < 1e-9,
+            "{q:?}: {best} vs {}",
+            c.distance
+        );
+        assert_eq!(pair, c.pair);
+    }
+}
+
+/// World pose of object k at q, from the model's FK (independent of the workspace).
+fn cd_world_pose(w: &CollisionWorld, q: &[f64], k: usize) -> Se3 {
+    let mut data = ftarm_model::Data::new(&w.model);
+    ftarm_model::forward_kinematics(&w.model, &mut data, q);
+    data.o_m_i[w.objects[k].joint].compose(&w.objects[k].local)
+}
+
+#[test]
+fn no_point_of_a_link_moves_farther_than_the_reach_bound() {
+    let w = ur5_world(&[]);
+    let configs = random_configs(100, 11);
+    let dirs: Vec<parry3d_f64::math::Vector> = random_configs(20, 12)
+        .iter()
+        .map(|v| parry3d_f64::math::Vector::new(v[0], v[1], v[2]).normalize())
+        .collect();
+    for pair in configs.chunks(2) {
+        let (qa, qb) = (&pair[0], &pair[1]);
+        for (k, o) in w.objects.iter().enumerate() {
+            if o.joint == 0 {
+                continue;
+            }
+            let bound: f64 = w
+                .reach_of_object(k)
+                .iter()
+                .zip(qa.iter().zip(qb))
+                .map(|(r, (a, b))| r * (b - a).abs())
+                .sum();
+            let (xa, xb) = (cd_world_pose(&w, qa, k), cd_world_pose(&w, qb, k));
+            let support = o.shape.as_support_map().unwrap();
+            for d in &dirs {
+                let p =
+                    ftarm_plan::collision::convert::vec_from_parry(support.local_support_point(*d));
+                let moved = (xa.act_point(&p) - xb.act_point(&p)).norm();
+                assert!(
+                    moved <= bound + 1e-12,
+                    "{}: moved {moved} > bound {bound}",
+                    o.name
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn certified_edges_have_no_collision_between_samples() {
+    let w = ur5_world(&three_boxes());
+    let mut cd = CollisionData::new(&w);
+    let configs: Vec<_> = random_configs(400, 5)
+        .into_iter()
+        .filter(|q| !cd.in_collision(&w, q))
+        .collect();
+    let mut proven = 0;
+    let mut rejected = 0;
+    for pair in configs.chunks(2).filter(|p| p.len() == 2) {
+        // Short edges, so that many are free.
+        let qb = lerp(&pair[0], &pair[1], 0.15);
+        let e = cd.check_edge(&w, &pair[0], &qb, EdgeMode::Certified);
+        if e.free {
+            proven += 1;
+            for k in 0..=400 {
+                let q = lerp(&pair[0], &qb, k as f64 / 400.0);
+                assert!(
+                    !cd.in_collision(&w, &q),
+                    "certified edge collides at {}",
+                    k as f64 / 400.0
+                );
+            }
+        } else {
+            rejected += 1;
+            assert!(cd.in_collision(&w, &lerp(&pair[0], &qb, e.s)) || e.s > 0.0);
+        }
+    }
+    assert!(
+        proven > 20 && rejected > 5,
+        "{proven} proven, {rejected} rejected"
+    );
+}
+
+#[test]
+fn a_thin_wall_between_samples_is_caught_only_by_the_certified_check() {
+    // The pan joint sweeps the arm from -0.4 to 0.4 rad; sampled at 0.4 rad, only -0.4, 0 and
+    // 0.4 are checked. A 2 mm plate stands across the forearm's path at pan = 0.2.
+    let model = Arc::new(ftarm_model::builtin("ur5").unwrap());
+    let arm = [0.0, -1.0, 1.0, -1.5, -1.57, 0.0];
+    let bare = CollisionWorld::new(model.clone(), &[], &WorldOptions::default()).unwrap();
+    let k = bare
+        .objects
+        .iter()
+        .position(|o| o.owner == "forearm_link")
+        .unwrap();
+    let centre = cd_world_pose(&bare, &arm, k).translation;
+    let rz = nalgebra::Rotation3::from_axis_angle(&Vector3::z_axis(), 0.2).into_inner();
+    let plate = Obstacle {
+        name: "plate".into(),
+        shape: ShapeSpec::Box {
+            half_extents: [0.05, 0.001, 0.05],
+        },
+        pose: Se3::new(rz, rz * centre),
+    };
+    let w = CollisionWorld::new(model, &[plate], &WorldOptions::default()).unwrap();
+    let mut cd = CollisionData::new(&w);
+    let (mut qa, mut qb) = (arm, arm);
+    qa[0] = -0.4;
+    qb[0] = 0.4;
+    let mut mid = arm;
+    mid[0] = 0.2;
+    assert!(
+        cd.in_collision(&w, &mid),
+        "the plate must stand in the forearm's way"
+    );
+    let sampled = cd.check_edge(&w, &qa, &qb, EdgeMode::Sampled { resolution: 0.4 });
+    assert!(sampled.free, "0.4 rad sampling steps over the plate");
+    assert_eq!(sampled.evaluations, 3);
+    let fine = cd.check_edge(&w, &qa, &qb, EdgeMode::Sampled { resolution: 0.01 });
+    assert!(!fine.free);
+    let certified = cd.check_edge(&w, &qa, &qb, EdgeMode::Certified);
+    assert!(!certified.free);
+    assert_eq!(w.pair_names(certified.pair).1, "plate");
+    assert!(cd.in_collision(&w, &lerp(&qa, &qb, certified.s)));
+}
+
+#[test]
+fn disabled_pairs_and_padding() {
+    let model = Arc::new(ftarm_model::builtin("ur5").unwrap());
+    let full = CollisionWorld::new(model.clone(), &[], &WorldOptions::default()).unwrap();
+    let opts = WorldOptions {
+        disabled_pairs: vec![("wrist_3_link".into(), "upper_arm_link".into())],
+        padding: 0.0,
+    };
+    let fewer = CollisionWorld::new(model.clone(), &[], &opts).unwrap();
+    assert_eq!(fewer.pairs.len(), full.pairs.len() - 2); // two upper-arm shapes
+    let err = CollisionWorld::new(
+        model.clone(),
+        &[],
+        &WorldOptions {
+            disabled_pairs: vec![("wrist_3_link".into(), "no_such_link".into())],
+            padding: 0.0,
+        },
+    )
+    .err()
+    .unwrap();
+    assert!(
+        err.to_string().contains("disabled_pairs[0]") && err.to_string().contains("no_such_link")
+    );
+    // Padding: a free configuration close to an obstacle collides once the padding exceeds
+    // its clearance.
+    let boxes = three_boxes();
+    let w = ur5_world(&boxes);
+    let mut cd = CollisionData::new(&w);
+    let c = cd.clearance(&w, &START);
+    assert!(c.distance > 0.0);
+    let padded = CollisionWorld::new(
+        model,
+        &boxes,
+        &WorldOptions {
+            disabled_pairs: vec![],
+            padding: c.distance * 1.01,
+        },
+    )
+    .unwrap();
+    let mut cdp = CollisionData::new(&padded);
+    assert!(cdp.in_collision(&padded, &START));
+}
+
+#[test]
+fn bad_shapes_are_errors_naming_the_field() {
+    let model = Arc::new(ftarm_model::builtin("ur5").unwrap());
+    let bad = Obstacle {
+        name: "crate".into(),
+        shape: ShapeSpec::Box {
+            half_extents: [0.1, -0.2, 0.1],
+        },
+        pose: Se3::identity(),
+    };
+    let e = CollisionWorld::new(model.clone(), &[bad], &WorldOptions::default())
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(
+        e.contains("obstacles[0]") && e.contains("half_extents[1]"),
+        "{e}"
+    );
+    let flat = Obstacle {
+        name: "flat".into(),
+        shape: ShapeSpec::ConvexMesh {
+            points: vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
+        },
+        pose: Se3::identity(),
+    };
+    let e = CollisionWorld::new(model, &[flat], &WorldOptions::default())
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(e.contains("degenerate"), "{e}");
+}
