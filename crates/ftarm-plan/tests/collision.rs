@@ -73,25 +73,53 @@ fn clearance_is_the_minimum_over_every_pair() {
             .pairs
             .iter()
             .map(|&(i, j)| {
-                let d = parry3d_f64::query::distance(
+                let d = ftarm_plan::collision::narrow::distance(
                     &poses[i],
                     &*w.objects[i].shape,
                     &poses[j],
                     &*w.objects[j].shape,
-                )
-                .unwrap()
-                .distance;
+                );
                 (d, (i, j))
             })
             .min_by(|a, b| a.0.total_cmp(&b.0))
             .unwrap();
         assert!(
-            (best - c.distance).abs() < 1e-9,
+            (best - c.distance).abs() < 1e-12,
             "{q:?}: {best} vs {}",
             c.distance
         );
         assert_eq!(pair, c.pair);
     }
+}
+
+#[test]
+fn capsule_pairs_measured_exactly_agree_with_parrys_gjk() {
+    use ftarm_plan::collision::convert::se3_to_pose;
+    use parry3d_f64::shape::{Ball, Capsule};
+    let caps = [Capsule::new_z(0.2, 0.05), Capsule::new_z(0.05, 0.03)];
+    let ball = Ball::new(0.04);
+    let mut worst: f64 = 0.0;
+    for (k, q) in random_configs(300, 31).iter().enumerate() {
+        let xa = Se3::from_rpy_xyz([q[0], q[1], q[2]], [0.0; 3]);
+        let xb = Se3::from_rpy_xyz(
+            [q[3], q[4], q[5]],
+            [0.3 * q[0].sin(), 0.3 * q[1].cos(), 0.2 * q[2].sin()],
+        );
+        let (pa, pb) = (se3_to_pose(&xa), se3_to_pose(&xb));
+        let (a, b) = (&caps[k % 2], &caps[(k / 2) % 2]);
+        let ours = ftarm_plan::collision::narrow::distance(&pa, a, &pb, b);
+        let gjk = parry3d_f64::query::distance(&pa, a, &pb, b)
+            .unwrap()
+            .distance;
+        worst = worst.max((ours - gjk).abs());
+        let ours = ftarm_plan::collision::narrow::distance(&pa, a, &pb, &ball);
+        let gjk = parry3d_f64::query::distance(&pa, a, &pb, &ball)
+            .unwrap()
+            .distance;
+        worst = worst.max((ours - gjk).abs());
+    }
+    // GJK stops within some micrometres on round shapes; the closed forms are exact.
+    assert!(worst < 5e-5, "worst difference {worst}");
 }
 
 /// World pose of object k at q, from the model's FK (independent of the workspace).
@@ -218,10 +246,15 @@ fn a_thin_wall_between_samples_is_caught_only_by_the_certified_check() {
 #[test]
 fn disabled_pairs_and_padding() {
     let model = Arc::new(ftarm_model::builtin("ur5").unwrap());
-    let full = CollisionWorld::new(model.clone(), &[], &WorldOptions::default()).unwrap();
+    let keep_all = WorldOptions {
+        never_collide_budget: 0,
+        ..WorldOptions::default()
+    };
+    let full = CollisionWorld::new(model.clone(), &[], &keep_all).unwrap();
     let opts = WorldOptions {
         disabled_pairs: vec![("wrist_3_link".into(), "upper_arm_link".into())],
         padding: 0.0,
+        never_collide_budget: 0,
     };
     let fewer = CollisionWorld::new(model.clone(), &[], &opts).unwrap();
     assert_eq!(fewer.pairs.len(), full.pairs.len() - 2); // two upper-arm shapes
@@ -231,6 +264,7 @@ fn disabled_pairs_and_padding() {
         &WorldOptions {
             disabled_pairs: vec![("wrist_3_link".into(), "no_such_link".into())],
             padding: 0.0,
+            never_collide_budget: 0,
         },
     )
     .err()
@@ -249,13 +283,46 @@ fn disabled_pairs_and_padding() {
         model,
         &boxes,
         &WorldOptions {
-            disabled_pairs: vec![],
             padding: c.distance * 1.01,
+            ..WorldOptions::default()
         },
     )
     .unwrap();
     let mut cdp = CollisionData::new(&padded);
     assert!(cdp.in_collision(&padded, &START));
+}
+
+#[test]
+fn pairs_proven_never_to_collide_really_do_not() {
+    let w = ur5_world(&three_boxes());
+    assert!(!w.never_colliding.is_empty());
+    let all = CollisionWorld::new(
+        w.model.clone(),
+        &three_boxes(),
+        &WorldOptions {
+            never_collide_budget: 0,
+            ..WorldOptions::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(all.pairs.len(), w.pairs.len() + w.never_colliding.len());
+    // Sampled everywhere, a dropped pair keeps a positive distance.
+    let mut cd = CollisionData::new(&all);
+    for q in random_configs(3000, 21) {
+        cd.update(&all, &q);
+        for &(i, j) in &w.never_colliding {
+            assert!(
+                cd.pair_distance(&all, i, j) > 0.0,
+                "{:?} collide at {q:?}",
+                all.pair_names((i, j))
+            );
+        }
+    }
+    // And the answers of the two worlds agree.
+    let mut cd2 = CollisionData::new(&w);
+    for q in random_configs(500, 22) {
+        assert_eq!(cd.in_collision(&all, &q), cd2.in_collision(&w, &q));
+    }
 }
 
 #[test]

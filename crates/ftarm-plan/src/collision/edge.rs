@@ -116,19 +116,17 @@ impl CollisionData {
                 evaluations: 0,
             };
         }
-        for k in 0..world.objects.len() {
-            self.rate[k] = world
-                .reach_of_object(k)
+        self.rate.clear();
+        for p in 0..world.pairs.len() {
+            let rate = world
+                .reach_of_pair(p)
                 .iter()
                 .zip(qa.iter().zip(qb))
                 .map(|(r, (a, b))| r * (b - a).abs())
                 .sum();
+            self.rate.push(rate);
         }
-        let pair_rate: Vec<f64> = world
-            .pairs
-            .iter()
-            .map(|&(i, j)| self.rate[i] + self.rate[j])
-            .collect();
+        let pair_rate = std::mem::take(&mut self.rate);
         let max_rate = pair_rate.iter().copied().fold(0.0, f64::max);
         let min_piece = if max_rate > 0.0 {
             TOUCH / max_rate
@@ -169,6 +167,7 @@ impl CollisionData {
                 }
             }
             if radius < 0.0 || (radius < half && half < min_piece) {
+                self.rate = pair_rate;
                 return EdgeCheck {
                     free: false,
                     s,
@@ -183,6 +182,7 @@ impl CollisionData {
                 queue.push_back((s + radius, hi));
             }
         }
+        self.rate = pair_rate;
         EdgeCheck {
             free: true,
             s: 1.0,

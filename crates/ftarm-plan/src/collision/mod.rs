@@ -4,6 +4,8 @@
 pub mod convert;
 pub mod edge;
 pub mod mesh_io;
+pub mod narrow;
+pub mod never_collide;
 pub mod obstacle;
 pub mod query;
 pub mod shape;

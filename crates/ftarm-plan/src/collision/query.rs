@@ -1,5 +1,6 @@
 //! Configuration queries: is the arm in collision at q, and how far is it from touching.
 
+use super::narrow;
 use super::world::{CollisionData, CollisionWorld};
 use parry3d_f64::query;
 
@@ -39,26 +40,20 @@ impl CollisionData {
         if gap > world.padding {
             return false;
         }
+        let costly = world.objects[i].costly || world.objects[j].costly;
+        if costly && !self.obbs_overlap(world, i, j, world.padding) {
+            return false;
+        }
         let (pa, pb) = (self.parry_pose(i), self.parry_pose(j));
         let (a, b) = (&*world.objects[i].shape, &*world.objects[j].shape);
-        if world.padding == 0.0 {
-            query::intersection_test(&pa, a, &pb, b)
-                .map(|r| r.intersecting)
-                .unwrap_or(true)
-        } else {
-            query::distance(&pa, a, &pb, b)
-                .map(|d| d.distance <= world.padding)
-                .unwrap_or(true)
-        }
+        narrow::within(&pa, a, &pb, b, world.padding)
     }
 
     /// Exact distance of a pair at the current poses (0 when they overlap).
     #[inline]
     pub(crate) fn exact_distance(&mut self, world: &CollisionWorld, i: usize, j: usize) -> f64 {
         let (pa, pb) = (self.parry_pose(i), self.parry_pose(j));
-        query::distance(&pa, &*world.objects[i].shape, &pb, &*world.objects[j].shape)
-            .map(|d| d.distance)
-            .unwrap_or(0.0)
+        narrow::distance(&pa, &*world.objects[i].shape, &pb, &*world.objects[j].shape)
     }
 
     /// Signed distance of a pair: the gap, or minus the penetration depth when they overlap.
@@ -113,8 +108,8 @@ impl CollisionData {
         best
     }
 
-    /// For every checked pair, a lower bound on its distance at the current poses, exact
-    /// (measured) where the boxes are closer than `exact_below`. Written into `out`.
+    /// For every checked pair, a lower bound on its distance at the current poses: the box gap
+    /// where it exceeds `exact_below`, the exact distance otherwise. Written into `out`.
     pub(crate) fn pair_bounds(
         &mut self,
         world: &CollisionWorld,
@@ -124,7 +119,7 @@ impl CollisionData {
         out.clear();
         for (p, &(i, j)) in world.pairs.iter().enumerate() {
             let gap = self.box_gap(i, j);
-            out.push(if gap >= exact_below[p] {
+            out.push(if gap > exact_below[p] {
                 gap
             } else {
                 self.exact_distance(world, i, j)

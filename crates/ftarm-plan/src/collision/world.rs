@@ -35,15 +35,33 @@ pub struct Object {
     pub(crate) box_half: Vector3<f64>,
     /// Largest distance from the joint frame's origin to a point of the shape.
     pub(crate) radius_about_joint: f64,
+    /// The local bounding box as a parry cuboid (an oriented box once posed), for the
+    /// separating-axis test that runs before the exact query.
+    pub(crate) obb: parry3d_f64::shape::Cuboid,
+    /// Meshes: exact queries cost enough that the box test pays for itself.
+    pub(crate) costly: bool,
 }
 
 /// Options of a collision world.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 pub struct WorldOptions {
     /// Robot pairs not to check, by link names (either order), on top of adjacent links.
     pub disabled_pairs: Vec<(String, String)>,
     /// Distance below which two shapes count as colliding (m, >= 0).
     pub padding: f64,
+    /// Measurements allowed per robot pair to prove it can never collide (then it is not
+    /// checked); 0 keeps every pair.
+    pub never_collide_budget: usize,
+}
+
+impl Default for WorldOptions {
+    fn default() -> Self {
+        WorldOptions {
+            disabled_pairs: Vec::new(),
+            padding: 0.0,
+            never_collide_budget: 4096,
+        }
+    }
 }
 
 /// An immutable collision world. Queries take a [`CollisionData`] workspace.
@@ -53,12 +71,17 @@ pub struct CollisionWorld {
     pub objects: Vec<Object>,
     /// Checked pairs (i, j) of `objects`; at least one of each pair moves.
     pub pairs: Vec<(usize, usize)>,
+    /// Robot pairs proven never to collide (see `never_collide`), not checked.
+    pub never_colliding: Vec<(usize, usize)>,
     /// Pairs of objects that never move relative to each other (both fixed), found in
     /// collision (distance <= padding) when the world was built: every configuration collides.
     pub static_collisions: Vec<(usize, usize)>,
     /// `reach[k * dof + j]`: how far any point of object k can move per radian (or metre) of
     /// joint j+1, whatever the configuration (0 where joint j+1 does not move it).
     pub(crate) reach: Vec<f64>,
+    /// `pair_reach[p * dof + j]`: how fast joint j+1 can change the distance of pair p. Joints
+    /// that carry both objects move them rigidly together and count 0.
+    pub(crate) pair_reach: Vec<f64>,
     pub padding: f64,
 }
 
@@ -167,19 +190,50 @@ impl CollisionWorld {
             }
         }
         let reach = reach_table(&model, &objects);
+        let pair_reach = pair_reach_table(&model, &objects, &pairs, &reach);
         let mut world = CollisionWorld {
             model,
             objects,
             pairs,
+            never_colliding: Vec::new(),
             static_collisions: Vec::new(),
             reach,
+            pair_reach,
             padding,
         };
-        let cd = CollisionData::new(&world);
+        let mut cd = CollisionData::new(&world);
         world.static_collisions = static_pairs
             .into_iter()
             .filter(|&(i, j)| cd.pair_distance(&world, i, j) <= padding)
             .collect();
+        if options.never_collide_budget > 0 {
+            let proven: Vec<bool> = (0..world.pairs.len())
+                .map(|p| {
+                    let (i, j) = world.pairs[p];
+                    world.objects[i].is_robot
+                        && world.objects[j].is_robot
+                        && super::never_collide::never_collides(
+                            &world,
+                            &mut cd,
+                            p,
+                            options.never_collide_budget,
+                        )
+                })
+                .collect();
+            let dof = world.dof();
+            let mut kept = Vec::new();
+            let mut kept_reach = Vec::new();
+            for (p, &pair) in world.pairs.iter().enumerate() {
+                if proven[p] {
+                    world.never_colliding.push(pair);
+                } else {
+                    kept.push(pair);
+                    kept_reach.extend_from_slice(&world.pair_reach[p * dof..(p + 1) * dof]);
+                }
+            }
+            world.pairs = kept;
+            world.pair_reach = kept_reach;
+        }
         Ok(world)
     }
 
@@ -199,6 +253,14 @@ impl CollisionWorld {
     }
 }
 
+impl CollisionWorld {
+    /// The rate bounds of pair p, one per joint (see `pair_reach_table`).
+    pub fn reach_of_pair(&self, p: usize) -> &[f64] {
+        let d = self.dof();
+        &self.pair_reach[p * d..(p + 1) * d]
+    }
+}
+
 impl Object {
     fn new(
         name: String,
@@ -209,6 +271,7 @@ impl Object {
         shape: SharedShape,
     ) -> Object {
         let aabb = shape.compute_local_aabb();
+        let costly = shape.as_convex_polyhedron().is_some() || shape.as_trimesh().is_some();
         let (mins, maxs) = (vec_from_parry(aabb.mins), vec_from_parry(aabb.maxs));
         let sphere = shape.compute_local_bounding_sphere();
         let center = local.act_point(&vec_from_parry(sphere.center));
@@ -222,6 +285,10 @@ impl Object {
             box_center: (mins + maxs) / 2.0,
             box_half: (maxs - mins) / 2.0,
             radius_about_joint: center.norm() + sphere.radius,
+            obb: parry3d_f64::shape::Cuboid::new(super::convert::vec_to_parry(
+                &((maxs - mins) / 2.0),
+            )),
+            costly,
         }
     }
 }
@@ -253,6 +320,30 @@ fn reach_table(model: &Model, objects: &[Object]) -> Vec<f64> {
     reach
 }
 
+/// For each pair and joint: a bound on how fast the joint changes the pair's distance, the sum
+/// of its reach over the pair's objects, except that a joint carrying both moves them as one
+/// rigid body and cannot change it.
+fn pair_reach_table(
+    model: &Model,
+    objects: &[Object],
+    pairs: &[(usize, usize)],
+    reach: &[f64],
+) -> Vec<f64> {
+    let dof = model.dof();
+    let mut out = vec![0.0; pairs.len() * dof];
+    for (p, &(a, b)) in pairs.iter().enumerate() {
+        let (ja, jb) = (objects[a].joint, objects[b].joint);
+        for j in 1..=dof {
+            let carries_a = ja != 0 && model.supports(j, ja);
+            let carries_b = jb != 0 && model.supports(j, jb);
+            if carries_a != carries_b {
+                out[p * dof + j - 1] = reach[a * dof + j - 1] + reach[b * dof + j - 1];
+            }
+        }
+    }
+    out
+}
+
 /// The reusable workspace of collision queries: joint poses, the objects' world poses and
 /// boxes at the last configuration.
 #[derive(Clone)]
@@ -263,7 +354,7 @@ pub struct CollisionData {
     pub(crate) pose_ready: Vec<bool>,
     pub(crate) box_min: Vec<Vector3<f64>>,
     pub(crate) box_max: Vec<Vector3<f64>>,
-    /// Scratch: per-object motion rates of an edge.
+    /// Scratch: per-pair distance rates of an edge.
     pub(crate) rate: Vec<f64>,
     /// Scratch: the configuration being checked.
     pub(crate) q: Vec<f64>,
@@ -319,6 +410,29 @@ impl CollisionData {
         self.pose[k]
     }
 
+    /// Whether the oriented bounding boxes of objects i and j, one grown by `margin`, overlap
+    /// (parry's separating-axis test).
+    #[inline]
+    pub(crate) fn obbs_overlap(
+        &mut self,
+        world: &CollisionWorld,
+        i: usize,
+        j: usize,
+        margin: f64,
+    ) -> bool {
+        let centre = |cd: &CollisionData, k: usize| {
+            super::convert::vec_to_parry(&((cd.box_min[k] + cd.box_max[k]) / 2.0))
+        };
+        let pa = Pose::from_parts(centre(self, i), self.parry_pose(i).rotation);
+        let pb = Pose::from_parts(centre(self, j), self.parry_pose(j).rotation);
+        let a = &world.objects[i].obb;
+        let mut b = world.objects[j].obb;
+        if margin > 0.0 {
+            b.half_extents += parry3d_f64::math::Vector::splat(margin);
+        }
+        parry3d_f64::query::details::intersection_test_cuboid_cuboid(&pa.inv_mul(&pb), a, &b)
+    }
+
     /// A lower bound on the distance between objects i and j: the gap between their boxes.
     #[inline]
     pub(crate) fn box_gap(&self, i: usize, j: usize) -> f64 {
@@ -333,11 +447,9 @@ impl CollisionData {
     }
 
     /// Exact distance between objects i and j at the current poses (0 when they overlap).
-    pub(crate) fn pair_distance(&self, world: &CollisionWorld, i: usize, j: usize) -> f64 {
+    pub fn pair_distance(&self, world: &CollisionWorld, i: usize, j: usize) -> f64 {
         let (a, b) = (&world.objects[i], &world.objects[j]);
         let (pa, pb) = (se3_to_pose(&self.world[i]), se3_to_pose(&self.world[j]));
-        parry3d_f64::query::distance(&pa, &*a.shape, &pb, &*b.shape)
-            .map(|d| d.distance)
-            .unwrap_or(0.0)
+        super::narrow::distance(&pa, &*a.shape, &pb, &*b.shape)
     }
 }
