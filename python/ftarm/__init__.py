@@ -5,15 +5,30 @@ Conventions: SI units, joint-space arrays of shape (dof,) or (N, dof), float64; 
 quantities with the linear part first; M(q) qdd + C(q, qd) qd + G(q) = tau.
 """
 
-from ._core import IkResult, Robot, __version__, builtin_urdf
-from .errors import Error, InputError, NumericalError, UrdfError, UrdfFileError
+from ._core import CollisionWorld, EdgeCheck, IkResult, Robot, Scene, __version__, builtin_urdf
+from .errors import (
+    Error,
+    InputError,
+    MeshError,
+    NumericalError,
+    PlanningError,
+    SceneError,
+    UrdfError,
+    UrdfFileError,
+)
 
 __all__ = [
+    "CollisionWorld",
+    "EdgeCheck",
     "Error",
     "IkResult",
     "InputError",
+    "MeshError",
     "NumericalError",
+    "PlanningError",
     "Robot",
+    "Scene",
+    "SceneError",
     "UrdfError",
     "UrdfFileError",
     "__version__",

@@ -22,4 +22,27 @@ class NumericalError(Error, ArithmeticError):
     or values that overflow. Raised instead of returning NaN or infinity."""
 
 
-__all__ = ["Error", "InputError", "NumericalError", "UrdfError", "UrdfFileError"]
+class SceneError(Error, ValueError):
+    """A scene that cannot be used: a missing or bad field (named, e.g. `obstacles[2].radius`),
+    an unknown shape type, a degenerate mesh."""
+
+
+class MeshError(Error, OSError):
+    """A mesh file that cannot be read or holds no triangles."""
+
+
+class PlanningError(Error, ValueError):
+    """A start or goal that cannot be planned from: in collision (the pair is named) or
+    outside the joint limits (the joint is named)."""
+
+
+__all__ = [
+    "Error",
+    "InputError",
+    "MeshError",
+    "NumericalError",
+    "PlanningError",
+    "SceneError",
+    "UrdfError",
+    "UrdfFileError",
+]

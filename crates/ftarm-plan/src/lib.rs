@@ -6,9 +6,11 @@
 
 pub mod collision;
 pub mod error;
+pub mod scene;
 
 pub use collision::{
     Clearance, CollisionData, CollisionWorld, EdgeCheck, EdgeMode, Obstacle, ShapeSpec,
     WorldOptions,
 };
 pub use error::{PlanError, Result};
+pub use scene::{Scene, Source};

@@ -356,3 +356,24 @@ fn bad_shapes_are_errors_naming_the_field() {
         .to_string();
     assert!(e.contains("degenerate"), "{e}");
 }
+
+#[test]
+fn the_shipped_paper_scene_is_the_three_boxes() {
+    let s = ftarm_plan::Scene::builtin("seed3boxes").unwrap();
+    let expected = three_boxes();
+    assert_eq!(s.obstacles.len(), 3);
+    for (a, b) in s.obstacles.iter().zip(&expected) {
+        assert_eq!(a.name, b.name);
+        assert_eq!(a.shape, b.shape);
+        assert!((a.pose.rotation - b.pose.rotation).amax() < 1e-15);
+        assert_eq!(a.pose.translation, b.pose.translation);
+    }
+    assert_eq!(s.start.as_deref(), Some(&START[..]));
+    assert_eq!(s.goal.as_deref(), Some(&GOAL[..]));
+    assert!(
+        ftarm_plan::Scene::builtin("nope")
+            .unwrap_err()
+            .to_string()
+            .contains("seed3boxes")
+    );
+}

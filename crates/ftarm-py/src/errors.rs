@@ -37,3 +37,18 @@ pub fn to_py(e: ModelError) -> PyErr {
 pub fn numerical_error(msg: impl Into<String>) -> PyErr {
     Python::attach(|py| ftarm_error(py, "NumericalError", msg.into()))
 }
+
+/// Errors of the planning crate: scene fields (`SceneError`), mesh files (`MeshError`),
+/// arguments (`InputError`), starts and goals that cannot be planned from (`PlanningError`).
+pub fn plan_to_py(e: ftarm_plan::PlanError) -> PyErr {
+    use ftarm_plan::PlanError;
+    let msg = e.to_string();
+    let kind = match e {
+        PlanError::Scene { .. } => "SceneError",
+        PlanError::Mesh { .. } => "MeshError",
+        PlanError::Input { .. } => "InputError",
+        PlanError::Planning { .. } => "PlanningError",
+        PlanError::Model(m) => return to_py(m),
+    };
+    Python::attach(|py| ftarm_error(py, kind, msg))
+}

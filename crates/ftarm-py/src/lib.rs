@@ -2,9 +2,11 @@
 //! algorithm lives in the other crates.
 
 mod arrays;
+mod collision;
 mod errors;
 mod ik;
 mod robot;
+mod scene;
 
 use pyo3::prelude::*;
 
@@ -20,6 +22,9 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_class::<robot::Robot>()?;
     m.add_class::<ik::IkResult>()?;
+    m.add_class::<scene::Scene>()?;
+    m.add_class::<collision::CollisionWorld>()?;
+    m.add_class::<collision::EdgeCheck>()?;
     m.add_function(wrap_pyfunction!(builtin_urdf, m)?)?;
     Ok(())
 }

@@ -12,18 +12,13 @@ use super::world::{CollisionData, CollisionWorld};
 use std::collections::VecDeque;
 
 /// How an edge is checked.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub enum EdgeMode {
     /// Configurations at most `resolution` apart in every joint (rad or m).
     Sampled { resolution: f64 },
     /// Proven free between the samples as well (the default).
+    #[default]
     Certified,
-}
-
-impl Default for EdgeMode {
-    fn default() -> Self {
-        EdgeMode::Certified
-    }
 }
 
 /// The outcome of an edge check.

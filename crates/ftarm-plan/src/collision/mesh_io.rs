@@ -3,8 +3,11 @@
 use crate::error::{PlanError, Result};
 use std::path::Path;
 
+/// Vertices and triangles (indices into the vertices) of a mesh.
+pub type MeshData = (Vec<[f64; 3]>, Vec<[u32; 3]>);
+
 /// Vertices and triangles of a mesh file, each vertex scaled per axis.
-pub fn read_mesh(path: &Path, scale: [f64; 3]) -> Result<(Vec<[f64; 3]>, Vec<[u32; 3]>)> {
+pub fn read_mesh(path: &Path, scale: [f64; 3]) -> Result<MeshData> {
     let err = |message: String| PlanError::Mesh {
         path: path.display().to_string(),
         message,

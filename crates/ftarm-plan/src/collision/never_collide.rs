@@ -36,7 +36,9 @@ pub fn never_collides(
             world.model.kinds[j + 1],
             ftarm_model::joint::JointKind::Revolute(_)
         );
-        let (a, b) = if revolute && !(l.upper - l.lower < 2.0 * PI) {
+        let full_turn =
+            (l.upper - l.lower).partial_cmp(&(2.0 * PI)) != Some(std::cmp::Ordering::Less);
+        let (a, b) = if revolute && full_turn {
             (-PI, PI) // a full turn covers every pose of a revolute joint
         } else {
             (l.lower, l.upper)

@@ -1,0 +1,430 @@
+//! Scenes: obstacles and radiation sources around the robot, from JSON (a file or a Python
+//! dict). Every error names the field at fault, e.g. `obstacles[2].half_extents`.
+//!
+//! ```json
+//! {"name": "cell", "obstacles": [
+//!    {"name": "table", "type": "box", "half_extents": [0.5, 0.3, 0.02],
+//!     "position": [0.6, 0, 0.4], "quat_wxyz": [1, 0, 0, 0]},
+//!    {"name": "drum", "type": "cylinder", "radius": 0.3, "length": 0.9, "pose": [[...4x4...]]},
+//!    {"name": "pipe", "type": "capsule", "radius": 0.05, "length": 1.0, "position": [...]},
+//!    {"name": "ball", "type": "sphere", "radius": 0.1, "position": [...]},
+//!    {"name": "valve", "type": "mesh", "file": "valve.stl", "scale": [1, 1, 1], "convex": false}],
+//!  "sources": [{"name": "Co-60", "position": [0.5, 0.5, 0.2], "dose_rate_at_1m": 2.0e-3}],
+//!  "background_dose_rate": 1.0e-6}
+//! ```
+//! The paper's scene format (`"boxes"` with `center`, `half_extents`, `quat_wxyz`) is read too.
+//! Cylinder and capsule axes are along z; `length` excludes a capsule's caps. Dose rates are in
+//! Sv/h; mesh paths are relative to the scene file's folder.
+
+use crate::collision::convert::quat_wxyz_to_matrix;
+use crate::collision::mesh_io::read_mesh;
+use crate::collision::{Obstacle, ShapeSpec};
+use crate::error::{PlanError, Result};
+use ftarm_model::spatial::Se3;
+use nalgebra::{Matrix3, Vector3};
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+
+/// A point source of radiation: its dose rate falls off with the inverse square of distance.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Source {
+    pub name: String,
+    pub position: Vector3<f64>,
+    /// Dose rate at 1 m (Sv/h).
+    pub dose_rate_at_1m: f64,
+}
+
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Scene {
+    pub name: String,
+    pub obstacles: Vec<Obstacle>,
+    pub sources: Vec<Source>,
+    /// Dose rate everywhere (Sv/h).
+    pub background_dose_rate: f64,
+    /// Start and goal configurations when the scene carries them (as the paper's does).
+    pub start: Option<Vec<f64>>,
+    pub goal: Option<Vec<f64>>,
+}
+
+fn err(field: &str, message: impl Into<String>) -> PlanError {
+    PlanError::Scene {
+        field: field.to_string(),
+        message: message.into(),
+    }
+}
+
+fn number(v: &Value, field: &str) -> Result<f64> {
+    match v.as_f64() {
+        Some(x) if x.is_finite() => Ok(x),
+        _ => Err(err(field, format!("expected a finite number, got {v}"))),
+    }
+}
+
+fn numbers<const N: usize>(v: &Value, field: &str) -> Result<[f64; N]> {
+    let a = v
+        .as_array()
+        .filter(|a| a.len() == N)
+        .ok_or_else(|| err(field, format!("expected {N} numbers, got {v}")))?;
+    let mut out = [0.0; N];
+    for (k, x) in a.iter().enumerate() {
+        out[k] = number(x, &format!("{field}[{k}]"))?;
+    }
+    Ok(out)
+}
+
+fn vector(v: &Value, field: &str) -> Result<Vec<f64>> {
+    let a = v
+        .as_array()
+        .ok_or_else(|| err(field, format!("expected a list of numbers, got {v}")))?;
+    a.iter()
+        .enumerate()
+        .map(|(k, x)| number(x, &format!("{field}[{k}]")))
+        .collect()
+}
+
+fn get<'a>(o: &'a Value, key: &str, field: &str) -> Result<&'a Value> {
+    o.get(key)
+        .ok_or_else(|| err(&format!("{field}.{key}"), "missing"))
+}
+
+/// The pose of an object: `pose` (4x4), or `position`/`center` with an optional `quat_wxyz`.
+fn pose(o: &Value, field: &str) -> Result<Se3> {
+    if let Some(m) = o.get("pose") {
+        let f = format!("{field}.pose");
+        let rows = m
+            .as_array()
+            .filter(|r| r.len() == 4)
+            .ok_or_else(|| err(&f, "expected a 4x4 matrix (list of 4 rows)"))?;
+        let mut t = [[0.0; 4]; 4];
+        for (i, r) in rows.iter().enumerate() {
+            t[i] = numbers::<4>(r, &format!("{f}[{i}]"))?;
+        }
+        let r = Matrix3::new(
+            t[0][0], t[0][1], t[0][2], t[1][0], t[1][1], t[1][2], t[2][0], t[2][1], t[2][2],
+        );
+        if (r.transpose() * r - Matrix3::identity()).amax() > 1e-6 || r.determinant() < 0.0 {
+            return Err(err(&f, "the upper-left 3x3 block is not a rotation"));
+        }
+        if t[3] != [0.0, 0.0, 0.0, 1.0] {
+            return Err(err(&f, "the last row must be [0, 0, 0, 1]"));
+        }
+        return Ok(Se3::new(r, Vector3::new(t[0][3], t[1][3], t[2][3])));
+    }
+    let p = match (o.get("position"), o.get("center")) {
+        (Some(p), _) => numbers::<3>(p, &format!("{field}.position"))?,
+        (None, Some(c)) => numbers::<3>(c, &format!("{field}.center"))?,
+        (None, None) => [0.0; 3],
+    };
+    let r = match o.get("quat_wxyz") {
+        Some(q) => {
+            let f = format!("{field}.quat_wxyz");
+            let q = numbers::<4>(q, &f)?;
+            let n = q.iter().map(|x| x * x).sum::<f64>().sqrt();
+            if n < 1e-9 {
+                return Err(err(&f, "a zero quaternion is not a rotation"));
+            }
+            quat_wxyz_to_matrix(q)
+        }
+        None => Matrix3::identity(),
+    };
+    Ok(Se3::new(r, Vector3::from(p)))
+}
+
+fn shape(o: &Value, field: &str, base: &Path) -> Result<ShapeSpec> {
+    let kind = match o.get("type") {
+        Some(t) => t
+            .as_str()
+            .ok_or_else(|| err(&format!("{field}.type"), "expected a string"))?,
+        None => "box",
+    };
+    let half_length = |key: &str| -> Result<f64> {
+        Ok(number(get(o, key, field)?, &format!("{field}.{key}"))? / 2.0)
+    };
+    Ok(match kind {
+        "box" => {
+            let half_extents = match (o.get("half_extents"), o.get("size")) {
+                (Some(h), _) => numbers::<3>(h, &format!("{field}.half_extents"))?,
+                (None, Some(s)) => numbers::<3>(s, &format!("{field}.size"))?.map(|x| x / 2.0),
+                (None, None) => {
+                    return Err(err(
+                        &format!("{field}.half_extents"),
+                        "missing (or give size)",
+                    ));
+                }
+            };
+            ShapeSpec::Box { half_extents }
+        }
+        "sphere" => ShapeSpec::Sphere {
+            radius: number(get(o, "radius", field)?, &format!("{field}.radius"))?,
+        },
+        "cylinder" => ShapeSpec::Cylinder {
+            radius: number(get(o, "radius", field)?, &format!("{field}.radius"))?,
+            half_length: half_length("length")?,
+        },
+        "capsule" => ShapeSpec::Capsule {
+            radius: number(get(o, "radius", field)?, &format!("{field}.radius"))?,
+            half_length: half_length("length")?,
+        },
+        "mesh" | "convex_mesh" => {
+            let f = format!("{field}.file");
+            let file = get(o, "file", field)?
+                .as_str()
+                .ok_or_else(|| err(&f, "expected a path"))?;
+            let path = if Path::new(file).is_absolute() {
+                PathBuf::from(file)
+            } else {
+                base.join(file)
+            };
+            let scale = match o.get("scale") {
+                Some(s) => numbers::<3>(s, &format!("{field}.scale"))?,
+                None => [1.0; 3],
+            };
+            let convex =
+                kind == "convex_mesh" || o.get("convex").and_then(Value::as_bool).unwrap_or(false);
+            let (vertices, triangles) =
+                read_mesh(&path, scale).map_err(|e| err(&f, e.to_string()))?;
+            if convex {
+                ShapeSpec::ConvexMesh { points: vertices }
+            } else {
+                ShapeSpec::TriMesh {
+                    vertices,
+                    triangles,
+                }
+            }
+        }
+        other => {
+            return Err(err(
+                &format!("{field}.type"),
+                format!(
+                    "unknown shape '{other}' (box, sphere, cylinder, capsule, mesh, convex_mesh)"
+                ),
+            ));
+        }
+    })
+}
+
+impl Scene {
+    /// A scene from JSON text; mesh paths are relative to `base_dir`.
+    pub fn from_json_str(text: &str, base_dir: &Path) -> Result<Scene> {
+        let v: Value = serde_json::from_str(text)
+            .map_err(|e| err("(document)", format!("not valid JSON: {e}")))?;
+        Scene::from_value(&v, base_dir)
+    }
+
+    /// A scene from a JSON file.
+    pub fn from_file(path: &Path) -> Result<Scene> {
+        let text = std::fs::read_to_string(path).map_err(|e| PlanError::Scene {
+            field: path.display().to_string(),
+            message: format!("cannot read: {e}"),
+        })?;
+        let base = path.parent().unwrap_or(Path::new("."));
+        Scene::from_json_str(&text, base).map_err(|e| match e {
+            PlanError::Scene { field, message } => PlanError::Scene {
+                field: format!("{}: {field}", path.display()),
+                message,
+            },
+            other => other,
+        })
+    }
+
+    pub fn from_value(v: &Value, base_dir: &Path) -> Result<Scene> {
+        if !v.is_object() {
+            return Err(err("(document)", "expected an object"));
+        }
+        let mut scene = Scene {
+            name: v
+                .get("name")
+                .and_then(Value::as_str)
+                .unwrap_or("scene")
+                .to_string(),
+            ..Scene::default()
+        };
+        let mut names = std::collections::HashSet::new();
+        for key in ["obstacles", "boxes"] {
+            let Some(list) = v.get(key) else { continue };
+            let list = list.as_array().ok_or_else(|| err(key, "expected a list"))?;
+            for (i, o) in list.iter().enumerate() {
+                let field = format!("{key}[{i}]");
+                if !o.is_object() {
+                    return Err(err(&field, "expected an object"));
+                }
+                let name = match o.get("name") {
+                    Some(n) => n
+                        .as_str()
+                        .ok_or_else(|| err(&format!("{field}.name"), "expected a string"))?
+                        .to_string(),
+                    None => format!("{key}_{i}"),
+                };
+                if !names.insert(name.clone()) {
+                    return Err(err(
+                        &format!("{field}.name"),
+                        format!("'{name}' is used twice"),
+                    ));
+                }
+                let shape = shape(o, &field, base_dir)?;
+                // Catch bad sizes here, where the field can be named.
+                shape.build(&field)?;
+                scene.obstacles.push(Obstacle {
+                    name,
+                    shape,
+                    pose: pose(o, &field)?,
+                });
+            }
+        }
+        if let Some(list) = v.get("sources") {
+            let list = list
+                .as_array()
+                .ok_or_else(|| err("sources", "expected a list"))?;
+            for (i, s) in list.iter().enumerate() {
+                let field = format!("sources[{i}]");
+                let rate = number(
+                    get(s, "dose_rate_at_1m", &field)?,
+                    &format!("{field}.dose_rate_at_1m"),
+                )?;
+                if rate < 0.0 {
+                    return Err(err(&format!("{field}.dose_rate_at_1m"), "must be >= 0"));
+                }
+                scene.sources.push(Source {
+                    name: s
+                        .get("name")
+                        .and_then(Value::as_str)
+                        .map_or(format!("source_{i}"), str::to_string),
+                    position: Vector3::from(numbers::<3>(
+                        get(s, "position", &field)?,
+                        &format!("{field}.position"),
+                    )?),
+                    dose_rate_at_1m: rate,
+                });
+            }
+        }
+        if let Some(b) = v.get("background_dose_rate") {
+            scene.background_dose_rate = number(b, "background_dose_rate")?;
+            if scene.background_dose_rate < 0.0 {
+                return Err(err("background_dose_rate", "must be >= 0"));
+            }
+        }
+        for (key, slot) in [("start", &mut scene.start), ("goal", &mut scene.goal)] {
+            if let Some(q) = v.get(key) {
+                *slot = Some(vector(q, key)?);
+            }
+        }
+        Ok(scene)
+    }
+}
+
+/// Scenes shipped with ftarm, by name.
+const BUILTIN: &[(&str, &str)] = &[(
+    "seed3boxes",
+    include_str!("../assets/scenes/seed3boxes.json"),
+)];
+
+impl Scene {
+    /// A scene shipped with ftarm: `"seed3boxes"` (the paper's Table 1 scene).
+    pub fn builtin(name: &str) -> Result<Scene> {
+        let text = BUILTIN
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, t)| *t)
+            .ok_or_else(|| {
+                let names: Vec<&str> = BUILTIN.iter().map(|(n, _)| *n).collect();
+                err(
+                    "name",
+                    format!(
+                        "unknown built-in scene '{name}' (available: {})",
+                        names.join(", ")
+                    ),
+                )
+            })?;
+        Scene::from_json_str(text, Path::new("."))
+    }
+
+    /// Names of the scenes shipped with ftarm.
+    pub fn builtin_names() -> Vec<&'static str> {
+        BUILTIN.iter().map(|(n, _)| *n).collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn errors_name_the_field() {
+        let bad = [
+            (
+                r#"{"obstacles": [{"type": "box", "half_extents": [1, 2]}]}"#,
+                "obstacles[0].half_extents",
+            ),
+            (
+                r#"{"obstacles": [{"type": "sphere"}]}"#,
+                "obstacles[0].radius",
+            ),
+            (
+                r#"{"obstacles": [{"type": "cone", "radius": 1}]}"#,
+                "obstacles[0].type",
+            ),
+            (
+                r#"{"boxes": [{"half_extents": [1, 1, 1], "quat_wxyz": [0, 0, 0, 0]}]}"#,
+                "boxes[0].quat_wxyz",
+            ),
+            (
+                r#"{"obstacles": [{"type": "box", "size": [1, 1, 1], "pose": [[1,0,0,0],[0,1,0,0],[0,0,2,0],[0,0,0,1]]}]}"#,
+                "obstacles[0].pose",
+            ),
+            (
+                r#"{"obstacles": [{"type": "mesh", "file": "nowhere.stl"}]}"#,
+                "obstacles[0].file",
+            ),
+            (
+                r#"{"sources": [{"position": [0, 0, 0], "dose_rate_at_1m": -1}]}"#,
+                "sources[0].dose_rate_at_1m",
+            ),
+            (
+                r#"{"obstacles": [{"type": "capsule", "radius": 0.1, "length": "long"}]}"#,
+                "obstacles[0].length",
+            ),
+            (
+                r#"{"obstacles": [{"name": "a", "size": [1, 1, 1]}, {"name": "a", "size": [1, 1, 1]}]}"#,
+                "obstacles[1].name",
+            ),
+        ];
+        for (text, field) in bad {
+            let e = Scene::from_json_str(text, Path::new("."))
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains(field), "{text}: {e}");
+        }
+    }
+
+    #[test]
+    fn reads_every_kind_and_the_papers_format() {
+        let text = r#"{"name": "t", "obstacles": [
+            {"name": "b", "type": "box", "size": [0.2, 0.4, 0.6], "position": [1, 2, 3]},
+            {"name": "s", "type": "sphere", "radius": 0.1},
+            {"name": "c", "type": "cylinder", "radius": 0.1, "length": 0.5, "quat_wxyz": [0, 1, 0, 0]},
+            {"name": "k", "type": "capsule", "radius": 0.1, "length": 0.5}],
+          "boxes": [{"name": "p", "center": [0.4, 0.4, 0.1], "half_extents": [0.1, 0.1, 0.1]}],
+          "sources": [{"position": [0, 0, 1], "dose_rate_at_1m": 0.5}],
+          "background_dose_rate": 1e-6, "start": [0, 1], "goal": [1, 0]}"#;
+        let s = Scene::from_json_str(text, Path::new(".")).unwrap();
+        assert_eq!(s.obstacles.len(), 5);
+        assert_eq!(
+            s.obstacles[0].shape,
+            ShapeSpec::Box {
+                half_extents: [0.1, 0.2, 0.3]
+            }
+        );
+        assert_eq!(s.obstacles[0].pose.translation, Vector3::new(1.0, 2.0, 3.0));
+        // 180 degrees about x.
+        assert!((s.obstacles[2].pose.rotation[(1, 1)] + 1.0).abs() < 1e-12);
+        assert_eq!(
+            s.obstacles[3].shape,
+            ShapeSpec::Capsule {
+                radius: 0.1,
+                half_length: 0.25
+            }
+        );
+        assert_eq!(s.sources[0].dose_rate_at_1m, 0.5);
+        assert_eq!(s.start, Some(vec![0.0, 1.0]));
+    }
+}

@@ -1,0 +1,229 @@
+//! `ftarm.Scene`: obstacles and radiation sources, from a file, a dict or built in.
+
+use crate::errors::plan_to_py;
+use ftarm_plan::Scene as RsScene;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+use std::path::{Path, PathBuf};
+
+/// Obstacles (box, sphere, cylinder, capsule, mesh; each named, with a pose in the robot's
+/// base frame) and point radiation sources. Build one with `from_file`, `from_dict`,
+/// `builtin("seed3boxes")` or `Scene()` and `add_obstacle` / `add_source`.
+#[pyclass(module = "ftarm._core", skip_from_py_object)]
+#[derive(Clone)]
+pub struct Scene {
+    pub inner: RsScene,
+}
+
+fn json_text(obj: &Bound<'_, PyAny>) -> PyResult<String> {
+    let json = obj.py().import("json")?;
+    json.call_method1("dumps", (obj,))
+        .map_err(|e| crate::errors::input_error(format!("scene: cannot be written as JSON ({e})")))?
+        .extract()
+}
+
+#[pymethods]
+impl Scene {
+    /// An empty scene.
+    #[new]
+    #[pyo3(signature = (name = "scene"))]
+    fn new(name: &str) -> Self {
+        Scene {
+            inner: RsScene {
+                name: name.to_string(),
+                ..RsScene::default()
+            },
+        }
+    }
+
+    /// A scene from a JSON file (mesh paths relative to its folder).
+    #[staticmethod]
+    fn from_file(path: PathBuf) -> PyResult<Self> {
+        Ok(Scene {
+            inner: RsScene::from_file(&path).map_err(plan_to_py)?,
+        })
+    }
+
+    /// A scene from a dict of the file's layout; mesh paths relative to `base_dir`.
+    #[staticmethod]
+    #[pyo3(signature = (scene, base_dir = None))]
+    fn from_dict(scene: &Bound<'_, PyDict>, base_dir: Option<PathBuf>) -> PyResult<Self> {
+        let text = json_text(scene.as_any())?;
+        let base = base_dir.unwrap_or_else(|| PathBuf::from("."));
+        Ok(Scene {
+            inner: RsScene::from_json_str(&text, &base).map_err(plan_to_py)?,
+        })
+    }
+
+    /// A scene shipped with ftarm: "seed3boxes" (the paper's Table 1 scene).
+    #[staticmethod]
+    fn builtin(name: &str) -> PyResult<Self> {
+        Ok(Scene {
+            inner: RsScene::builtin(name).map_err(plan_to_py)?,
+        })
+    }
+
+    /// Names of the scenes shipped with ftarm.
+    #[staticmethod]
+    fn builtin_names() -> Vec<&'static str> {
+        RsScene::builtin_names()
+    }
+
+    /// Add one obstacle, given as the keys of a scene file's obstacle entry, e.g.
+    /// `add_obstacle(name="table", type="box", half_extents=[0.5, 0.3, 0.02], position=[...])`.
+    #[pyo3(signature = (base_dir = None, **obstacle))]
+    fn add_obstacle(
+        &mut self,
+        py: Python<'_>,
+        base_dir: Option<PathBuf>,
+        obstacle: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<()> {
+        let entry = obstacle.cloned().unwrap_or_else(|| PyDict::new(py));
+        if !entry.contains("name")? {
+            entry.set_item("name", format!("obstacle_{}", self.inner.obstacles.len()))?;
+        }
+        let doc = PyDict::new(py);
+        doc.set_item("obstacles", PyList::new(py, [entry])?)?;
+        let base = base_dir.unwrap_or_else(|| PathBuf::from("."));
+        let one = RsScene::from_json_str(&json_text(doc.as_any())?, &base).map_err(plan_to_py)?;
+        let o = one
+            .obstacles
+            .into_iter()
+            .next()
+            .expect("one obstacle was given");
+        if self.inner.obstacles.iter().any(|x| x.name == o.name) {
+            return Err(crate::errors::plan_to_py(ftarm_plan::PlanError::Scene {
+                field: "name".into(),
+                message: format!("an obstacle named '{}' is already in the scene", o.name),
+            }));
+        }
+        self.inner.obstacles.push(o);
+        Ok(())
+    }
+
+    /// Add a point source: position (m, base frame) and dose rate at 1 m (Sv/h).
+    #[pyo3(signature = (position, dose_rate_at_1m, name = None))]
+    fn add_source(
+        &mut self,
+        py: Python<'_>,
+        position: Vec<f64>,
+        dose_rate_at_1m: f64,
+        name: Option<String>,
+    ) -> PyResult<()> {
+        let entry = PyDict::new(py);
+        entry.set_item("position", position)?;
+        entry.set_item("dose_rate_at_1m", dose_rate_at_1m)?;
+        entry.set_item(
+            "name",
+            name.unwrap_or_else(|| format!("source_{}", self.inner.sources.len())),
+        )?;
+        let doc = PyDict::new(py);
+        doc.set_item("sources", PyList::new(py, [entry])?)?;
+        let one = RsScene::from_json_str(&json_text(doc.as_any())?, Path::new("."))
+            .map_err(plan_to_py)?;
+        self.inner.sources.extend(one.sources);
+        Ok(())
+    }
+
+    #[getter]
+    fn name(&self) -> &str {
+        &self.inner.name
+    }
+
+    /// Obstacle names, in order.
+    #[getter]
+    fn obstacle_names(&self) -> Vec<String> {
+        self.inner
+            .obstacles
+            .iter()
+            .map(|o| o.name.clone())
+            .collect()
+    }
+
+    /// Each obstacle as a dict: name, type, pose (4x4 as nested lists) and its sizes.
+    fn obstacles<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
+        use ftarm_plan::ShapeSpec;
+        self.inner
+            .obstacles
+            .iter()
+            .map(|o| {
+                let d = PyDict::new(py);
+                d.set_item("name", &o.name)?;
+                d.set_item("type", o.shape.kind())?;
+                let t = o.pose.to_homogeneous();
+                let rows: Vec<Vec<f64>> = (0..4)
+                    .map(|i| (0..4).map(|j| t[(i, j)]).collect())
+                    .collect();
+                d.set_item("pose", rows)?;
+                match &o.shape {
+                    ShapeSpec::Box { half_extents } => {
+                        d.set_item("half_extents", half_extents.to_vec())?
+                    }
+                    ShapeSpec::Sphere { radius } => d.set_item("radius", radius)?,
+                    ShapeSpec::Cylinder {
+                        radius,
+                        half_length,
+                    }
+                    | ShapeSpec::Capsule {
+                        radius,
+                        half_length,
+                    } => {
+                        d.set_item("radius", radius)?;
+                        d.set_item("length", 2.0 * half_length)?;
+                    }
+                    ShapeSpec::ConvexMesh { points } => d.set_item("vertices", points.clone())?,
+                    ShapeSpec::TriMesh {
+                        vertices,
+                        triangles,
+                    } => {
+                        d.set_item("vertices", vertices.clone())?;
+                        d.set_item("triangles", triangles.clone())?;
+                    }
+                }
+                Ok(d)
+            })
+            .collect()
+    }
+
+    /// Each source as a dict: name, position, dose_rate_at_1m (Sv/h).
+    #[getter]
+    fn sources<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
+        self.inner
+            .sources
+            .iter()
+            .map(|s| {
+                let d = PyDict::new(py);
+                d.set_item("name", &s.name)?;
+                d.set_item("position", [s.position.x, s.position.y, s.position.z])?;
+                d.set_item("dose_rate_at_1m", s.dose_rate_at_1m)?;
+                Ok(d)
+            })
+            .collect()
+    }
+
+    #[getter]
+    fn background_dose_rate(&self) -> f64 {
+        self.inner.background_dose_rate
+    }
+
+    /// The start configuration the scene carries, if any.
+    #[getter]
+    fn start(&self) -> Option<Vec<f64>> {
+        self.inner.start.clone()
+    }
+
+    /// The goal configuration the scene carries, if any.
+    #[getter]
+    fn goal(&self) -> Option<Vec<f64>> {
+        self.inner.goal.clone()
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Scene('{}', {} obstacles, {} sources)",
+            self.inner.name,
+            self.inner.obstacles.len(),
+            self.inner.sources.len()
+        )
+    }
+}
