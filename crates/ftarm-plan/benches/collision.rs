@@ -47,7 +47,7 @@ fn three_boxes() -> Vec<Obstacle> {
 fn configs(n: usize) -> Vec<[f64; 6]> {
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0);
     (0..n)
-        .map(|_| std::array::from_fn(|_| rng.random_range(-3.14..3.14)))
+        .map(|_| std::array::from_fn(|_| rng.random_range(-3.0..3.0)))
         .collect()
 }
 

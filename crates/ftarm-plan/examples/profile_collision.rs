@@ -45,7 +45,7 @@ fn main() {
     let mut cd = CollisionData::new(&world);
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0);
     let qs: Vec<[f64; 6]> = (0..1024)
-        .map(|_| std::array::from_fn(|_| rng.random_range(-3.14..3.14)))
+        .map(|_| std::array::from_fn(|_| rng.random_range(-3.0..3.0)))
         .collect();
     let start = [-1.2, -1.2, 1.5, -1.87, -1.57, 0.0];
     let near: Vec<f64> = start.iter().map(|x| x + 0.1).collect();
