@@ -8,12 +8,15 @@ robot = ftarm.Robot.builtin("ur5")
 scene = ftarm.Scene.builtin("seed3boxes")
 world = ftarm.CollisionWorld(robot, scene)
 start, goal = np.array(scene.start), np.array(scene.goal)
-
 print(world)
-print("start in collision:", world.in_collision(start), "clearance:", world.clearance(start))
+
+assert not world.in_collision(start) and not world.in_collision(goal)
+distance, pair = world.clearance(start)
+print(f"start and goal are free; closest pair at the start: {pair}, {distance * 1000:.1f} mm")
+
 edge = world.check_edge(start, goal)
-print("straight start-goal line:", edge)
-print("sampled at 0.05 rad:", world.check_edge(start, goal, mode="sampled", resolution=0.05))
+assert not edge.free
+print(f"the straight start-goal line hits {edge.pair} at s = {edge.s:.3f}")
 
 # A batch: which of 10,000 random configurations collide (in parallel, without the GIL).
 Q = np.random.default_rng(0).uniform(-np.pi, np.pi, (10_000, 6))
