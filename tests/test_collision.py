@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -86,3 +87,76 @@ def test_scene_building_and_errors(tmp_path):
         world.in_collision([0, 0, np.nan, 0, 0, 0])
     with pytest.raises(ftarm.InputError, match="mode"):
         world.check_edge(np.zeros(6), np.ones(6), mode="fast")
+
+
+def _read_stl(path):
+    """Vertices of a binary STL (numpy only), float64."""
+    data = path.read_bytes()
+    n = int.from_bytes(data[80:84], "little")
+    rec = np.dtype([("normal", "<f4", 3), ("v", "<f4", (3, 3)), ("attr", "<u2")])
+    return np.frombuffer(data[84 : 84 + 50 * n], dtype=rec)["v"].reshape(-1, 3).astype(float)
+
+
+def _separation(A, B, rng):
+    """max over unit d of (min_b d.b - max_a d.a): the distance between conv(A) and conv(B)
+    when they are apart (a lower bound for any d), refined by random search."""
+
+    def sep(d):
+        return (B @ d.T).min(0) - (A @ d.T).max(0)
+
+    d = rng.normal(size=(4000, 3))
+    d /= np.linalg.norm(d, axis=1)[:, None]
+    s = sep(d)
+    best, best_d = s.max(), d[s.argmax()]
+    step = 0.3
+    for _ in range(60):
+        c = best_d + step * rng.normal(size=(400, 3))
+        c /= np.linalg.norm(c, axis=1)[:, None]
+        s = sep(c)
+        if s.max() > best:
+            best, best_d = s.max(), c[s.argmax()]
+        else:
+            step *= 0.7
+    return best
+
+
+def test_link_box_distances_on_real_meshes_match_support_functions(erd_share):
+    """example-robot-data's UR5 with its STL collision meshes (convex hulls) and the three
+    boxes: ftarm's clearance against bounds computed here from the raw vertices alone. Lower:
+    the support-function separation; upper: the nearest mesh vertex to the box."""
+    base = erd_share / "example-robot-data/robots/ur_description"
+    robot = ftarm.Robot.from_urdf(str(base / "urdf/ur5_robot.urdf"), package_dirs=[str(erd_share)])
+    scene = ftarm.Scene.builtin("seed3boxes")
+    meshes = {}
+    for g in robot.geometries("collision"):
+        if g["type"] == "mesh":
+            meshes[g["link"]] = (g["parent_joint"], g["placement"], _read_stl(Path(g["path"])))
+    links = sorted(meshes)
+    every_self_pair = [(a, b) for i, a in enumerate(links) for b in links[i + 1 :]]
+    others = [g["link"] for g in robot.geometries("collision") if g["type"] != "mesh"]
+    every_self_pair += [(a, b) for a in others for b in links + others if a != b]
+    world = ftarm.CollisionWorld(robot, scene, disabled_pairs=every_self_pair)
+    boxes = []
+    for o in scene.obstacles():
+        T, h = np.array(o["pose"]), np.array(o["half_extents"])
+        corners = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)]) * h
+        boxes.append((T, h, (T[:3, :3] @ corners.T).T + T[:3, 3]))
+    rng = np.random.default_rng(5)
+    checked = 0
+    for _ in range(12):
+        q = rng.uniform(-np.pi, np.pi, 6)
+        ours, pair = world.clearance(q)
+        if ours <= 0.0 or pair[0] not in meshes or pair[0] == "base_link":
+            continue
+        joint, placement, V = meshes[pair[0]]
+        X = np.eye(4) if joint == "universe" else robot.fk(q, joint)
+        P = X @ placement
+        A = (P[:3, :3] @ V.T).T + P[:3, 3]
+        T, h, B = next(b for b, o in zip(boxes, scene.obstacles()) if o["name"] == pair[1])
+        lower = _separation(A, B, rng)
+        local = (T[:3, :3].T @ (A - T[:3, 3]).T).T
+        upper = np.linalg.norm(np.maximum(np.abs(local) - h, 0.0), axis=1).min()
+        assert lower - 1e-9 <= ours <= upper + 1e-9, (q, lower, ours, upper)
+        assert ours - lower < 1e-3, (q, lower, ours)
+        checked += 1
+    assert checked >= 4

@@ -3,46 +3,13 @@
 //! FTARM_PACKAGE_DIR its package root), the UR5's meshes as convex hulls.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use ftarm_model::spatial::Se3;
-use ftarm_plan::collision::convert::quat_wxyz_to_matrix;
-use ftarm_plan::{CollisionData, CollisionWorld, EdgeMode, Obstacle, ShapeSpec, WorldOptions};
-use nalgebra::Vector3;
+use ftarm_plan::{CollisionData, CollisionWorld, EdgeMode, WorldOptions};
 use rand::{Rng, SeedableRng};
 use std::hint::black_box;
 use std::sync::Arc;
 
 const START: [f64; 6] = [-1.2, -1.2, 1.5, -1.87, -1.57, 0.0];
 const GOAL: [f64; 6] = [1.2, -1.2, 1.5, -1.87, -1.57, 0.0];
-
-fn three_boxes() -> Vec<Obstacle> {
-    [
-        (
-            "small",
-            [0.44, 0.41, 0.1],
-            [0.1, 0.1, 0.1],
-            [1.0, 0.0, 0.0, 0.0],
-        ),
-        (
-            "mid",
-            [0.58, -0.21, 0.15],
-            [0.175, 0.15, 0.15],
-            [1.0, 0.0, 0.0, 0.0],
-        ),
-        (
-            "large",
-            [0.71, 0.12, 0.2],
-            [0.175, 0.2, 0.2],
-            [0.9914448613738104, 0.0, 0.0, 0.13052619222005157],
-        ),
-    ]
-    .iter()
-    .map(|(name, c, h, q)| Obstacle {
-        name: name.to_string(),
-        shape: ShapeSpec::Box { half_extents: *h },
-        pose: Se3::new(quat_wxyz_to_matrix(*q), Vector3::from(*c)),
-    })
-    .collect()
-}
 
 fn configs(n: usize) -> Vec<[f64; 6]> {
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0);
@@ -78,7 +45,7 @@ fn bench_world(c: &mut Criterion, label: &str, world: &CollisionWorld) {
 }
 
 fn collision(c: &mut Criterion) {
-    let boxes = three_boxes();
+    let boxes = ftarm_plan::Scene::builtin("seed3boxes").unwrap().obstacles;
     let model = Arc::new(ftarm_model::builtin("ur5").unwrap());
     let world = CollisionWorld::new(model, &boxes, &WorldOptions::default()).unwrap();
     bench_world(c, "ur5_primitives", &world);

@@ -1,10 +1,7 @@
 //! A loop of one collision query for profilers (perf, callgrind):
 //! `cargo run --release -p ftarm-plan --example profile_collision -- in_collision 200000`.
 
-use ftarm_model::spatial::Se3;
-use ftarm_plan::collision::convert::quat_wxyz_to_matrix;
-use ftarm_plan::{CollisionData, CollisionWorld, EdgeMode, Obstacle, ShapeSpec, WorldOptions};
-use nalgebra::Vector3;
+use ftarm_plan::{CollisionData, CollisionWorld, EdgeMode, WorldOptions};
 use rand::{Rng, SeedableRng};
 use std::sync::Arc;
 
@@ -12,27 +9,7 @@ fn main() {
     let args: Vec<String> = std::env::args().collect();
     let what = args.get(1).map(String::as_str).unwrap_or("in_collision");
     let n: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(100_000);
-    let boxes: Vec<Obstacle> = [
-        ([0.44, 0.41, 0.1], [0.1, 0.1, 0.1], [1.0, 0.0, 0.0, 0.0]),
-        (
-            [0.58, -0.21, 0.15],
-            [0.175, 0.15, 0.15],
-            [1.0, 0.0, 0.0, 0.0],
-        ),
-        (
-            [0.71, 0.12, 0.2],
-            [0.175, 0.2, 0.2],
-            [0.9914448613738104, 0.0, 0.0, 0.13052619222005157],
-        ),
-    ]
-    .iter()
-    .enumerate()
-    .map(|(i, (c, h, q))| Obstacle {
-        name: format!("box{i}"),
-        shape: ShapeSpec::Box { half_extents: *h },
-        pose: Se3::new(quat_wxyz_to_matrix(*q), Vector3::from(*c)),
-    })
-    .collect();
+    let boxes = ftarm_plan::Scene::builtin("seed3boxes").unwrap().obstacles;
     let model = Arc::new(ftarm_model::builtin("ur5").unwrap());
     let t = std::time::Instant::now();
     let world = CollisionWorld::new(model, &boxes, &WorldOptions::default()).unwrap();
