@@ -61,26 +61,13 @@ fn clearance_is_the_minimum_over_every_pair() {
         if c.distance <= 0.0 {
             continue;
         }
-        // Brute force: the exact distance of every pair, with parry directly.
+        // Brute force: the exact distance of every pair (the pruning is what is tested here;
+        // `closed_form_pairs_agree_with_parrys_gjk` tests the distances).
         cd.update(&w, &q);
-        let poses: Vec<_> = (0..w.objects.len())
-            .map(|k| {
-                let x = cd_world_pose(&w, &q, k);
-                ftarm_plan::collision::convert::se3_to_pose(&x)
-            })
-            .collect();
         let (best, pair) = w
             .pairs
             .iter()
-            .map(|&(i, j)| {
-                let d = ftarm_plan::collision::narrow::distance(
-                    &poses[i],
-                    &*w.objects[i].shape,
-                    &poses[j],
-                    &*w.objects[j].shape,
-                );
-                (d, (i, j))
-            })
+            .map(|&(i, j)| (cd.pair_distance(&w, i, j), (i, j)))
             .min_by(|a, b| a.0.total_cmp(&b.0))
             .unwrap();
         assert!(
@@ -93,33 +80,89 @@ fn clearance_is_the_minimum_over_every_pair() {
 }
 
 #[test]
-fn capsule_pairs_measured_exactly_agree_with_parrys_gjk() {
-    use ftarm_plan::collision::convert::se3_to_pose;
-    use parry3d_f64::shape::{Ball, Capsule};
-    let caps = [Capsule::new_z(0.2, 0.05), Capsule::new_z(0.05, 0.03)];
-    let ball = Ball::new(0.04);
-    let mut worst: f64 = 0.0;
-    for (k, q) in random_configs(300, 31).iter().enumerate() {
-        let xa = Se3::from_rpy_xyz([q[0], q[1], q[2]], [0.0; 3]);
-        let xb = Se3::from_rpy_xyz(
-            [q[3], q[4], q[5]],
-            [0.3 * q[0].sin(), 0.3 * q[1].cos(), 0.2 * q[2].sin()],
-        );
-        let (pa, pb) = (se3_to_pose(&xa), se3_to_pose(&xb));
-        let (a, b) = (&caps[k % 2], &caps[(k / 2) % 2]);
-        let ours = ftarm_plan::collision::narrow::distance(&pa, a, &pb, b);
-        let gjk = parry3d_f64::query::distance(&pa, a, &pb, b)
+fn closed_form_pairs_agree_with_parrys_gjk() {
+    // Obstacles of every primitive kind around the arm, so that capsule, ball, box and
+    // cylinder pairs all occur.
+    let model = Arc::new(ftarm_model::builtin("ur5").unwrap());
+    let at =
+        |x: f64, y: f64, z: f64| Se3::new(nalgebra::Matrix3::identity(), Vector3::new(x, y, z));
+    let obstacles = vec![
+        Obstacle {
+            name: "box".into(),
+            shape: ShapeSpec::Box {
+                half_extents: [0.1, 0.2, 0.15],
+            },
+            pose: at(0.4, 0.2, 0.3),
+        },
+        Obstacle {
+            name: "ball".into(),
+            shape: ShapeSpec::Sphere { radius: 0.12 },
+            pose: at(-0.3, 0.3, 0.4),
+        },
+        Obstacle {
+            name: "pipe".into(),
+            shape: ShapeSpec::Capsule {
+                radius: 0.05,
+                half_length: 0.3,
+            },
+            pose: at(0.0, -0.4, 0.3),
+        },
+        Obstacle {
+            name: "drum".into(),
+            shape: ShapeSpec::Cylinder {
+                radius: 0.15,
+                half_length: 0.2,
+            },
+            pose: at(-0.4, -0.3, 0.2),
+        },
+    ];
+    let options = WorldOptions {
+        never_collide_budget: 0,
+        ..WorldOptions::default()
+    };
+    let w = CollisionWorld::new(model, &obstacles, &options).unwrap();
+    let mut cd = CollisionData::new(&w);
+    let (mut compared, mut hits) = (0, 0);
+    for q in random_configs(400, 41) {
+        cd.update(&w, &q);
+        let poses: Vec<_> = (0..w.objects.len())
+            .map(|k| ftarm_plan::collision::convert::se3_to_pose(&cd_world_pose(&w, &q, k)))
+            .collect();
+        for &(i, j) in &w.pairs {
+            let (a, b) = (&*w.objects[i].shape, &*w.objects[j].shape);
+            let gjk = parry3d_f64::query::distance(&poses[i], a, &poses[j], b)
+                .unwrap()
+                .distance;
+            let ours = cd.pair_distance(&w, i, j);
+            // GJK stops within some micrometres on round shapes; the closed forms are exact.
+            assert!(
+                (ours - gjk).abs() < 5e-5,
+                "{:?}: {ours} vs {gjk}",
+                w.pair_names((i, j))
+            );
+            compared += 1;
+        }
+        let hit = cd.in_collision(&w, &q);
+        let gjk_hit = w.pairs.iter().any(|&(i, j)| {
+            parry3d_f64::query::intersection_test(
+                &poses[i],
+                &*w.objects[i].shape,
+                &poses[j],
+                &*w.objects[j].shape,
+            )
             .unwrap()
-            .distance;
-        worst = worst.max((ours - gjk).abs());
-        let ours = ftarm_plan::collision::narrow::distance(&pa, a, &pb, &ball);
-        let gjk = parry3d_f64::query::distance(&pa, a, &pb, &ball)
-            .unwrap()
-            .distance;
-        worst = worst.max((ours - gjk).abs());
+            .intersecting
+        });
+        let c = cd.clearance(&w, &q).distance;
+        if c.abs() > 1e-4 {
+            assert_eq!(hit, gjk_hit, "{q:?}");
+        }
+        hits += hit as usize;
     }
-    // GJK stops within some micrometres on round shapes; the closed forms are exact.
-    assert!(worst < 5e-5, "worst difference {worst}");
+    assert!(
+        compared > 10_000 && hits > 50,
+        "{compared} pairs, {hits} colliding"
+    );
 }
 
 /// World pose of object k at q, from the model's FK (independent of the workspace).

@@ -1,17 +1,21 @@
-//! Exact pair queries. Capsule-capsule and capsule-ball pairs go straight to parry's
-//! segment-segment and point-segment distances (exact and an order of magnitude faster than
-//! GJK); every other pair goes to parry's query dispatcher.
+//! Exact pair queries. Capsules, balls and boxes use closed forms on world-space points:
+//! segment-segment and point-segment distances (parry's), and the segment-box distance below
+//! (exact, and an order of magnitude faster than GJK). Every other pair goes to parry's query
+//! dispatcher, after a separation test against a cylinder's bounding box and capsule where
+//! one of the pair is a cylinder.
 
-use parry3d_f64::math::Pose;
+use super::world::{CollisionData, CollisionWorld, Prim};
+use ftarm_model::spatial::Se3;
+use nalgebra::Vector3;
+use parry3d_f64::math::{Pose, Vector};
 use parry3d_f64::query::{self, PointQuery};
-use parry3d_f64::shape::Shape;
+#[cfg(test)]
+use parry3d_f64::shape::Cuboid;
+use parry3d_f64::shape::{Segment, Shape};
 
-/// Distance between two shapes at their poses (0 when they overlap).
+/// Distance between two shapes at their poses (0 when they overlap), by parry's dispatcher.
 #[inline]
 pub fn distance(pa: &Pose, a: &dyn Shape, pb: &Pose, b: &dyn Shape) -> f64 {
-    if let Some(d) = fast_distance(pa, a, pb, b) {
-        return d;
-    }
     // Only pairs with no parry query at all (never a convex shape against anything) land on
     // `unwrap_or`: counted as touching, the safe side.
     query::distance(pa, a, pb, b)
@@ -19,12 +23,9 @@ pub fn distance(pa: &Pose, a: &dyn Shape, pb: &Pose, b: &dyn Shape) -> f64 {
         .unwrap_or(0.0)
 }
 
-/// Whether two shapes are within `margin` of each other (overlap when `margin` is 0).
+/// Whether two shapes are within `margin` of each other, by parry's dispatcher.
 #[inline]
 pub fn within(pa: &Pose, a: &dyn Shape, pb: &Pose, b: &dyn Shape, margin: f64) -> bool {
-    if let Some(d) = fast_distance(pa, a, pb, b) {
-        return d <= margin;
-    }
     if margin == 0.0 {
         query::intersection_test(pa, a, pb, b)
             .map(|r| r.intersecting)
@@ -36,23 +37,222 @@ pub fn within(pa: &Pose, a: &dyn Shape, pb: &Pose, b: &dyn Shape, margin: f64) -
     }
 }
 
+#[inline(always)]
+fn pv(v: &Vector3<f64>) -> Vector {
+    Vector::new(v.x, v.y, v.z)
+}
+
+/// `x^-1 p` without forming the inverse.
+#[inline(always)]
+fn into_frame(x: &Se3, p: &Vector3<f64>) -> Vector {
+    pv(&(x.rotation.tr_mul(&(p - x.translation))))
+}
+
+/// The exact distance of pair (i, j) at the workspace's poses when a closed form exists.
 #[inline]
-fn fast_distance(pa: &Pose, a: &dyn Shape, pb: &Pose, b: &dyn Shape) -> Option<f64> {
-    let (ca, cb) = (a.as_capsule(), b.as_capsule());
-    if let (Some(ca), Some(cb)) = (ca, cb) {
-        let pos12 = pa.inv_mul(pb);
-        let d = query::details::distance_segment_segment(&pos12, &ca.segment, &cb.segment);
-        return Some((d - ca.radius - cb.radius).max(0.0));
+pub(crate) fn closed_form(
+    cd: &CollisionData,
+    world: &CollisionWorld,
+    i: usize,
+    j: usize,
+) -> Option<f64> {
+    let (pi, pj) = (world.objects[i].prim, world.objects[j].prim);
+    let (si, sj) = (&cd.seg[i], &cd.seg[j]);
+    let round = |p: Prim| match p {
+        Prim::Capsule { radius, .. } | Prim::Ball { radius } => Some(radius),
+        _ => None,
+    };
+    match (round(pi), round(pj)) {
+        (Some(ri), Some(rj)) => {
+            let d =
+                match (pi, pj) {
+                    (Prim::Ball { .. }, Prim::Ball { .. }) => (si[0] - sj[0]).norm(),
+                    (Prim::Ball { .. }, _) => Segment::new(pv(&sj[0]), pv(&sj[1]))
+                        .distance_to_local_point(pv(&si[0]), true),
+                    (_, Prim::Ball { .. }) => Segment::new(pv(&si[0]), pv(&si[1]))
+                        .distance_to_local_point(pv(&sj[0]), true),
+                    _ => query::details::distance_segment_segment(
+                        &Pose::IDENTITY,
+                        &Segment::new(pv(&si[0]), pv(&si[1])),
+                        &Segment::new(pv(&sj[0]), pv(&sj[1])),
+                    ),
+                };
+            Some((d - ri - rj).max(0.0))
+        }
+        (Some(r), None) => round_against_box(cd, j, pj, si, r),
+        (None, Some(r)) => round_against_box(cd, i, pi, sj, r),
+        (None, None) => None,
     }
-    if let (Some(c), Some(ball)) = (ca, b.as_ball()) {
-        let p = pa.inverse_transform_point(pb.translation);
-        let d = c.segment.distance_to_local_point(p, true);
-        return Some((d - c.radius - ball.radius).max(0.0));
+}
+
+/// A capsule or ball (world segment `s`, radius `r`) against a box object k, exactly.
+#[inline]
+fn round_against_box(
+    cd: &CollisionData,
+    k: usize,
+    prim: Prim,
+    s: &[Vector3<f64>; 2],
+    r: f64,
+) -> Option<f64> {
+    let Prim::Cuboid { half } = prim else {
+        return None;
+    };
+    let x = &cd.world[k];
+    let (a, b) = (into_frame(x, &s[0]), into_frame(x, &s[1]));
+    Some((segment_box_distance(a, b, pv(&half)) - r).max(0.0))
+}
+
+/// Whether a capsule or ball and a cylinder (either order) are proven more than `margin`
+/// apart: the cylinder lies in its bounding box and in the capsule on its axis with its
+/// radius, and being apart from either is enough.
+#[inline]
+pub(crate) fn cylinder_pair_apart(
+    cd: &CollisionData,
+    world: &CollisionWorld,
+    i: usize,
+    j: usize,
+    margin: f64,
+) -> bool {
+    let (pi, pj) = (world.objects[i].prim, world.objects[j].prim);
+    let (k, cyl, s, r) = match (pi, pj) {
+        (Prim::Capsule { radius, .. } | Prim::Ball { radius }, Prim::Cylinder { .. }) => {
+            (j, pj, &cd.seg[i], radius)
+        }
+        (Prim::Cylinder { .. }, Prim::Capsule { radius, .. } | Prim::Ball { radius }) => {
+            (i, pi, &cd.seg[j], radius)
+        }
+        _ => return false,
+    };
+    let Prim::Cylinder {
+        half_height,
+        radius,
+    } = cyl
+    else {
+        return false;
+    };
+    let x = &cd.world[k];
+    let (a, b) = (into_frame(x, &s[0]), into_frame(x, &s[1]));
+    // parry's cylinders stand on y.
+    if segment_box_distance(a, b, Vector::new(radius, half_height, radius)) > r + margin {
+        return true;
     }
-    if let (Some(ball), Some(c)) = (a.as_ball(), cb) {
-        let p = pb.inverse_transform_point(pa.translation);
-        let d = c.segment.distance_to_local_point(p, true);
-        return Some((d - c.radius - ball.radius).max(0.0));
+    let axis = Segment::new(
+        Vector::new(0.0, -half_height, 0.0),
+        Vector::new(0.0, half_height, 0.0),
+    );
+    query::details::distance_segment_segment(&Pose::IDENTITY, &axis, &Segment::new(a, b))
+        > r + radius + margin
+}
+
+/// Distance from the segment [a, b] to the box |x_i| <= h_i (exact). The squared distance
+/// f(t) = sum_i max(0, |p_i(t)| - h_i)^2 along p(t) = a + t (b - a) is convex and quadratic
+/// between the (at most six) parameters where a coordinate crosses a face plane; its minimum
+/// on each piece is found in closed form.
+pub fn segment_box_distance(a: Vector, b: Vector, h: Vector) -> f64 {
+    let (p0, d) = ([a.x, a.y, a.z], {
+        let v = b - a;
+        [v.x, v.y, v.z]
+    });
+    let h = [h.x, h.y, h.z];
+    let mut cuts = [0.0f64; 8];
+    let mut n = 0;
+    cuts[n] = 0.0;
+    n += 1;
+    for i in 0..3 {
+        if d[i] != 0.0 {
+            for face in [-h[i], h[i]] {
+                let t = (face - p0[i]) / d[i];
+                if t > 0.0 && t < 1.0 {
+                    cuts[n] = t;
+                    n += 1;
+                }
+            }
+        }
     }
-    None
+    cuts[n] = 1.0;
+    n += 1;
+    let cuts = &mut cuts[..n];
+    cuts.sort_unstable_by(f64::total_cmp);
+    let f = |t: f64| -> f64 {
+        (0..3)
+            .map(|i| {
+                let e = ((p0[i] + t * d[i]).abs() - h[i]).max(0.0);
+                e * e
+            })
+            .sum()
+    };
+    let mut best = f(0.0).min(f(1.0));
+    for w in cuts.windows(2) {
+        let (lo, hi) = (w[0], w[1]);
+        if hi <= lo {
+            continue;
+        }
+        // On this piece each coordinate is inside its slab or beyond one fixed face.
+        let mid = 0.5 * (lo + hi);
+        let (mut num, mut den) = (0.0, 0.0);
+        for i in 0..3 {
+            let x = p0[i] + mid * d[i];
+            let face = if x > h[i] {
+                h[i]
+            } else if x < -h[i] {
+                -h[i]
+            } else {
+                continue;
+            };
+            num -= d[i] * (p0[i] - face);
+            den += d[i] * d[i];
+        }
+        let t = if den > 0.0 {
+            (num / den).clamp(lo, hi)
+        } else {
+            lo
+        };
+        best = best.min(f(t));
+    }
+    best.sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    #[test]
+    fn segment_box_distance_matches_gjk_and_dense_sampling() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(4);
+        let mut r = |s: f64| rng.random_range(-s..s);
+        for _ in 0..2000 {
+            let h = Vector::new(
+                0.05 + r(0.3).abs(),
+                0.05 + r(0.3).abs(),
+                0.05 + r(0.3).abs(),
+            );
+            let a = Vector::new(r(0.8), r(0.8), r(0.8));
+            let b = Vector::new(r(0.8), r(0.8), r(0.8));
+            let ours = segment_box_distance(a, b, h);
+            let gjk = query::distance(
+                &Pose::IDENTITY,
+                &Segment::new(a, b),
+                &Pose::IDENTITY,
+                &Cuboid::new(h),
+            )
+            .unwrap()
+            .distance;
+            assert!(
+                (ours - gjk).abs() < 1e-6,
+                "{a:?} {b:?} {h:?}: {ours} vs {gjk}"
+            );
+            // Sampling the segment can only find a larger distance, and not much larger.
+            let sampled = (0..=2000)
+                .map(|k| {
+                    let p = a + (b - a) * (k as f64 / 2000.0);
+                    Cuboid::new(h).distance_to_local_point(p, true)
+                })
+                .fold(f64::INFINITY, f64::min);
+            assert!(
+                ours <= sampled + 1e-12 && sampled - ours < 1e-3,
+                "{ours} vs {sampled}"
+            );
+        }
+    }
 }

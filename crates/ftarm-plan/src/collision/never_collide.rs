@@ -8,7 +8,6 @@
 //! collide: dropped), a centre is found in collision, or the budget of measurements runs out
 //! (kept: the proof is exact or not made at all).
 
-use super::narrow;
 use super::world::{CollisionData, CollisionWorld};
 use std::f64::consts::PI;
 
@@ -69,8 +68,7 @@ pub fn never_collides(
             }
         }
         cd.update(world, &q);
-        let (pa, pb) = (cd.parry_pose(i), cd.parry_pose(j));
-        let d = narrow::distance(&pa, &*world.objects[i].shape, &pb, &*world.objects[j].shape);
+        let d = cd.exact_distance(world, i, j);
         let slack = d - world.padding;
         if slack <= 0.0 {
             return false;

@@ -36,15 +36,20 @@ impl CollisionData {
 
     #[inline]
     pub(crate) fn pair_collides(&mut self, world: &CollisionWorld, i: usize, j: usize) -> bool {
-        let gap = self.box_gap(i, j);
-        if gap > world.padding {
+        if self.box_gap(i, j) > world.padding {
+            return false;
+        }
+        if let Some(d) = narrow::closed_form(self, world, i, j) {
+            return d <= world.padding;
+        }
+        if narrow::cylinder_pair_apart(self, world, i, j, world.padding) {
             return false;
         }
         let costly = world.objects[i].costly || world.objects[j].costly;
         if costly && !self.obbs_overlap(world, i, j, world.padding) {
             return false;
         }
-        let (pa, pb) = (self.parry_pose(i), self.parry_pose(j));
+        let (pa, pb) = (self.parry_pose(world, i), self.parry_pose(world, j));
         let (a, b) = (&*world.objects[i].shape, &*world.objects[j].shape);
         narrow::within(&pa, a, &pb, b, world.padding)
     }
@@ -52,7 +57,10 @@ impl CollisionData {
     /// Exact distance of a pair at the current poses (0 when they overlap).
     #[inline]
     pub(crate) fn exact_distance(&mut self, world: &CollisionWorld, i: usize, j: usize) -> f64 {
-        let (pa, pb) = (self.parry_pose(i), self.parry_pose(j));
+        if let Some(d) = narrow::closed_form(self, world, i, j) {
+            return d;
+        }
+        let (pa, pb) = (self.parry_pose(world, i), self.parry_pose(world, j));
         narrow::distance(&pa, &*world.objects[i].shape, &pb, &*world.objects[j].shape)
     }
 
@@ -62,7 +70,7 @@ impl CollisionData {
         if d > 0.0 {
             return d;
         }
-        let (pa, pb) = (self.parry_pose(i), self.parry_pose(j));
+        let (pa, pb) = (self.parry_pose(world, i), self.parry_pose(world, j));
         match query::contact(
             &pa,
             &*world.objects[i].shape,

@@ -40,6 +40,29 @@ pub struct Object {
     pub(crate) obb: parry3d_f64::shape::Cuboid,
     /// Meshes: exact queries cost enough that the box test pays for itself.
     pub(crate) costly: bool,
+    /// The shape's kind and sizes for the closed-form queries (capsule ends in the joint frame).
+    pub(crate) prim: Prim,
+}
+
+/// Shapes with closed-form queries; the rest go to parry's dispatcher.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum Prim {
+    Capsule {
+        a: Vector3<f64>,
+        b: Vector3<f64>,
+        radius: f64,
+    },
+    Ball {
+        radius: f64,
+    },
+    Cuboid {
+        half: Vector3<f64>,
+    },
+    Cylinder {
+        half_height: f64,
+        radius: f64,
+    },
+    Other,
 }
 
 /// Options of a collision world.
@@ -272,6 +295,26 @@ impl Object {
     ) -> Object {
         let aabb = shape.compute_local_aabb();
         let costly = shape.as_convex_polyhedron().is_some() || shape.as_trimesh().is_some();
+        let prim = if let Some(c) = shape.as_capsule() {
+            Prim::Capsule {
+                a: local.act_point(&vec_from_parry(c.segment.a)),
+                b: local.act_point(&vec_from_parry(c.segment.b)),
+                radius: c.radius,
+            }
+        } else if let Some(b) = shape.as_ball() {
+            Prim::Ball { radius: b.radius }
+        } else if let Some(c) = shape.as_cuboid() {
+            Prim::Cuboid {
+                half: vec_from_parry(c.half_extents),
+            }
+        } else if let Some(c) = shape.as_cylinder() {
+            Prim::Cylinder {
+                half_height: c.half_height,
+                radius: c.radius,
+            }
+        } else {
+            Prim::Other
+        };
         let (mins, maxs) = (vec_from_parry(aabb.mins), vec_from_parry(aabb.maxs));
         let sphere = shape.compute_local_bounding_sphere();
         let center = local.act_point(&vec_from_parry(sphere.center));
@@ -289,6 +332,7 @@ impl Object {
                 &((maxs - mins) / 2.0),
             )),
             costly,
+            prim,
         }
     }
 }
@@ -352,8 +396,12 @@ pub struct CollisionData {
     pub(crate) world: Vec<Se3>,
     pub(crate) pose: Vec<Pose>,
     pub(crate) pose_ready: Vec<bool>,
+    /// Whether `world[k]` is current (capsules are posed lazily).
+    pub(crate) world_ready: Vec<bool>,
     pub(crate) box_min: Vec<Vector3<f64>>,
     pub(crate) box_max: Vec<Vector3<f64>>,
+    /// World endpoints of each capsule's segment (ball: its centre twice).
+    pub(crate) seg: Vec<[Vector3<f64>; 2]>,
     /// Scratch: per-pair distance rates of an edge.
     pub(crate) rate: Vec<f64>,
     /// Scratch: the configuration being checked.
@@ -368,8 +416,10 @@ impl CollisionData {
             world: vec![Se3::identity(); n],
             pose: vec![Pose::IDENTITY; n],
             pose_ready: vec![false; n],
+            world_ready: vec![false; n],
             box_min: vec![Vector3::zeros(); n],
             box_max: vec![Vector3::zeros(); n],
+            seg: vec![[Vector3::zeros(); 2]; n],
             rate: vec![0.0; n],
             q: vec![0.0; world.dof()],
         };
@@ -390,20 +440,41 @@ impl CollisionData {
         }
     }
 
+    /// Pose object k at the current joint poses. Capsules and balls get their world segment
+    /// and box only; their full pose is made when a parry query needs it.
     fn place(&mut self, world: &CollisionWorld, k: usize) {
         let o = &world.objects[k];
-        let x = self.fk.o_m_i[o.joint].compose(&o.local);
+        let m = &self.fk.o_m_i[o.joint];
+        self.pose_ready[k] = false;
+        if let Prim::Capsule { a, b, radius } = o.prim {
+            let (wa, wb) = (m.act_point(&a), m.act_point(&b));
+            let r = Vector3::repeat(radius);
+            self.box_min[k] = wa.inf(&wb) - r;
+            self.box_max[k] = wa.sup(&wb) + r;
+            self.seg[k] = [wa, wb];
+            self.world_ready[k] = false;
+            return;
+        }
+        let x = m.compose(&o.local);
         let c = x.act_point(&o.box_center);
         let r = x.rotation.abs() * o.box_half;
         self.box_min[k] = c - r;
         self.box_max[k] = c + r;
+        if let Prim::Ball { .. } = o.prim {
+            self.seg[k] = [x.translation, x.translation];
+        }
         self.world[k] = x;
-        self.pose_ready[k] = false;
+        self.world_ready[k] = true;
     }
 
     #[inline]
-    pub(crate) fn parry_pose(&mut self, k: usize) -> Pose {
+    pub(crate) fn parry_pose(&mut self, world: &CollisionWorld, k: usize) -> Pose {
         if !self.pose_ready[k] {
+            if !self.world_ready[k] {
+                let o = &world.objects[k];
+                self.world[k] = self.fk.o_m_i[o.joint].compose(&o.local);
+                self.world_ready[k] = true;
+            }
             self.pose[k] = se3_to_pose(&self.world[k]);
             self.pose_ready[k] = true;
         }
@@ -423,8 +494,8 @@ impl CollisionData {
         let centre = |cd: &CollisionData, k: usize| {
             super::convert::vec_to_parry(&((cd.box_min[k] + cd.box_max[k]) / 2.0))
         };
-        let pa = Pose::from_parts(centre(self, i), self.parry_pose(i).rotation);
-        let pb = Pose::from_parts(centre(self, j), self.parry_pose(j).rotation);
+        let pa = Pose::from_parts(centre(self, i), self.parry_pose(world, i).rotation);
+        let pb = Pose::from_parts(centre(self, j), self.parry_pose(world, j).rotation);
         let a = &world.objects[i].obb;
         let mut b = world.objects[j].obb;
         if margin > 0.0 {
@@ -449,7 +520,14 @@ impl CollisionData {
     /// Exact distance between objects i and j at the current poses (0 when they overlap).
     pub fn pair_distance(&self, world: &CollisionWorld, i: usize, j: usize) -> f64 {
         let (a, b) = (&world.objects[i], &world.objects[j]);
-        let (pa, pb) = (se3_to_pose(&self.world[i]), se3_to_pose(&self.world[j]));
+        if let Some(d) = super::narrow::closed_form(self, world, i, j) {
+            return d;
+        }
+        let at = |k: usize| {
+            let o = &world.objects[k];
+            se3_to_pose(&self.fk.o_m_i[o.joint].compose(&o.local))
+        };
+        let (pa, pb) = (at(i), at(j));
         super::narrow::distance(&pa, &*a.shape, &pb, &*b.shape)
     }
 }
