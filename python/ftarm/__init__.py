@@ -5,7 +5,17 @@ Conventions: SI units, joint-space arrays of shape (dof,) or (N, dof), float64; 
 quantities with the linear part first; M(q) qdd + C(q, qd) qd + G(q) = tau.
 """
 
-from ._core import CollisionWorld, EdgeCheck, IkResult, Robot, Scene, __version__, builtin_urdf
+from ._core import (
+    CollisionWorld,
+    EdgeCheck,
+    IkResult,
+    PlanResult,
+    Robot,
+    Scene,
+    __version__,
+    builtin_urdf,
+    plan,
+)
 from .errors import (
     Error,
     InputError,
@@ -25,6 +35,7 @@ __all__ = [
     "InputError",
     "MeshError",
     "NumericalError",
+    "PlanResult",
     "PlanningError",
     "Robot",
     "Scene",
@@ -33,4 +44,5 @@ __all__ = [
     "UrdfFileError",
     "__version__",
     "builtin_urdf",
+    "plan",
 ]

@@ -144,3 +144,32 @@ class CollisionWorld:
     def never_colliding_pairs(self) -> list[tuple[str, str]]: ...
     @property
     def padding(self) -> float: ...
+
+class PlanResult:
+    success: bool
+    reason: str
+    planner: str
+    @property
+    def path(self) -> FloatArray: ...
+    @property
+    def tool_path(self) -> FloatArray: ...
+    @property
+    def stats(self) -> dict[str, float]: ...
+
+def plan(
+    robot: Robot,
+    scene: Scene,
+    start: ArrayLike | None = None,
+    goal: ArrayLike | None = None,
+    planner: Literal["iastar", "astar"] = "iastar",
+    weights: tuple[float, float, float] = (0.6, 0.3, 0.1),
+    resolution: float = 0.1,
+    inflation: float = 1.5,
+    time_limit: float = 5.0,
+    max_expansions: int = 200000,
+    edge_check: Literal["certified", "sampled"] = "certified",
+    attenuation: float = 0.0,
+    padding: float = 0.0,
+    seed: int = 0,
+    world: CollisionWorld | None = None,
+) -> PlanResult: ...

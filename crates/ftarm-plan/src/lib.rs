@@ -5,7 +5,9 @@
 //! baselines, Bezier smoothing (Eqs. 2-4) and time parameterisation.
 
 pub mod collision;
+pub mod dose;
 pub mod error;
+pub mod planners;
 pub mod scene;
 
 pub use collision::{
@@ -13,4 +15,6 @@ pub use collision::{
     WorldOptions,
 };
 pub use error::{PlanError, Result};
+pub use planners::PlanResult;
+pub use planners::astar::{AStarOptions, Variant};
 pub use scene::{Scene, Source};

@@ -420,3 +420,109 @@ fn the_shipped_paper_scene_is_the_three_boxes() {
             .contains("seed3boxes")
     );
 }
+
+/// A small arm with a prismatic joint and a narrow-range revolute joint, with capsule links.
+const SLIDER_URDF: &str = r#"<robot name="slider">
+  <link name="base"><collision><geometry><box size="0.3 0.3 0.1"/></geometry></collision></link>
+  <link name="turret"><collision><origin xyz="0 0 0.2"/><geometry><capsule radius="0.05" length="0.3"/></geometry></collision></link>
+  <link name="carriage"><collision><origin xyz="0.2 0 0" rpy="0 1.5707963 0"/><geometry><capsule radius="0.04" length="0.4"/></geometry></collision></link>
+  <link name="wrist"><collision><origin xyz="0 0 0.1"/><geometry><capsule radius="0.03" length="0.15"/></geometry></collision></link>
+  <link name="finger"><collision><origin xyz="0 0 0.05"/><geometry><sphere radius="0.03"/></geometry></collision></link>
+  <joint name="pan" type="revolute"><parent link="base"/><child link="turret"/><origin xyz="0 0 0.05"/><axis xyz="0 0 1"/><limit lower="-0.3" upper="0.3" effort="10" velocity="1"/></joint>
+  <joint name="slide" type="prismatic"><parent link="turret"/><child link="carriage"/><origin xyz="0 0 0.4"/><axis xyz="1 0 0"/><limit lower="-0.2" upper="0.6" effort="10" velocity="1"/></joint>
+  <joint name="tilt" type="revolute"><parent link="carriage"/><child link="wrist"/><origin xyz="0.4 0 0"/><axis xyz="0 1 0"/><limit lower="-2.5" upper="2.5" effort="10" velocity="1"/></joint>
+  <joint name="roll" type="revolute"><parent link="wrist"/><child link="finger"/><origin xyz="0 0 0.2"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="10" velocity="1"/></joint>
+</robot>"#;
+
+fn slider_configs(w: &CollisionWorld, n: usize, seed: u64) -> Vec<Vec<f64>> {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let (lo, hi) = (w.model.lower_limits(), w.model.upper_limits());
+    (0..n)
+        .map(|_| {
+            (0..lo.len())
+                .map(|j| rng.random_range(lo[j]..hi[j]))
+                .collect()
+        })
+        .collect()
+}
+
+#[test]
+fn reach_bounds_hold_with_a_prismatic_joint() {
+    let model = ftarm_model::model_from_urdf_str(
+        SLIDER_URDF,
+        "slider.urdf",
+        &ftarm_model::MeshResolver::default(),
+    )
+    .unwrap();
+    let w = CollisionWorld::new(Arc::new(model), &[], &WorldOptions::default()).unwrap();
+    let configs = slider_configs(&w, 400, 51);
+    let dirs: Vec<parry3d_f64::math::Vector> = random_configs(16, 52)
+        .iter()
+        .map(|v| parry3d_f64::math::Vector::new(v[0], v[1], v[2]).normalize())
+        .collect();
+    for pair in configs.chunks(2) {
+        let (qa, qb) = (&pair[0], &pair[1]);
+        for (k, o) in w.objects.iter().enumerate() {
+            let bound: f64 = w
+                .reach_of_object(k)
+                .iter()
+                .zip(qa.iter().zip(qb))
+                .map(|(r, (a, b))| r * (b - a).abs())
+                .sum();
+            let (xa, xb) = (cd_world_pose(&w, qa, k), cd_world_pose(&w, qb, k));
+            let support = o.shape.as_support_map().unwrap();
+            for d in &dirs {
+                let p =
+                    ftarm_plan::collision::convert::vec_from_parry(support.local_support_point(*d));
+                let moved = (xa.act_point(&p) - xb.act_point(&p)).norm();
+                assert!(
+                    moved <= bound + 1e-12,
+                    "{}: moved {moved} > bound {bound}",
+                    o.name
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn never_collide_proofs_respect_each_joints_own_limits() {
+    let model = ftarm_model::model_from_urdf_str(
+        SLIDER_URDF,
+        "slider.urdf",
+        &ftarm_model::MeshResolver::default(),
+    )
+    .unwrap();
+    let model = Arc::new(model);
+    let w = CollisionWorld::new(model.clone(), &[], &WorldOptions::default()).unwrap();
+    let all = CollisionWorld::new(
+        model,
+        &[],
+        &WorldOptions {
+            never_collide_budget: 0,
+            ..WorldOptions::default()
+        },
+    )
+    .unwrap();
+    let mut cd = CollisionData::new(&all);
+    let mut min_dropped = f64::INFINITY;
+    for q in slider_configs(&all, 20_000, 53) {
+        cd.update(&all, &q);
+        for &(i, j) in &w.never_colliding {
+            min_dropped = min_dropped.min(cd.pair_distance(&all, i, j));
+        }
+    }
+    assert!(
+        min_dropped > 0.0,
+        "a pair proven never to collide came to {min_dropped}"
+    );
+    // The tilt joint swings the wrist into the carriage: that pair must stay checked.
+    assert!(
+        w.pairs
+            .iter()
+            .any(|&p| w.pair_names(p) == ("carriage".into(), "finger".into())
+                || w.pair_names(p) == ("turret".into(), "wrist".into())
+                || w.pair_names(p) == ("turret".into(), "finger".into()))
+    );
+}

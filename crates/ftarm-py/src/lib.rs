@@ -5,6 +5,7 @@ mod arrays;
 mod collision;
 mod errors;
 mod ik;
+mod plan;
 mod robot;
 mod scene;
 
@@ -25,6 +26,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<scene::Scene>()?;
     m.add_class::<collision::CollisionWorld>()?;
     m.add_class::<collision::EdgeCheck>()?;
+    m.add_class::<plan::PlanResult>()?;
+    m.add_function(wrap_pyfunction!(plan::plan, m)?)?;
     m.add_function(wrap_pyfunction!(builtin_urdf, m)?)?;
     Ok(())
 }

@@ -30,7 +30,7 @@ pub fn never_collides(
     let mut lo = vec![0.0; joints.len()];
     let mut hi = vec![0.0; joints.len()];
     for (k, &j) in joints.iter().enumerate() {
-        let l = &world.model.limits[j];
+        let l = &world.model.limits[j + 1];
         let revolute = matches!(
             world.model.kinds[j + 1],
             ftarm_model::joint::JointKind::Revolute(_)

@@ -116,6 +116,32 @@ impl CollisionData {
         best
     }
 
+    /// The clearance at q, capped at `cap`: min(distance of the closest pair, cap), measuring
+    /// exactly only the pairs whose boxes are closer than the cap (unsigned: 0 in collision).
+    /// With `obstacles_only`, robot-robot pairs are left out.
+    pub fn clearance_capped(
+        &mut self,
+        world: &CollisionWorld,
+        q: &[f64],
+        cap: f64,
+        obstacles_only: bool,
+    ) -> f64 {
+        self.update(world, q);
+        let mut best = cap;
+        for &(i, j) in &world.pairs {
+            if obstacles_only && world.objects[j].is_robot {
+                continue;
+            }
+            if self.box_gap(i, j) < best {
+                best = best.min(self.exact_distance(world, i, j));
+                if best <= 0.0 {
+                    return 0.0;
+                }
+            }
+        }
+        best
+    }
+
     /// For every checked pair, a lower bound on its distance at the current poses: the box gap
     /// where it exceeds `exact_below`, the exact distance otherwise. Written into `out`.
     pub(crate) fn pair_bounds(

@@ -355,7 +355,7 @@ fn reach_table(model: &Model, objects: &[Object]) -> Vec<f64> {
             };
             lever += model.placements[j].translation.norm();
             if let JointKind::Prismatic(_) = model.kinds[j] {
-                let l = &model.limits[j - 1];
+                let l = &model.limits[j];
                 lever += l.lower.abs().max(l.upper.abs());
             }
             j = model.parents[j];

@@ -1,0 +1,161 @@
+//! The cost of Eq. 1, f = l1 a + l2 b + l3 c, accumulated edge by edge along a path.
+//!
+//! Per edge of joint-space length L (rad) ending at configuration q:
+//! - a (operation cost) = L;
+//! - b (motion-performance penalty) = L * (p_clear + p_manip + p_limit) / 3, each in [0, 1]:
+//!   p_clear = max(0, 1 - d / d_safe) for the clearance d to the obstacles (d_safe = 5 cm; the
+//!   arm's own links sit closer than that to each other by design), p_manip =
+//!   max(0, 1 - w / (0.1 w_max)) for Yoshikawa's manipulability w (w_max: the largest over a
+//!   fixed sample of configurations), p_limit = max over joints of max(0, 1 - m_j / (0.05
+//!   range_j)) for the distance m_j to the nearer limit. These are the three conditions of the
+//!   motion-performance metric MP: b is 0 where a sample counts towards MP.
+//! - c (radiation) = L * rate(x_tool(q)) / rate_ref, the dose rate at the tool point relative to
+//!   the larger of the rates at the start and the goal (so that c is on a's scale).
+
+use crate::collision::{CollisionData, CollisionWorld};
+use crate::dose::DoseField;
+use ftarm_model::{Data, Model, frame_forward_kinematics, manipulability};
+use rand::{Rng, SeedableRng};
+
+/// The clearance below which b's penalty starts (m): the MP threshold.
+pub const SAFE_CLEARANCE: f64 = 0.05;
+/// Share of the maximum manipulability below which b's penalty starts.
+pub const MANIPULABILITY_SHARE: f64 = 0.1;
+/// Share of a joint's range from either limit below which b's penalty starts.
+pub const LIMIT_SHARE: f64 = 0.05;
+
+/// Weights (l1, l2, l3) of Eq. 1.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Weights(pub [f64; 3]);
+
+impl Weights {
+    /// Checks Eq. 1's conditions: each l_i in [0, 1] and their sum 1.
+    pub fn new(l: [f64; 3]) -> crate::Result<Weights> {
+        if l.iter().any(|x| !(0.0..=1.0).contains(x)) || (l.iter().sum::<f64>() - 1.0).abs() > 1e-9
+        {
+            return Err(crate::error::input(
+                "weights",
+                format!("(l1, l2, l3) must each lie in [0, 1] and sum to 1 (Eq. 1), got {l:?}"),
+            ));
+        }
+        Ok(Weights(l))
+    }
+}
+
+/// Evaluates b and c at configurations (with its own workspaces).
+pub struct CostModel<'a> {
+    pub world: &'a CollisionWorld,
+    pub weights: Weights,
+    pub dose: DoseField,
+    pub tool: usize,
+    w_max: f64,
+    rate_ref: f64,
+    data: Data,
+    jac: Vec<f64>,
+}
+
+/// The terms at one configuration, per unit of edge length.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PointCost {
+    /// Distance to the nearest obstacle, capped at `SAFE_CLEARANCE` (m).
+    pub clearance: f64,
+    pub manipulability: f64,
+    /// (p_clear + p_manip + p_limit) / 3.
+    pub penalty: f64,
+    /// Dose rate at the tool (Sv/h).
+    pub dose_rate: f64,
+    /// Whether the configuration meets all three MP conditions.
+    pub meets_mp: bool,
+}
+
+impl<'a> CostModel<'a> {
+    pub fn new(
+        world: &'a CollisionWorld,
+        weights: Weights,
+        dose: DoseField,
+        tool: usize,
+        start: &[f64],
+        goal: &[f64],
+    ) -> Self {
+        let model = &*world.model;
+        let mut data = Data::new(model);
+        let mut jac = vec![0.0; 6 * model.dof()];
+        // The arm's maximum manipulability, over a fixed sample within the limits.
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0x5eed);
+        let (lo, hi) = (model.lower_limits(), model.upper_limits());
+        let mut q = vec![0.0; model.dof()];
+        let mut w_max: f64 = 0.0;
+        for _ in 0..512 {
+            for j in 0..q.len() {
+                let (a, b) = (
+                    lo[j].max(-std::f64::consts::PI),
+                    hi[j].min(std::f64::consts::PI),
+                );
+                q[j] = if b > a { rng.random_range(a..b) } else { a };
+            }
+            w_max = w_max.max(manipulability(model, &mut data, &q, tool, false, &mut jac));
+        }
+        let mut m = CostModel {
+            world,
+            weights,
+            dose,
+            tool,
+            w_max,
+            rate_ref: 1.0,
+            data,
+            jac,
+        };
+        let r = m.tool_rate(start).max(m.tool_rate(goal));
+        m.rate_ref = if r > 0.0 { r } else { 1.0 };
+        m
+    }
+
+    fn model(&self) -> &Model {
+        &self.world.model
+    }
+
+    fn tool_rate(&mut self, q: &[f64]) -> f64 {
+        if self.dose.is_zero() {
+            return 0.0;
+        }
+        let x = frame_forward_kinematics(&self.world.model, &mut self.data, q, self.tool);
+        self.dose.rate(&x.translation)
+    }
+
+    /// Every term at q; `cd` is used for the clearance.
+    pub fn at(&mut self, cd: &mut CollisionData, q: &[f64]) -> PointCost {
+        let clearance = cd.clearance_capped(self.world, q, SAFE_CLEARANCE, true);
+        let model = &*self.world.model;
+        let w = manipulability(model, &mut self.data, q, self.tool, false, &mut self.jac);
+        let p_clear = (1.0 - clearance / SAFE_CLEARANCE).clamp(0.0, 1.0);
+        let w_ref = MANIPULABILITY_SHARE * self.w_max;
+        let p_manip = if w_ref > 0.0 {
+            (1.0 - w / w_ref).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let mut p_limit: f64 = 0.0;
+        for (j, x) in q.iter().enumerate() {
+            let l = &self.model().limits[j + 1];
+            let range = l.upper - l.lower;
+            if range.is_finite() && range > 0.0 {
+                let margin = (x - l.lower).min(l.upper - x);
+                p_limit = p_limit.max((1.0 - margin / (LIMIT_SHARE * range)).clamp(0.0, 1.0));
+            }
+        }
+        let dose_rate = self.tool_rate(q);
+        PointCost {
+            clearance,
+            manipulability: w,
+            penalty: (p_clear + p_manip + p_limit) / 3.0,
+            dose_rate,
+            meets_mp: p_clear == 0.0 && p_manip == 0.0 && p_limit == 0.0,
+        }
+    }
+
+    /// Eq. 1 for an edge of length `len` ending where `end` was evaluated.
+    pub fn edge(&self, len: f64, end: &PointCost) -> f64 {
+        let [l1, l2, l3] = self.weights.0;
+        len * (l1 + l2 * end.penalty + l3 * end.dose_rate / self.rate_ref)
+    }
+}

@@ -1,0 +1,86 @@
+//! Greedy shortcuts: from each kept waypoint, jump to the farthest later waypoint whose
+//! straight edge is free and costs no more (Eq. 1, sampled at the lattice resolution) than
+//! the stretch of path it replaces.
+
+use super::cost::CostModel;
+use super::distance;
+use crate::collision::{CollisionData, CollisionWorld, EdgeMode};
+
+/// Eq. 1 cost of the straight segment a -> b, in pieces no longer than `step` per joint.
+pub fn segment_cost(
+    costs: &mut CostModel<'_>,
+    cd: &mut CollisionData,
+    a: &[f64],
+    b: &[f64],
+    step: f64,
+) -> f64 {
+    let uses_terms = costs.weights.0[1] > 0.0 || costs.weights.0[2] > 0.0;
+    let len = distance(a, b);
+    if !uses_terms {
+        return costs.weights.0[0] * len;
+    }
+    let span = a
+        .iter()
+        .zip(b)
+        .map(|(x, y)| (y - x).abs())
+        .fold(0.0, f64::max);
+    let n = ((span / step).ceil() as usize).max(1);
+    let mut q = a.to_vec();
+    let mut total = 0.0;
+    for k in 1..=n {
+        let s = k as f64 / n as f64;
+        for ((x, p), r) in q.iter_mut().zip(a).zip(b) {
+            *x = p + s * (r - p);
+        }
+        let pc = costs.at(cd, &q);
+        total += costs.edge(len / n as f64, &pc);
+    }
+    total
+}
+
+/// The shortcut path and its Eq. 1 cost.
+pub fn shortcut(
+    world: &CollisionWorld,
+    cd: &mut CollisionData,
+    costs: &mut CostModel<'_>,
+    path: Vec<Vec<f64>>,
+    mode: EdgeMode,
+    step: f64,
+) -> (Vec<Vec<f64>>, f64) {
+    if path.len() < 3 {
+        let c = path
+            .windows(2)
+            .map(|w| segment_cost(costs, cd, &w[0], &w[1], step))
+            .sum();
+        return (path, c);
+    }
+    // Prefix sums of the original edges' costs.
+    let mut prefix = vec![0.0];
+    for w in path.windows(2) {
+        let c = segment_cost(costs, cd, &w[0], &w[1], step);
+        prefix.push(prefix.last().unwrap() + c);
+    }
+    let last = path.len() - 1;
+    let mut out = vec![path[0].clone()];
+    let mut total = 0.0;
+    let mut i = 0;
+    while i < last {
+        let mut next = i + 1;
+        let mut next_cost = prefix[i + 1] - prefix[i];
+        for j in ((i + 2)..=last).rev() {
+            if !cd.check_edge(world, &path[i], &path[j], mode).free {
+                continue;
+            }
+            let c = segment_cost(costs, cd, &path[i], &path[j], step);
+            if c <= prefix[j] - prefix[i] + 1e-12 {
+                next = j;
+                next_cost = c;
+                break;
+            }
+        }
+        out.push(path[next].clone());
+        total += next_cost;
+        i = next;
+    }
+    (out, total)
+}

@@ -1,0 +1,101 @@
+//! The lattice A* planners on the paper's three-box scene.
+
+mod common;
+use common::*;
+use ftarm_plan::planners::astar::plan;
+use ftarm_plan::{AStarOptions, CollisionData, EdgeMode, Scene, Variant};
+
+fn lerp(a: &[f64], b: &[f64], s: f64) -> Vec<f64> {
+    a.iter().zip(b).map(|(x, y)| x + s * (y - x)).collect()
+}
+
+fn assert_collision_free(w: &ftarm_plan::CollisionWorld, path: &[Vec<f64>]) {
+    let mut cd = CollisionData::new(w);
+    for e in path.windows(2) {
+        // Independent re-check: dense samples at 0.005 rad.
+        let span = e[0]
+            .iter()
+            .zip(&e[1])
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        let n = (span / 0.005).ceil() as usize + 1;
+        for k in 0..=n {
+            assert!(!cd.in_collision(w, &lerp(&e[0], &e[1], k as f64 / n as f64)));
+        }
+    }
+}
+
+#[test]
+fn improved_and_plain_astar_solve_the_papers_scene() {
+    let scene = Scene::builtin("seed3boxes").unwrap();
+    let w = ur5_world(&scene.obstacles);
+    for variant in [Variant::Improved, Variant::Plain] {
+        let r = plan(&w, &scene, &START, &GOAL, variant, &AStarOptions::default()).unwrap();
+        assert!(r.success, "{variant:?}: {}", r.reason);
+        assert_eq!(r.path.first().unwrap(), &START.to_vec());
+        assert_eq!(r.path.last().unwrap(), &GOAL.to_vec());
+        assert_collision_free(&w, &r.path);
+        eprintln!(
+            "{variant:?}: {} waypoints, {:.3} rad, {} expansions, {:.1} ms",
+            r.path.len(),
+            ftarm_plan::planners::joint_length(&r.path),
+            r.nodes_expanded,
+            r.planning_time * 1e3
+        );
+    }
+}
+
+#[test]
+fn shortcuts_shorten_the_lattice_path() {
+    let scene = Scene::builtin("seed3boxes").unwrap();
+    let w = ur5_world(&scene.obstacles);
+    let mut opts = AStarOptions {
+        weights: [1.0, 0.0, 0.0],
+        ..AStarOptions::default()
+    };
+    let with = plan(&w, &scene, &START, &GOAL, Variant::Improved, &opts).unwrap();
+    opts.shortcut = false;
+    let without = plan(&w, &scene, &START, &GOAL, Variant::Improved, &opts).unwrap();
+    let (a, b) = (
+        ftarm_plan::planners::joint_length(&with.path),
+        ftarm_plan::planners::joint_length(&without.path),
+    );
+    assert!(a < b, "{a} vs {b}");
+    assert!(with.path.len() < without.path.len());
+    assert_collision_free(&w, &with.path);
+}
+
+#[test]
+fn bad_requests_are_errors_naming_the_problem() {
+    let scene = Scene::builtin("seed3boxes").unwrap();
+    let w = ur5_world(&scene.obstacles);
+    let o = AStarOptions::default();
+    let bad_weights = AStarOptions {
+        weights: [0.5, 0.5, 0.5],
+        ..o.clone()
+    };
+    let e = plan(&w, &scene, &START, &GOAL, Variant::Improved, &bad_weights)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("weights") && e.contains("Eq. 1"), "{e}");
+    let mut inside = START;
+    inside[0] = 0.0; // the forearm lies in the large box
+    let e = plan(&w, &scene, &inside, &GOAL, Variant::Improved, &o)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("start") && e.contains("box_"), "{e}");
+    let mut beyond = GOAL;
+    beyond[2] = 7.0;
+    let e = plan(&w, &scene, &START, &beyond, Variant::Improved, &o)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("goal") && e.contains("elbow_joint"), "{e}");
+    // No path within the budget: a result saying so, not an error or a hang.
+    let tiny = AStarOptions {
+        max_expansions: 5,
+        ..o.clone()
+    };
+    let r = plan(&w, &scene, &START, &GOAL, Variant::Plain, &tiny).unwrap();
+    assert!(!r.success && r.reason.contains("max_expansions"));
+    let _ = EdgeMode::Certified;
+}

@@ -1,0 +1,212 @@
+//! `ftarm.plan`: one call from a robot, a scene, a start and a goal to a path.
+
+use crate::collision::CollisionWorld;
+use crate::errors::{input_error, plan_to_py};
+use crate::robot::Robot;
+use crate::scene::Scene;
+use ftarm_model::frame_forward_kinematics;
+use ftarm_plan::planners::joint_length;
+use ftarm_plan::{AStarOptions, EdgeMode, Variant, WorldOptions};
+use numpy::PyArray2;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+/// The outcome of `plan`: `success`, the waypoints `path` (N, dof) from start to goal, the
+/// tool point's positions `tool_path` (N, 3), `reason` when it failed, and `stats`.
+#[pyclass(module = "ftarm._core", frozen)]
+pub struct PlanResult {
+    #[pyo3(get)]
+    success: bool,
+    #[pyo3(get)]
+    reason: String,
+    #[pyo3(get)]
+    planner: String,
+    path: Vec<Vec<f64>>,
+    tool: Vec<[f64; 3]>,
+    nodes_expanded: usize,
+    planning_time: f64,
+    cost: f64,
+    dof: usize,
+}
+
+#[pymethods]
+impl PlanResult {
+    /// Waypoints (N, dof); (0, dof) when planning failed.
+    #[getter]
+    fn path<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        if self.path.is_empty() {
+            return Ok(PyArray2::zeros(py, [0, self.dof], false));
+        }
+        Ok(PyArray2::from_vec2(py, &self.path)?)
+    }
+
+    /// Tool-point positions (N, 3) in the base frame, at the waypoints.
+    #[getter]
+    fn tool_path<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        if self.tool.is_empty() {
+            return Ok(PyArray2::zeros(py, [0, 3], false));
+        }
+        let rows: Vec<Vec<f64>> = self.tool.iter().map(|p| p.to_vec()).collect();
+        Ok(PyArray2::from_vec2(py, &rows)?)
+    }
+
+    /// planning_time (s), nodes_expanded, waypoints, joint_length (rad), tool_length (m; the
+    /// straight segments between the tool positions at the waypoints) and cost (Eq. 1).
+    #[getter]
+    fn stats<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        d.set_item("planning_time", self.planning_time)?;
+        d.set_item("nodes_expanded", self.nodes_expanded)?;
+        d.set_item("waypoints", self.path.len())?;
+        d.set_item("joint_length", joint_length(&self.path))?;
+        let tool_length: f64 = self
+            .tool
+            .windows(2)
+            .map(|w| {
+                ((w[1][0] - w[0][0]).powi(2)
+                    + (w[1][1] - w[0][1]).powi(2)
+                    + (w[1][2] - w[0][2]).powi(2))
+                .sqrt()
+            })
+            .sum();
+        d.set_item("tool_length", tool_length)?;
+        d.set_item("cost", self.cost)?;
+        Ok(d)
+    }
+
+    fn __repr__(&self) -> String {
+        if self.success {
+            format!(
+                "PlanResult({}, success=True, {} waypoints, {:.3} rad, {:.2} ms)",
+                self.planner,
+                self.path.len(),
+                joint_length(&self.path),
+                self.planning_time * 1e3
+            )
+        } else {
+            format!(
+                "PlanResult({}, success=False, reason={:?})",
+                self.planner, self.reason
+            )
+        }
+    }
+}
+
+fn joint_vector(
+    obj: Option<&Bound<'_, PyAny>>,
+    fallback: Option<Vec<f64>>,
+    arg: &str,
+    dof: usize,
+) -> PyResult<Vec<f64>> {
+    match obj {
+        Some(o) => crate::arrays::read_exact(o, arg, &[dof]),
+        None => fallback
+            .ok_or_else(|| input_error(format!("{arg}: not given, and the scene carries none"))),
+    }
+}
+
+/// Plan a collision-free path for `robot` in `scene` from `start` to `goal` (defaults: the
+/// scene's own). planner: "iastar" (the paper's improved A*, cost of Eq. 1 with `weights`
+/// (l1, l2, l3)) or "astar" (plain A*: uniform cost, no shortcuts). Lattice planners are
+/// deterministic; `seed` is accepted for the randomised planners.
+#[pyfunction]
+#[pyo3(signature = (robot, scene, start = None, goal = None, planner = "iastar", weights = (0.6, 0.3, 0.1), resolution = 0.1, inflation = 1.5, time_limit = 5.0, max_expansions = 200_000, edge_check = "certified", attenuation = 0.0, padding = 0.0, seed = 0, world = None))]
+#[allow(clippy::too_many_arguments)]
+pub fn plan(
+    py: Python<'_>,
+    robot: &Robot,
+    scene: &Scene,
+    start: Option<&Bound<'_, PyAny>>,
+    goal: Option<&Bound<'_, PyAny>>,
+    planner: &str,
+    weights: (f64, f64, f64),
+    resolution: f64,
+    inflation: f64,
+    time_limit: f64,
+    max_expansions: usize,
+    edge_check: &str,
+    attenuation: f64,
+    padding: f64,
+    seed: u64,
+    world: Option<&CollisionWorld>,
+) -> PyResult<PlanResult> {
+    let _ = seed;
+    let model = robot.model.clone();
+    let dof = model.dof();
+    let start = joint_vector(start, scene.inner.start.clone(), "start", dof)?;
+    let goal = joint_vector(goal, scene.inner.goal.clone(), "goal", dof)?;
+    let variant = match planner {
+        "iastar" => Variant::Improved,
+        "astar" => Variant::Plain,
+        other => {
+            return Err(input_error(format!(
+                "planner: unknown '{other}' (available: iastar, astar)"
+            )));
+        }
+    };
+    let edge_mode = match edge_check {
+        "certified" => EdgeMode::Certified,
+        "sampled" => EdgeMode::Sampled {
+            resolution: resolution / 4.0,
+        },
+        other => {
+            return Err(input_error(format!(
+                "edge_check: expected 'certified' or 'sampled', got '{other}'"
+            )));
+        }
+    };
+    if !(attenuation.is_finite() && attenuation >= 0.0) {
+        return Err(input_error(format!(
+            "attenuation: must be >= 0, got {attenuation}"
+        )));
+    }
+    let options = AStarOptions {
+        weights: [weights.0, weights.1, weights.2],
+        resolution,
+        inflation,
+        time_limit,
+        max_expansions,
+        edge_mode,
+        shortcut: true,
+        attenuation,
+    };
+    let s = &scene.inner;
+    let built;
+    let world = match world {
+        Some(w) => &w.world,
+        None => {
+            let opts = WorldOptions {
+                padding,
+                ..WorldOptions::default()
+            };
+            built = py
+                .detach(|| ftarm_plan::CollisionWorld::new(model.clone(), &s.obstacles, &opts))
+                .map_err(plan_to_py)?;
+            &built
+        }
+    };
+    let r = py
+        .detach(|| ftarm_plan::planners::astar::plan(world, s, &start, &goal, variant, &options))
+        .map_err(plan_to_py)?;
+    let mut data = ftarm_model::Data::new(&model);
+    let tool = model.default_frame();
+    let tool_path = r
+        .path
+        .iter()
+        .map(|q| {
+            let x = frame_forward_kinematics(&model, &mut data, q, tool);
+            [x.translation.x, x.translation.y, x.translation.z]
+        })
+        .collect();
+    Ok(PlanResult {
+        success: r.success,
+        reason: r.reason,
+        planner: planner.to_string(),
+        path: r.path,
+        tool: tool_path,
+        nodes_expanded: r.nodes_expanded,
+        planning_time: r.planning_time,
+        cost: r.cost,
+        dof,
+    })
+}
