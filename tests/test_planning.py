@@ -1,0 +1,83 @@
+"""ftarm.plan on the paper's three-box scene, from Python."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import ftarm
+
+
+@pytest.fixture(scope="module")
+def setup():
+    robot = ftarm.Robot.builtin("ur5")
+    scene = ftarm.Scene.builtin("seed3boxes")
+    return robot, scene, ftarm.CollisionWorld(robot, scene)
+
+
+def _dense_free(world, path, step=0.005):
+    for a, b in zip(path[:-1], path[1:]):
+        n = int(np.ceil(np.abs(b - a).max() / step)) + 1
+        s = np.linspace(0.0, 1.0, n + 1)[:, None]
+        if world.in_collision(a + s * (b - a)).any():
+            return False
+    return True
+
+
+@pytest.mark.parametrize("planner", ["iastar", "astar"])
+def test_plans_are_collision_free_from_start_to_goal(setup, planner):
+    robot, scene, world = setup
+    res = ftarm.plan(robot, scene, planner=planner, world=world)
+    assert res.success, res.reason
+    path = res.path
+    assert path.shape[1] == 6 and path.shape[0] >= 2
+    np.testing.assert_array_equal(path[0], scene.start)
+    np.testing.assert_array_equal(path[-1], scene.goal)
+    assert _dense_free(world, path)
+    assert res.tool_path.shape == (path.shape[0], 3)
+    np.testing.assert_allclose(res.tool_path[-1], robot.fk(path[-1])[:3, 3], atol=1e-12)
+    st = res.stats
+    assert st["waypoints"] == path.shape[0] and st["nodes_expanded"] > 0
+    assert st["joint_length"] == pytest.approx(np.linalg.norm(np.diff(path, axis=0), axis=1).sum())
+
+
+def test_improved_astar_is_shorter_than_plain_astar(setup):
+    robot, scene, world = setup
+    a = ftarm.plan(robot, scene, planner="iastar", world=world).stats
+    b = ftarm.plan(robot, scene, planner="astar", world=world).stats
+    assert a["joint_length"] < b["joint_length"] and a["waypoints"] < b["waypoints"]
+
+
+def test_a_source_pushes_the_tool_away(setup):
+    robot, scene, world = setup
+    hot = ftarm.Scene.builtin("seed3boxes")
+    hot.add_source([0.45, 0.0, 0.55], 1.0)
+    plain = ftarm.plan(robot, hot, weights=(1.0, 0.0, 0.0), world=world)
+    wary = ftarm.plan(robot, hot, weights=(0.3, 0.0, 0.7), inflation=10.0, world=world)
+    assert plain.success and wary.success
+    src = np.array([0.45, 0.0, 0.55])
+
+    def nearest(res):
+        # The tool's closest approach to the source along the path, densely interpolated.
+        qs = np.vstack([a + s * (b - a) for a, b in zip(res.path[:-1], res.path[1:]) for s in np.linspace(0, 1, 50)])
+        return min(np.linalg.norm(robot.fk(q)[:3, 3] - src) for q in qs)
+
+    assert nearest(wary) > nearest(plain)
+
+
+def test_bad_requests(setup):
+    robot, scene, world = setup
+    with pytest.raises(ftarm.PlanningError, match="start.*box_"):
+        ftarm.plan(robot, scene, start=np.zeros(6), world=world)
+    with pytest.raises(ftarm.PlanningError, match="goal.*elbow_joint"):
+        ftarm.plan(robot, scene, goal=[1.2, -1.2, 9.0, -1.87, -1.57, 0.0], world=world)
+    with pytest.raises(ftarm.InputError, match="weights"):
+        ftarm.plan(robot, scene, weights=(0.5, 0.5, 0.5), world=world)
+    with pytest.raises(ftarm.InputError, match="planner"):
+        ftarm.plan(robot, scene, planner="dijkstra", world=world)
+    with pytest.raises(ValueError, match="start"):
+        ftarm.plan(robot, scene, start=[0.0, np.nan, 0, 0, 0, 0], world=world)
+    with pytest.raises(ftarm.InputError, match="start"):
+        ftarm.plan(robot, ftarm.Scene(), goal=np.zeros(6))
+    res = ftarm.plan(robot, scene, max_expansions=3, world=world)
+    assert not res.success and "max_expansions" in res.reason and res.path.shape == (0, 6)
