@@ -170,10 +170,12 @@ impl CollisionData {
                     evaluations,
                 };
             }
-            if s - radius > lo {
+            // Leftovers thinner than a thousandth of the touching piece are rounding, not gaps.
+            let sliver = 1e-3 * min_piece;
+            if s - radius > lo + sliver {
                 queue.push_back((lo, s - radius));
             }
-            if s + radius < hi {
+            if s + radius < hi - sliver {
                 queue.push_back((s + radius, hi));
             }
         }

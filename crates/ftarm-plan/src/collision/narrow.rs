@@ -37,6 +37,33 @@ pub fn within(pa: &Pose, a: &dyn Shape, pb: &Pose, b: &dyn Shape, margin: f64) -
     }
 }
 
+/// GJK between two convex shapes (`pos12`: the second in the first's frame), stopped as soon
+/// as the distance is proven above `threshold` (then `threshold` itself is returned, a lower
+/// bound); otherwise the distance (0 when they overlap).
+pub fn gjk_distance_or_above(
+    pos12: &Pose,
+    a: &dyn parry3d_f64::shape::SupportMap,
+    b: &dyn parry3d_f64::shape::SupportMap,
+    threshold: f64,
+) -> f64 {
+    use parry3d_f64::query::gjk::{self, CsoPoint, GJKResult, VoronoiSimplex};
+    let dir = -pos12.translation;
+    let dir = if dir.length_squared() > 1e-24 {
+        dir.normalize()
+    } else {
+        Vector::X
+    };
+    let mut simplex = VoronoiSimplex::new();
+    simplex.reset(CsoPoint::from_shapes(pos12, a, b, dir));
+    match gjk::closest_points(pos12, a, b, threshold, true, &mut simplex) {
+        GJKResult::Intersection => 0.0,
+        GJKResult::ClosestPoints(p1, p2, _) => (p1 - p2).length(),
+        GJKResult::NoIntersection(_) => threshold,
+        // Not returned with exact distances asked for; the safe side if it were.
+        GJKResult::Proximity(_) => 0.0,
+    }
+}
+
 #[inline(always)]
 fn pv(v: &Vector3<f64>) -> Vector {
     Vector::new(v.x, v.y, v.z)
@@ -102,46 +129,73 @@ fn round_against_box(
     Some((segment_box_distance(a, b, pv(&half)) - r).max(0.0))
 }
 
-/// Whether a capsule or ball and a cylinder (either order) are proven more than `margin`
-/// apart: the cylinder lies in its bounding box and in the capsule on its axis with its
-/// radius, and being apart from either is enough.
+/// A lower bound on the distance of a pair with a cylinder in it (None for other pairs). A
+/// cylinder lies inside the capsule on its axis with its radius, so the closed-form distance to
+/// that capsule bounds the distance to the cylinder from below; against a capsule or ball, the
+/// distance to the cylinder's bounding box is a second bound, and the larger one is returned.
 #[inline]
-pub(crate) fn cylinder_pair_apart(
+pub(crate) fn cylinder_lower_bound(
     cd: &CollisionData,
     world: &CollisionWorld,
     i: usize,
     j: usize,
-    margin: f64,
-) -> bool {
+) -> Option<f64> {
     let (pi, pj) = (world.objects[i].prim, world.objects[j].prim);
-    let (k, cyl, s, r) = match (pi, pj) {
-        (Prim::Capsule { radius, .. } | Prim::Ball { radius }, Prim::Cylinder { .. }) => {
-            (j, pj, &cd.seg[i], radius)
+    let as_round = |p: Prim| match p {
+        Prim::Capsule { radius, .. } | Prim::Ball { radius } | Prim::Cylinder { radius, .. } => {
+            Some(radius)
         }
-        (Prim::Cylinder { .. }, Prim::Capsule { radius, .. } | Prim::Ball { radius }) => {
-            (i, pi, &cd.seg[j], radius)
+        _ => None,
+    };
+    let (ci, cj) = (
+        matches!(pi, Prim::Cylinder { .. }),
+        matches!(pj, Prim::Cylinder { .. }),
+    );
+    if !ci && !cj {
+        return None;
+    }
+    let seg = |k: usize| Segment::new(pv(&cd.seg[k][0]), pv(&cd.seg[k][1]));
+    let capsuled = match (as_round(pi), as_round(pj)) {
+        (Some(ri), Some(rj)) => {
+            query::details::distance_segment_segment(&Pose::IDENTITY, &seg(i), &seg(j)) - ri - rj
         }
-        _ => return false,
+        (Some(r), None) => round_against_box(cd, j, pj, &cd.seg[i], r)?,
+        (None, Some(r)) => round_against_box(cd, i, pi, &cd.seg[j], r)?,
+        (None, None) => return None,
     };
-    let Prim::Cylinder {
-        half_height,
-        radius,
-    } = cyl
-    else {
-        return false;
+    // A capsule or ball against the cylinder's bounding box.
+    let boxed = match (pi, pj) {
+        (
+            Prim::Capsule { radius, .. } | Prim::Ball { radius },
+            Prim::Cylinder {
+                half_height,
+                radius: rc,
+            },
+        ) => round_against_cylinder_box(cd, j, &cd.seg[i], radius, half_height, rc),
+        (
+            Prim::Cylinder {
+                half_height,
+                radius: rc,
+            },
+            Prim::Capsule { radius, .. } | Prim::Ball { radius },
+        ) => round_against_cylinder_box(cd, i, &cd.seg[j], radius, half_height, rc),
+        _ => 0.0,
     };
+    Some(capsuled.max(boxed).max(0.0))
+}
+
+fn round_against_cylinder_box(
+    cd: &CollisionData,
+    k: usize,
+    s: &[Vector3<f64>; 2],
+    r: f64,
+    half_height: f64,
+    radius: f64,
+) -> f64 {
     let x = &cd.world[k];
     let (a, b) = (into_frame(x, &s[0]), into_frame(x, &s[1]));
     // parry's cylinders stand on y.
-    if segment_box_distance(a, b, Vector::new(radius, half_height, radius)) > r + margin {
-        return true;
-    }
-    let axis = Segment::new(
-        Vector::new(0.0, -half_height, 0.0),
-        Vector::new(0.0, half_height, 0.0),
-    );
-    query::details::distance_segment_segment(&Pose::IDENTITY, &axis, &Segment::new(a, b))
-        > r + radius + margin
+    segment_box_distance(a, b, Vector::new(radius, half_height, radius)) - r
 }
 
 /// Distance from the segment [a, b] to the box |x_i| <= h_i (exact). The squared distance

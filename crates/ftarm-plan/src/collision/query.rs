@@ -42,7 +42,7 @@ impl CollisionData {
         if let Some(d) = narrow::closed_form(self, world, i, j) {
             return d <= world.padding;
         }
-        if narrow::cylinder_pair_apart(self, world, i, j, world.padding) {
+        if narrow::cylinder_lower_bound(self, world, i, j).is_some_and(|lb| lb > world.padding) {
             return false;
         }
         let costly = world.objects[i].costly || world.objects[j].costly;
@@ -62,6 +62,28 @@ impl CollisionData {
         }
         let (pa, pb) = (self.parry_pose(world, i), self.parry_pose(world, j));
         narrow::distance(&pa, &*world.objects[i].shape, &pb, &*world.objects[j].shape)
+    }
+
+    /// The distance of a pair where it is at most `threshold`, or a value above `threshold`
+    /// (a lower bound) where it is farther: GJK stops as soon as it proves that.
+    pub(crate) fn distance_or_above(
+        &mut self,
+        world: &CollisionWorld,
+        i: usize,
+        j: usize,
+        threshold: f64,
+    ) -> f64 {
+        if let Some(d) = narrow::closed_form(self, world, i, j) {
+            return d;
+        }
+        let (pa, pb) = (self.parry_pose(world, i), self.parry_pose(world, j));
+        let (a, b) = (&*world.objects[i].shape, &*world.objects[j].shape);
+        match (a.as_support_map(), b.as_support_map()) {
+            (Some(ga), Some(gb)) => {
+                narrow::gjk_distance_or_above(&pa.inv_mul(&pb), ga, gb, threshold)
+            }
+            _ => narrow::distance(&pa, a, &pb, b),
+        }
     }
 
     /// Signed distance of a pair: the gap, or minus the penetration depth when they overlap.
@@ -133,7 +155,10 @@ impl CollisionData {
                 continue;
             }
             if self.box_gap(i, j) < best {
-                best = best.min(self.exact_distance(world, i, j));
+                if narrow::cylinder_lower_bound(self, world, i, j).is_some_and(|lb| lb >= best) {
+                    continue;
+                }
+                best = best.min(self.distance_or_above(world, i, j, best));
                 if best <= 0.0 {
                     return 0.0;
                 }
@@ -143,7 +168,8 @@ impl CollisionData {
     }
 
     /// For every checked pair, a lower bound on its distance at the current poses: the box gap
-    /// where it exceeds `exact_below`, the exact distance otherwise. Written into `out`.
+    /// (or a cylinder pair's closed-form bound) where it exceeds `exact_below`, the exact
+    /// distance otherwise. Written into `out`.
     pub(crate) fn pair_bounds(
         &mut self,
         world: &CollisionWorld,
@@ -153,11 +179,19 @@ impl CollisionData {
         out.clear();
         for (p, &(i, j)) in world.pairs.iter().enumerate() {
             let gap = self.box_gap(i, j);
-            out.push(if gap > exact_below[p] {
-                gap
-            } else {
-                self.exact_distance(world, i, j)
-            });
+            if gap > exact_below[p] {
+                out.push(gap);
+                continue;
+            }
+            // A cylinder pair's closed-form lower bound: used when it covers a good share of the
+            // piece (a few more pieces to check cost less than GJK on a round shape).
+            if let Some(lb) = narrow::cylinder_lower_bound(self, world, i, j) {
+                if lb > 0.25 * exact_below[p] && lb > 0.0 {
+                    out.push(lb);
+                    continue;
+                }
+            }
+            out.push(self.distance_or_above(world, i, j, exact_below[p]));
         }
     }
 }

@@ -400,7 +400,7 @@ pub struct CollisionData {
     pub(crate) world_ready: Vec<bool>,
     pub(crate) box_min: Vec<Vector3<f64>>,
     pub(crate) box_max: Vec<Vector3<f64>>,
-    /// World endpoints of each capsule's segment (ball: its centre twice).
+    /// World endpoints of each capsule's segment (ball: its centre twice; cylinder: its axis).
     pub(crate) seg: Vec<[Vector3<f64>; 2]>,
     /// Scratch: per-pair distance rates of an edge.
     pub(crate) rate: Vec<f64>,
@@ -460,8 +460,14 @@ impl CollisionData {
         let r = x.rotation.abs() * o.box_half;
         self.box_min[k] = c - r;
         self.box_max[k] = c + r;
-        if let Prim::Ball { .. } = o.prim {
-            self.seg[k] = [x.translation, x.translation];
+        match o.prim {
+            Prim::Ball { .. } => self.seg[k] = [x.translation, x.translation],
+            // A cylinder's axis (y in parry), for the bounds of its capsule.
+            Prim::Cylinder { half_height, .. } => {
+                let h = x.rotation.column(1) * half_height;
+                self.seg[k] = [x.translation - h, x.translation + h];
+            }
+            _ => {}
         }
         self.world[k] = x;
         self.world_ready[k] = true;

@@ -85,7 +85,9 @@ impl<'a> CostModel<'a> {
         let (lo, hi) = (model.lower_limits(), model.upper_limits());
         let mut q = vec![0.0; model.dof()];
         let mut w_max: f64 = 0.0;
-        for _ in 0..512 {
+        // Only b (l2 > 0) needs the maximum manipulability.
+        let samples = if weights.0[1] > 0.0 { 512 } else { 0 };
+        for _ in 0..samples {
             for j in 0..q.len() {
                 let (a, b) = (
                     lo[j].max(-std::f64::consts::PI),

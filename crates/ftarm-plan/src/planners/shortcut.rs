@@ -68,6 +68,10 @@ pub fn shortcut(
         let mut next = i + 1;
         let mut next_cost = prefix[i + 1] - prefix[i];
         for j in ((i + 2)..=last).rev() {
+            // Every edge costs at least l1 times its length: skip what cannot pay.
+            if costs.weights.0[0] * distance(&path[i], &path[j]) > prefix[j] - prefix[i] + 1e-12 {
+                continue;
+            }
             if !cd.check_edge(world, &path[i], &path[j], mode).free {
                 continue;
             }

@@ -1,0 +1,35 @@
+//! Repeated planning on the paper's scene for profilers:
+//! `cargo run --release -p ftarm-plan --example profile_plan -- iastar 50`.
+
+use ftarm_plan::planners::astar::plan;
+use ftarm_plan::{AStarOptions, CollisionWorld, Scene, Variant, WorldOptions};
+use std::sync::Arc;
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let variant = match args.get(1).map(String::as_str) {
+        Some("astar") => Variant::Plain,
+        _ => Variant::Improved,
+    };
+    let n: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(20);
+    let scene = Scene::builtin("seed3boxes").unwrap();
+    let model = Arc::new(ftarm_model::builtin("ur5").unwrap());
+    let world = CollisionWorld::new(model, &scene.obstacles, &WorldOptions::default()).unwrap();
+    let (start, goal) = (scene.start.clone().unwrap(), scene.goal.clone().unwrap());
+    let mut times = Vec::new();
+    for _ in 0..n {
+        let r = plan(
+            &world,
+            &scene,
+            &start,
+            &goal,
+            variant,
+            &AStarOptions::default(),
+        )
+        .unwrap();
+        assert!(r.success);
+        times.push(r.planning_time * 1e3);
+    }
+    times.sort_by(f64::total_cmp);
+    println!("{variant:?}: median {:.3} ms over {n}", times[n / 2]);
+}
