@@ -6,7 +6,8 @@
 //! k moves at most `rate_k |s' - s|` with `rate_k = sum_j |qb_j - qa_j| reach_kj` (see
 //! `reach_table`), so a pair at distance d at s stays apart over `|s' - s| < d / (rate_a +
 //! rate_b)`. Pieces not yet covered are measured at their midpoints, breadth first, until the
-//! whole segment is covered or a configuration in collision is found.
+//! whole segment is covered or a configuration in collision is found. On long edges, up to
+//! seven plain checks at eighths of the edge come first: they find most collisions for less.
 
 use super::world::{CollisionData, CollisionWorld};
 use std::collections::VecDeque;
@@ -32,6 +33,9 @@ pub struct EdgeCheck {
     /// Configurations evaluated.
     pub evaluations: usize,
 }
+
+/// Joint travel (rad) per plain probe before a certified check, up to seven probes.
+const PROBE_SPACING: f64 = 0.15;
 
 /// Pieces shorter than this motion (m) that still cannot be proven free count as touching.
 const TOUCH: f64 = 1e-9;
@@ -111,6 +115,31 @@ impl CollisionData {
                 evaluations: 0,
             };
         }
+        // Most long edges that collide do so over a stretch: a few plain checks (cheaper than
+        // the distance bounds) find those first. Short edges go straight to the bounds.
+        let mut evaluations = 0;
+        let span = qa
+            .iter()
+            .zip(qb)
+            .map(|(a, b)| (b - a).abs())
+            .fold(0.0, f64::max);
+        let probes = ((span / PROBE_SPACING) as usize).min(7);
+        for &k in &[4, 2, 6, 1, 3, 5, 7][..probes] {
+            let s = k as f64 / 8.0;
+            self.set_q(qa, qb, s);
+            let q = std::mem::take(&mut self.q);
+            let hit = self.first_collision(world, &q);
+            self.q = q;
+            evaluations += 1;
+            if let Some(pair) = hit {
+                return EdgeCheck {
+                    free: false,
+                    s,
+                    pair,
+                    evaluations,
+                };
+            }
+        }
         self.rate.clear();
         for p in 0..world.pairs.len() {
             let rate = world
@@ -129,7 +158,6 @@ impl CollisionData {
             1.0
         };
         let mut queue = VecDeque::from([(0.0f64, 1.0f64)]);
-        let mut evaluations = 0;
         let mut exact_below = vec![0.0; world.pairs.len()];
         let mut bound = Vec::with_capacity(world.pairs.len());
         while let Some((lo, hi)) = queue.pop_front() {

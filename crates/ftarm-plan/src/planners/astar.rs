@@ -12,7 +12,7 @@
 //! they lower the Eq. 1 cost. Plain A* (Table 1's baseline): uniform cost (a only), the same
 //! lattice and heuristic, no shortcuts.
 
-use super::cost::{CostModel, Weights};
+use super::cost::{CostModel, PointCost, Weights};
 use super::shortcut::shortcut;
 use super::{PlanResult, check_endpoint, distance};
 use crate::collision::{CollisionData, CollisionWorld, EdgeMode};
@@ -103,6 +103,8 @@ struct Node {
     /// Edge from `parent` already proven free.
     edge_ok: bool,
     is_goal: bool,
+    /// Eq. 1's terms at q (per unit length).
+    cost: PointCost,
 }
 
 /// Plan from `start` to `goal` in `world`. The scene's radiation sources and background feed
@@ -168,6 +170,7 @@ pub fn plan(
         closed: false,
         edge_ok: true,
         is_goal: false,
+        cost: PointCost::default(),
     });
     index.insert(vec![0; dof], 0);
     open.push(Open {
@@ -233,6 +236,7 @@ pub fn plan(
                 closed: false,
                 edge_ok: false,
                 is_goal: true,
+                cost: pc,
             });
             let id = nodes.len() - 1;
             open.push(Open {
@@ -257,14 +261,9 @@ pub fn plan(
                     }
                 }
                 let len = res;
-                let pc = if uses_terms {
-                    costs.at(&mut cd, &scratch_q)
-                } else {
-                    Default::default()
-                };
-                let g2 = g + costs.edge(len, &pc);
                 match existing {
                     Some(id) => {
+                        let g2 = g + costs.edge(len, &nodes[id].cost);
                         if g2 < nodes[id].g {
                             nodes[id].g = g2;
                             nodes[id].parent = node;
@@ -287,10 +286,18 @@ pub fn plan(
                                 closed: true,
                                 edge_ok: false,
                                 is_goal: false,
+                                cost: PointCost::default(),
                             });
                             index.insert(key, nodes.len() - 1);
                             continue;
                         }
+                        // The terms at a node do not depend on the way in: measured once.
+                        let pc = if uses_terms {
+                            costs.at(&mut cd, &scratch_q)
+                        } else {
+                            PointCost::default()
+                        };
+                        let g2 = g + costs.edge(len, &pc);
                         nodes.push(Node {
                             key: key.clone(),
                             q: scratch_q.clone(),
@@ -299,6 +306,7 @@ pub fn plan(
                             closed: false,
                             edge_ok: false,
                             is_goal: false,
+                            cost: pc,
                         });
                         let id = nodes.len() - 1;
                         index.insert(key, id);
