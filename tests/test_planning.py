@@ -81,3 +81,32 @@ def test_bad_requests(setup):
         ftarm.plan(robot, ftarm.Scene(), goal=np.zeros(6))
     res = ftarm.plan(robot, scene, max_expansions=3, world=world)
     assert not res.success and "max_expansions" in res.reason and res.path.shape == (0, 6)
+
+
+def test_path_is_no_longer_than_omplss_rrt_connect_with_simplification(setup):
+    """OMPL's RRT-Connect, with ftarm's collision check as its validity callback, on the same
+    scene: ftarm's improved A* path is shorter in joint space than OMPL's simplified paths."""
+    import importlib.util
+    import sys
+    from pathlib import Path
+
+    from .conftest import require
+
+    require("ompl")
+    spec = importlib.util.spec_from_file_location(
+        "compare_ompl", Path(__file__).resolve().parent.parent / "benches" / "compare_ompl.py"
+    )
+    bench = importlib.util.module_from_spec(spec)
+    sys.modules["compare_ompl"] = bench
+    spec.loader.exec_module(bench)
+    robot, scene, world = setup
+    ours = ftarm.plan(robot, scene, world=world)
+    lengths = []
+    for seed in range(5):
+        out = bench.ompl_rrt_connect(robot, world, scene.start, scene.goal, seed, simplify=True)
+        assert out is not None, "OMPL found no path"
+        _, path = out
+        np.testing.assert_allclose(path[0], scene.start)
+        np.testing.assert_allclose(path[-1], scene.goal)
+        lengths.append(bench.joint_length(path))
+    assert ours.stats["joint_length"] <= min(lengths), (ours.stats["joint_length"], lengths)

@@ -31,6 +31,20 @@ fn main() {
         times.push(r.planning_time * 1e3);
     }
     times.sort_by(f64::total_cmp);
-    let r = plan(&world, &scene, &start, &goal, variant, &AStarOptions::default()).unwrap();
-    println!("{variant:?}: median {:.3} ms over {n}; {} expansions, {} waypoints, cost {:.4}", times[n / 2], r.nodes_expanded, r.path.len(), r.cost);
+    let r = plan(
+        &world,
+        &scene,
+        &start,
+        &goal,
+        variant,
+        &AStarOptions::default(),
+    )
+    .unwrap();
+    println!(
+        "{variant:?}: median {:.3} ms over {n}; {} expansions, {} waypoints, cost {:.4}",
+        times[n / 2],
+        r.nodes_expanded,
+        r.path.len(),
+        r.cost
+    );
 }
