@@ -1,5 +1,7 @@
-"""`ftarm` / `python -m ftarm`: the main job. For now it loads an arm (the built-in UR5 unless a
-URDF is given) and prints its kinematics and dynamics at a pose."""
+"""`ftarm` / `python -m ftarm`: the main job. It loads an arm (the built-in UR5 unless a URDF is
+given) and prints its kinematics and dynamics at a pose; with the built-in arm it then plans
+the paper's three-box scene (seed3boxes) with the improved A* and plain A* and prints the
+Table 1 figures."""
 
 from __future__ import annotations
 
@@ -8,7 +10,7 @@ import sys
 
 import numpy as np
 
-from . import Error, Robot
+from . import CollisionWorld, Error, Robot, Scene, plan
 
 
 def _fmt(a: np.ndarray) -> str:
@@ -39,6 +41,24 @@ def describe(robot: Robot, q: np.ndarray, qd: np.ndarray, frame: str | None) -> 
     return "\n".join(lines)
 
 
+def plan_three_boxes(robot: Robot) -> str:
+    scene = Scene.builtin("seed3boxes")
+    world = CollisionWorld(robot, scene)
+    lines = [f"\nplanning {scene.name}: {len(scene.obstacle_names)} boxes, {world!r}"]
+    for planner in ["iastar", "astar"]:
+        res = plan(robot, scene, planner=planner, world=world)
+        if not res.success:
+            lines.append(f"{planner}: no path ({res.reason})")
+            continue
+        st = res.stats
+        lines.append(
+            f"{planner:6s}: {st['waypoints']} waypoints, {st['joint_length']:.3f} rad, "
+            f"{st['tool_length']:.3f} m of tool travel, {st['nodes_expanded']} expansions, "
+            f"{st['planning_time'] * 1e3:.1f} ms"
+        )
+    return "\n".join(lines)
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="ftarm", description=__doc__)
     p.add_argument("--urdf", help="URDF file (default: the built-in UR5)")
@@ -55,6 +75,8 @@ def main(argv: list[str] | None = None) -> int:
             q = np.resize(base, robot.dof)
         qd = np.full(robot.dof, 0.2)
         print(describe(robot, q, qd, args.frame))
+        if not args.urdf and robot.dof == 6:
+            print(plan_three_boxes(robot))
     except Error as e:
         print(f"ftarm: {e}", file=sys.stderr)
         return 2
