@@ -8,7 +8,9 @@ pub mod collision;
 pub mod dose;
 pub mod error;
 pub mod planners;
+pub mod retime;
 pub mod scene;
+pub mod smoothing;
 
 pub use collision::{
     Clearance, CollisionData, CollisionWorld, EdgeCheck, EdgeMode, Obstacle, ShapeSpec,
@@ -17,4 +19,6 @@ pub use collision::{
 pub use error::{PlanError, Result};
 pub use planners::PlanResult;
 pub use planners::astar::{AStarOptions, Variant};
+pub use retime::{RetimeOptions, Trajectory, retime};
 pub use scene::{Scene, Source};
+pub use smoothing::{SmoothOptions, SmoothPath, smooth};

@@ -51,8 +51,22 @@ impl CollisionData {
     ) -> EdgeCheck {
         match mode {
             EdgeMode::Sampled { resolution } => self.check_sampled(world, qa, qb, resolution),
-            EdgeMode::Certified => self.check_certified(world, qa, qb),
+            EdgeMode::Certified => self.check_certified(world, qa, qb, &[]),
         }
+    }
+
+    /// Certify a tube around the segment qa -> qb: every configuration within `tube[j]` of the
+    /// segment in joint j (for instance a curve that stays that close to its chord). `free`
+    /// is false when that cannot be proven (not necessarily a collision: a thinner tube may
+    /// still pass).
+    pub fn check_tube(
+        &mut self,
+        world: &CollisionWorld,
+        qa: &[f64],
+        qb: &[f64],
+        tube: &[f64],
+    ) -> EdgeCheck {
+        self.check_certified(world, qa, qb, tube)
     }
 
     fn set_q(&mut self, qa: &[f64], qb: &[f64], s: f64) {
@@ -106,7 +120,13 @@ impl CollisionData {
         }
     }
 
-    fn check_certified(&mut self, world: &CollisionWorld, qa: &[f64], qb: &[f64]) -> EdgeCheck {
+    fn check_certified(
+        &mut self,
+        world: &CollisionWorld,
+        qa: &[f64],
+        qb: &[f64],
+        tube: &[f64],
+    ) -> EdgeCheck {
         if let Some(&pair) = world.static_collisions.first() {
             return EdgeCheck {
                 free: false,
@@ -151,6 +171,13 @@ impl CollisionData {
             self.rate.push(rate);
         }
         let pair_rate = std::mem::take(&mut self.rate);
+        // A tube widens every pair's motion by a fixed amount.
+        let margin: Vec<f64> = (0..world.pairs.len())
+            .map(|p| {
+                let r = world.reach_of_pair(p);
+                tube.iter().zip(r).map(|(t, r)| t * r).sum::<f64>() + world.padding
+            })
+            .collect();
         let max_rate = pair_rate.iter().copied().fold(0.0, f64::max);
         let min_piece = if max_rate > 0.0 {
             TOUCH / max_rate
@@ -168,15 +195,15 @@ impl CollisionData {
             self.update(world, &q);
             self.q = q;
             evaluations += 1;
-            for (t, r) in exact_below.iter_mut().zip(&pair_rate) {
-                *t = world.padding + r * half;
+            for ((t, r), m) in exact_below.iter_mut().zip(&pair_rate).zip(&margin) {
+                *t = m + r * half;
             }
             self.pair_bounds(world, &exact_below, &mut bound);
             // The free radius around s: the smallest over pairs of (d - padding) / rate.
             let mut radius = f64::INFINITY;
             let mut limiting = 0;
             for (p, (&d, &r)) in bound.iter().zip(&pair_rate).enumerate() {
-                let slack = d - world.padding;
+                let slack = d - margin[p];
                 let t = if slack <= 0.0 {
                     -1.0
                 } else if r > 0.0 {

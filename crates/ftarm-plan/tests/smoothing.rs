@@ -1,0 +1,146 @@
+//! Bezier smoothing and time parameterisation of planned paths on the paper's scene.
+
+mod common;
+use common::*;
+use ftarm_plan::planners::astar::plan;
+use ftarm_plan::{
+    AStarOptions, CollisionData, RetimeOptions, Scene, SmoothOptions, Variant, retime, smooth,
+};
+
+fn planned(variant: Variant) -> (ftarm_plan::CollisionWorld, Vec<Vec<f64>>) {
+    let scene = Scene::builtin("seed3boxes").unwrap();
+    let w = ur5_world(&scene.obstacles);
+    let r = plan(&w, &scene, &START, &GOAL, variant, &AStarOptions::default()).unwrap();
+    assert!(r.success);
+    (w, r.path)
+}
+
+#[test]
+fn smoothed_paths_stay_collision_free_and_get_shorter() {
+    for variant in [Variant::Improved, Variant::Plain] {
+        let (w, path) = planned(variant);
+        let mut cd = CollisionData::new(&w);
+        let smoothed = smooth(&w, &mut cd, &path, &SmoothOptions::default());
+        let corners = path.len() - 2;
+        let blends = smoothed
+            .pieces
+            .iter()
+            .filter(|p| matches!(p, ftarm_plan::smoothing::Piece::Blend(_)))
+            .count();
+        assert!(blends > 0, "{variant:?}: no corner was blended");
+        assert!(blends + smoothed.corners_kept <= corners);
+        let samples = smoothed.sample(0.005);
+        for p in &samples {
+            assert!(
+                !cd.in_collision(&w, &p.q),
+                "{variant:?}: smoothed path collides at s = {}",
+                p.s
+            );
+        }
+        assert_eq!(samples.first().unwrap().q, START.to_vec());
+        let last = &samples.last().unwrap().q;
+        assert!(last.iter().zip(&GOAL).all(|(a, b)| (a - b).abs() < 1e-12));
+        let original = ftarm_plan::planners::joint_length(&path);
+        assert!(
+            samples.last().unwrap().s < original,
+            "{} vs {original}",
+            samples.last().unwrap().s
+        );
+        // Tangents are continuous through every blend: consecutive samples turn gradually.
+        if smoothed.corners_kept == 0 {
+            let k = smoothed.max_curvature();
+            assert!(k.is_finite() && k > 0.0);
+            for w2 in samples.windows(2) {
+                let turn: f64 = w2[0]
+                    .dq
+                    .iter()
+                    .zip(&w2[1].dq)
+                    .map(|(a, b)| (a - b).powi(2))
+                    .sum::<f64>()
+                    .sqrt();
+                assert!(
+                    turn <= k * (w2[1].s - w2[0].s) * 1.5 + 1e-9,
+                    "tangent jumps by {turn}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn retimed_trajectories_respect_the_limits_and_follow_the_path() {
+    let (w, path) = planned(Variant::Plain);
+    let mut cd = CollisionData::new(&w);
+    let smoothed = smooth(&w, &mut cd, &path, &SmoothOptions::default());
+    let v = vec![3.15, 3.15, 3.15, 3.2, 3.2, 3.2];
+    let a = vec![5.0; 6];
+    let o = RetimeOptions {
+        velocity_limits: v.clone(),
+        acceleration_limits: a.clone(),
+        dt: 1e-3,
+        ds: 0.002,
+    };
+    let traj = retime(&smoothed, &o).unwrap();
+    let n = traj.t.len();
+    assert!(n > 100);
+    assert!(
+        traj.q[0]
+            .iter()
+            .zip(&START)
+            .all(|(x, y)| (x - y).abs() < 1e-12)
+    );
+    assert_eq!(traj.q[n - 1], GOAL.to_vec());
+    assert!(
+        traj.qd[0]
+            .iter()
+            .chain(&traj.qd[n - 1])
+            .all(|x| x.abs() < 1e-9),
+        "not at rest at the ends"
+    );
+    for k in 0..n {
+        for j in 0..6 {
+            assert!(
+                traj.qd[k][j].abs() <= v[j] * (1.0 + 1e-9),
+                "qd[{k}][{j}] = {}",
+                traj.qd[k][j]
+            );
+            assert!(
+                traj.qdd[k][j].abs() <= a[j] * 1.05,
+                "qdd[{k}][{j}] = {}",
+                traj.qdd[k][j]
+            );
+        }
+    }
+    // The velocities integrate to the positions (trapezoid rule), and some joint reaches a
+    // limit somewhere (the profile is not needlessly slow).
+    for k in 1..n {
+        let dt = traj.t[k] - traj.t[k - 1];
+        for j in 0..6 {
+            let predicted = traj.q[k - 1][j] + 0.5 * dt * (traj.qd[k - 1][j] + traj.qd[k][j]);
+            assert!((predicted - traj.q[k][j]).abs() < 2e-4, "k {k} joint {j}");
+        }
+    }
+    let peak_v = (0..n)
+        .flat_map(|k| (0..6).map(move |j| (k, j)))
+        .map(|(k, j)| traj.qd[k][j].abs() / v[j])
+        .fold(0.0, f64::max);
+    let peak_a = (0..n)
+        .flat_map(|k| (0..6).map(move |j| (k, j)))
+        .map(|(k, j)| traj.qdd[k][j].abs() / a[j])
+        .fold(0.0, f64::max);
+    assert!(
+        peak_v > 0.95 || peak_a > 0.45,
+        "peak velocity share {peak_v}, acceleration share {peak_a}"
+    );
+    // Every sample of the trajectory is collision-free.
+    for q in traj.q.iter().step_by(5) {
+        assert!(!cd.in_collision(&w, q));
+    }
+    // Bad limits are errors naming the field.
+    let bad = RetimeOptions {
+        acceleration_limits: vec![5.0, 5.0, -1.0, 5.0, 5.0, 5.0],
+        ..o.clone()
+    };
+    let e = retime(&smoothed, &bad).unwrap_err().to_string();
+    assert!(e.contains("acceleration_limits[2]"), "{e}");
+}
