@@ -117,17 +117,17 @@ mod tests {
         for k in 0..2 {
             assert!(((c[k] - a[k]) / (2.0 * h) - v[k]).abs() < 1e-6);
         }
-        // A quadratic Bezier through (-1,1), (0,-1), (1,1) is the parabola y = 2x^2 - 1 in
-        // x = 2t - 1: curvature 4 at its vertex, and a line has none.
+        // The quadratic Bezier with control points (-1,1), (0,-1), (1,1) is the parabola
+        // y = x^2 (x = 2t - 1): curvature 2 at its vertex; a line has none.
         let para = Bezier::new(vec![vec![-1.0, 1.0], vec![0.0, -1.0], vec![1.0, 1.0]]);
         let (d1, d2) = (para.derivative(), para.derivative().derivative());
         let (mut v, mut acc) = ([0.0; 2], [0.0; 2]);
         d1.eval(0.5, &mut v);
         d2.eval(0.5, &mut acc);
-        assert!((curvature(&v, &acc) - 4.0).abs() < 1e-12);
+        assert!((curvature(&v, &acc) - 2.0).abs() < 1e-12);
         assert_eq!(curvature(&[1.0, 1.0, 0.0], &[2.0, 2.0, 0.0]), 0.0);
         // A circle of radius 2 (in 3-D): curvature 1/2.
-        let (r, w) = (2.0, 0.7);
+        let (r, w) = (2.0f64, 0.7f64);
         let v = [-r * w.sin(), r * w.cos(), 0.0];
         let acc = [-r * w.cos(), -r * w.sin(), 0.0];
         assert!((curvature(&v, &acc) - 0.5).abs() < 1e-12);
