@@ -24,6 +24,12 @@ dense = np.vstack([a + s * (b - a) for a, b in zip(path[:-1], path[1:]) for s in
 assert not world.in_collision(dense).any()
 print(f"re-checked {len(dense)} configurations along the path: all free")
 
+# Smooth with certified Bezier blends (Eqs. 2-4), then time-parameterise at 1 kHz.
+smoothed = ftarm.plan(robot, scene, world=world).smooth()
+traj = smoothed.retime(velocity_scale=0.5)
+print(f"smoothed: {smoothed.stats['blends']} blends, {smoothed.stats['length']:.3f} rad; {traj!r}")
+assert not world.in_collision(smoothed.sample(0.005)).any()
+
 # With a radiation source near the boxes, weight c (the dose) in Eq. 1.
 scene.add_source([0.45, 0.0, 0.55], dose_rate_at_1m=1.0, name="Cs-137")
 res = ftarm.plan(robot, scene, weights=(0.3, 0.0, 0.7), inflation=10.0, world=world)

@@ -110,3 +110,38 @@ def test_path_is_no_longer_than_omplss_rrt_connect_with_simplification(setup):
         np.testing.assert_allclose(path[-1], scene.goal)
         lengths.append(bench.joint_length(path))
     assert ours.stats["joint_length"] <= min(lengths), (ours.stats["joint_length"], lengths)
+
+
+def test_smooth_and_retime(setup):
+    robot, scene, world = setup
+    res = ftarm.plan(robot, scene, planner="astar", world=world)
+    sm = res.smooth()
+    st = sm.stats
+    assert st["blends"] > 0 and st["blends"] + st["corners_kept"] <= res.path.shape[0] - 2
+    assert st["length"] < res.stats["joint_length"]
+    dense = sm.sample(0.005)
+    np.testing.assert_allclose(dense[0], scene.start)
+    np.testing.assert_allclose(dense[-1], scene.goal, atol=1e-12)
+    assert not world.in_collision(dense).any()
+    assert sm.tool_path(0.05).shape[1] == 3
+    vmax = robot.limits["velocity"]
+    traj = sm.retime(acceleration_limits=[4.0] * 6, velocity_scale=0.5, dt=0.002)
+    t, q, qd, qdd = traj.t, traj.q, traj.qd, traj.qdd
+    assert len(traj) == len(t) == q.shape[0] == qd.shape[0] == qdd.shape[0]
+    assert np.allclose(np.diff(t)[:-1], 0.002)
+    assert (np.abs(qd) <= 0.5 * vmax * (1 + 1e-9)).all()
+    assert (np.abs(qdd) <= 4.0 * 1.05).all()
+    np.testing.assert_allclose(q[-1], scene.goal)
+    assert np.abs(qd[[0, -1]]).max() < 1e-9
+    # Stopping at every corner takes longer than gliding through the blends.
+    stop_and_go = res.retime(acceleration_limits=[4.0] * 6, velocity_scale=0.5)
+    assert stop_and_go.duration > traj.duration
+    with pytest.raises(ftarm.InputError, match=r"acceleration_limits\[1\]"):
+        sm.retime(acceleration_limits=[4.0, 0.0, 4.0, 4.0, 4.0, 4.0])
+    with pytest.raises(ftarm.InputError, match="velocity_scale"):
+        sm.retime(velocity_scale=2.0)
+    with pytest.raises(ftarm.InputError, match="blend"):
+        res.smooth(blend=0.9)
+    failed = ftarm.plan(robot, scene, max_expansions=2, world=world)
+    with pytest.raises(ftarm.PlanningError, match="no path"):
+        failed.smooth()

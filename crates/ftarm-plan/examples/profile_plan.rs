@@ -42,9 +42,19 @@ fn main() {
     .unwrap();
     let mut cd = ftarm_plan::CollisionData::new(&world);
     let t = std::time::Instant::now();
-    let sm = ftarm_plan::smooth(&world, &mut cd, &r.path, &ftarm_plan::SmoothOptions::default());
+    let sm = ftarm_plan::smooth(
+        &world,
+        &mut cd,
+        &r.path,
+        &ftarm_plan::SmoothOptions::default(),
+    );
     let ts = t.elapsed().as_secs_f64() * 1e3;
-    let opts = ftarm_plan::RetimeOptions { velocity_limits: vec![3.15; 6], acceleration_limits: vec![5.0; 6], dt: 1e-3, ds: 0.002 };
+    let opts = ftarm_plan::RetimeOptions {
+        velocity_limits: vec![3.15; 6],
+        acceleration_limits: vec![5.0; 6],
+        dt: 1e-3,
+        ds: 0.002,
+    };
     let t = std::time::Instant::now();
     let traj = ftarm_plan::retime(&sm, &opts).unwrap();
     println!(

@@ -8,7 +8,7 @@ use ftarm_plan::{CollisionData, CollisionWorld as RsWorld, EdgeMode, WorldOption
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use rayon::prelude::*;
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex};
 
 /// The robot's collision geometry (URDF collision elements; meshes as convex hulls) in a
 /// scene. Robot pairs on the same or adjacent links, pairs in `disabled_pairs` (link names)
@@ -16,7 +16,7 @@ use std::sync::Mutex;
 /// count as colliding.
 #[pyclass(module = "ftarm._core", frozen)]
 pub struct CollisionWorld {
-    pub world: RsWorld,
+    pub world: Arc<RsWorld>,
     data: Mutex<CollisionData>,
 }
 
@@ -68,7 +68,7 @@ impl CollisionWorld {
             None => Ok(Ok(f(&self.world, &mut self.lock(), states.data()))),
             Some(n) => {
                 let data = states.data();
-                let world = &self.world;
+                let world: &RsWorld = &self.world;
                 let out: Vec<T> = py.detach(|| {
                     data.par_chunks(dof.max(1))
                         .take(n)
@@ -103,7 +103,10 @@ impl CollisionWorld {
             .detach(|| RsWorld::new(model, &obstacles, &options))
             .map_err(plan_to_py)?;
         let data = Mutex::new(CollisionData::new(&world));
-        Ok(CollisionWorld { world, data })
+        Ok(CollisionWorld {
+            world: Arc::new(world),
+            data,
+        })
     }
 
     /// Whether the arm collides at q (dof,) (self-collision included): a bool; for (N, dof),

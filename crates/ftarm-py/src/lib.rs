@@ -8,6 +8,7 @@ mod ik;
 mod plan;
 mod robot;
 mod scene;
+mod trajectory;
 
 use pyo3::prelude::*;
 
@@ -27,6 +28,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<collision::CollisionWorld>()?;
     m.add_class::<collision::EdgeCheck>()?;
     m.add_class::<plan::PlanResult>()?;
+    m.add_class::<trajectory::SmoothedPath>()?;
+    m.add_class::<trajectory::Trajectory>()?;
     m.add_function(wrap_pyfunction!(plan::plan, m)?)?;
     m.add_function(wrap_pyfunction!(builtin_urdf, m)?)?;
     Ok(())

@@ -4,12 +4,14 @@ use crate::collision::CollisionWorld;
 use crate::errors::{input_error, plan_to_py};
 use crate::robot::Robot;
 use crate::scene::Scene;
+use crate::trajectory::{SmoothedPath, Trajectory, retime_options};
 use ftarm_model::frame_forward_kinematics;
 use ftarm_plan::planners::joint_length;
 use ftarm_plan::{AStarOptions, EdgeMode, Variant, WorldOptions};
 use numpy::PyArray2;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use std::sync::Arc;
 
 /// The outcome of `plan`: `success`, the waypoints `path` (N, dof) from start to goal, the
 /// tool point's positions `tool_path` (N, 3), `reason` when it failed, and `stats`.
@@ -27,6 +29,7 @@ pub struct PlanResult {
     planning_time: f64,
     cost: f64,
     dof: usize,
+    world: Arc<ftarm_plan::CollisionWorld>,
 }
 
 #[pymethods]
@@ -72,6 +75,89 @@ impl PlanResult {
         d.set_item("tool_length", tool_length)?;
         d.set_item("cost", self.cost)?;
         Ok(d)
+    }
+
+    /// Smooth the path with Bezier corner blends (Eqs. 2-4), each proven collision-free in
+    /// the world it was planned in; `blend`: the largest share of the shorter adjacent
+    /// segment a blend takes (<= 0.5), `max_blend` its largest length (rad).
+    #[pyo3(signature = (blend = 0.45, max_blend = 0.6))]
+    fn smooth(&self, py: Python<'_>, blend: f64, max_blend: f64) -> PyResult<SmoothedPath> {
+        if !self.success {
+            return Err(plan_to_py(ftarm_plan::PlanError::Planning {
+                what: "smooth".into(),
+                message: format!("there is no path to smooth ({})", self.reason),
+            }));
+        }
+        if !(blend.is_finite() && blend > 0.0 && blend <= 0.5) {
+            return Err(input_error(format!(
+                "blend: must be in (0, 0.5], got {blend}"
+            )));
+        }
+        if !(max_blend.is_finite() && max_blend > 0.0) {
+            return Err(input_error(format!(
+                "max_blend: must be positive, got {max_blend}"
+            )));
+        }
+        let o = ftarm_plan::SmoothOptions {
+            blend,
+            max_blend,
+            ..ftarm_plan::SmoothOptions::default()
+        };
+        let world = self.world.clone();
+        let path = py.detach(|| {
+            let mut cd = ftarm_plan::CollisionData::new(&world);
+            ftarm_plan::smooth(&world, &mut cd, &self.path, &o)
+        });
+        Ok(SmoothedPath {
+            path,
+            model: self.world.model.clone(),
+        })
+    }
+
+    /// Time-parameterise the waypoint path as it is (stopping at every corner); smooth it
+    /// first for a path that keeps moving. See `SmoothedPath.retime`.
+    #[pyo3(signature = (velocity_limits = None, acceleration_limits = None, velocity_scale = 1.0, dt = 1e-3))]
+    fn retime(
+        &self,
+        py: Python<'_>,
+        velocity_limits: Option<Vec<f64>>,
+        acceleration_limits: Option<Vec<f64>>,
+        velocity_scale: f64,
+        dt: f64,
+    ) -> PyResult<Trajectory> {
+        if !self.success {
+            return Err(plan_to_py(ftarm_plan::PlanError::Planning {
+                what: "retime".into(),
+                message: format!("there is no path to retime ({})", self.reason),
+            }));
+        }
+        let model = &self.world.model;
+        let o = retime_options(
+            model,
+            velocity_limits,
+            acceleration_limits,
+            velocity_scale,
+            dt,
+        )?;
+        let pieces = self
+            .path
+            .windows(2)
+            .map(|w| ftarm_plan::smoothing::Piece::Line {
+                a: w[0].clone(),
+                b: w[1].clone(),
+            })
+            .collect();
+        let path = ftarm_plan::SmoothPath {
+            pieces,
+            corners_kept: self.path.len().saturating_sub(2),
+        };
+        let t = py
+            .detach(|| ftarm_plan::retime(&path, &o))
+            .map_err(plan_to_py)?;
+        Ok(Trajectory {
+            inner: t,
+            dof: self.dof,
+        })
     }
 
     fn __repr__(&self) -> String {
@@ -171,22 +257,28 @@ pub fn plan(
         attenuation,
     };
     let s = &scene.inner;
-    let built;
-    let world = match world {
-        Some(w) => &w.world,
+    let world: Arc<ftarm_plan::CollisionWorld> = match world {
+        Some(w) => {
+            if !Arc::ptr_eq(&w.world.model, &model)
+                && w.world.model.joint_names != model.joint_names
+            {
+                return Err(input_error("world: built for another robot"));
+            }
+            w.world.clone()
+        }
         None => {
             let opts = WorldOptions {
                 padding,
                 ..WorldOptions::default()
             };
-            built = py
-                .detach(|| ftarm_plan::CollisionWorld::new(model.clone(), &s.obstacles, &opts))
-                .map_err(plan_to_py)?;
-            &built
+            Arc::new(
+                py.detach(|| ftarm_plan::CollisionWorld::new(model.clone(), &s.obstacles, &opts))
+                    .map_err(plan_to_py)?,
+            )
         }
     };
     let r = py
-        .detach(|| ftarm_plan::planners::astar::plan(world, s, &start, &goal, variant, &options))
+        .detach(|| ftarm_plan::planners::astar::plan(&world, s, &start, &goal, variant, &options))
         .map_err(plan_to_py)?;
     let mut data = ftarm_model::Data::new(&model);
     let tool = model.default_frame();
@@ -208,5 +300,6 @@ pub fn plan(
         planning_time: r.planning_time,
         cost: r.cost,
         dof,
+        world,
     })
 }

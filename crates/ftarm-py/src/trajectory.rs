@@ -1,0 +1,178 @@
+//! `SmoothedPath` and `Trajectory`: what `PlanResult.smooth()` and `.retime()` return.
+
+use crate::errors::{input_error, plan_to_py};
+use ftarm_model::{Data, Model, frame_forward_kinematics};
+use ftarm_plan::{RetimeOptions, SmoothPath};
+use numpy::{PyArray1, PyArray2};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use std::sync::Arc;
+
+fn rows<'py>(py: Python<'py>, v: &[Vec<f64>], width: usize) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    if v.is_empty() {
+        return Ok(PyArray2::zeros(py, [0, width], false));
+    }
+    Ok(PyArray2::from_vec2(py, v)?)
+}
+
+/// Joint limits for retiming: the URDF's velocity limits (times `velocity_scale`) unless given;
+/// acceleration limits as given, or twice the velocity limits per second.
+pub fn retime_options(
+    model: &Model,
+    velocity_limits: Option<Vec<f64>>,
+    acceleration_limits: Option<Vec<f64>>,
+    velocity_scale: f64,
+    dt: f64,
+) -> PyResult<RetimeOptions> {
+    if !(velocity_scale.is_finite() && velocity_scale > 0.0 && velocity_scale <= 1.0) {
+        return Err(input_error(format!(
+            "velocity_scale: must be in (0, 1], got {velocity_scale}"
+        )));
+    }
+    let urdf: Vec<f64> = model.limits.iter().skip(1).map(|l| l.velocity).collect();
+    let v = velocity_limits.unwrap_or(urdf);
+    let a = acceleration_limits.unwrap_or_else(|| v.iter().map(|x| 2.0 * x).collect());
+    Ok(RetimeOptions {
+        velocity_limits: v.iter().map(|x| x * velocity_scale).collect(),
+        acceleration_limits: a,
+        dt,
+        ds: 0.002,
+    })
+}
+
+/// A path smoothed with certified Bezier corner blends (Eqs. 2-4).
+#[pyclass(module = "ftarm._core", frozen)]
+pub struct SmoothedPath {
+    pub path: SmoothPath,
+    pub model: Arc<Model>,
+}
+
+#[pymethods]
+impl SmoothedPath {
+    /// Samples at most `step` rad apart in joint-space arc length: (N, dof).
+    #[pyo3(signature = (step = 0.01))]
+    fn sample<'py>(&self, py: Python<'py>, step: f64) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        if !(step.is_finite() && step > 0.0) {
+            return Err(input_error(format!("step: must be positive, got {step}")));
+        }
+        let q: Vec<Vec<f64>> = self.path.sample(step).into_iter().map(|p| p.q).collect();
+        rows(py, &q, self.model.dof())
+    }
+
+    /// The tool point along `sample(step)`: (N, 3).
+    #[pyo3(signature = (step = 0.01))]
+    fn tool_path<'py>(&self, py: Python<'py>, step: f64) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let mut data = Data::new(&self.model);
+        let tool = self.model.default_frame();
+        let pts: Vec<Vec<f64>> = self
+            .path
+            .sample(step.max(1e-4))
+            .iter()
+            .map(|p| {
+                frame_forward_kinematics(&self.model, &mut data, &p.q, tool)
+                    .translation
+                    .iter()
+                    .copied()
+                    .collect()
+            })
+            .collect();
+        rows(py, &pts, 3)
+    }
+
+    /// length (rad), max_curvature (joint space, Eq. 4 generalised; inf when a corner had
+    /// to be kept), pieces, blends, corners_kept.
+    #[getter]
+    fn stats<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        let blends = self
+            .path
+            .pieces
+            .iter()
+            .filter(|p| matches!(p, ftarm_plan::smoothing::Piece::Blend(_)))
+            .count();
+        d.set_item("length", self.path.length())?;
+        d.set_item("max_curvature", self.path.max_curvature())?;
+        d.set_item("pieces", self.path.pieces.len())?;
+        d.set_item("blends", blends)?;
+        d.set_item("corners_kept", self.path.corners_kept)?;
+        Ok(d)
+    }
+
+    /// Time-parameterise within joint limits (see `Trajectory`), sampled every `dt` s.
+    #[pyo3(signature = (velocity_limits = None, acceleration_limits = None, velocity_scale = 1.0, dt = 1e-3))]
+    fn retime(
+        &self,
+        py: Python<'_>,
+        velocity_limits: Option<Vec<f64>>,
+        acceleration_limits: Option<Vec<f64>>,
+        velocity_scale: f64,
+        dt: f64,
+    ) -> PyResult<Trajectory> {
+        let o = retime_options(
+            &self.model,
+            velocity_limits,
+            acceleration_limits,
+            velocity_scale,
+            dt,
+        )?;
+        let t = py
+            .detach(|| ftarm_plan::retime(&self.path, &o))
+            .map_err(plan_to_py)?;
+        Ok(Trajectory {
+            inner: t,
+            dof: self.model.dof(),
+        })
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "SmoothedPath({} pieces, {:.3} rad, {} corners kept)",
+            self.path.pieces.len(),
+            self.path.length(),
+            self.path.corners_kept
+        )
+    }
+}
+
+/// A trajectory sampled at the control rate: `t` (N,), `q`, `qd`, `qdd` (N, dof), within the
+/// velocity and acceleration limits it was made for; at rest at both ends.
+#[pyclass(module = "ftarm._core", frozen)]
+pub struct Trajectory {
+    pub inner: ftarm_plan::Trajectory,
+    pub dof: usize,
+}
+
+#[pymethods]
+impl Trajectory {
+    #[getter]
+    fn t<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, &self.inner.t)
+    }
+    #[getter]
+    fn q<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        rows(py, &self.inner.q, self.dof)
+    }
+    #[getter]
+    fn qd<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        rows(py, &self.inner.qd, self.dof)
+    }
+    #[getter]
+    fn qdd<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        rows(py, &self.inner.qdd, self.dof)
+    }
+    /// Total time (s).
+    #[getter]
+    fn duration(&self) -> f64 {
+        self.inner.duration()
+    }
+    fn __len__(&self) -> usize {
+        self.inner.t.len()
+    }
+    fn __repr__(&self) -> String {
+        format!(
+            "Trajectory({} samples, {:.3} s)",
+            self.inner.t.len(),
+            self.inner.duration()
+        )
+    }
+}
