@@ -39,6 +39,17 @@ def grazes(world, path, step=0.005):
     return False
 
 
+def _path_metrics(robot, scene, world, path):
+    """ftarm's Table 1 metrics of an arbitrary waypoint path (its straight edges sampled)."""
+    dense = []
+    path = np.asarray(path)
+    for k, (a, b) in enumerate(zip(path[:-1], path[1:])):
+        n = max(1, int(np.ceil(np.abs(b - a).max() / 0.01)))
+        for s in np.linspace(0.0, 1.0, n + 1)[(1 if k else 0) :]:
+            dense.append(a + s * (b - a))
+    return ftarm.path_metrics(world, scene, np.array(dense))
+
+
 def ompl_rrt_connect(robot, world, start, goal, seed, simplify, timeout=5.0):
     from ompl import base as ob
     from ompl import geometric as og
@@ -83,7 +94,9 @@ def main():
     rows = {}
 
     def add(name, elapsed, path, nodes):
-        r = rows.setdefault(name, {"time": [], "nodes": [], "waypoints": [], "joint": [], "tool": [], "graze": 0, "ok": 0})
+        r = rows.setdefault(
+            name, {"time": [], "nodes": [], "waypoints": [], "joint": [], "tool": [], "mp": [], "clear": [], "graze": 0, "ok": 0}
+        )
         if path is None:
             return
         r["ok"] += 1
@@ -93,6 +106,13 @@ def main():
         r["joint"].append(joint_length(path))
         r["tool"].append(tool_length(robot, path))
         r["graze"] += grazes(world, path)
+        m = metrics(path)
+        r["mp"].append(m["motion_performance"])
+        r["clear"].append(m["min_clearance"])
+
+    def metrics(path):
+        # Table 1's MP and the minimum clearance, by ftarm's definitions, on any waypoint path.
+        return _path_metrics(robot, scene, world, path)
 
     for seed in range(args.seeds):
         for planner in ["iastar", "astar"]:
@@ -104,7 +124,10 @@ def main():
             add(name, *(out if out else (0.0, None)), nodes=float("nan"))
 
     print(f"seed3boxes, UR5 (built-in), {args.seeds} seeds; medians; re-check at 0.005 rad")
-    print(f"{'planner':30s} {'success':>8s} {'time (ms)':>10s} {'expanded':>9s} {'waypoints':>9s} {'joint (rad)':>11s} {'tool (m)':>9s} {'grazing':>8s}")
+    print(
+        f"{'planner':30s} {'success':>8s} {'time (ms)':>10s} {'expanded':>9s} {'waypoints':>9s} {'joint (rad)':>11s} "
+        f"{'tool (m)':>9s} {'MP (%)':>7s} {'clear (mm)':>10s} {'grazing':>8s}"
+    )
     med = statistics.median
     for name, r in rows.items():
         if not r["ok"]:
@@ -113,7 +136,8 @@ def main():
         nodes = med(r["nodes"]) if not np.isnan(r["nodes"][0]) else float("nan")
         print(
             f"{name:30s} {100 * r['ok'] / args.seeds:7.0f}% {1e3 * med(r['time']):10.2f} {nodes:9.0f} "
-            f"{med(r['waypoints']):9.0f} {med(r['joint']):11.3f} {med(r['tool']):9.3f} {100 * r['graze'] / r['ok']:7.0f}%"
+            f"{med(r['waypoints']):9.0f} {med(r['joint']):11.3f} {med(r['tool']):9.3f} {med(r['mp']):7.1f} "
+            f"{1e3 * med(r['clear']):10.1f} {100 * r['graze'] / r['ok']:7.0f}%"
         )
     ia, om = rows["ftarm iastar"], rows["OMPL RRT-Connect + simplify"]
     if ia["ok"] and om["ok"]:

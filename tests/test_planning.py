@@ -145,3 +145,26 @@ def test_smooth_and_retime(setup):
     failed = ftarm.plan(robot, scene, max_expansions=2, world=world)
     with pytest.raises(ftarm.PlanningError, match="no path"):
         failed.smooth()
+
+
+def test_metrics(setup):
+    robot, scene, world = setup
+    res = ftarm.plan(robot, scene, world=world)
+    m = res.metrics(scene, step=0.01)
+    assert 0.0 <= m["motion_performance"] <= 100.0 and 0.0 < m["min_clearance"] < 0.05
+    # The same samples through the free function give the same figures.
+    path = res.path
+    dense = [path[0]]
+    for a, b in zip(path[:-1], path[1:]):
+        n = max(1, int(np.ceil(np.abs(b - a).max() / 0.01)))
+        dense += [a + s * (b - a) for s in np.linspace(0, 1, n + 1)[1:]]
+    again = ftarm.path_metrics(world, scene, np.array(dense))
+    assert again["samples"] == m["samples"]
+    assert again["min_clearance"] == pytest.approx(m["min_clearance"], abs=1e-12)
+    assert again["motion_performance"] == pytest.approx(m["motion_performance"])
+    # A source raises the dose rate the tool meets.
+    hot = ftarm.Scene.builtin("seed3boxes")
+    hot.add_source([0.45, 0.0, 0.55], 1.0)
+    assert res.metrics(hot)["max_dose_rate"] > 0.5
+    with pytest.raises(ValueError, match="q"):
+        ftarm.path_metrics(world, scene, np.zeros((3, 5)))

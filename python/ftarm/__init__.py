@@ -16,6 +16,7 @@ from ._core import (
     Trajectory,
     __version__,
     builtin_urdf,
+    path_metrics,
     plan,
 )
 from .errors import (
@@ -48,5 +49,6 @@ __all__ = [
     "UrdfFileError",
     "__version__",
     "builtin_urdf",
+    "path_metrics",
     "plan",
 ]

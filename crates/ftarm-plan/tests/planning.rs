@@ -99,3 +99,45 @@ fn bad_requests_are_errors_naming_the_problem() {
     assert!(!r.success && r.reason.contains("max_expansions"));
     let _ = EdgeMode::Certified;
 }
+
+#[test]
+fn metrics_of_the_planned_paths() {
+    use ftarm_plan::planners::metrics::{densify, path_metrics};
+    let scene = Scene::builtin("seed3boxes").unwrap();
+    let w = ur5_world(&scene.obstacles);
+    let r = plan(
+        &w,
+        &scene,
+        &START,
+        &GOAL,
+        Variant::Improved,
+        &AStarOptions::default(),
+    )
+    .unwrap();
+    let dense = densify(&r.path, 0.01);
+    assert_eq!(dense.first().unwrap(), &START.to_vec());
+    assert_eq!(dense.last().unwrap(), &GOAL.to_vec());
+    let m = path_metrics(&w, &scene, &dense, 0.0);
+    assert_eq!(m.samples, dense.len());
+    assert!(
+        m.min_clearance > 0.0 && m.min_clearance < 0.5,
+        "{}",
+        m.min_clearance
+    );
+    assert!((0.0..=1.0).contains(&m.motion_performance));
+    assert!(m.tool_length > 0.5 && m.max_dose_rate == 0.0);
+    // A path hugging the boxes scores lower MP than one that does not: the straight line
+    // between two free configurations far from the boxes meets every condition.
+    let far = densify(
+        &[
+            vec![-2.5, -1.2, 1.5, -1.87, -1.57, 0.0],
+            vec![-2.0, -1.2, 1.5, -1.87, -1.57, 0.0],
+        ],
+        0.01,
+    );
+    let mf = path_metrics(&w, &scene, &far, 0.0);
+    assert!(
+        mf.min_clearance >= 0.05 && mf.motion_performance == 1.0,
+        "{mf:?}"
+    );
+}

@@ -31,6 +31,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<trajectory::SmoothedPath>()?;
     m.add_class::<trajectory::Trajectory>()?;
     m.add_function(wrap_pyfunction!(plan::plan, m)?)?;
+    m.add_function(wrap_pyfunction!(plan::path_metrics, m)?)?;
     m.add_function(wrap_pyfunction!(builtin_urdf, m)?)?;
     Ok(())
 }

@@ -77,6 +77,30 @@ impl PlanResult {
         Ok(d)
     }
 
+    /// Table 1's metrics of the path, sampled every `step` rad along its straight edges:
+    /// motion_performance (%: samples with obstacle clearance >= 5 cm, manipulability >= 10%
+    /// of the arm's maximum and every joint >= 5% of its range from its limits),
+    /// min_clearance (m, to the obstacles), tool_length (m), max_dose_rate (Sv/h, at the tool
+    /// point, from `scene`'s sources) and samples.
+    #[pyo3(signature = (scene, step = 0.01, attenuation = 0.0))]
+    fn metrics<'py>(
+        &self,
+        py: Python<'py>,
+        scene: &Scene,
+        step: f64,
+        attenuation: f64,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        if !(step.is_finite() && step > 0.0) {
+            return Err(input_error(format!("step: must be positive, got {step}")));
+        }
+        let dense = ftarm_plan::planners::metrics::densify(&self.path, step);
+        let world = self.world.clone();
+        let m = py.detach(|| {
+            ftarm_plan::planners::metrics::path_metrics(&world, &scene.inner, &dense, attenuation)
+        });
+        metrics_dict(py, &m)
+    }
+
     /// Smooth the path with Bezier corner blends (Eqs. 2-4), each proven collision-free in
     /// the world it was planned in; `blend`: the largest share of the shorter adjacent
     /// segment a blend takes (<= 0.5), `max_blend` its largest length (rad).
@@ -176,6 +200,47 @@ impl PlanResult {
             )
         }
     }
+}
+
+/// Table 1's metrics (see `PlanResult.metrics`) of configurations `q` (N, dof) taken in order
+/// along a path, dense enough to stand for it, in `world` with `scene`'s radiation sources.
+#[pyfunction]
+#[pyo3(signature = (world, scene, q, attenuation = 0.0))]
+pub fn path_metrics<'py>(
+    py: Python<'py>,
+    world: &CollisionWorld,
+    scene: &Scene,
+    q: &Bound<'py, PyAny>,
+    attenuation: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let dof = world.world.dof();
+    let states = crate::arrays::read_states(q, "q", dof)?;
+    let rows: Vec<Vec<f64>> = states
+        .data()
+        .chunks(dof.max(1))
+        .map(|r| r.to_vec())
+        .collect();
+    if rows.is_empty() {
+        return Err(input_error("q: needs at least one configuration"));
+    }
+    let w = world.world.clone();
+    let m = py.detach(|| {
+        ftarm_plan::planners::metrics::path_metrics(&w, &scene.inner, &rows, attenuation)
+    });
+    metrics_dict(py, &m)
+}
+
+pub fn metrics_dict<'py>(
+    py: Python<'py>,
+    m: &ftarm_plan::planners::metrics::PathMetrics,
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("motion_performance", 100.0 * m.motion_performance)?;
+    d.set_item("min_clearance", m.min_clearance)?;
+    d.set_item("tool_length", m.tool_length)?;
+    d.set_item("max_dose_rate", m.max_dose_rate)?;
+    d.set_item("samples", m.samples)?;
+    Ok(d)
 }
 
 fn joint_vector(

@@ -98,6 +98,27 @@ impl SmoothedPath {
         Ok(d)
     }
 
+    /// Table 1's metrics (see `PlanResult.metrics`) along `sample(step)`.
+    #[pyo3(signature = (world, scene, step = 0.01, attenuation = 0.0))]
+    fn metrics<'py>(
+        &self,
+        py: Python<'py>,
+        world: &crate::collision::CollisionWorld,
+        scene: &crate::scene::Scene,
+        step: f64,
+        attenuation: f64,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        if !(step.is_finite() && step > 0.0) {
+            return Err(input_error(format!("step: must be positive, got {step}")));
+        }
+        let dense: Vec<Vec<f64>> = self.path.sample(step).into_iter().map(|p| p.q).collect();
+        let w = world.world.clone();
+        let m = py.detach(|| {
+            ftarm_plan::planners::metrics::path_metrics(&w, &scene.inner, &dense, attenuation)
+        });
+        crate::plan::metrics_dict(py, &m)
+    }
+
     /// Time-parameterise within joint limits (see `Trajectory`), sampled every `dt` s.
     #[pyo3(signature = (velocity_limits = None, acceleration_limits = None, velocity_scale = 1.0, dt = 1e-3))]
     fn retime(

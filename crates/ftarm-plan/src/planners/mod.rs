@@ -4,6 +4,7 @@
 
 pub mod astar;
 pub mod cost;
+pub mod metrics;
 pub mod shortcut;
 
 use crate::collision::{CollisionData, CollisionWorld};
