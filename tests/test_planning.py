@@ -24,7 +24,7 @@ def _dense_free(world, path, step=0.005):
     return True
 
 
-@pytest.mark.parametrize("planner", ["iastar", "astar"])
+@pytest.mark.parametrize("planner", ["iastar", "astar", "rrt", "rrtconnect"])
 def test_plans_are_collision_free_from_start_to_goal(setup, planner):
     robot, scene, world = setup
     res = ftarm.plan(robot, scene, planner=planner, world=world)
@@ -168,3 +168,14 @@ def test_metrics(setup):
     assert res.metrics(hot)["max_dose_rate"] > 0.5
     with pytest.raises(ValueError, match="q"):
         ftarm.path_metrics(world, scene, np.zeros((3, 5)))
+
+
+def test_sampling_planners_are_seeded(setup):
+    robot, scene, world = setup
+    a = ftarm.plan(robot, scene, planner="rrtconnect", seed=3, world=world)
+    b = ftarm.plan(robot, scene, planner="rrtconnect", seed=3, world=world)
+    c = ftarm.plan(robot, scene, planner="rrtconnect", seed=4, world=world)
+    np.testing.assert_array_equal(a.path, b.path)
+    assert a.path.shape != c.path.shape or not np.array_equal(a.path, c.path)
+    with pytest.raises(ftarm.InputError, match="range"):
+        ftarm.plan(robot, scene, planner="rrt", range=-1.0, world=world)

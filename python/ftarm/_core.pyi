@@ -199,7 +199,7 @@ def plan(
     scene: Scene,
     start: ArrayLike | None = None,
     goal: ArrayLike | None = None,
-    planner: Literal["iastar", "astar"] = "iastar",
+    planner: Literal["iastar", "astar", "rrt", "rrtconnect"] = "iastar",
     weights: tuple[float, float, float] = (0.6, 0.3, 0.1),
     resolution: float = 0.1,
     inflation: float = 1.5,
@@ -210,6 +210,9 @@ def plan(
     padding: float = 0.0,
     seed: int = 0,
     world: CollisionWorld | None = None,
+    range: float = 0.5,
+    goal_bias: float = 0.05,
+    max_samples: int = 100000,
 ) -> PlanResult: ...
 
 def path_metrics(

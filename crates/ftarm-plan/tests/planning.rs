@@ -141,3 +141,35 @@ fn metrics_of_the_planned_paths() {
         "{mf:?}"
     );
 }
+
+#[test]
+fn rrt_and_rrt_connect_find_collision_free_paths_deterministically() {
+    use ftarm_plan::planners::rrt::{RrtOptions, Sampler, plan as rrt};
+    let scene = Scene::builtin("seed3boxes").unwrap();
+    let w = ur5_world(&scene.obstacles);
+    for sampler in [Sampler::RrtConnect, Sampler::Rrt] {
+        let mut lengths = Vec::new();
+        for seed in 0..3 {
+            let o = RrtOptions {
+                seed,
+                ..RrtOptions::default()
+            };
+            let r = rrt(&w, &START, &GOAL, sampler, &o).unwrap();
+            assert!(r.success, "{sampler:?} seed {seed}: {}", r.reason);
+            assert_eq!(r.path.first().unwrap(), &START.to_vec());
+            assert_eq!(r.path.last().unwrap(), &GOAL.to_vec());
+            assert_collision_free(&w, &r.path);
+            for e in r.path.windows(2) {
+                assert!(ftarm_plan::planners::joint_length(e) <= o.range + 1e-9);
+            }
+            // The same seed, the same path.
+            let again = rrt(&w, &START, &GOAL, sampler, &o).unwrap();
+            assert_eq!(again.path, r.path);
+            lengths.push(ftarm_plan::planners::joint_length(&r.path));
+        }
+        assert!(
+            lengths.windows(2).any(|l| l[0] != l[1]),
+            "{sampler:?}: seeds gave identical paths"
+        );
+    }
+}

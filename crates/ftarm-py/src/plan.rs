@@ -258,10 +258,11 @@ fn joint_vector(
 
 /// Plan a collision-free path for `robot` in `scene` from `start` to `goal` (defaults: the
 /// scene's own). planner: "iastar" (the paper's improved A*, cost of Eq. 1 with `weights`
-/// (l1, l2, l3)) or "astar" (plain A*: uniform cost, no shortcuts). Lattice planners are
-/// deterministic; `seed` is accepted for the randomised planners.
+/// (l1, l2, l3)), "astar" (plain A*: uniform cost, no shortcuts), "rrt" or "rrtconnect"
+/// (sampling, seeded by `seed`, edges at most `range` rad; RRT's `goal_bias`). The lattice
+/// planners are deterministic and ignore `seed`.
 #[pyfunction]
-#[pyo3(signature = (robot, scene, start = None, goal = None, planner = "iastar", weights = (0.6, 0.3, 0.1), resolution = 0.1, inflation = 1.5, time_limit = 5.0, max_expansions = 200_000, edge_check = "certified", attenuation = 0.0, padding = 0.0, seed = 0, world = None))]
+#[pyo3(signature = (robot, scene, start = None, goal = None, planner = "iastar", weights = (0.6, 0.3, 0.1), resolution = 0.1, inflation = 1.5, time_limit = 5.0, max_expansions = 200_000, edge_check = "certified", attenuation = 0.0, padding = 0.0, seed = 0, world = None, range = 0.5, goal_bias = 0.05, max_samples = 100_000))]
 #[allow(clippy::too_many_arguments)]
 pub fn plan(
     py: Python<'_>,
@@ -280,18 +281,23 @@ pub fn plan(
     padding: f64,
     seed: u64,
     world: Option<&CollisionWorld>,
+    range: f64,
+    goal_bias: f64,
+    max_samples: usize,
 ) -> PyResult<PlanResult> {
-    let _ = seed;
     let model = robot.model.clone();
     let dof = model.dof();
     let start = joint_vector(start, scene.inner.start.clone(), "start", dof)?;
     let goal = joint_vector(goal, scene.inner.goal.clone(), "goal", dof)?;
-    let variant = match planner {
-        "iastar" => Variant::Improved,
-        "astar" => Variant::Plain,
+    use ftarm_plan::planners::rrt::Sampler;
+    let (variant, sampler) = match planner {
+        "iastar" => (Some(Variant::Improved), None),
+        "astar" => (Some(Variant::Plain), None),
+        "rrt" => (None, Some(Sampler::Rrt)),
+        "rrtconnect" => (None, Some(Sampler::RrtConnect)),
         other => {
             return Err(input_error(format!(
-                "planner: unknown '{other}' (available: iastar, astar)"
+                "planner: unknown '{other}' (available: iastar, astar, rrt, rrtconnect)"
             )));
         }
     };
@@ -343,7 +349,23 @@ pub fn plan(
         }
     };
     let r = py
-        .detach(|| ftarm_plan::planners::astar::plan(&world, s, &start, &goal, variant, &options))
+        .detach(|| match (variant, sampler) {
+            (Some(v), _) => {
+                ftarm_plan::planners::astar::plan(&world, s, &start, &goal, v, &options)
+            }
+            (None, k) => {
+                let o = ftarm_plan::planners::rrt::RrtOptions {
+                    seed,
+                    range,
+                    goal_bias,
+                    time_limit,
+                    max_samples,
+                    edge_mode,
+                };
+                let k = k.unwrap_or(Sampler::RrtConnect);
+                ftarm_plan::planners::rrt::plan(&world, &start, &goal, k, &o)
+            }
+        })
         .map_err(plan_to_py)?;
     let mut data = ftarm_model::Data::new(&model);
     let tool = model.default_frame();

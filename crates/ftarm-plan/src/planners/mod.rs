@@ -5,6 +5,7 @@
 pub mod astar;
 pub mod cost;
 pub mod metrics;
+pub mod rrt;
 pub mod shortcut;
 
 use crate::collision::{CollisionData, CollisionWorld};
