@@ -2,6 +2,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use ftarm_plan::planners::astar::plan;
+use ftarm_plan::planners::rrt::{RrtOptions, Sampler, plan as rrt};
 use ftarm_plan::{AStarOptions, CollisionWorld, Scene, Variant, WorldOptions};
 use std::hint::black_box;
 use std::sync::Arc;
@@ -36,6 +37,21 @@ fn planning(c: &mut Criterion) {
                 .unwrap();
                 assert!(r.success);
                 black_box(r)
+            })
+        });
+    }
+    for (name, sampler) in [("rrt", Sampler::Rrt), ("rrtconnect", Sampler::RrtConnect)] {
+        let mut seed = 0;
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                seed += 1;
+                // RRT fails on a few seeds within its time limit (1 s here): timed all the same.
+                let o = RrtOptions {
+                    seed,
+                    time_limit: 1.0,
+                    ..RrtOptions::default()
+                };
+                black_box(rrt(&world, &start, &goal, sampler, &o).unwrap())
             })
         });
     }
