@@ -179,3 +179,18 @@ def test_sampling_planners_are_seeded(setup):
     assert a.path.shape != c.path.shape or not np.array_equal(a.path, c.path)
     with pytest.raises(ftarm.InputError, match="range"):
         ftarm.plan(robot, scene, planner="rrt", range=-1.0, world=world)
+
+
+@pytest.mark.parametrize("name", ["indoor_table", "outdoor_yard"])
+def test_the_papers_other_scenes_plan(name):
+    robot = ftarm.Robot.builtin("ur5")
+    scene = ftarm.Scene.builtin(name)
+    world = ftarm.CollisionWorld(robot, scene)
+    assert not world.in_collision(scene.start) and not world.in_collision(scene.goal)
+    assert not world.check_edge(scene.start, scene.goal).free, "the straight line should be blocked"
+    for planner in ["iastar", "astar", "rrtconnect"]:
+        res = ftarm.plan(robot, scene, planner=planner, world=world)
+        assert res.success, (planner, res.reason)
+        assert _dense_free(world, res.path)
+    if scene.sources:
+        assert res.metrics(scene)["max_dose_rate"] > scene.background_dose_rate

@@ -313,13 +313,15 @@ impl Scene {
 }
 
 /// Scenes shipped with ftarm, by name.
-const BUILTIN: &[(&str, &str)] = &[(
-    "seed3boxes",
-    include_str!("../assets/scenes/seed3boxes.json"),
-)];
+const BUILTIN: &[(&str, &str)] = &[
+    ("seed3boxes", include_str!("../assets/scenes/seed3boxes.json")),
+    ("indoor_table", include_str!("../assets/scenes/indoor_table.json")),
+    ("outdoor_yard", include_str!("../assets/scenes/outdoor_yard.json")),
+];
 
 impl Scene {
-    /// A scene shipped with ftarm: `"seed3boxes"` (the paper's Table 1 scene).
+    /// A scene shipped with ftarm: `"seed3boxes"` (the paper's Table 1 scene), `"indoor_table"`
+    /// and `"outdoor_yard"` (its Figs. 7-8, with a radiation source in the yard).
     pub fn builtin(name: &str) -> Result<Scene> {
         let text = BUILTIN
             .iter()
