@@ -314,9 +314,18 @@ impl Scene {
 
 /// Scenes shipped with ftarm, by name.
 const BUILTIN: &[(&str, &str)] = &[
-    ("seed3boxes", include_str!("../assets/scenes/seed3boxes.json")),
-    ("indoor_table", include_str!("../assets/scenes/indoor_table.json")),
-    ("outdoor_yard", include_str!("../assets/scenes/outdoor_yard.json")),
+    (
+        "seed3boxes",
+        include_str!("../assets/scenes/seed3boxes.json"),
+    ),
+    (
+        "indoor_table",
+        include_str!("../assets/scenes/indoor_table.json"),
+    ),
+    (
+        "outdoor_yard",
+        include_str!("../assets/scenes/outdoor_yard.json"),
+    ),
 ];
 
 impl Scene {
