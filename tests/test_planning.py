@@ -24,7 +24,7 @@ def _dense_free(world, path, step=0.005):
     return True
 
 
-@pytest.mark.parametrize("planner", ["iastar", "astar", "rrt", "rrtconnect"])
+@pytest.mark.parametrize("planner", ["iastar", "astar", "rrt", "rrtconnect", "sa"])
 def test_plans_are_collision_free_from_start_to_goal(setup, planner):
     robot, scene, world = setup
     res = ftarm.plan(robot, scene, planner=planner, world=world)

@@ -199,7 +199,7 @@ def plan(
     scene: Scene,
     start: ArrayLike | None = None,
     goal: ArrayLike | None = None,
-    planner: Literal["iastar", "astar", "rrt", "rrtconnect"] = "iastar",
+    planner: Literal["iastar", "astar", "rrt", "rrtconnect", "sa"] = "iastar",
     weights: tuple[float, float, float] = (0.6, 0.3, 0.1),
     resolution: float = 0.1,
     inflation: float = 1.5,

@@ -173,3 +173,31 @@ fn rrt_and_rrt_connect_find_collision_free_paths_deterministically() {
         );
     }
 }
+
+#[test]
+fn simulated_annealing_finds_a_certified_path_deterministically() {
+    use ftarm_plan::planners::annealing::{AnnealingOptions, plan as anneal};
+    let scene = Scene::builtin("seed3boxes").unwrap();
+    let w = ur5_world(&scene.obstacles);
+    let mut solved = 0;
+    for seed in 0..4 {
+        let o = AnnealingOptions {
+            seed,
+            ..AnnealingOptions::default()
+        };
+        let r = anneal(&w, &START, &GOAL, &o).unwrap();
+        let again = anneal(&w, &START, &GOAL, &o).unwrap();
+        assert_eq!(r.path, again.path, "seed {seed} is not reproducible");
+        if r.success {
+            solved += 1;
+            assert_eq!(r.path.len(), o.waypoints + 2);
+            assert_eq!(r.path.first().unwrap(), &START.to_vec());
+            assert_eq!(r.path.last().unwrap(), &GOAL.to_vec());
+            assert_collision_free(&w, &r.path);
+        } else {
+            assert!(!r.reason.is_empty());
+            eprintln!("seed {seed}: {}", r.reason);
+        }
+    }
+    assert!(solved >= 3, "SA solved {solved} of 4 seeds");
+}

@@ -259,8 +259,9 @@ fn joint_vector(
 /// Plan a collision-free path for `robot` in `scene` from `start` to `goal` (defaults: the
 /// scene's own). planner: "iastar" (the paper's improved A*, cost of Eq. 1 with `weights`
 /// (l1, l2, l3)), "astar" (plain A*: uniform cost, no shortcuts), "rrt" or "rrtconnect"
-/// (sampling, seeded by `seed`, edges at most `range` rad; RRT's `goal_bias`). The lattice
-/// planners are deterministic and ignore `seed`.
+/// (sampling, seeded by `seed`, edges at most `range` rad; RRT's `goal_bias`) or "sa"
+/// (simulated annealing over 4 waypoints, seeded). The lattice planners are deterministic
+/// and ignore `seed`.
 #[pyfunction]
 #[pyo3(signature = (robot, scene, start = None, goal = None, planner = "iastar", weights = (0.6, 0.3, 0.1), resolution = 0.1, inflation = 1.5, time_limit = 5.0, max_expansions = 200_000, edge_check = "certified", attenuation = 0.0, padding = 0.0, seed = 0, world = None, range = 0.5, goal_bias = 0.05, max_samples = 100_000))]
 #[allow(clippy::too_many_arguments)]
@@ -295,9 +296,10 @@ pub fn plan(
         "astar" => (Some(Variant::Plain), None),
         "rrt" => (None, Some(Sampler::Rrt)),
         "rrtconnect" => (None, Some(Sampler::RrtConnect)),
+        "sa" => (None, None),
         other => {
             return Err(input_error(format!(
-                "planner: unknown '{other}' (available: iastar, astar, rrt, rrtconnect)"
+                "planner: unknown '{other}' (available: iastar, astar, rrt, rrtconnect, sa)"
             )));
         }
     };
@@ -353,7 +355,7 @@ pub fn plan(
             (Some(v), _) => {
                 ftarm_plan::planners::astar::plan(&world, s, &start, &goal, v, &options)
             }
-            (None, k) => {
+            (None, Some(k)) => {
                 let o = ftarm_plan::planners::rrt::RrtOptions {
                     seed,
                     range,
@@ -362,8 +364,16 @@ pub fn plan(
                     max_samples,
                     edge_mode,
                 };
-                let k = k.unwrap_or(Sampler::RrtConnect);
                 ftarm_plan::planners::rrt::plan(&world, &start, &goal, k, &o)
+            }
+            (None, None) => {
+                let o = ftarm_plan::planners::annealing::AnnealingOptions {
+                    seed,
+                    time_limit,
+                    edge_mode,
+                    ..Default::default()
+                };
+                ftarm_plan::planners::annealing::plan(&world, &start, &goal, &o)
             }
         })
         .map_err(plan_to_py)?;

@@ -2,6 +2,7 @@
 //! options object, and returns a [`PlanResult`]; a start or goal that cannot be planned from is
 //! a [`PlanError::Planning`](crate::PlanError) naming the joint or the colliding pair.
 
+pub mod annealing;
 pub mod astar;
 pub mod cost;
 pub mod metrics;
