@@ -181,8 +181,12 @@ fn simulated_annealing_finds_a_certified_path_deterministically() {
     let w = ur5_world(&scene.obstacles);
     let mut solved = 0;
     for seed in 0..4 {
+        // No time limit in effect: a run cut by the clock is not reproducible (debug builds
+        // are slow).
         let o = AnnealingOptions {
             seed,
+            iterations: 2500,
+            time_limit: 1e6,
             ..AnnealingOptions::default()
         };
         let r = anneal(&w, &START, &GOAL, &o).unwrap();

@@ -7,7 +7,7 @@
 //! the temperature; it is accepted with the Metropolis rule exp(-dE / T), and T cools
 //! geometrically from `t0` to `t1` over `iterations`. The best state seen whose edges are free
 //! at the samples and then certified is returned; none is a failure with that reason. Seeded
-//! (ChaCha8).
+//! (ChaCha8): the same seed gives the same path, unless `time_limit` cuts the run short.
 
 use super::{PlanResult, check_endpoint, distance, joint_length};
 use crate::collision::{CollisionData, CollisionWorld, EdgeMode};

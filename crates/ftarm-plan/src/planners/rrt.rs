@@ -1,7 +1,7 @@
 //! Sampling planners of Table 1's baselines: RRT (one tree grown from the start with a goal
 //! bias) and RRT-Connect (two trees, each grown towards the other). Samples are uniform within
 //! the joint limits, drawn from a ChaCha8 stream seeded by `seed`, so a seed gives the same
-//! path on any machine and thread count. Every edge is checked (certified by default); paths
+//! path on any machine and thread count (unless `time_limit` cuts the run short). Every edge is checked (certified by default); paths
 //! are returned as found, without shortcuts (`smooth()` them as needed).
 
 use super::{PlanResult, check_endpoint, distance};
