@@ -175,12 +175,18 @@ fn cd_world_pose(w: &CollisionWorld, q: &[f64], k: usize) -> Se3 {
 #[test]
 fn no_point_of_a_link_moves_farther_than_the_reach_bound() {
     let w = ur5_world(&[]);
-    let configs = random_configs(100, 11);
+    let configs: Vec<Vec<f64>> = random_configs(100, 11).iter().map(|q| q.to_vec()).collect();
+    assert_reach_bounds_hold(&w, &configs);
+}
+
+/// For pairs of configurations, every support point of every moving object moves no farther
+/// than its reach bound says.
+fn assert_reach_bounds_hold(w: &CollisionWorld, configs: &[Vec<f64>]) {
     let dirs: Vec<parry3d_f64::math::Vector> = random_configs(20, 12)
         .iter()
         .map(|v| parry3d_f64::math::Vector::new(v[0], v[1], v[2]).normalize())
         .collect();
-    for pair in configs.chunks(2) {
+    for pair in configs.chunks(2).filter(|p| p.len() == 2) {
         let (qa, qb) = (&pair[0], &pair[1]);
         for (k, o) in w.objects.iter().enumerate() {
             if o.joint == 0 {
@@ -192,7 +198,7 @@ fn no_point_of_a_link_moves_farther_than_the_reach_bound() {
                 .zip(qa.iter().zip(qb))
                 .map(|(r, (a, b))| r * (b - a).abs())
                 .sum();
-            let (xa, xb) = (cd_world_pose(&w, qa, k), cd_world_pose(&w, qb, k));
+            let (xa, xb) = (cd_world_pose(w, qa, k), cd_world_pose(w, qb, k));
             let support = o.shape.as_support_map().unwrap();
             for d in &dirs {
                 let p =
@@ -457,33 +463,7 @@ fn reach_bounds_hold_with_a_prismatic_joint() {
     .unwrap();
     let w = CollisionWorld::new(Arc::new(model), &[], &WorldOptions::default()).unwrap();
     let configs = slider_configs(&w, 400, 51);
-    let dirs: Vec<parry3d_f64::math::Vector> = random_configs(16, 52)
-        .iter()
-        .map(|v| parry3d_f64::math::Vector::new(v[0], v[1], v[2]).normalize())
-        .collect();
-    for pair in configs.chunks(2) {
-        let (qa, qb) = (&pair[0], &pair[1]);
-        for (k, o) in w.objects.iter().enumerate() {
-            let bound: f64 = w
-                .reach_of_object(k)
-                .iter()
-                .zip(qa.iter().zip(qb))
-                .map(|(r, (a, b))| r * (b - a).abs())
-                .sum();
-            let (xa, xb) = (cd_world_pose(&w, qa, k), cd_world_pose(&w, qb, k));
-            let support = o.shape.as_support_map().unwrap();
-            for d in &dirs {
-                let p =
-                    ftarm_plan::collision::convert::vec_from_parry(support.local_support_point(*d));
-                let moved = (xa.act_point(&p) - xb.act_point(&p)).norm();
-                assert!(
-                    moved <= bound + 1e-12,
-                    "{}: moved {moved} > bound {bound}",
-                    o.name
-                );
-            }
-        }
-    }
+    assert_reach_bounds_hold(&w, &configs);
 }
 
 #[test]
