@@ -194,3 +194,13 @@ def test_the_papers_other_scenes_plan(name):
         assert _dense_free(world, res.path)
     if scene.sources:
         assert res.metrics(scene)["max_dose_rate"] > scene.background_dose_rate
+
+
+def test_start_equal_to_goal_gives_finite_results(setup):
+    robot, scene, world = setup
+    res = ftarm.plan(robot, scene, goal=scene.start, world=world)
+    assert res.success
+    for traj in [res.smooth().retime(), res.retime()]:
+        assert np.isfinite(traj.q).all() and np.isfinite(traj.qd).all()
+        np.testing.assert_array_equal(traj.q[-1], scene.start)
+    assert np.isfinite(res.smooth().sample(0.01)).all()

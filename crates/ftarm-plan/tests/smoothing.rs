@@ -144,3 +144,24 @@ fn retimed_trajectories_respect_the_limits_and_follow_the_path() {
     let e = retime(&smoothed, &bad).unwrap_err().to_string();
     assert!(e.contains("acceleration_limits[2]"), "{e}");
 }
+
+#[test]
+fn a_path_that_does_not_move_samples_and_retimes_without_nan() {
+    let scene = Scene::builtin("seed3boxes").unwrap();
+    let w = ur5_world(&scene.obstacles);
+    let mut cd = CollisionData::new(&w);
+    let still = vec![START.to_vec(), START.to_vec()];
+    let smoothed = smooth(&w, &mut cd, &still, &SmoothOptions::default());
+    let samples = smoothed.sample(0.01);
+    assert_eq!(samples.len(), 1);
+    assert_eq!(samples[0].q, START.to_vec());
+    let o = RetimeOptions {
+        velocity_limits: vec![3.0; 6],
+        acceleration_limits: vec![5.0; 6],
+        dt: 1e-3,
+        ds: 0.002,
+    };
+    let traj = retime(&smoothed, &o).unwrap();
+    assert_eq!(traj.q, vec![START.to_vec()]);
+    assert!(traj.qd.iter().chain(&traj.qdd).flatten().all(|x| *x == 0.0));
+}

@@ -196,6 +196,19 @@ impl SmoothPath {
                 Piece::Line { a, b } => {
                     let d = sub(b, a);
                     let len = norm(&d);
+                    if len == 0.0 {
+                        // No motion (a start equal to its goal): one sample at rest, no tangent.
+                        if out.is_empty() {
+                            let zero = vec![0.0; a.len()];
+                            out.push(PathSample {
+                                s: s0,
+                                q: a.clone(),
+                                dq: zero.clone(),
+                                ddq: zero,
+                            });
+                        }
+                        continue;
+                    }
                     let u: Vec<f64> = d.iter().map(|x| x / len).collect();
                     let k = ((len / ds).ceil() as usize).max(1);
                     let start = if out.is_empty() { 0 } else { 1 };
