@@ -184,6 +184,8 @@ impl CollisionData {
         } else {
             1.0
         };
+        self.gjk_dir.fill(parry3d_f64::math::Vector::ZERO);
+        self.gjk_warm = true;
         let mut queue = VecDeque::from([(0.0f64, 1.0f64)]);
         let mut exact_below = vec![0.0; world.pairs.len()];
         let mut bound = Vec::with_capacity(world.pairs.len());
@@ -218,6 +220,7 @@ impl CollisionData {
             }
             if radius < 0.0 || (radius < half && half < min_piece) {
                 self.rate = pair_rate;
+                self.gjk_warm = false;
                 return EdgeCheck {
                     free: false,
                     s,
@@ -235,6 +238,7 @@ impl CollisionData {
             }
         }
         self.rate = pair_rate;
+        self.gjk_warm = false;
         EdgeCheck {
             free: true,
             s: 1.0,

@@ -46,8 +46,21 @@ pub fn gjk_distance_or_above(
     b: &dyn parry3d_f64::shape::SupportMap,
     threshold: f64,
 ) -> f64 {
+    gjk_distance_or_above_from(pos12, a, b, threshold, None).0
+}
+
+/// As [`gjk_distance_or_above`], starting from `start` (a direction from the first shape
+/// towards the second in its frame, such as a previous answer's); also returns the
+/// direction found.
+pub fn gjk_distance_or_above_from(
+    pos12: &Pose,
+    a: &dyn parry3d_f64::shape::SupportMap,
+    b: &dyn parry3d_f64::shape::SupportMap,
+    threshold: f64,
+    start: Option<Vector>,
+) -> (f64, Vector) {
     use parry3d_f64::query::gjk::{self, CsoPoint, GJKResult, VoronoiSimplex};
-    let dir = -pos12.translation;
+    let dir = start.unwrap_or(-pos12.translation);
     let dir = if dir.length_squared() > 1e-24 {
         dir.normalize()
     } else {
@@ -56,11 +69,11 @@ pub fn gjk_distance_or_above(
     let mut simplex = VoronoiSimplex::new();
     simplex.reset(CsoPoint::from_shapes(pos12, a, b, dir));
     match gjk::closest_points(pos12, a, b, threshold, true, &mut simplex) {
-        GJKResult::Intersection => 0.0,
-        GJKResult::ClosestPoints(p1, p2, _) => (p1 - p2).length(),
-        GJKResult::NoIntersection(_) => threshold,
+        GJKResult::Intersection => (0.0, Vector::ZERO),
+        GJKResult::ClosestPoints(p1, p2, n) => ((p1 - p2).length(), n),
+        GJKResult::NoIntersection(n) => (threshold, n),
         // Not returned with exact distances asked for; the safe side if it were.
-        GJKResult::Proximity(_) => 0.0,
+        GJKResult::Proximity(_) => (0.0, Vector::ZERO),
     }
 }
 

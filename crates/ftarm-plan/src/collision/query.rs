@@ -80,7 +80,16 @@ impl CollisionData {
         let (a, b) = (&*world.objects[i].shape, &*world.objects[j].shape);
         match (a.as_support_map(), b.as_support_map()) {
             (Some(ga), Some(gb)) => {
-                narrow::gjk_distance_or_above(&pa.inv_mul(&pb), ga, gb, threshold)
+                if !self.gjk_warm {
+                    return narrow::gjk_distance_or_above(&pa.inv_mul(&pb), ga, gb, threshold);
+                }
+                let k = i * world.objects.len() + j;
+                let last = self.gjk_dir[k];
+                let start = (last != parry3d_f64::math::Vector::ZERO).then_some(last);
+                let (d, dir) =
+                    narrow::gjk_distance_or_above_from(&pa.inv_mul(&pb), ga, gb, threshold, start);
+                self.gjk_dir[k] = dir;
+                d
             }
             _ => narrow::distance(&pa, a, &pb, b),
         }

@@ -106,6 +106,9 @@ pub struct CollisionWorld {
     /// that carry both objects move them rigidly together and count 0.
     pub(crate) pair_reach: Vec<f64>,
     pub padding: f64,
+    /// The arm's largest manipulability per tool frame, estimated once (see
+    /// `planners::cost`): (frame, value).
+    pub(crate) manipulability_max: Arc<std::sync::Mutex<Vec<(usize, f64)>>>,
 }
 
 impl CollisionWorld {
@@ -223,6 +226,7 @@ impl CollisionWorld {
             reach,
             pair_reach,
             padding,
+            manipulability_max: Default::default(),
         };
         let mut cd = CollisionData::new(&world);
         world.static_collisions = static_pairs
@@ -406,6 +410,11 @@ pub struct CollisionData {
     pub(crate) rate: Vec<f64>,
     /// Scratch: the configuration being checked.
     pub(crate) q: Vec<f64>,
+    /// GJK's last separating direction per object pair (`i * n + j`, zero: none), reused as the
+    /// next start within one edge check (nearby configurations), so that every check's outcome
+    /// depends on its own inputs only.
+    pub(crate) gjk_dir: Vec<parry3d_f64::math::Vector>,
+    pub(crate) gjk_warm: bool,
 }
 
 impl CollisionData {
@@ -422,6 +431,8 @@ impl CollisionData {
             seg: vec![[Vector3::zeros(); 2]; n],
             rate: vec![0.0; n],
             q: vec![0.0; world.dof()],
+            gjk_dir: vec![parry3d_f64::math::Vector::ZERO; n * n],
+            gjk_warm: false,
         };
         for k in 0..n {
             cd.place(world, k);

@@ -2,10 +2,11 @@
 //!
 //! The lattice is anchored at the start with a step of `resolution` rad in every joint; each
 //! node has 2 dof neighbours (one step up or down in one joint) and, within one step of the
-//! goal, the goal itself. A node is generated only if it is within the limits and
-//! collision-free; the edge that reaches it is checked (certified by default) when it is
-//! expanded (lazy evaluation), and a node whose edge fails can be reached again from another
-//! parent. The heuristic l1 |q - q_goal| is admissible (every edge costs at least l1 times its
+//! goal, the goal itself. Evaluation is lazy: a node within the limits is queued at a lower
+//! bound of its cost, and only when it comes out of the queue is it checked for collision, are
+//! Eq. 1's terms measured (it then goes back at its true cost) and, last, is the edge that
+//! reaches it checked (certified by default); a node whose edge fails can be reached again from
+//! another parent. The heuristic l1 |q - q_goal| is admissible (every edge costs at least l1 times its
 //! length); `inflation` > 1 trades optimality for speed.
 //!
 //! IASA: edge costs of Eq. 1 (see [`cost`](super::cost)), then greedy shortcuts kept only where
@@ -103,6 +104,9 @@ struct Node {
     /// Edge from `parent` already proven free.
     edge_ok: bool,
     is_goal: bool,
+    /// Whether q has been checked for collision and `cost` measured (lazily, when the node is
+    /// first popped).
+    evaluated: bool,
     /// Eq. 1's terms at q (per unit length).
     cost: PointCost,
 }
@@ -170,6 +174,7 @@ pub fn plan(
         closed: false,
         edge_ok: true,
         is_goal: false,
+        evaluated: true,
         cost: PointCost::default(),
     });
     index.insert(vec![0; dof], 0);
@@ -186,6 +191,34 @@ pub fn plan(
     while let Some(Open { g, node, .. }) = open.pop() {
         if nodes[node].closed || g > nodes[node].g {
             continue;
+        }
+        // A node is pushed with a lower bound of its cost (a only: b, c >= 0); it is checked and
+        // its terms measured only when popped, then pushed again at its true cost. Every
+        // lattice edge into a node costs the same (its length and the terms at the node), so
+        // the best parent under the bound is the best parent under the true cost.
+        if !nodes[node].evaluated {
+            nodes[node].evaluated = true;
+            if cd.in_collision(world, &nodes[node].q) {
+                nodes[node].closed = true;
+                nodes[node].g = f64::INFINITY;
+                continue;
+            }
+            if uses_terms {
+                let q = std::mem::take(&mut nodes[node].q);
+                let pc = costs.at(&mut cd, &q);
+                nodes[node].q = q;
+                nodes[node].cost = pc;
+                let g_true = nodes[nodes[node].parent].g + costs.edge(res, &pc);
+                if g_true > g {
+                    nodes[node].g = g_true;
+                    open.push(Open {
+                        f: g_true + h(&nodes[node].q),
+                        g: g_true,
+                        node,
+                    });
+                    continue;
+                }
+            }
         }
         // Lazy edge check, now that the node is the best candidate.
         if !nodes[node].edge_ok {
@@ -236,6 +269,7 @@ pub fn plan(
                 closed: false,
                 edge_ok: false,
                 is_goal: true,
+                evaluated: true,
                 cost: pc,
             });
             let id = nodes.len() - 1;
@@ -276,28 +310,7 @@ pub fn plan(
                         }
                     }
                     None => {
-                        if cd.in_collision(world, &scratch_q) {
-                            // Remember it as closed so it is not measured again.
-                            nodes.push(Node {
-                                key: key.clone(),
-                                q: scratch_q.clone(),
-                                g: f64::INFINITY,
-                                parent: usize::MAX,
-                                closed: true,
-                                edge_ok: false,
-                                is_goal: false,
-                                cost: PointCost::default(),
-                            });
-                            index.insert(key, nodes.len() - 1);
-                            continue;
-                        }
-                        // The terms at a node do not depend on the way in: measured once.
-                        let pc = if uses_terms {
-                            costs.at(&mut cd, &scratch_q)
-                        } else {
-                            PointCost::default()
-                        };
-                        let g2 = g + costs.edge(len, &pc);
+                        let g2 = g + costs.edge(len, &PointCost::default());
                         nodes.push(Node {
                             key: key.clone(),
                             q: scratch_q.clone(),
@@ -306,7 +319,8 @@ pub fn plan(
                             closed: false,
                             edge_ok: false,
                             is_goal: false,
-                            cost: pc,
+                            evaluated: false,
+                            cost: PointCost::default(),
                         });
                         let id = nodes.len() - 1;
                         index.insert(key, id);

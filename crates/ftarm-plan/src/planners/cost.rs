@@ -42,6 +42,38 @@ impl Weights {
     }
 }
 
+/// The arm's largest Yoshikawa manipulability at frame `tool`, estimated as the largest over a
+/// fixed sample of 512 configurations within the limits (each joint within [-pi, pi]); computed
+/// once per world and frame.
+pub fn max_manipulability(
+    world: &CollisionWorld,
+    tool: usize,
+    data: &mut Data,
+    jac: &mut [f64],
+) -> f64 {
+    let cache = &world.manipulability_max;
+    if let Some(&(_, w)) = cache.lock().unwrap().iter().find(|(f, _)| *f == tool) {
+        return w;
+    }
+    let model = &*world.model;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0x5eed);
+    let (lo, hi) = (model.lower_limits(), model.upper_limits());
+    let mut q = vec![0.0; model.dof()];
+    let mut w_max: f64 = 0.0;
+    for _ in 0..512 {
+        for j in 0..q.len() {
+            let (a, b) = (
+                lo[j].max(-std::f64::consts::PI),
+                hi[j].min(std::f64::consts::PI),
+            );
+            q[j] = if b > a { rng.random_range(a..b) } else { a };
+        }
+        w_max = w_max.max(manipulability(model, data, &q, tool, false, jac));
+    }
+    cache.lock().unwrap().push((tool, w_max));
+    w_max
+}
+
 /// Evaluates b and c at configurations (with its own workspaces).
 pub struct CostModel<'a> {
     pub world: &'a CollisionWorld,
@@ -80,23 +112,12 @@ impl<'a> CostModel<'a> {
         let model = &*world.model;
         let mut data = Data::new(model);
         let mut jac = vec![0.0; 6 * model.dof()];
-        // The arm's maximum manipulability, over a fixed sample within the limits.
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0x5eed);
-        let (lo, hi) = (model.lower_limits(), model.upper_limits());
-        let mut q = vec![0.0; model.dof()];
-        let mut w_max: f64 = 0.0;
         // Only b (l2 > 0) needs the maximum manipulability.
-        let samples = if weights.0[1] > 0.0 { 512 } else { 0 };
-        for _ in 0..samples {
-            for j in 0..q.len() {
-                let (a, b) = (
-                    lo[j].max(-std::f64::consts::PI),
-                    hi[j].min(std::f64::consts::PI),
-                );
-                q[j] = if b > a { rng.random_range(a..b) } else { a };
-            }
-            w_max = w_max.max(manipulability(model, &mut data, &q, tool, false, &mut jac));
-        }
+        let w_max = if weights.0[1] > 0.0 {
+            max_manipulability(world, tool, &mut data, &mut jac)
+        } else {
+            0.0
+        };
         let mut m = CostModel {
             world,
             weights,
