@@ -506,3 +506,51 @@ fn never_collide_proofs_respect_each_joints_own_limits() {
                 || w.pair_names(p) == ("turret".into(), "finger".into()))
     );
 }
+
+#[test]
+fn gjk_lower_bound_is_below_the_distance_and_within_its_tolerance() {
+    use ftarm_plan::collision::narrow::{gjk_lower_bound, gjk_lower_bound_from};
+    use parry3d_f64::math::{Pose, Vector};
+    use parry3d_f64::shape::{Capsule, Cuboid, Cylinder, SupportMap};
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+    let cylinder = Cylinder::new(0.025, 0.04);
+    let cuboid = Cuboid::new(Vector::new(0.2, 0.05, 0.1));
+    let capsule = Capsule::new_y(0.2, 0.05);
+    let others: [&dyn SupportMap; 2] = [&cuboid, &capsule];
+    let (mut near, mut far) = (0, 0);
+    for k in 0..2000 {
+        let other = others[k % 2];
+        let t = Vector::new(
+            rng.random_range(-0.4..0.4),
+            rng.random_range(-0.4..0.4),
+            rng.random_range(-0.4..0.4),
+        );
+        let axis = Vector::new(
+            rng.random_range(-3.0..3.0),
+            rng.random_range(-3.0..3.0),
+            rng.random_range(-3.0..3.0),
+        );
+        let pos12 = Pose::new(t, axis);
+        // parry's GJK to machine precision, the reference.
+        let exact =
+            parry3d_f64::query::details::distance_support_map_support_map(&pos12, &cylinder, other);
+        let threshold = 0.05;
+        let lb = gjk_lower_bound(&pos12, &cylinder, other, threshold);
+        assert!(lb <= exact + 1e-9, "bound {lb} above the distance {exact}");
+        if exact <= threshold {
+            near += 1;
+            assert!(
+                lb >= exact * (1.0 - 1e-3) - 2e-9,
+                "bound {lb} too loose for {exact}"
+            );
+        } else {
+            far += 1;
+            assert!(lb > threshold || lb >= exact * (1.0 - 1e-3) - 2e-9);
+        }
+        // A start from an arbitrary direction changes the work, not the guarantee.
+        let (lb2, _) = gjk_lower_bound_from(&pos12, &cylinder, other, threshold, Some(-t));
+        assert!(lb2 <= exact + 1e-9);
+    }
+    assert!(near > 100 && far > 100, "{near} near, {far} far");
+}

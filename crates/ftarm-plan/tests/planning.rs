@@ -205,3 +205,71 @@ fn simulated_annealing_finds_a_certified_path_deterministically() {
     }
     assert!(solved >= 3, "SA solved {solved} of 4 seeds");
 }
+
+#[test]
+fn an_edge_blocked_between_free_lattice_nodes_is_found_and_planned_around() {
+    // Lattice step 0.4 rad: nodes at pan -0.4, 0 and 0.4 are free, but a 2 mm plate stands
+    // across the forearm's way at pan 0.2, between two of them. The search finds the straight
+    // pan-only path first; its edge check fails and the search runs again without that edge.
+    use ftarm_model::spatial::Se3;
+    use ftarm_plan::{CollisionWorld, Obstacle, ShapeSpec, WorldOptions};
+    use nalgebra::Vector3;
+    use std::sync::Arc;
+    let model = Arc::new(ftarm_model::builtin("ur5").unwrap());
+    let arm = [0.0, -1.0, 1.0, -1.5, -1.57, 0.0];
+    let bare = CollisionWorld::new(model.clone(), &[], &WorldOptions::default()).unwrap();
+    let k = bare
+        .objects
+        .iter()
+        .position(|o| o.owner == "forearm_link")
+        .unwrap();
+    let mut data = ftarm_model::Data::new(&bare.model);
+    ftarm_model::forward_kinematics(&bare.model, &mut data, &arm);
+    let centre = data.o_m_i[bare.objects[k].joint]
+        .compose(&bare.objects[k].local)
+        .translation;
+    let rz = nalgebra::Rotation3::from_axis_angle(&Vector3::z_axis(), 0.2).into_inner();
+    let plate = Obstacle {
+        name: "plate".into(),
+        shape: ShapeSpec::Box {
+            half_extents: [0.05, 0.001, 0.05],
+        },
+        pose: Se3::new(rz, rz * centre),
+    };
+    let scene = Scene {
+        obstacles: vec![plate],
+        ..Scene::default()
+    };
+    let w = CollisionWorld::new(model, &scene.obstacles, &WorldOptions::default()).unwrap();
+    let (mut qa, mut qb) = (arm, arm);
+    qa[0] = -0.4;
+    qb[0] = 0.4;
+    let mut cd = CollisionData::new(&w);
+    let mut mid = arm;
+    mid[0] = 0.0;
+    assert!(
+        !cd.in_collision(&w, &mid),
+        "the lattice node at pan 0 is free"
+    );
+    assert!(!cd.check_edge(&w, &mid, &qb, EdgeMode::Certified).free);
+    for variant in [Variant::Improved, Variant::Plain] {
+        let opts = AStarOptions {
+            resolution: 0.4,
+            ..AStarOptions::default()
+        };
+        let r = plan(&w, &scene, &qa, &qb, variant, &opts).unwrap();
+        assert!(r.success, "{variant:?}: {}", r.reason);
+        for e in r.path.windows(2) {
+            assert!(cd.check_edge(&w, &e[0], &e[1], EdgeMode::Certified).free);
+        }
+        assert_collision_free(&w, &r.path);
+        // Around the plate: some joint other than the pan moves.
+        assert!(
+            r.path
+                .iter()
+                .any(|q| (1..6).any(|j| (q[j] - arm[j]).abs() > 1e-9)),
+            "{variant:?}: {:?}",
+            r.path
+        );
+    }
+}

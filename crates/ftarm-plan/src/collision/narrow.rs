@@ -37,44 +37,58 @@ pub fn within(pa: &Pose, a: &dyn Shape, pb: &Pose, b: &dyn Shape, margin: f64) -
     }
 }
 
-/// GJK between two convex shapes (`pos12`: the second in the first's frame), stopped as soon
-/// as the distance is proven above `threshold` (then `threshold` itself is returned, a lower
-/// bound); otherwise the distance (0 when they overlap).
-pub fn gjk_distance_or_above(
+/// A lower bound on the distance between two convex shapes (`pos12`: the second in the
+/// first's frame) by GJK, within 0.1% (plus 1 nm) of the distance itself, or any value above
+/// `threshold` once the distance is proven to exceed it; 0 when they touch or overlap.
+/// Every GJK support point gives the bound of a separating plane; stopping once it meets the
+/// simplex's distance to a relative tolerance (where parry asks for machine precision) saves
+/// most iterations on round shapes, whose surfaces GJK approaches only linearly.
+pub fn gjk_lower_bound(
     pos12: &Pose,
     a: &dyn parry3d_f64::shape::SupportMap,
     b: &dyn parry3d_f64::shape::SupportMap,
     threshold: f64,
 ) -> f64 {
-    gjk_distance_or_above_from(pos12, a, b, threshold, None).0
+    gjk_lower_bound_from(pos12, a, b, threshold, None).0
 }
 
-/// As [`gjk_distance_or_above`], starting from `start` (a direction from the first shape
-/// towards the second in its frame, such as a previous answer's); also returns the
-/// direction found.
-pub fn gjk_distance_or_above_from(
+/// As [`gjk_lower_bound`], starting from `start` (a direction from the first shape towards
+/// the second in its frame, such as a previous answer's); also returns the direction found.
+pub fn gjk_lower_bound_from(
     pos12: &Pose,
     a: &dyn parry3d_f64::shape::SupportMap,
     b: &dyn parry3d_f64::shape::SupportMap,
     threshold: f64,
     start: Option<Vector>,
 ) -> (f64, Vector) {
-    use parry3d_f64::query::gjk::{self, CsoPoint, GJKResult, VoronoiSimplex};
+    use parry3d_f64::query::gjk::{CsoPoint, VoronoiSimplex};
+    const REL: f64 = 1e-3;
+    const ABS: f64 = 1e-9;
     let dir = start.unwrap_or(-pos12.translation);
-    let dir = if dir.length_squared() > 1e-24 {
+    let mut dir = if dir.length_squared() > 1e-24 {
         dir.normalize()
     } else {
         Vector::X
     };
     let mut simplex = VoronoiSimplex::new();
     simplex.reset(CsoPoint::from_shapes(pos12, a, b, dir));
-    match gjk::closest_points(pos12, a, b, threshold, true, &mut simplex) {
-        GJKResult::Intersection => (0.0, Vector::ZERO),
-        GJKResult::ClosestPoints(p1, p2, n) => ((p1 - p2).length(), n),
-        GJKResult::NoIntersection(n) => (threshold, n),
-        // Not returned with exact distances asked for; the safe side if it were.
-        GJKResult::Proximity(_) => (0.0, Vector::ZERO),
+    let mut best = 0.0f64;
+    for _ in 0..100 {
+        // The simplex's point closest to the origin: the distance is at most its norm.
+        let proj = simplex.project_origin_and_reduce();
+        let upper = proj.length();
+        if upper <= ABS {
+            return (0.0, Vector::ZERO);
+        }
+        dir = -proj / upper;
+        // The support point along dir bounds the distance from below (its separating plane).
+        let p = CsoPoint::from_shapes(pos12, a, b, dir);
+        best = best.max(-dir.dot(p.point));
+        if best > threshold || upper - best <= REL * upper + ABS || !simplex.add_point(p) {
+            break;
+        }
     }
+    (best, dir)
 }
 
 #[inline(always)]

@@ -64,8 +64,9 @@ impl CollisionData {
         narrow::distance(&pa, &*world.objects[i].shape, &pb, &*world.objects[j].shape)
     }
 
-    /// The distance of a pair where it is at most `threshold`, or a value above `threshold`
-    /// (a lower bound) where it is farther: GJK stops as soon as it proves that.
+    /// A lower bound on the distance of a pair: exact for the closed forms, within 0.1% for
+    /// convex shapes (GJK stopped at that tolerance), and any value above `threshold` where
+    /// the pair is proven farther than that.
     pub(crate) fn distance_or_above(
         &mut self,
         world: &CollisionWorld,
@@ -81,13 +82,13 @@ impl CollisionData {
         match (a.as_support_map(), b.as_support_map()) {
             (Some(ga), Some(gb)) => {
                 if !self.gjk_warm {
-                    return narrow::gjk_distance_or_above(&pa.inv_mul(&pb), ga, gb, threshold);
+                    return narrow::gjk_lower_bound(&pa.inv_mul(&pb), ga, gb, threshold);
                 }
                 let k = i * world.objects.len() + j;
                 let last = self.gjk_dir[k];
                 let start = (last != parry3d_f64::math::Vector::ZERO).then_some(last);
                 let (d, dir) =
-                    narrow::gjk_distance_or_above_from(&pa.inv_mul(&pb), ga, gb, threshold, start);
+                    narrow::gjk_lower_bound_from(&pa.inv_mul(&pb), ga, gb, threshold, start);
                 self.gjk_dir[k] = dir;
                 d
             }
@@ -148,7 +149,8 @@ impl CollisionData {
     }
 
     /// The clearance at q, capped at `cap`: min(distance of the closest pair, cap), measuring
-    /// exactly only the pairs whose boxes are closer than the cap (unsigned: 0 in collision).
+    /// only the pairs whose boxes are closer than the cap (unsigned: 0 in collision; convex
+    /// pairs without a closed form to within 0.1%, from below).
     /// With `obstacles_only`, robot-robot pairs are left out.
     pub fn clearance_capped(
         &mut self,

@@ -2,11 +2,12 @@
 //!
 //! The lattice is anchored at the start with a step of `resolution` rad in every joint; each
 //! node has 2 dof neighbours (one step up or down in one joint) and, within one step of the
-//! goal, the goal itself. Evaluation is lazy: a node within the limits is queued at a lower
-//! bound of its cost, and only when it comes out of the queue is it checked for collision, are
-//! Eq. 1's terms measured (it then goes back at its true cost) and, last, is the edge that
-//! reaches it checked (certified by default); a node whose edge fails can be reached again from
-//! another parent. The heuristic l1 |q - q_goal| is admissible (every edge costs at least l1 times its
+//! goal, the goal itself. Evaluation is lazy twice over. A node within the limits is queued at a
+//! lower bound of its cost, and only when it comes out of the queue is it checked for collision
+//! and are Eq. 1's terms measured (it then goes back at its true cost). Edges are checked
+//! (certified by default) only once a search has found a path, and only the edges the returned
+//! path keeps (LazySP): an edge that fails is removed from the lattice and the search runs
+//! again, reusing every node already measured. The heuristic l1 |q - q_goal| is admissible (every edge costs at least l1 times its
 //! length); `inflation` > 1 trades optimality for speed.
 //!
 //! IASA: edge costs of Eq. 1 (see [`cost`](super::cost)), then greedy shortcuts kept only where
@@ -20,7 +21,7 @@ use crate::collision::{CollisionData, CollisionWorld, EdgeMode};
 use crate::dose::DoseField;
 use crate::error::{Result, input};
 use std::cmp::Ordering;
-use std::collections::{BinaryHeap, HashMap};
+use std::collections::{BinaryHeap, HashMap, HashSet};
 use std::time::Instant;
 
 /// Options of the lattice A* planners.
@@ -95,20 +96,222 @@ impl Ord for Open {
     }
 }
 
+/// What is known of a lattice node, kept across searches.
 struct Node {
     key: Vec<i32>,
     q: Vec<f64>,
+    /// Checked for collision and `cost` measured (lazily, when first popped).
+    evaluated: bool,
+    collides: bool,
+    /// Eq. 1's terms at q (per unit length).
+    cost: PointCost,
+}
+
+/// One search's state of a node.
+#[derive(Clone, Copy)]
+struct Visit {
     g: f64,
     parent: usize,
     closed: bool,
-    /// Edge from `parent` already proven free.
-    edge_ok: bool,
-    is_goal: bool,
-    /// Whether q has been checked for collision and `cost` measured (lazily, when the node is
-    /// first popped).
-    evaluated: bool,
-    /// Eq. 1's terms at q (per unit length).
-    cost: PointCost,
+}
+
+const UNSEEN: Visit = Visit {
+    g: f64::INFINITY,
+    parent: usize::MAX,
+    closed: false,
+};
+
+/// The lattice around the start: nodes by key, the goal as node 1, and the edges found blocked.
+struct Lattice<'a> {
+    nodes: Vec<Node>,
+    index: HashMap<Vec<i32>, usize>,
+    blocked: HashSet<(usize, usize)>,
+    start: &'a [f64],
+    goal: &'a [f64],
+    res: f64,
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+    uses_terms: bool,
+}
+
+const START: usize = 0;
+const GOAL: usize = 1;
+
+/// How one search ended.
+enum Search {
+    /// The nodes from the start to the goal, and the path's cost.
+    Found(Vec<usize>, f64),
+    Failed(String),
+}
+
+impl Lattice<'_> {
+    /// The node at `key`, created (not yet evaluated) when new.
+    fn node(&mut self, key: Vec<i32>, q: &[f64]) -> usize {
+        if let Some(&id) = self.index.get(&key) {
+            return id;
+        }
+        self.nodes.push(Node {
+            key: key.clone(),
+            q: q.to_vec(),
+            evaluated: false,
+            collides: false,
+            cost: PointCost::default(),
+        });
+        self.index.insert(key, self.nodes.len() - 1);
+        self.nodes.len() - 1
+    }
+
+    fn is_blocked(&self, a: usize, b: usize) -> bool {
+        self.blocked.contains(&(a.min(b), a.max(b)))
+    }
+
+    /// Length of the edge into `id` from a neighbour (the goal's edges vary).
+    fn edge_len(&self, from: usize, id: usize) -> f64 {
+        if id == GOAL {
+            distance(&self.nodes[from].q, self.goal)
+        } else {
+            self.res
+        }
+    }
+
+    /// One A* search over the lattice without the blocked edges. Edges are not checked.
+    #[allow(clippy::too_many_arguments)]
+    fn search(
+        &mut self,
+        world: &CollisionWorld,
+        cd: &mut CollisionData,
+        costs: &mut CostModel<'_>,
+        options: &AStarOptions,
+        t0: Instant,
+        expansions: &mut usize,
+    ) -> Search {
+        let dof = self.start.len();
+        let l1 = costs.weights.0[0];
+        let goal = self.goal;
+        let h = |q: &[f64]| options.inflation * l1 * distance(q, goal);
+        let mut visit = vec![UNSEEN; self.nodes.len()];
+        visit[START].g = 0.0;
+        let mut open = BinaryHeap::new();
+        open.push(Open {
+            f: h(self.start),
+            g: 0.0,
+            node: START,
+        });
+        let mut scratch_q = vec![0.0; dof];
+        while let Some(Open { g, node, .. }) = open.pop() {
+            if visit[node].closed || g > visit[node].g {
+                continue;
+            }
+            // A node is queued at a lower bound of its cost (a only: b, c >= 0), measured when
+            // popped, then queued again at its true cost. Every lattice edge into a node costs
+            // the same (its length and the terms at the node), so the best parent under the
+            // bound is the best parent under the true cost.
+            if !self.nodes[node].evaluated {
+                self.evaluate(world, cd, costs, node);
+                if self.nodes[node].collides {
+                    visit[node].closed = true;
+                    continue;
+                }
+                let p = visit[node].parent;
+                let g_true =
+                    visit[p].g + costs.edge(self.edge_len(p, node), &self.nodes[node].cost);
+                if g_true > g {
+                    visit[node].g = g_true;
+                    open.push(Open {
+                        f: g_true + h(&self.nodes[node].q),
+                        g: g_true,
+                        node,
+                    });
+                    continue;
+                }
+            }
+            if node == GOAL {
+                let mut path = vec![GOAL];
+                let mut k = GOAL;
+                while k != START {
+                    k = visit[k].parent;
+                    path.push(k);
+                }
+                path.reverse();
+                return Search::Found(path, g);
+            }
+            visit[node].closed = true;
+            *expansions += 1;
+            if *expansions % 64 == 0 && t0.elapsed().as_secs_f64() > options.time_limit {
+                return Search::Failed(format!(
+                    "time limit of {} s reached after {expansions} expansions",
+                    options.time_limit
+                ));
+            }
+            if *expansions > options.max_expansions {
+                return Search::Failed(format!(
+                    "max_expansions ({}) reached",
+                    options.max_expansions
+                ));
+            }
+            let q = self.nodes[node].q.clone();
+            let mut neighbours = Vec::with_capacity(2 * dof + 1);
+            // The goal, when within one step in every joint.
+            if q.iter()
+                .zip(goal)
+                .all(|(a, b)| (a - b).abs() <= self.res + 1e-12)
+            {
+                neighbours.push(GOAL);
+            }
+            for j in 0..dof {
+                for step in [-1i32, 1] {
+                    let mut key = self.nodes[node].key.clone();
+                    key[j] += step;
+                    scratch_q.copy_from_slice(&q);
+                    scratch_q[j] = self.start[j] + key[j] as f64 * self.res;
+                    if scratch_q[j] < self.lo[j] || scratch_q[j] > self.hi[j] {
+                        continue;
+                    }
+                    neighbours.push(self.node(key, &scratch_q));
+                }
+            }
+            if visit.len() < self.nodes.len() {
+                visit.resize(self.nodes.len(), UNSEEN);
+            }
+            for id in neighbours {
+                if visit[id].closed || self.is_blocked(node, id) {
+                    continue;
+                }
+                if self.nodes[id].evaluated && self.nodes[id].collides {
+                    continue;
+                }
+                let g2 = g + costs.edge(self.edge_len(node, id), &self.nodes[id].cost);
+                if g2 < visit[id].g {
+                    visit[id] = Visit {
+                        g: g2,
+                        parent: node,
+                        closed: false,
+                    };
+                    open.push(Open {
+                        f: g2 + h(&self.nodes[id].q),
+                        g: g2,
+                        node: id,
+                    });
+                }
+            }
+        }
+        Search::Failed("no path on the lattice: every reachable node was expanded".into())
+    }
+
+    fn evaluate(
+        &mut self,
+        world: &CollisionWorld,
+        cd: &mut CollisionData,
+        costs: &mut CostModel<'_>,
+        id: usize,
+    ) {
+        let n = &mut self.nodes[id];
+        n.evaluated = true;
+        n.collides = cd.in_collision(world, &n.q);
+        if !n.collides && self.uses_terms {
+            n.cost = costs.at(cd, &n.q);
+        }
+    }
 }
 
 /// Plan from `start` to `goal` in `world`. The scene's radiation sources and background feed
@@ -157,204 +360,85 @@ pub fn plan(
     let tool = model.default_frame();
     let mut costs = CostModel::new(world, weights, dose, tool, start, goal);
     let uses_terms = weights.0[1] > 0.0 || weights.0[2] > 0.0;
-    let (lo, hi) = (model.lower_limits(), model.upper_limits());
-    let res = options.resolution;
     let dof = model.dof();
-    let l1 = weights.0[0];
-    let h = |q: &[f64]| options.inflation * l1 * distance(q, goal);
-
-    let mut nodes: Vec<Node> = Vec::new();
-    let mut index: HashMap<Vec<i32>, usize> = HashMap::new();
-    let mut open = BinaryHeap::new();
-    nodes.push(Node {
-        key: vec![0; dof],
-        q: start.to_vec(),
-        g: 0.0,
-        parent: usize::MAX,
-        closed: false,
-        edge_ok: true,
-        is_goal: false,
-        evaluated: true,
+    let mut lattice = Lattice {
+        nodes: Vec::new(),
+        index: HashMap::new(),
+        blocked: HashSet::new(),
+        start,
+        goal,
+        res: options.resolution,
+        lo: model.lower_limits().to_vec(),
+        hi: model.upper_limits().to_vec(),
+        uses_terms,
+    };
+    lattice.node(vec![0; dof], start);
+    lattice.nodes.push(Node {
+        key: Vec::new(),
+        q: goal.to_vec(),
+        evaluated: false,
+        collides: false,
         cost: PointCost::default(),
     });
-    index.insert(vec![0; dof], 0);
-    open.push(Open {
-        f: h(start),
-        g: 0.0,
-        node: 0,
-    });
+    // The endpoints are known free; their terms are measured now.
+    for id in [START, GOAL] {
+        lattice.evaluate(world, &mut cd, &mut costs, id);
+    }
     let mut expansions = 0;
     let mut result = PlanResult::default();
-    let mut found = None;
-    let mut scratch_q = vec![0.0; dof];
-
-    while let Some(Open { g, node, .. }) = open.pop() {
-        if nodes[node].closed || g > nodes[node].g {
-            continue;
-        }
-        // A node is pushed with a lower bound of its cost (a only: b, c >= 0); it is checked and
-        // its terms measured only when popped, then pushed again at its true cost. Every
-        // lattice edge into a node costs the same (its length and the terms at the node), so
-        // the best parent under the bound is the best parent under the true cost.
-        if !nodes[node].evaluated {
-            nodes[node].evaluated = true;
-            if cd.in_collision(world, &nodes[node].q) {
-                nodes[node].closed = true;
-                nodes[node].g = f64::INFINITY;
-                continue;
-            }
-            if uses_terms {
-                let q = std::mem::take(&mut nodes[node].q);
-                let pc = costs.at(&mut cd, &q);
-                nodes[node].q = q;
-                nodes[node].cost = pc;
-                let g_true = nodes[nodes[node].parent].g + costs.edge(res, &pc);
-                if g_true > g {
-                    nodes[node].g = g_true;
-                    open.push(Open {
-                        f: g_true + h(&nodes[node].q),
-                        g: g_true,
-                        node,
-                    });
-                    continue;
+    // Edges proven free, so a search that finds them again does not check them twice.
+    let mut proven: HashSet<(usize, usize)> = HashSet::new();
+    loop {
+        let (ids, cost) =
+            match lattice.search(world, &mut cd, &mut costs, options, t0, &mut expansions) {
+                Search::Found(ids, cost) => (ids, cost),
+                Search::Failed(reason) => {
+                    result.reason = reason;
+                    break;
                 }
-            }
-        }
-        // Lazy edge check, now that the node is the best candidate.
-        if !nodes[node].edge_ok {
-            let p = nodes[node].parent;
-            let e = cd.check_edge(world, &nodes[p].q, &nodes[node].q, options.edge_mode);
-            if !e.free {
-                // Forget this parent: another one may still reach the node.
-                nodes[node].g = f64::INFINITY;
-                continue;
-            }
-            nodes[node].edge_ok = true;
-        }
-        if nodes[node].is_goal {
-            found = Some(node);
-            break;
-        }
-        nodes[node].closed = true;
-        expansions += 1;
-        if expansions % 64 == 0 && t0.elapsed().as_secs_f64() > options.time_limit {
-            result.reason = format!(
-                "time limit of {} s reached after {expansions} expansions",
-                options.time_limit
-            );
-            break;
-        }
-        if expansions > options.max_expansions {
-            result.reason = format!("max_expansions ({}) reached", options.max_expansions);
-            break;
-        }
-        let q = nodes[node].q.clone();
-        // The goal, when within one step in every joint.
-        if q.iter()
-            .zip(goal)
-            .all(|(a, b)| (a - b).abs() <= res + 1e-12)
-        {
-            let len = distance(&q, goal);
-            let pc = if uses_terms {
-                costs.at(&mut cd, goal)
-            } else {
-                Default::default()
             };
-            let g2 = g + costs.edge(len, &pc);
-            nodes.push(Node {
-                key: Vec::new(),
-                q: goal.to_vec(),
-                g: g2,
-                parent: node,
-                closed: false,
-                edge_ok: false,
-                is_goal: true,
-                evaluated: true,
-                cost: pc,
-            });
-            let id = nodes.len() - 1;
-            open.push(Open {
-                f: g2,
-                g: g2,
-                node: id,
-            });
-        }
-        for j in 0..dof {
-            for step in [-1i32, 1] {
-                let mut key = nodes[node].key.clone();
-                key[j] += step;
-                scratch_q.copy_from_slice(&q);
-                scratch_q[j] = start[j] + key[j] as f64 * res;
-                if scratch_q[j] < lo[j] || scratch_q[j] > hi[j] {
-                    continue;
-                }
-                let existing = index.get(&key).copied();
-                if let Some(id) = existing {
-                    if nodes[id].closed {
-                        continue;
-                    }
-                }
-                let len = res;
-                match existing {
-                    Some(id) => {
-                        let g2 = g + costs.edge(len, &nodes[id].cost);
-                        if g2 < nodes[id].g {
-                            nodes[id].g = g2;
-                            nodes[id].parent = node;
-                            nodes[id].edge_ok = false;
-                            open.push(Open {
-                                f: g2 + h(&scratch_q),
-                                g: g2,
-                                node: id,
-                            });
-                        }
-                    }
-                    None => {
-                        let g2 = g + costs.edge(len, &PointCost::default());
-                        nodes.push(Node {
-                            key: key.clone(),
-                            q: scratch_q.clone(),
-                            g: g2,
-                            parent: node,
-                            closed: false,
-                            edge_ok: false,
-                            is_goal: false,
-                            evaluated: false,
-                            cost: PointCost::default(),
-                        });
-                        let id = nodes.len() - 1;
-                        index.insert(key, id);
-                        open.push(Open {
-                            f: g2 + h(&scratch_q),
-                            g: g2,
-                            node: id,
-                        });
-                    }
-                }
+        let path: Vec<Vec<f64>> = ids.iter().map(|&k| lattice.nodes[k].q.clone()).collect();
+        let mut edge_free = |cd: &mut CollisionData, k: usize| -> bool {
+            let (a, b) = (ids[k], ids[k + 1]);
+            let e = (a.min(b), a.max(b));
+            if proven.contains(&e) {
+                return true;
             }
-        }
+            if cd
+                .check_edge(world, &path[k], &path[k + 1], options.edge_mode)
+                .free
+            {
+                proven.insert(e);
+                true
+            } else {
+                lattice.blocked.insert(e);
+                false
+            }
+        };
+        let outcome = if variant == Variant::Improved && options.shortcut {
+            shortcut(
+                world,
+                &mut cd,
+                &mut costs,
+                &path,
+                options.edge_mode,
+                options.resolution,
+                &mut edge_free,
+            )
+        } else {
+            match (0..path.len() - 1).find(|&k| !edge_free(&mut cd, k)) {
+                Some(_) => None,
+                None => Some((path.clone(), cost)),
+            }
+        };
+        // A blocked lattice edge: search again without it.
+        let Some((p, c)) = outcome else { continue };
+        result.path = p;
+        result.cost = c;
+        result.success = true;
+        break;
     }
     result.nodes_expanded = expansions;
-    if let Some(goal_id) = found {
-        let mut path = Vec::new();
-        let mut k = goal_id;
-        while k != usize::MAX {
-            path.push(nodes[k].q.clone());
-            k = nodes[k].parent;
-        }
-        path.reverse();
-        result.cost = nodes[goal_id].g;
-        if variant == Variant::Improved && options.shortcut {
-            let (p, c) = shortcut(world, &mut cd, &mut costs, path, options.edge_mode, res);
-            path = p;
-            result.cost = c;
-        }
-        result.path = path;
-        result.success = true;
-        result.reason.clear();
-    } else if result.reason.is_empty() {
-        result.reason = "no path on the lattice: every reachable node was expanded".into();
-    }
     result.planning_time = t0.elapsed().as_secs_f64();
     Ok(result)
 }

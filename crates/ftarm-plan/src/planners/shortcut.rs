@@ -1,6 +1,7 @@
 //! Greedy shortcuts: from each kept waypoint, jump to the farthest later waypoint whose
 //! straight edge is free and costs no more (Eq. 1, sampled at the lattice resolution) than
-//! the stretch of path it replaces.
+//! the stretch of path it replaces. The path's own edges need not be checked beforehand: the
+//! few that are kept are checked by the caller's `edge_free` (lazy A*).
 
 use super::cost::CostModel;
 use super::distance;
@@ -38,21 +39,28 @@ pub fn segment_cost(
     total
 }
 
-/// The shortcut path and its Eq. 1 cost.
+/// The shortcut path and its Eq. 1 cost; `None` as soon as `edge_free(cd, k)` finds that the
+/// kept edge `path[k] -> path[k + 1]` is not free.
 pub fn shortcut(
     world: &CollisionWorld,
     cd: &mut CollisionData,
     costs: &mut CostModel<'_>,
-    path: Vec<Vec<f64>>,
+    path: &[Vec<f64>],
     mode: EdgeMode,
     step: f64,
-) -> (Vec<Vec<f64>>, f64) {
+    edge_free: &mut dyn FnMut(&mut CollisionData, usize) -> bool,
+) -> Option<(Vec<Vec<f64>>, f64)> {
     if path.len() < 3 {
+        for k in 0..path.len().saturating_sub(1) {
+            if !edge_free(cd, k) {
+                return None;
+            }
+        }
         let c = path
             .windows(2)
             .map(|w| segment_cost(costs, cd, &w[0], &w[1], step))
             .sum();
-        return (path, c);
+        return Some((path.to_vec(), c));
     }
     // Prefix sums of the original edges' costs.
     let mut prefix = vec![0.0];
@@ -82,9 +90,12 @@ pub fn shortcut(
                 break;
             }
         }
+        if next == i + 1 && !edge_free(cd, i) {
+            return None;
+        }
         out.push(path[next].clone());
         total += next_cost;
         i = next;
     }
-    (out, total)
+    Some((out, total))
 }
