@@ -3,7 +3,10 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use ftarm_plan::planners::astar::plan;
 use ftarm_plan::planners::rrt::{RrtOptions, Sampler, plan as rrt};
-use ftarm_plan::{AStarOptions, CollisionWorld, Scene, Variant, WorldOptions};
+use ftarm_plan::{
+    AStarOptions, CollisionData, CollisionWorld, Scene, SmoothOptions, Variant, WorldOptions,
+    smooth,
+};
 use std::hint::black_box;
 use std::sync::Arc;
 
@@ -40,6 +43,23 @@ fn planning(c: &mut Criterion) {
             })
         });
     }
+    // The figure: the improved A* plan and its Bezier smoothing, end to end.
+    group.bench_function("iastar_and_smoothing", |b| {
+        let mut cd = CollisionData::new(&world);
+        b.iter(|| {
+            let r = plan(
+                &world,
+                &scene,
+                &start,
+                &goal,
+                Variant::Improved,
+                &AStarOptions::default(),
+            )
+            .unwrap();
+            assert!(r.success);
+            black_box(smooth(&world, &mut cd, &r.path, &SmoothOptions::default()))
+        })
+    });
     for (name, sampler) in [("rrt", Sampler::Rrt), ("rrtconnect", Sampler::RrtConnect)] {
         let mut seed = 0;
         group.bench_function(name, |b| {

@@ -184,12 +184,17 @@ impl CollisionData {
         } else {
             1.0
         };
+        // Leftovers thinner than a thousandth of the touching piece are rounding, not gaps.
+        let sliver = 1e-3 * min_piece;
         self.gjk_dir.fill(parry3d_f64::math::Vector::ZERO);
         self.gjk_warm = true;
-        let mut queue = VecDeque::from([(0.0f64, 1.0f64)]);
-        let mut exact_below = vec![0.0; world.pairs.len()];
-        let mut bound = Vec::with_capacity(world.pairs.len());
-        while let Some((lo, hi)) = queue.pop_front() {
+        // Pieces still to prove, each with the pairs not yet proven free over all of it (a
+        // range of `active`): a pair whose free interval around a piece's midpoint covers a
+        // child piece is not measured again there.
+        let mut active: Vec<u32> = (0..world.pairs.len() as u32).collect();
+        let mut queue = VecDeque::from([(0.0f64, 1.0f64, 0usize, active.len())]);
+        let mut radii: Vec<(u32, f64)> = Vec::with_capacity(world.pairs.len());
+        while let Some((lo, hi, from, to)) = queue.pop_front() {
             let s = 0.5 * (lo + hi);
             let half = 0.5 * (hi - lo);
             self.set_q(qa, qb, s);
@@ -197,15 +202,14 @@ impl CollisionData {
             self.update(world, &q);
             self.q = q;
             evaluations += 1;
-            for ((t, r), m) in exact_below.iter_mut().zip(&pair_rate).zip(&margin) {
-                *t = m + r * half;
-            }
-            self.pair_bounds(world, &exact_below, &mut bound);
-            // The free radius around s: the smallest over pairs of (d - padding) / rate.
+            // The free radius around s: the smallest over pairs of (d - margin) / rate.
             let mut radius = f64::INFINITY;
             let mut limiting = 0;
-            for (p, (&d, &r)) in bound.iter().zip(&pair_rate).enumerate() {
-                let slack = d - margin[p];
+            radii.clear();
+            for k in from..to {
+                let p = active[k] as usize;
+                let (r, m) = (pair_rate[p], margin[p]);
+                let slack = self.pair_bound(world, p, m + r * half) - m;
                 let t = if slack <= 0.0 {
                     -1.0
                 } else if r > 0.0 {
@@ -217,6 +221,7 @@ impl CollisionData {
                     radius = t;
                     limiting = p;
                 }
+                radii.push((p as u32, t));
             }
             if radius < 0.0 || (radius < half && half < min_piece) {
                 self.rate = pair_rate;
@@ -228,13 +233,25 @@ impl CollisionData {
                     evaluations,
                 };
             }
-            // Leftovers thinner than a thousandth of the touching piece are rounding, not gaps.
-            let sliver = 1e-3 * min_piece;
             if s - radius > lo + sliver {
-                queue.push_back((lo, s - radius));
+                let start = active.len();
+                active.extend(
+                    radii
+                        .iter()
+                        .filter(|&&(_, t)| s - t > lo + sliver)
+                        .map(|&(p, _)| p),
+                );
+                queue.push_back((lo, s - radius, start, active.len()));
             }
             if s + radius < hi - sliver {
-                queue.push_back((s + radius, hi));
+                let start = active.len();
+                active.extend(
+                    radii
+                        .iter()
+                        .filter(|&&(_, t)| s + t < hi - sliver)
+                        .map(|&(p, _)| p),
+                );
+                queue.push_back((s + radius, hi, start, active.len()));
             }
         }
         self.rate = pair_rate;

@@ -178,31 +178,23 @@ impl CollisionData {
         best
     }
 
-    /// For every checked pair, a lower bound on its distance at the current poses: the box gap
-    /// (or a cylinder pair's closed-form bound) where it exceeds `exact_below`, the exact
-    /// distance otherwise. Written into `out`.
-    pub(crate) fn pair_bounds(
-        &mut self,
-        world: &CollisionWorld,
-        exact_below: &[f64],
-        out: &mut Vec<f64>,
-    ) {
-        out.clear();
-        for (p, &(i, j)) in world.pairs.iter().enumerate() {
-            let gap = self.box_gap(i, j);
-            if gap > exact_below[p] {
-                out.push(gap);
-                continue;
-            }
-            // A cylinder pair's closed-form lower bound: used when it covers a good share of the
-            // piece (a few more pieces to check cost less than GJK on a round shape).
-            if let Some(lb) = narrow::cylinder_lower_bound(self, world, i, j) {
-                if lb > 0.25 * exact_below[p] && lb > 0.0 {
-                    out.push(lb);
-                    continue;
-                }
-            }
-            out.push(self.distance_or_above(world, i, j, exact_below[p]));
+    /// A lower bound on the distance of checked pair `p` at the current poses: the box gap (or a
+    /// cylinder pair's closed-form bound) where it exceeds `exact_below`, the distance (see
+    /// `distance_or_above`) otherwise.
+    #[inline]
+    pub(crate) fn pair_bound(&mut self, world: &CollisionWorld, p: usize, exact_below: f64) -> f64 {
+        let (i, j) = world.pairs[p];
+        let gap = self.box_gap(i, j);
+        if gap > exact_below {
+            return gap;
         }
+        // A cylinder pair's closed-form lower bound: used when it covers a good share of the
+        // piece (a few more pieces to check cost less than GJK on a round shape).
+        if let Some(lb) = narrow::cylinder_lower_bound(self, world, i, j) {
+            if lb > 0.25 * exact_below && lb > 0.0 {
+                return lb;
+            }
+        }
+        self.distance_or_above(world, i, j, exact_below)
     }
 }
