@@ -206,8 +206,8 @@ impl CollisionData {
             let mut radius = f64::INFINITY;
             let mut limiting = 0;
             radii.clear();
-            for k in from..to {
-                let p = active[k] as usize;
+            for &p in &active[from..to] {
+                let p = p as usize;
                 let (r, m) = (pair_rate[p], margin[p]);
                 let slack = self.pair_bound(world, p, m + r * half) - m;
                 let t = if slack <= 0.0 {
