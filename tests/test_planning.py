@@ -204,3 +204,40 @@ def test_start_equal_to_goal_gives_finite_results(setup):
         assert np.isfinite(traj.q).all() and np.isfinite(traj.qd).all()
         np.testing.assert_array_equal(traj.q[-1], scene.start)
     assert np.isfinite(res.smooth().sample(0.01)).all()
+
+
+def test_tool_curvature_and_accumulated_dose(setup):
+    robot, scene, world = setup
+    res = ftarm.plan(robot, scene, world=world)
+    sm = res.smooth()
+    # Curvature through consecutive tool points, recomputed here: 1 / circumradius.
+    q = sm.sample(0.01)
+    x = np.array([robot.fk(qi)[:3, 3] for qi in q])
+    moved = np.r_[True, np.linalg.norm(np.diff(x, axis=0), axis=1) > 1e-12]
+    x = x[moved]
+    a, b, c = x[:-2], x[1:-1], x[2:]
+    cross = np.linalg.norm(np.cross(b - a, c - a), axis=1)
+    kappa = 2 * cross / (
+        np.linalg.norm(b - a, axis=1) * np.linalg.norm(c - b, axis=1) * np.linalg.norm(a - c, axis=1)
+    )
+    m = sm.metrics(world, scene, step=0.01)
+    assert m["tool_max_curvature"] == pytest.approx(kappa.max(), rel=1e-9)
+    # Blending the corners lowers the tool's largest curvature.
+    assert m["tool_max_curvature"] < res.metrics(scene, step=0.01)["tool_max_curvature"]
+
+    traj = sm.retime(dt=0.01)
+    assert traj.accumulated_dose(world, scene) == 0.0  # no source, no background
+    hot = ftarm.Scene.builtin("seed3boxes")
+    hot.add_source([0.45, 0.0, 0.55], 2.0)  # Sv/h at 1 m
+    hot_world = ftarm.CollisionWorld(robot, hot)
+    dose = traj.accumulated_dose(hot_world, hot)
+    tool = np.array([robot.fk(qi)[:3, 3] for qi in traj.q])
+    rate = 2.0 / np.sum((tool - [0.45, 0.0, 0.55]) ** 2, axis=1)
+    expected = np.sum(0.5 * (rate[1:] + rate[:-1]) * np.diff(traj.t)) / 3600.0
+    assert dose == pytest.approx(expected, rel=1e-9) and dose > 0.0
+    # Moving slower along the same path takes longer and so collects more.
+    slow = sm.retime(dt=0.01, velocity_scale=0.5)
+    assert slow.duration > 1.1 * traj.duration
+    assert slow.accumulated_dose(hot_world, hot) > 1.1 * dose
+    with pytest.raises(ftarm.InputError, match="attenuation"):
+        traj.accumulated_dose(hot_world, hot, attenuation=-1.0)

@@ -80,8 +80,10 @@ impl PlanResult {
     /// Table 1's metrics of the path, sampled every `step` rad along its straight edges:
     /// motion_performance (%: samples with obstacle clearance >= 5 cm, manipulability >= 10%
     /// of the arm's maximum and every joint >= 5% of its range from its limits),
-    /// min_clearance (m, to the obstacles), tool_length (m), max_dose_rate (Sv/h, at the tool
-    /// point, from `scene`'s sources) and samples.
+    /// min_clearance (m, to the obstacles), tool_length (m), tool_max_curvature (1/m: the
+    /// tool point's curve, |p' x p''| / |p'|^3 estimated through consecutive samples; a corner
+    /// reads as about 1 / the sample spacing), max_dose_rate (Sv/h, at the tool point, from
+    /// `scene`'s sources) and samples.
     #[pyo3(signature = (scene, step = 0.01, attenuation = 0.0))]
     fn metrics<'py>(
         &self,
@@ -238,6 +240,7 @@ pub fn metrics_dict<'py>(
     d.set_item("motion_performance", 100.0 * m.motion_performance)?;
     d.set_item("min_clearance", m.min_clearance)?;
     d.set_item("tool_length", m.tool_length)?;
+    d.set_item("tool_max_curvature", m.tool_max_curvature)?;
     d.set_item("max_dose_rate", m.max_dose_rate)?;
     d.set_item("samples", m.samples)?;
     Ok(d)

@@ -186,6 +186,41 @@ impl Trajectory {
     fn duration(&self) -> f64 {
         self.inner.duration()
     }
+    /// The dose (Sv) the tool point accumulates along the trajectory from `scene`'s sources
+    /// and background: the trapezoidal integral over t of the dose rate (Sv/h) at the tool
+    /// (`world`'s robot, its default frame); `attenuation`: the obstacles' linear attenuation
+    /// coefficient (1/m).
+    #[pyo3(signature = (world, scene, attenuation = 0.0))]
+    fn accumulated_dose(
+        &self,
+        py: Python<'_>,
+        world: &crate::collision::CollisionWorld,
+        scene: &crate::scene::Scene,
+        attenuation: f64,
+    ) -> PyResult<f64> {
+        if world.world.dof() != self.dof {
+            return Err(input_error(format!(
+                "world: built for a robot with {} joints, the trajectory has {}",
+                world.world.dof(),
+                self.dof
+            )));
+        }
+        if !(attenuation.is_finite() && attenuation >= 0.0) {
+            return Err(input_error(format!(
+                "attenuation: must be >= 0, got {attenuation}"
+            )));
+        }
+        let w = world.world.clone();
+        Ok(py.detach(|| {
+            ftarm_plan::planners::metrics::trajectory_dose(
+                &w,
+                &scene.inner,
+                &self.inner.t,
+                &self.inner.q,
+                attenuation,
+            )
+        }))
+    }
     fn __len__(&self) -> usize {
         self.inner.t.len()
     }

@@ -1,8 +1,9 @@
 //! Table 1's path metrics, as defined in the docs: motion performance MP (the share of path
 //! samples at which the clearance to the obstacles is at least 5 cm, Yoshikawa's
 //! manipulability at least 10% of the arm's maximum, and every joint at least 5% of its range
-//! from its limits), the minimum clearance, the tool point's travel, and the largest dose rate
-//! the tool point meets.
+//! from its limits), the minimum clearance, the tool point's travel and its largest curvature,
+//! and the largest dose rate the tool point meets; and, for a timed trajectory, the dose the
+//! tool point accumulates.
 
 use super::cost::{CostModel, Weights};
 use crate::collision::{CollisionData, CollisionWorld};
@@ -18,9 +19,59 @@ pub struct PathMetrics {
     pub min_clearance: f64,
     /// Tool-point travel along the samples (m).
     pub tool_length: f64,
+    /// Largest curvature of the tool point's curve (1/m): Eq. 4 in 3D, |p' x p''| / |p'|^3,
+    /// estimated at each interior sample as the inverse radius of the circle through it and
+    /// its neighbours (exact on circles; a sharp corner reads as about 1 / the sample spacing).
+    pub tool_max_curvature: f64,
     /// Largest dose rate at the tool point over the samples (Sv/h).
     pub max_dose_rate: f64,
     pub samples: usize,
+}
+
+/// Curvature of the circle through three points (0 when they are in a line or two coincide).
+pub fn menger_curvature(
+    a: &nalgebra::Vector3<f64>,
+    b: &nalgebra::Vector3<f64>,
+    c: &nalgebra::Vector3<f64>,
+) -> f64 {
+    let (ab, bc, ca) = ((b - a).norm(), (c - b).norm(), (a - c).norm());
+    let denom = ab * bc * ca;
+    if denom <= 1e-300 {
+        return 0.0;
+    }
+    2.0 * (b - a).cross(&(c - a)).norm() / denom
+}
+
+/// The dose (Sv) the tool point accumulates along a timed trajectory: the trapezoidal integral
+/// over `t` (s) of the dose rate (Sv/h) at the tool of each configuration of `q`.
+pub fn trajectory_dose(
+    world: &CollisionWorld,
+    scene: &Scene,
+    t: &[f64],
+    q: &[Vec<f64>],
+    attenuation: f64,
+) -> f64 {
+    let model = &*world.model;
+    let tool = model.default_frame();
+    let dose = DoseField::new(
+        &scene.sources,
+        scene.background_dose_rate,
+        &scene.obstacles,
+        attenuation,
+    );
+    if dose.is_zero() {
+        return 0.0;
+    }
+    let mut data = Data::new(model);
+    let rates: Vec<f64> = q
+        .iter()
+        .map(|q| dose.rate(&frame_forward_kinematics(model, &mut data, q, tool).translation))
+        .collect();
+    let mut sv_h = 0.0;
+    for k in 1..t.len().min(rates.len()) {
+        sv_h += 0.5 * (rates[k] + rates[k - 1]) * (t[k] - t[k - 1]);
+    }
+    sv_h / 3600.0
 }
 
 /// The metrics of a sampled path (configurations in order, dense enough to stand for it).
@@ -54,6 +105,7 @@ pub fn path_metrics(
     };
     let mut met = 0;
     let mut prev: Option<nalgebra::Vector3<f64>> = None;
+    let mut before: Option<nalgebra::Vector3<f64>> = None;
     for q in samples {
         let pc = costs.at(&mut cd, q);
         met += pc.meets_mp as usize;
@@ -62,10 +114,19 @@ pub fn path_metrics(
             .min_clearance
             .min(cd.clearance_capped(world, q, f64::INFINITY, true));
         let x = frame_forward_kinematics(model, &mut data, q, tool).translation;
-        if let Some(p) = prev {
-            m.tool_length += (x - p).norm();
+        // Samples that do not move the tool say nothing of the curve's shape.
+        match prev {
+            Some(p) if (x - p).norm() <= 1e-12 => {}
+            Some(p) => {
+                m.tool_length += (x - p).norm();
+                if let Some(b) = before {
+                    m.tool_max_curvature = m.tool_max_curvature.max(menger_curvature(&b, &p, &x));
+                }
+                before = Some(p);
+                prev = Some(x);
+            }
+            None => prev = Some(x),
         }
-        prev = Some(x);
     }
     m.motion_performance = met as f64 / samples.len() as f64;
     m
