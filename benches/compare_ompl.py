@@ -115,7 +115,7 @@ def main():
         return _path_metrics(robot, scene, world, path)
 
     for seed in range(args.seeds):
-        for planner in ["iastar", "astar", "rrt", "rrtconnect", "sa"]:
+        for planner in ["iastar", "astar", "rrt", "rrtconnect", "sa", "teb"]:
             res = ftarm.plan(robot, scene, planner=planner, seed=seed, world=world)
             add(f"ftarm {planner}", res.stats["planning_time"], res.path if res.success else None, res.stats["nodes_expanded"])
         for simplify in [False, True]:

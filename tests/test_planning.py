@@ -24,7 +24,7 @@ def _dense_free(world, path, step=0.005):
     return True
 
 
-@pytest.mark.parametrize("planner", ["iastar", "astar", "rrt", "rrtconnect", "sa"])
+@pytest.mark.parametrize("planner", ["iastar", "astar", "rrt", "rrtconnect", "sa", "teb"])
 def test_plans_are_collision_free_from_start_to_goal(setup, planner):
     robot, scene, world = setup
     res = ftarm.plan(robot, scene, planner=planner, world=world)
@@ -241,3 +241,22 @@ def test_tool_curvature_and_accumulated_dose(setup):
     assert slow.accumulated_dose(hot_world, hot) > 1.1 * dose
     with pytest.raises(ftarm.InputError, match="attenuation"):
         traj.accumulated_dose(hot_world, hot, attenuation=-1.0)
+
+
+def test_teb_times_its_band_within_the_velocity_limits(setup):
+    robot, scene, world = setup
+    res = ftarm.plan(robot, scene, planner="teb", seed=0, world=world)
+    assert res.success, res.reason
+    t = res.times
+    assert t is not None and t.shape == (res.path.shape[0],) and t[0] == 0.0
+    assert (np.diff(t) > 0).all()
+    assert res.stats["duration"] == pytest.approx(t[-1])
+    speed = np.abs(np.diff(res.path, axis=0)) / np.diff(t)[:, None]
+    assert (speed <= robot.limits["velocity"] * 1.05).all()
+    again = ftarm.plan(robot, scene, planner="teb", seed=0, world=world)
+    np.testing.assert_array_equal(again.path, res.path)
+    np.testing.assert_array_equal(again.times, res.times)
+    # The lattice planners do not time their paths.
+    assert ftarm.plan(robot, scene, world=world).times is None
+    with pytest.raises(ftarm.InputError, match="planner"):
+        ftarm.plan(robot, scene, planner="tebx", world=world)

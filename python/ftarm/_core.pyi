@@ -154,6 +154,8 @@ class PlanResult:
     @property
     def tool_path(self) -> FloatArray: ...
     @property
+    def times(self) -> FloatArray | None: ...
+    @property
     def stats(self) -> dict[str, float]: ...
     def metrics(self, scene: Scene, step: float = 0.01, attenuation: float = 0.0) -> dict[str, float]: ...
     def smooth(self, blend: float = 0.45, max_blend: float = 0.6) -> SmoothedPath: ...
@@ -202,7 +204,7 @@ def plan(
     scene: Scene,
     start: ArrayLike | None = None,
     goal: ArrayLike | None = None,
-    planner: Literal["iastar", "astar", "rrt", "rrtconnect", "sa"] = "iastar",
+    planner: Literal["iastar", "astar", "rrt", "rrtconnect", "sa", "teb"] = "iastar",
     weights: tuple[float, float, float] = (0.6, 0.3, 0.1),
     resolution: float = 0.1,
     inflation: float = 1.5,

@@ -3,6 +3,7 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use ftarm_plan::planners::astar::plan;
 use ftarm_plan::planners::rrt::{RrtOptions, Sampler, plan as rrt};
+use ftarm_plan::planners::teb::{TebOptions, plan as teb};
 use ftarm_plan::{
     AStarOptions, CollisionData, CollisionWorld, Scene, SmoothOptions, Variant, WorldOptions,
     smooth,
@@ -75,6 +76,14 @@ fn planning(c: &mut Criterion) {
             })
         });
     }
+    group.bench_function("teb", |b| {
+        let o = TebOptions::default();
+        b.iter(|| {
+            let r = teb(&world, &start, &goal, &o).unwrap();
+            assert!(r.success);
+            black_box(r)
+        })
+    });
     group.finish();
 }
 

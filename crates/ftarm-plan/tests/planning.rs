@@ -273,3 +273,104 @@ fn an_edge_blocked_between_free_lattice_nodes_is_found_and_planned_around() {
         );
     }
 }
+
+#[test]
+fn teb_finds_a_certified_timed_band_deterministically() {
+    use ftarm_plan::planners::teb::{TebOptions, plan as teb};
+    let scene = Scene::builtin("seed3boxes").unwrap();
+    let w = ur5_world(&scene.obstacles);
+    let o = TebOptions {
+        time_limit: 60.0,
+        ..TebOptions::default()
+    };
+    let r = teb(&w, &START, &GOAL, &o).unwrap();
+    eprintln!(
+        "teb: {} ({}), {} evaluations, {:.1} ms, {:.3} rad",
+        r.success,
+        r.reason,
+        r.nodes_expanded,
+        r.planning_time * 1e3,
+        ftarm_plan::planners::joint_length(&r.path)
+    );
+    assert!(r.success, "{}", r.reason);
+    assert_eq!(r.path.len(), o.poses + 2);
+    assert_eq!(r.times.len(), r.path.len());
+    assert!(r.times.windows(2).all(|t| t[1] > t[0]));
+    assert_collision_free(&w, &r.path);
+    let mut cd = CollisionData::new(&w);
+    for e in r.path.windows(2) {
+        assert!(cd.check_edge(&w, &e[0], &e[1], EdgeMode::Certified).free);
+    }
+    // Within the velocity limits between stamps (a little slack: penalties, not constraints).
+    let vmax: Vec<f64> = w.model.limits[1..].iter().map(|l| l.velocity).collect();
+    for (e, t) in r.path.windows(2).zip(r.times.windows(2)) {
+        for j in 0..6 {
+            assert!((e[1][j] - e[0][j]).abs() / (t[1] - t[0]) <= vmax[j] * 1.05);
+        }
+    }
+    let again = teb(&w, &START, &GOAL, &o).unwrap();
+    assert_eq!(again.path, r.path);
+    assert_eq!(again.times, r.times);
+    // Later bands pass through seeded random configurations: another seed, another band.
+    let other = teb(
+        &w,
+        &START,
+        &GOAL,
+        &TebOptions {
+            seed: 1,
+            ..o.clone()
+        },
+    )
+    .unwrap();
+    assert!(other.success, "{}", other.reason);
+    assert_ne!(other.path, r.path);
+    // One band, no second try: the straight line settles in the boxes.
+    let once = teb(
+        &w,
+        &START,
+        &GOAL,
+        &TebOptions {
+            attempts: 1,
+            ..o.clone()
+        },
+    )
+    .unwrap();
+    assert!(
+        !once.success && once.reason.contains("collides"),
+        "{}",
+        once.reason
+    );
+    for (bad, field) in [
+        (
+            TebOptions {
+                min_clearance: -0.01,
+                ..o.clone()
+            },
+            "min_clearance",
+        ),
+        (
+            TebOptions {
+                velocity_limits: vec![1.0; 5],
+                ..o.clone()
+            },
+            "velocity_limits",
+        ),
+        (
+            TebOptions {
+                acceleration_limits: vec![1.0, 1.0, 0.0, 1.0, 1.0, 1.0],
+                ..o.clone()
+            },
+            "acceleration_limits[2]",
+        ),
+        (
+            TebOptions {
+                weight_time: f64::NAN,
+                ..o.clone()
+            },
+            "weight_time",
+        ),
+    ] {
+        let e = teb(&w, &START, &GOAL, &bad).unwrap_err().to_string();
+        assert!(e.contains(field), "{e}");
+    }
+}

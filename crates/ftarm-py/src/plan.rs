@@ -28,6 +28,7 @@ pub struct PlanResult {
     nodes_expanded: usize,
     planning_time: f64,
     cost: f64,
+    times: Vec<f64>,
     dof: usize,
     world: Arc<ftarm_plan::CollisionWorld>,
 }
@@ -43,6 +44,12 @@ impl PlanResult {
         Ok(PyArray2::from_vec2(py, &self.path)?)
     }
 
+    /// Time stamps (N,) of the waypoints (s) when the planner times its path (TEB); else None.
+    #[getter]
+    fn times<'py>(&self, py: Python<'py>) -> Option<Bound<'py, numpy::PyArray1<f64>>> {
+        (!self.times.is_empty()).then(|| numpy::PyArray1::from_slice(py, &self.times))
+    }
+
     /// Tool-point positions (N, 3) in the base frame, at the waypoints.
     #[getter]
     fn tool_path<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
@@ -53,8 +60,10 @@ impl PlanResult {
         Ok(PyArray2::from_vec2(py, &rows)?)
     }
 
-    /// planning_time (s), nodes_expanded, waypoints, joint_length (rad), tool_length (m; the
-    /// straight segments between the tool positions at the waypoints) and cost (Eq. 1).
+    /// planning_time (s), nodes_expanded (A*: expansions; RRT: samples; SA: moves; TEB:
+    /// residual evaluations), waypoints, joint_length (rad), tool_length (m; the straight
+    /// segments between the tool positions at the waypoints), cost (Eq. 1 for the lattice
+    /// planners, else the joint length) and, for a timed path, duration (s).
     #[getter]
     fn stats<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
@@ -74,6 +83,9 @@ impl PlanResult {
             .sum();
         d.set_item("tool_length", tool_length)?;
         d.set_item("cost", self.cost)?;
+        if let Some(t) = self.times.last() {
+            d.set_item("duration", *t)?;
+        }
         Ok(d)
     }
 
@@ -263,8 +275,10 @@ fn joint_vector(
 /// scene's own). planner: "iastar" (the paper's improved A*, cost of Eq. 1 with `weights`
 /// (l1, l2, l3)), "astar" (plain A*: uniform cost, no shortcuts), "rrt" or "rrtconnect"
 /// (sampling, seeded by `seed`, edges at most `range` rad; RRT's `goal_bias`) or "sa"
-/// (simulated annealing over 4 waypoints, seeded). The lattice planners are deterministic
-/// and ignore `seed`.
+/// (simulated annealing over 4 waypoints, seeded) or "teb" (a timed elastic band of 12 poses
+/// and their time intervals, optimised together; later bands through seeded random
+/// configurations; `PlanResult.times` holds its time stamps). The lattice planners are
+/// deterministic and ignore `seed`.
 #[pyfunction]
 #[pyo3(signature = (robot, scene, start = None, goal = None, planner = "iastar", weights = (0.6, 0.3, 0.1), resolution = 0.1, inflation = 1.5, time_limit = 5.0, max_expansions = 200_000, edge_check = "certified", attenuation = 0.0, padding = 0.0, seed = 0, world = None, range = 0.5, goal_bias = 0.05, max_samples = 100_000))]
 #[allow(clippy::too_many_arguments)]
@@ -294,15 +308,22 @@ pub fn plan(
     let start = joint_vector(start, scene.inner.start.clone(), "start", dof)?;
     let goal = joint_vector(goal, scene.inner.goal.clone(), "goal", dof)?;
     use ftarm_plan::planners::rrt::Sampler;
-    let (variant, sampler) = match planner {
-        "iastar" => (Some(Variant::Improved), None),
-        "astar" => (Some(Variant::Plain), None),
-        "rrt" => (None, Some(Sampler::Rrt)),
-        "rrtconnect" => (None, Some(Sampler::RrtConnect)),
-        "sa" => (None, None),
+    enum Kind {
+        Lattice(Variant),
+        Sampling(Sampler),
+        Annealing,
+        Band,
+    }
+    let kind = match planner {
+        "iastar" => Kind::Lattice(Variant::Improved),
+        "astar" => Kind::Lattice(Variant::Plain),
+        "rrt" => Kind::Sampling(Sampler::Rrt),
+        "rrtconnect" => Kind::Sampling(Sampler::RrtConnect),
+        "sa" => Kind::Annealing,
+        "teb" => Kind::Band,
         other => {
             return Err(input_error(format!(
-                "planner: unknown '{other}' (available: iastar, astar, rrt, rrtconnect, sa)"
+                "planner: unknown '{other}' (available: iastar, astar, rrt, rrtconnect, sa, teb)"
             )));
         }
     };
@@ -354,11 +375,11 @@ pub fn plan(
         }
     };
     let r = py
-        .detach(|| match (variant, sampler) {
-            (Some(v), _) => {
+        .detach(|| match kind {
+            Kind::Lattice(v) => {
                 ftarm_plan::planners::astar::plan(&world, s, &start, &goal, v, &options)
             }
-            (None, Some(k)) => {
+            Kind::Sampling(k) => {
                 let o = ftarm_plan::planners::rrt::RrtOptions {
                     seed,
                     range,
@@ -369,7 +390,7 @@ pub fn plan(
                 };
                 ftarm_plan::planners::rrt::plan(&world, &start, &goal, k, &o)
             }
-            (None, None) => {
+            Kind::Annealing => {
                 let o = ftarm_plan::planners::annealing::AnnealingOptions {
                     seed,
                     time_limit,
@@ -377,6 +398,15 @@ pub fn plan(
                     ..Default::default()
                 };
                 ftarm_plan::planners::annealing::plan(&world, &start, &goal, &o)
+            }
+            Kind::Band => {
+                let o = ftarm_plan::planners::teb::TebOptions {
+                    seed,
+                    time_limit,
+                    edge_mode,
+                    ..Default::default()
+                };
+                ftarm_plan::planners::teb::plan(&world, &start, &goal, &o)
             }
         })
         .map_err(plan_to_py)?;
@@ -399,6 +429,7 @@ pub fn plan(
         nodes_expanded: r.nodes_expanded,
         planning_time: r.planning_time,
         cost: r.cost,
+        times: r.times,
         dof,
         world,
     })

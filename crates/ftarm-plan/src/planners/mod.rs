@@ -8,6 +8,7 @@ pub mod cost;
 pub mod metrics;
 pub mod rrt;
 pub mod shortcut;
+pub mod teb;
 
 use crate::collision::{CollisionData, CollisionWorld};
 use crate::error::{PlanError, Result};
@@ -23,8 +24,11 @@ pub struct PlanResult {
     pub nodes_expanded: usize,
     /// Planning time (s).
     pub planning_time: f64,
-    /// Eq. 1 cost of the path as returned.
+    /// Eq. 1 cost of the path as returned (the lattice planners; the others: its joint-space
+    /// length).
     pub cost: f64,
+    /// Time stamps of the waypoints (s) when the planner times them (TEB); else empty.
+    pub times: Vec<f64>,
 }
 
 /// Checks that q is within the joint limits and collision-free; `what` is "start" or "goal".
