@@ -260,3 +260,27 @@ def test_teb_times_its_band_within_the_velocity_limits(setup):
     assert ftarm.plan(robot, scene, world=world).times is None
     with pytest.raises(ftarm.InputError, match="planner"):
         ftarm.plan(robot, scene, planner="tebx", world=world)
+
+
+def test_workspace_grid_search(setup):
+    robot, scene, world = setup
+    for planner in ["iastar", "astar"]:
+        res = ftarm.plan(robot, scene, planner=planner, space="workspace", world=world)
+        assert res.success, res.reason
+        np.testing.assert_array_equal(res.path[0], scene.start)
+        np.testing.assert_array_equal(res.path[-1], scene.goal)
+        assert _dense_free(world, res.path)
+    # Plain A* on the grid: the tool visits grid points 5 cm apart (its 26-neighbourhood).
+    plain = ftarm.plan(robot, scene, planner="astar", space="workspace", world=world)
+    steps = np.abs(np.diff(plain.tool_path[:-1], axis=0)) / 0.05
+    assert np.allclose(steps, np.round(steps), atol=1e-3) and steps.max() <= 1 + 1e-3
+    coarse = ftarm.plan(
+        robot, scene, planner="astar", space="workspace", workspace_resolution=0.1, world=world
+    )
+    assert coarse.success and coarse.path.shape[0] < plain.path.shape[0]
+    with pytest.raises(ftarm.InputError, match="space"):
+        ftarm.plan(robot, scene, planner="rrt", space="workspace", world=world)
+    with pytest.raises(ftarm.InputError, match="space"):
+        ftarm.plan(robot, scene, space="cartesian", world=world)
+    with pytest.raises(ftarm.InputError, match="max_joint_step"):
+        ftarm.plan(robot, scene, space="workspace", max_joint_step=0.0, world=world)

@@ -218,6 +218,9 @@ def plan(
     range: float = 0.5,
     goal_bias: float = 0.05,
     max_samples: int = 100000,
+    space: Literal["joint", "workspace"] = "joint",
+    workspace_resolution: float = 0.05,
+    max_joint_step: float = 0.5,
 ) -> PlanResult: ...
 
 def path_metrics(

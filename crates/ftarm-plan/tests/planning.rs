@@ -374,3 +374,68 @@ fn teb_finds_a_certified_timed_band_deterministically() {
         assert!(e.contains(field), "{e}");
     }
 }
+
+#[test]
+fn the_workspace_grid_search_reaches_the_goal_continuously() {
+    use ftarm_plan::planners::workspace::{WorkspaceOptions, plan as grid};
+    let scene = Scene::builtin("seed3boxes").unwrap();
+    let w = ur5_world(&scene.obstacles);
+    let o = WorkspaceOptions::default();
+    let mut data = ftarm_model::Data::new(&w.model);
+    let tool = w.model.default_frame();
+    for variant in [Variant::Plain, Variant::Improved] {
+        let r = grid(&w, &scene, &START, &GOAL, variant, &o).unwrap();
+        eprintln!(
+            "workspace {variant:?}: {} ({}), {} expansions, {} waypoints, {:.1} ms",
+            r.success,
+            r.reason,
+            r.nodes_expanded,
+            r.path.len(),
+            r.planning_time * 1e3
+        );
+        assert!(r.success, "{variant:?}: {}", r.reason);
+        assert_eq!(r.path.first().unwrap(), &START.to_vec());
+        assert_eq!(r.path.last().unwrap(), &GOAL.to_vec());
+        assert_collision_free(&w, &r.path);
+        let mut cd = CollisionData::new(&w);
+        for e in r.path.windows(2) {
+            assert!(cd.check_edge(&w, &e[0], &e[1], EdgeMode::Certified).free);
+        }
+        if variant == Variant::Plain {
+            // Grid nodes: the tool on the grid's points, joints moving little between them.
+            let x0 = ftarm_model::frame_forward_kinematics(&w.model, &mut data, &START, tool)
+                .translation;
+            for (k, q) in r.path[1..r.path.len() - 1].iter().enumerate() {
+                let x =
+                    ftarm_model::frame_forward_kinematics(&w.model, &mut data, q, tool).translation;
+                let cell = (x - x0) / o.resolution;
+                assert!(
+                    cell.iter().all(|c| (c - c.round()).abs() < 1e-3),
+                    "waypoint {k} off the grid: {cell:?}"
+                );
+            }
+            for e in r.path[..r.path.len() - 1].windows(2) {
+                let step = e[0]
+                    .iter()
+                    .zip(&e[1])
+                    .map(|(a, b)| (a - b).abs())
+                    .fold(0.0, f64::max);
+                assert!(step <= o.max_joint_step + 1e-12);
+            }
+        }
+    }
+    let e = grid(
+        &w,
+        &scene,
+        &START,
+        &GOAL,
+        Variant::Improved,
+        &WorkspaceOptions {
+            resolution: 0.0,
+            ..o.clone()
+        },
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("resolution"), "{e}");
+}

@@ -278,9 +278,12 @@ fn joint_vector(
 /// (simulated annealing over 4 waypoints, seeded) or "teb" (a timed elastic band of 12 poses
 /// and their time intervals, optimised together; later bands through seeded random
 /// configurations; `PlanResult.times` holds its time stamps). The lattice planners are
-/// deterministic and ignore `seed`.
+/// deterministic and ignore `seed`. `space`: the A* planners search the joint-space lattice
+/// (step `resolution` rad, "joint") or the tool point's 3-D grid ("workspace": step
+/// `workspace_resolution` m, each node an IK solution moving no joint more than
+/// `max_joint_step` from its parent; the whole arm checked).
 #[pyfunction]
-#[pyo3(signature = (robot, scene, start = None, goal = None, planner = "iastar", weights = (0.6, 0.3, 0.1), resolution = 0.1, inflation = 1.5, time_limit = 5.0, max_expansions = 200_000, edge_check = "certified", attenuation = 0.0, padding = 0.0, seed = 0, world = None, range = 0.5, goal_bias = 0.05, max_samples = 100_000))]
+#[pyo3(signature = (robot, scene, start = None, goal = None, planner = "iastar", weights = (0.6, 0.3, 0.1), resolution = 0.1, inflation = 1.5, time_limit = 5.0, max_expansions = 200_000, edge_check = "certified", attenuation = 0.0, padding = 0.0, seed = 0, world = None, range = 0.5, goal_bias = 0.05, max_samples = 100_000, space = "joint", workspace_resolution = 0.05, max_joint_step = 0.5))]
 #[allow(clippy::too_many_arguments)]
 pub fn plan(
     py: Python<'_>,
@@ -302,6 +305,9 @@ pub fn plan(
     range: f64,
     goal_bias: f64,
     max_samples: usize,
+    space: &str,
+    workspace_resolution: f64,
+    max_joint_step: f64,
 ) -> PyResult<PlanResult> {
     let model = robot.model.clone();
     let dof = model.dof();
@@ -324,6 +330,20 @@ pub fn plan(
         other => {
             return Err(input_error(format!(
                 "planner: unknown '{other}' (available: iastar, astar, rrt, rrtconnect, sa, teb)"
+            )));
+        }
+    };
+    let workspace = match (space, &kind) {
+        ("joint", _) => false,
+        ("workspace", Kind::Lattice(_)) => true,
+        ("workspace", _) => {
+            return Err(input_error(format!(
+                "space: 'workspace' is a search space of the A* planners (iastar, astar), not of '{planner}'"
+            )));
+        }
+        (other, _) => {
+            return Err(input_error(format!(
+                "space: expected 'joint' or 'workspace', got '{other}'"
             )));
         }
     };
@@ -376,6 +396,20 @@ pub fn plan(
     };
     let r = py
         .detach(|| match kind {
+            Kind::Lattice(v) if workspace => {
+                let o = ftarm_plan::planners::workspace::WorkspaceOptions {
+                    weights: options.weights,
+                    resolution: workspace_resolution,
+                    inflation,
+                    max_joint_step,
+                    time_limit,
+                    max_expansions,
+                    edge_mode,
+                    shortcut: true,
+                    attenuation,
+                };
+                ftarm_plan::planners::workspace::plan(&world, s, &start, &goal, v, &o)
+            }
             Kind::Lattice(v) => {
                 ftarm_plan::planners::astar::plan(&world, s, &start, &goal, v, &options)
             }

@@ -9,6 +9,7 @@ pub mod metrics;
 pub mod rrt;
 pub mod shortcut;
 pub mod teb;
+pub mod workspace;
 
 use crate::collision::{CollisionData, CollisionWorld};
 use crate::error::{PlanError, Result};
