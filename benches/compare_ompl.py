@@ -114,10 +114,18 @@ def main():
         # Table 1's MP and the minimum clearance, by ftarm's definitions, on any waypoint path.
         return _path_metrics(robot, scene, world, path)
 
+    smoothing = []
     for seed in range(args.seeds):
         for planner in ["iastar", "astar", "rrt", "rrtconnect", "sa", "teb"]:
             res = ftarm.plan(robot, scene, planner=planner, seed=seed, world=world)
             add(f"ftarm {planner}", res.stats["planning_time"], res.path if res.success else None, res.stats["nodes_expanded"])
+            if planner == "iastar" and res.success:
+                t0 = time.perf_counter()
+                res.smooth()
+                smoothing.append(res.stats["planning_time"] + time.perf_counter() - t0)
+        for planner in ["iastar", "astar"]:
+            res = ftarm.plan(robot, scene, planner=planner, space="workspace", world=world)
+            add(f"ftarm {planner} (3-D grid)", res.stats["planning_time"], res.path if res.success else None, res.stats["nodes_expanded"])
         for simplify in [False, True]:
             out = ompl_rrt_connect(robot, world, start, goal, seed, simplify)
             name = "OMPL RRT-Connect" + (" + simplify" if simplify else "")
@@ -139,6 +147,8 @@ def main():
             f"{med(r['waypoints']):9.0f} {med(r['joint']):11.3f} {med(r['tool']):9.3f} {med(r['mp']):7.1f} "
             f"{1e3 * med(r['clear']):10.1f} {100 * r['graze'] / r['ok']:7.0f}%"
         )
+    if smoothing:
+        print(f"ftarm iastar plan + Bezier smoothing: median {1e3 * med(smoothing):.2f} ms")
     ia, om = rows["ftarm iastar"], rows["OMPL RRT-Connect + simplify"]
     if ia["ok"] and om["ok"]:
         print(
