@@ -1,5 +1,7 @@
 //! A loop of one collision query for profilers (perf, callgrind):
 //! `cargo run --release -p ftarm-plan --example profile_collision -- in_collision 200000`.
+//! With FTARM_UR5_URDF (and FTARM_PACKAGE_DIR, its package root) set, that URDF's arm, as in
+//! the collision bench.
 
 use ftarm_plan::{CollisionData, CollisionWorld, EdgeMode, WorldOptions};
 use rand::{Rng, SeedableRng};
@@ -10,7 +12,15 @@ fn main() {
     let what = args.get(1).map(String::as_str).unwrap_or("in_collision");
     let n: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(100_000);
     let boxes = ftarm_plan::Scene::builtin("seed3boxes").unwrap().obstacles;
-    let model = Arc::new(ftarm_model::builtin("ur5").unwrap());
+    let model = Arc::new(match std::env::var("FTARM_UR5_URDF") {
+        Ok(urdf) => {
+            let dirs: Vec<std::path::PathBuf> = std::env::var("FTARM_PACKAGE_DIR")
+                .map(|d| vec![d.into()])
+                .unwrap_or_default();
+            ftarm_model::model_from_urdf_file(std::path::Path::new(&urdf), &dirs).unwrap()
+        }
+        Err(_) => ftarm_model::builtin("ur5").unwrap(),
+    });
     let t = std::time::Instant::now();
     let world = CollisionWorld::new(model, &boxes, &WorldOptions::default()).unwrap();
     println!(

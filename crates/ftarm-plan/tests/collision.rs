@@ -554,3 +554,54 @@ fn gjk_lower_bound_is_below_the_distance_and_within_its_tolerance() {
     }
     assert!(near > 100 && far > 100, "{near} near, {far} far");
 }
+
+#[test]
+fn climbing_hull_support_points_are_the_scans_and_do_not_depend_on_the_start() {
+    use ftarm_plan::collision::hull::ClimbingHull;
+    use parry3d_f64::math::Vector;
+    use parry3d_f64::shape::{ConvexPolyhedron, SupportMap};
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+    let mut cloud: Vec<Vector> = (0..400)
+        .map(|_| {
+            Vector::new(
+                rng.random_range(-0.1..0.1),
+                rng.random_range(-0.05..0.05),
+                rng.random_range(-0.2..0.2),
+            )
+        })
+        .collect();
+    // A cube's corners too: directions along the axes tie on its faces.
+    for k in 0..8 {
+        let s = |b: usize| if k & b != 0 { 0.3 } else { -0.3 };
+        cloud.push(Vector::new(s(1), s(2), s(4)));
+    }
+    let hull = ConvexPolyhedron::from_convex_hull(&cloud).unwrap();
+    let climbing = ClimbingHull::new(&hull);
+    let scan = |d: Vector| {
+        hull.points()
+            .iter()
+            .map(|p| p.dot(d))
+            .fold(f64::NEG_INFINITY, f64::max)
+    };
+    let mut dirs: Vec<Vector> = (0..5000)
+        .map(|_| {
+            Vector::new(
+                rng.random_range(-1.0..1.0),
+                rng.random_range(-1.0..1.0),
+                rng.random_range(-1.0..1.0),
+            )
+        })
+        .collect();
+    dirs.extend([Vector::X, -Vector::Y, Vector::Z, Vector::new(1.0, 1.0, 0.0)]);
+    let mut answers = Vec::new();
+    for d in &dirs {
+        let p = climbing.local_support_point(*d);
+        assert!((p.dot(*d) - scan(*d)).abs() <= 1e-12, "{d:?}");
+        answers.push(climbing.support_vertex(*d));
+    }
+    // The same directions in reverse order (every walk starting elsewhere): the same vertices.
+    for (d, a) in dirs.iter().zip(&answers).rev() {
+        assert_eq!(climbing.support_vertex(*d), *a);
+    }
+}

@@ -3,6 +3,7 @@
 
 pub mod convert;
 pub mod edge;
+pub mod hull;
 pub mod mesh_io;
 pub mod narrow;
 pub mod never_collide;

@@ -37,6 +37,29 @@ pub fn within(pa: &Pose, a: &dyn Shape, pb: &Pose, b: &dyn Shape, margin: f64) -
     }
 }
 
+/// Whether two convex shapes (`pos12`: the second in the first's frame) are within `margin`
+/// of each other (touching or overlapping included): GJK, stopped as soon as it can tell.
+pub fn support_maps_within(
+    pos12: &Pose,
+    a: &dyn parry3d_f64::shape::SupportMap,
+    b: &dyn parry3d_f64::shape::SupportMap,
+    margin: f64,
+) -> bool {
+    use parry3d_f64::query::gjk::{self, CsoPoint, GJKResult, VoronoiSimplex};
+    let dir = -pos12.translation;
+    let dir = if dir.length_squared() > 1e-24 {
+        dir.normalize()
+    } else {
+        Vector::X
+    };
+    let mut simplex = VoronoiSimplex::new();
+    simplex.reset(CsoPoint::from_shapes(pos12, a, b, dir));
+    !matches!(
+        gjk::closest_points(pos12, a, b, margin, false, &mut simplex),
+        GJKResult::NoIntersection(_)
+    )
+}
+
 /// A lower bound on the distance between two convex shapes (`pos12`: the second in the
 /// first's frame) by GJK, within 0.1% (plus 1 nm) of the distance itself, or any value above
 /// `threshold` once the distance is proven to exceed it; 0 when they touch or overlap.

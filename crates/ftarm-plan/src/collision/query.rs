@@ -50,8 +50,13 @@ impl CollisionData {
             return false;
         }
         let (pa, pb) = (self.parry_pose(world, i), self.parry_pose(world, j));
-        let (a, b) = (&*world.objects[i].shape, &*world.objects[j].shape);
-        narrow::within(&pa, a, &pb, b, world.padding)
+        let (oi, oj) = (&world.objects[i], &world.objects[j]);
+        match (oi.support_map(), oj.support_map()) {
+            (Some(ga), Some(gb)) => {
+                narrow::support_maps_within(&pa.inv_mul(&pb), ga, gb, world.padding)
+            }
+            _ => narrow::within(&pa, &*oi.shape, &pb, &*oj.shape, world.padding),
+        }
     }
 
     /// Exact distance of a pair at the current poses (0 when they overlap).
@@ -79,7 +84,10 @@ impl CollisionData {
         }
         let (pa, pb) = (self.parry_pose(world, i), self.parry_pose(world, j));
         let (a, b) = (&*world.objects[i].shape, &*world.objects[j].shape);
-        match (a.as_support_map(), b.as_support_map()) {
+        match (
+            world.objects[i].support_map(),
+            world.objects[j].support_map(),
+        ) {
             (Some(ga), Some(gb)) => {
                 if !self.gjk_warm {
                     return narrow::gjk_lower_bound(&pa.inv_mul(&pb), ga, gb, threshold);

@@ -42,6 +42,20 @@ pub struct Object {
     pub(crate) costly: bool,
     /// The shape's kind and sizes for the closed-form queries (capsule ends in the joint frame).
     pub(crate) prim: Prim,
+    /// Convex hulls: support points by hill climbing (see `hull`), for GJK.
+    pub(crate) climb: Option<Arc<super::hull::ClimbingHull>>,
+}
+
+impl Object {
+    /// The shape as GJK sees it: hulls through their climbing support, the rest as parry has
+    /// them; None for shapes without a support map (triangle meshes).
+    #[inline]
+    pub(crate) fn support_map(&self) -> Option<&dyn parry3d_f64::shape::SupportMap> {
+        match &self.climb {
+            Some(h) => Some(&**h),
+            None => self.shape.as_support_map(),
+        }
+    }
 }
 
 /// Shapes with closed-form queries; the rest go to parry's dispatcher.
@@ -321,6 +335,9 @@ impl Object {
         };
         let (mins, maxs) = (vec_from_parry(aabb.mins), vec_from_parry(aabb.maxs));
         let sphere = shape.compute_local_bounding_sphere();
+        let climb = shape
+            .as_convex_polyhedron()
+            .map(|h| Arc::new(super::hull::ClimbingHull::new(h)));
         let center = local.act_point(&vec_from_parry(sphere.center));
         Object {
             name,
@@ -337,6 +354,7 @@ impl Object {
             )),
             costly,
             prim,
+            climb,
         }
     }
 }
