@@ -36,7 +36,7 @@ impl CollisionData {
 
     #[inline]
     pub(crate) fn pair_collides(&mut self, world: &CollisionWorld, i: usize, j: usize) -> bool {
-        if self.box_gap(i, j) > world.padding {
+        if self.box_gap_squared(i, j) > world.padding * world.padding {
             return false;
         }
         if let Some(d) = narrow::closed_form(self, world, i, j) {

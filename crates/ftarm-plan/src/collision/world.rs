@@ -542,14 +542,20 @@ impl CollisionData {
     /// A lower bound on the distance between objects i and j: the gap between their boxes.
     #[inline]
     pub(crate) fn box_gap(&self, i: usize, j: usize) -> f64 {
-        let mut s = 0.0;
-        for a in 0..3 {
-            let g = (self.box_min[j][a] - self.box_max[i][a])
-                .max(self.box_min[i][a] - self.box_max[j][a])
-                .max(0.0);
-            s += g * g;
-        }
-        s.sqrt()
+        self.box_gap_squared(i, j).sqrt()
+    }
+
+    /// The square of `box_gap` (no square root, for comparisons).
+    #[inline(always)]
+    pub(crate) fn box_gap_squared(&self, i: usize, j: usize) -> f64 {
+        let (ai, bi, aj, bj) = (
+            &self.box_min[i],
+            &self.box_max[i],
+            &self.box_min[j],
+            &self.box_max[j],
+        );
+        let g = (aj - bi).sup(&(ai - bj)).sup(&Vector3::zeros());
+        g.norm_squared()
     }
 
     /// Exact distance between objects i and j at the current poses (0 when they overlap).
