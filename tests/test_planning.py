@@ -210,11 +210,14 @@ def test_tool_curvature_and_accumulated_dose(setup):
     robot, scene, world = setup
     res = ftarm.plan(robot, scene, world=world)
     sm = res.smooth()
-    # Curvature through consecutive tool points, recomputed here: 1 / circumradius.
+    # Curvature through consecutive tool points at least 1 mm apart, recomputed here:
+    # 1 / circumradius.
     q = sm.sample(0.01)
-    x = np.array([robot.fk(qi)[:3, 3] for qi in q])
-    moved = np.r_[True, np.linalg.norm(np.diff(x, axis=0), axis=1) > 1e-12]
-    x = x[moved]
+    kept = []
+    for p in (robot.fk(qi)[:3, 3] for qi in q):
+        if not kept or np.linalg.norm(p - kept[-1]) >= 1e-3:
+            kept.append(p)
+    x = np.array(kept)
     a, b, c = x[:-2], x[1:-1], x[2:]
     cross = np.linalg.norm(np.cross(b - a, c - a), axis=1)
     kappa = 2 * cross / (
@@ -284,3 +287,26 @@ def test_workspace_grid_search(setup):
         ftarm.plan(robot, scene, space="cartesian", world=world)
     with pytest.raises(ftarm.InputError, match="max_joint_step"):
         ftarm.plan(robot, scene, space="workspace", max_joint_step=0.0, world=world)
+
+
+def test_smoothing_in_the_workspace(setup):
+    robot, scene, world = setup
+    res = ftarm.plan(robot, scene, planner="astar", space="workspace", world=world)
+    sm = res.smooth_tool()
+    st = sm.stats
+    assert st["tool_blends"] > 0
+    q = sm.sample(0.002)
+    np.testing.assert_allclose(q[0], scene.start)
+    np.testing.assert_allclose(q[-1], scene.goal, atol=1e-12)
+    assert not world.in_collision(q).any()
+    # The blended tool path bends less than the grid's, and is no longer.
+    before, after = res.metrics(scene, step=0.005), sm.metrics(world, scene, step=0.005)
+    assert after["tool_max_curvature"] < before["tool_max_curvature"]
+    assert after["tool_length"] <= before["tool_length"] + 1e-9
+    traj = sm.retime(velocity_scale=0.5)
+    assert traj.duration > 0 and np.abs(traj.qd[[0, -1]]).max() < 1e-9
+    with pytest.raises(ftarm.InputError, match="spacing"):
+        res.smooth_tool(spacing=0.0)
+    failed = ftarm.plan(robot, scene, max_expansions=2, world=world)
+    with pytest.raises(ftarm.PlanningError, match="smooth_tool"):
+        failed.smooth_tool()

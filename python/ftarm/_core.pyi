@@ -159,6 +159,13 @@ class PlanResult:
     def stats(self) -> dict[str, float]: ...
     def metrics(self, scene: Scene, step: float = 0.01, attenuation: float = 0.0) -> dict[str, float]: ...
     def smooth(self, blend: float = 0.45, max_blend: float = 0.6) -> SmoothedPath: ...
+    def smooth_tool(
+        self,
+        blend: float = 0.45,
+        max_blend: float = 0.15,
+        spacing: float = 0.005,
+        max_joint_step: float = 0.1,
+    ) -> SmoothedPath: ...
     def retime(
         self,
         velocity_limits: Sequence[float] | None = None,

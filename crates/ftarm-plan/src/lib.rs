@@ -21,4 +21,6 @@ pub use planners::PlanResult;
 pub use planners::astar::{AStarOptions, Variant};
 pub use retime::{RetimeOptions, Trajectory, retime};
 pub use scene::{Scene, Source};
-pub use smoothing::{SmoothOptions, SmoothPath, smooth};
+pub use smoothing::{
+    SmoothOptions, SmoothPath, ToolPath, ToolSmoothOptions, smooth, smooth_tool_path,
+};

@@ -165,3 +165,68 @@ fn a_path_that_does_not_move_samples_and_retimes_without_nan() {
     assert_eq!(traj.q, vec![START.to_vec()]);
     assert!(traj.qd.iter().chain(&traj.qdd).flatten().all(|x| *x == 0.0));
 }
+
+#[test]
+fn workspace_smoothing_blends_the_tool_path_and_stays_certified() {
+    use ftarm_plan::planners::metrics::menger_curvature;
+    use ftarm_plan::planners::workspace::{WorkspaceOptions, plan as grid};
+    use ftarm_plan::{EdgeMode, ToolSmoothOptions, Variant, smooth_tool_path};
+    let scene = ftarm_plan::Scene::builtin("seed3boxes").unwrap();
+    let w = ur5_world(&scene.obstacles);
+    let r = grid(
+        &w,
+        &scene,
+        &START,
+        &GOAL,
+        Variant::Plain,
+        &WorkspaceOptions::default(),
+    )
+    .unwrap();
+    assert!(r.success);
+    let mut cd = CollisionData::new(&w);
+    let o = ToolSmoothOptions::default();
+    let sm = smooth_tool_path(&w, &mut cd, &r.path, &o);
+    assert!(sm.success, "{}", sm.reason);
+    assert!(sm.blends > 0);
+    assert_eq!(sm.q.first().unwrap(), &START.to_vec());
+    assert_eq!(sm.q.last().unwrap(), &GOAL.to_vec());
+    for (k, e) in sm.q.windows(2).enumerate() {
+        assert!(
+            cd.check_edge(&w, &e[0], &e[1], EdgeMode::Certified).free,
+            "segment {k}"
+        );
+    }
+    // The tool points are the arm's, and follow the blended curve.
+    let mut data = ftarm_model::Data::new(&w.model);
+    let tool = w.model.default_frame();
+    for (q, x) in sm.q.iter().zip(&sm.x) {
+        let p = ftarm_model::frame_forward_kinematics(&w.model, &mut data, q, tool).translation;
+        assert!((p - x).norm() < 1e-6);
+    }
+    // Blended corners bend less sharply than the grid's (curvature through 5 mm samples).
+    let kappa = |xs: &[nalgebra::Vector3<f64>]| {
+        xs.windows(3)
+            .map(|t| menger_curvature(&t[0], &t[1], &t[2]))
+            .fold(0.0, f64::max)
+    };
+    let grid_tool: Vec<nalgebra::Vector3<f64>> = {
+        let dense = ftarm_plan::planners::metrics::densify(&r.path, 0.002);
+        dense
+            .iter()
+            .map(|q| {
+                ftarm_model::frame_forward_kinematics(&w.model, &mut data, q, tool).translation
+            })
+            .collect()
+    };
+    let interior = &sm.x[..sm.x.len() - 1];
+    assert!(
+        kappa(interior) < 0.5 * kappa(&grid_tool),
+        "{} vs {}",
+        kappa(interior),
+        kappa(&grid_tool)
+    );
+    let spacing_ok = interior
+        .windows(2)
+        .all(|p| (p[1] - p[0]).norm() <= o.spacing + 1e-9);
+    assert!(spacing_ok);
+}

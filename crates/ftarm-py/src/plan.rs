@@ -149,6 +149,77 @@ impl PlanResult {
         Ok(SmoothedPath {
             path,
             model: self.world.model.clone(),
+            tool_corners: None,
+        })
+    }
+
+    /// Smooth the path in the tool point's 3-D workspace: the tool's corners become quadratic
+    /// Bezier curves (Eqs. 2-4 in 3-D; `blend` share of the shorter segment, at most
+    /// `max_blend` m), which the arm follows by position-only IK every `spacing` m, moving no
+    /// joint more than `max_joint_step` between samples, every segment certified; where that
+    /// fails the blends around it are halved. The samples are then joined with small joint-space
+    /// blends so the path can be retimed. Best on paths planned with space="workspace"; raises
+    /// PlanningError when no blend at all can be followed.
+    #[pyo3(signature = (blend = 0.45, max_blend = 0.15, spacing = 0.005, max_joint_step = 0.1))]
+    fn smooth_tool(
+        &self,
+        py: Python<'_>,
+        blend: f64,
+        max_blend: f64,
+        spacing: f64,
+        max_joint_step: f64,
+    ) -> PyResult<SmoothedPath> {
+        if !self.success {
+            return Err(plan_to_py(ftarm_plan::PlanError::Planning {
+                what: "smooth_tool".into(),
+                message: format!("there is no path to smooth ({})", self.reason),
+            }));
+        }
+        if !(0.0..=0.5).contains(&blend) {
+            return Err(input_error(format!(
+                "blend: must be in [0, 0.5], got {blend}"
+            )));
+        }
+        for (name, v) in [
+            ("max_blend", max_blend),
+            ("spacing", spacing),
+            ("max_joint_step", max_joint_step),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(input_error(format!("{name}: must be positive, got {v}")));
+            }
+        }
+        let o = ftarm_plan::ToolSmoothOptions {
+            blend,
+            max_blend,
+            spacing,
+            max_joint_step,
+            ..ftarm_plan::ToolSmoothOptions::default()
+        };
+        let world = self.world.clone();
+        let (tool, path) = py.detach(|| {
+            let mut cd = ftarm_plan::CollisionData::new(&world);
+            let tool = ftarm_plan::smooth_tool_path(&world, &mut cd, &self.path, &o);
+            let path = tool.success.then(|| {
+                ftarm_plan::smooth(
+                    &world,
+                    &mut cd,
+                    &tool.q,
+                    &ftarm_plan::SmoothOptions::default(),
+                )
+            });
+            (tool, path)
+        });
+        let Some(path) = path else {
+            return Err(plan_to_py(ftarm_plan::PlanError::Planning {
+                what: "smooth_tool".into(),
+                message: tool.reason,
+            }));
+        };
+        Ok(SmoothedPath {
+            path,
+            model: self.world.model.clone(),
+            tool_corners: Some((tool.blends, tool.corners_kept)),
         })
     }
 

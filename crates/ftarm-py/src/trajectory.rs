@@ -45,6 +45,8 @@ pub fn retime_options(
 pub struct SmoothedPath {
     pub path: SmoothPath,
     pub model: Arc<Model>,
+    /// Smoothed in the workspace: the tool path's corners blended and kept sharp.
+    pub tool_corners: Option<(usize, usize)>,
 }
 
 #[pymethods]
@@ -80,7 +82,8 @@ impl SmoothedPath {
     }
 
     /// length (rad), max_curvature (joint space, Eq. 4 generalised; inf when a corner had
-    /// to be kept), pieces, blends, corners_kept.
+    /// to be kept), pieces, blends, corners_kept; smoothed in the workspace, also tool_blends
+    /// and tool_corners_kept (the tool path's corners).
     #[getter]
     fn stats<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
@@ -95,6 +98,10 @@ impl SmoothedPath {
         d.set_item("pieces", self.path.pieces.len())?;
         d.set_item("blends", blends)?;
         d.set_item("corners_kept", self.path.corners_kept)?;
+        if let Some((blended, kept)) = self.tool_corners {
+            d.set_item("tool_blends", blended)?;
+            d.set_item("tool_corners_kept", kept)?;
+        }
         Ok(d)
     }
 

@@ -21,12 +21,17 @@ pub struct PathMetrics {
     pub tool_length: f64,
     /// Largest curvature of the tool point's curve (1/m): Eq. 4 in 3D, |p' x p''| / |p'|^3,
     /// estimated at each interior sample as the inverse radius of the circle through it and
-    /// its neighbours (exact on circles; a sharp corner reads as about 1 / the sample spacing).
+    /// its neighbours (exact on circles), over the samples at least `CURVE_SPACING` apart (a
+    /// tool that barely moves, as when the arm turns about it, says nothing of the curve); a
+    /// sharp corner reads as about 1 / the spacing.
     pub tool_max_curvature: f64,
     /// Largest dose rate at the tool point over the samples (Sv/h).
     pub max_dose_rate: f64,
     pub samples: usize,
 }
+
+/// The least tool travel (m) between the samples the curvature is measured on.
+pub const CURVE_SPACING: f64 = 1e-3;
 
 /// Curvature of the circle through three points (0 when they are in a line or two coincide).
 pub fn menger_curvature(
@@ -105,7 +110,11 @@ pub fn path_metrics(
     };
     let mut met = 0;
     let mut prev: Option<nalgebra::Vector3<f64>> = None;
-    let mut before: Option<nalgebra::Vector3<f64>> = None;
+    // The curvature's own samples: the last two at least CURVE_SPACING apart.
+    let (mut c1, mut c2): (
+        Option<nalgebra::Vector3<f64>>,
+        Option<nalgebra::Vector3<f64>>,
+    ) = (None, None);
     for q in samples {
         let pc = costs.at(&mut cd, q);
         met += pc.meets_mp as usize;
@@ -114,18 +123,20 @@ pub fn path_metrics(
             .min_clearance
             .min(cd.clearance_capped(world, q, f64::INFINITY, true));
         let x = frame_forward_kinematics(model, &mut data, q, tool).translation;
-        // Samples that do not move the tool say nothing of the curve's shape.
-        match prev {
-            Some(p) if (x - p).norm() <= 1e-12 => {}
-            Some(p) => {
-                m.tool_length += (x - p).norm();
-                if let Some(b) = before {
-                    m.tool_max_curvature = m.tool_max_curvature.max(menger_curvature(&b, &p, &x));
+        if let Some(p) = prev {
+            m.tool_length += (x - p).norm();
+        }
+        prev = Some(x);
+        match (c1, c2) {
+            (_, None) => c2 = Some(x),
+            (a, Some(b)) if (x - b).norm() >= CURVE_SPACING => {
+                if let Some(a) = a {
+                    m.tool_max_curvature = m.tool_max_curvature.max(menger_curvature(&a, &b, &x));
                 }
-                before = Some(p);
-                prev = Some(x);
+                c1 = Some(b);
+                c2 = Some(x);
             }
-            None => prev = Some(x),
+            _ => {}
         }
     }
     m.motion_performance = met as f64 / samples.len() as f64;
