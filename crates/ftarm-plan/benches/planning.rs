@@ -1,9 +1,11 @@
 //! Planners on the paper's three-box scene with the built-in UR5 (the scene's start and goal).
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use ftarm_plan::planners::annealing::{AnnealingOptions, plan as annealing};
 use ftarm_plan::planners::astar::plan;
 use ftarm_plan::planners::rrt::{RrtOptions, Sampler, plan as rrt};
 use ftarm_plan::planners::teb::{TebOptions, plan as teb};
+use ftarm_plan::planners::workspace::{WorkspaceOptions, plan as grid};
 use ftarm_plan::{
     AStarOptions, CollisionData, CollisionWorld, Scene, SmoothOptions, Variant, WorldOptions,
     smooth,
@@ -76,6 +78,25 @@ fn planning(c: &mut Criterion) {
             })
         });
     }
+    group.bench_function("iastar_workspace_grid", |b| {
+        let o = WorkspaceOptions::default();
+        b.iter(|| {
+            let r = grid(&world, &scene, &start, &goal, Variant::Improved, &o).unwrap();
+            assert!(r.success);
+            black_box(r)
+        })
+    });
+    let mut sa_seed = 0;
+    group.bench_function("sa", |b| {
+        b.iter(|| {
+            sa_seed += 1;
+            let o = AnnealingOptions {
+                seed: sa_seed,
+                ..AnnealingOptions::default()
+            };
+            black_box(annealing(&world, &start, &goal, &o).unwrap())
+        })
+    });
     group.bench_function("teb", |b| {
         let o = TebOptions::default();
         b.iter(|| {
