@@ -182,13 +182,15 @@ fn round_against_box(
 /// A lower bound on the distance of a pair with a cylinder in it (None for other pairs). A
 /// cylinder lies inside the capsule on its axis with its radius, so the closed-form distance to
 /// that capsule bounds the distance to the cylinder from below; against a capsule or ball, the
-/// distance to the cylinder's bounding box is a second bound, and the larger one is returned.
+/// distance to the cylinder's bounding box is a second bound, and the larger one is returned;
+/// the second is not computed when the first already exceeds `enough`.
 #[inline]
 pub(crate) fn cylinder_lower_bound(
     cd: &CollisionData,
     world: &CollisionWorld,
     i: usize,
     j: usize,
+    enough: f64,
 ) -> Option<f64> {
     let (pi, pj) = (world.objects[i].prim, world.objects[j].prim);
     let as_round = |p: Prim| match p {
@@ -213,6 +215,10 @@ pub(crate) fn cylinder_lower_bound(
         (None, Some(r)) => round_against_box(cd, i, pi, &cd.seg[j], r)?,
         (None, None) => return None,
     };
+    // Already above what the caller needs: the second bound cannot change its answer.
+    if capsuled > enough {
+        return Some(capsuled);
+    }
     // A capsule or ball against the cylinder's bounding box.
     let boxed = match (pi, pj) {
         (

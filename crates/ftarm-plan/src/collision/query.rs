@@ -28,10 +28,29 @@ impl CollisionData {
             .find(|&(i, j)| self.pair_collides(world, i, j))
     }
 
-    /// Whether the arm collides at q (self-collision included).
-    #[inline]
+    /// Whether the arm collides at q (self-collision included). The pair found colliding last
+    /// is tried first (collisions come in runs); the answer does not depend on that order.
     pub fn in_collision(&mut self, world: &CollisionWorld, q: &[f64]) -> bool {
-        self.first_collision(world, q).is_some()
+        if !world.static_collisions.is_empty() {
+            return true;
+        }
+        self.update(world, q);
+        if let Some(&(i, j)) = world.pairs.get(self.last_hit) {
+            if self.pair_collides(world, i, j) {
+                return true;
+            }
+        }
+        let skip = self.last_hit;
+        match (0..world.pairs.len()).find(|&p| {
+            let (i, j) = world.pairs[p];
+            p != skip && self.pair_collides(world, i, j)
+        }) {
+            Some(p) => {
+                self.last_hit = p;
+                true
+            }
+            None => false,
+        }
     }
 
     #[inline]
@@ -42,7 +61,9 @@ impl CollisionData {
         if let Some(d) = narrow::closed_form(self, world, i, j) {
             return d <= world.padding;
         }
-        if narrow::cylinder_lower_bound(self, world, i, j).is_some_and(|lb| lb > world.padding) {
+        if narrow::cylinder_lower_bound(self, world, i, j, world.padding)
+            .is_some_and(|lb| lb > world.padding)
+        {
             return false;
         }
         let costly = world.objects[i].costly || world.objects[j].costly;
@@ -174,7 +195,9 @@ impl CollisionData {
                 continue;
             }
             if self.box_gap(i, j) < best {
-                if narrow::cylinder_lower_bound(self, world, i, j).is_some_and(|lb| lb >= best) {
+                if narrow::cylinder_lower_bound(self, world, i, j, best)
+                    .is_some_and(|lb| lb >= best)
+                {
                     continue;
                 }
                 best = best.min(self.distance_or_above(world, i, j, best));
@@ -198,7 +221,7 @@ impl CollisionData {
         }
         // A cylinder pair's closed-form lower bound: used when it covers a good share of the
         // piece (a few more pieces to check cost less than GJK on a round shape).
-        if let Some(lb) = narrow::cylinder_lower_bound(self, world, i, j) {
+        if let Some(lb) = narrow::cylinder_lower_bound(self, world, i, j, exact_below) {
             if lb > 0.25 * exact_below && lb > 0.0 {
                 return lb;
             }

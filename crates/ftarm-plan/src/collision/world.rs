@@ -433,6 +433,8 @@ pub struct CollisionData {
     /// depends on its own inputs only.
     pub(crate) gjk_dir: Vec<parry3d_f64::math::Vector>,
     pub(crate) gjk_warm: bool,
+    /// The pair `in_collision` found colliding last (index into the world's pairs).
+    pub(crate) last_hit: usize,
 }
 
 impl CollisionData {
@@ -451,6 +453,7 @@ impl CollisionData {
             q: vec![0.0; world.dof()],
             gjk_dir: vec![parry3d_f64::math::Vector::ZERO; n * n],
             gjk_warm: false,
+            last_hit: usize::MAX,
         };
         for k in 0..n {
             cd.place(world, k);
