@@ -1,0 +1,28 @@
+//! Controllers: each turns the measured state and the reference into a torque command, on the
+//! nominal model (it knows nothing of the payload, the friction or the faults).
+
+pub mod computed_torque;
+pub mod pid;
+
+pub use computed_torque::ComputedTorque;
+pub use pid::Pid;
+
+/// What a controller sees at one tick.
+pub struct Tick<'a> {
+    pub t: f64,
+    pub dt: f64,
+    /// Measured positions and the speed estimate.
+    pub q: &'a [f64],
+    pub qd: &'a [f64],
+    /// The reference.
+    pub q_ref: &'a [f64],
+    pub qd_ref: &'a [f64],
+    pub qdd_ref: &'a [f64],
+}
+
+pub trait Controller {
+    /// The torque command for this tick, into `tau`.
+    fn torque(&mut self, tick: &Tick<'_>, tau: &mut [f64]);
+    /// Back to the state before the first tick (integrators, filters).
+    fn reset(&mut self);
+}

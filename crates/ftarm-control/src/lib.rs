@@ -1,0 +1,17 @@
+//! ftarm's control side: a rigid-body plant (ABA, friction, an unknown payload, torque
+//! saturation, hard stops), the faults of Eqs. 21-22 and joint failures, controllers, and the
+//! closed loop that runs them all in Rust behind one call.
+
+pub mod controllers;
+pub mod error;
+pub mod fault;
+pub mod plant;
+pub mod reference;
+pub mod simulate;
+
+pub use controllers::{ComputedTorque, Controller, Pid};
+pub use error::{ControlError, Result};
+pub use fault::{Fault, FaultKind, Profile};
+pub use plant::{Integrator, Payload, Plant, PlantOptions};
+pub use reference::Reference;
+pub use simulate::{SimOptions, SimResult, simulate};

@@ -1,0 +1,246 @@
+//! The closed loop, run wholly in Rust: at every control period dt, the reference is read,
+//! the joints are measured (encoder noise, seeded; sensor faults of Eq. 22), the speed is
+//! estimated, the controller computes a command, the command is saturated at the effort limits,
+//! the actuator faults act on it (Eq. 21, loss of effectiveness, free-swinging joints), locked
+//! joints are held, and the plant advances by dt.
+//!
+//! The speed estimate is the measured position's backward difference through a first-order
+//! low-pass filter (cutoff `velocity_cutoff` Hz), as an encoder-only drive has it.
+//! A run whose state turns non-finite, or whose speed exceeds ten times a joint's velocity
+//! limit, stops with [`ControlError::Diverged`] and the time it happened.
+
+use crate::controllers::{Controller, Tick};
+use crate::error::{ControlError, Result, input};
+use crate::fault::{Fault, FaultKind, actuate, measure};
+use crate::plant::Plant;
+use crate::reference::Reference;
+use ftarm_model::{Data, Model, frame_forward_kinematics};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, Normal};
+
+#[derive(Clone, Debug)]
+pub struct SimOptions {
+    /// Control period (s).
+    pub dt: f64,
+    /// Simulated time after the reference ends (s).
+    pub settle: f64,
+    /// Standard deviation of the encoder noise (rad or m).
+    pub encoder_noise: f64,
+    /// Cutoff of the speed estimate's low-pass filter (Hz); infinite: the raw difference.
+    pub velocity_cutoff: f64,
+    pub seed: u64,
+}
+
+impl Default for SimOptions {
+    fn default() -> Self {
+        SimOptions {
+            dt: 1e-3,
+            settle: 0.0,
+            encoder_noise: 0.0,
+            velocity_cutoff: 200.0,
+            seed: 0,
+        }
+    }
+}
+
+/// One run: every array has a row per tick (N rows of dof, or of 3 for the tool).
+#[derive(Clone, Debug, Default)]
+pub struct SimResult {
+    pub t: Vec<f64>,
+    pub q: Vec<Vec<f64>>,
+    pub qd: Vec<Vec<f64>>,
+    pub q_measured: Vec<Vec<f64>>,
+    pub q_ref: Vec<Vec<f64>>,
+    pub tau_command: Vec<Vec<f64>>,
+    pub tau_actual: Vec<Vec<f64>>,
+    /// The tool point, and where the reference puts it.
+    pub tool: Vec<[f64; 3]>,
+    pub tool_ref: Vec<[f64; 3]>,
+}
+
+impl SimResult {
+    /// Per joint, the largest |q - q_ref| (rad or m) over ticks with t >= `from`.
+    pub fn max_error(&self, from: f64) -> Vec<f64> {
+        let dof = self.q.first().map_or(0, Vec::len);
+        let mut m = vec![0.0f64; dof];
+        for (k, t) in self.t.iter().enumerate() {
+            if *t >= from {
+                for (j, mj) in m.iter_mut().enumerate() {
+                    *mj = mj.max((self.q[k][j] - self.q_ref[k][j]).abs());
+                }
+            }
+        }
+        m
+    }
+
+    /// Per joint, the RMS of q - q_ref over every tick.
+    pub fn rms_error(&self) -> Vec<f64> {
+        let dof = self.q.first().map_or(0, Vec::len);
+        let n = self.t.len().max(1) as f64;
+        (0..dof)
+            .map(|j| {
+                (self
+                    .q
+                    .iter()
+                    .zip(&self.q_ref)
+                    .map(|(a, b)| (a[j] - b[j]).powi(2))
+                    .sum::<f64>()
+                    / n)
+                    .sqrt()
+            })
+            .collect()
+    }
+
+    /// Per axis (x, y, z), the largest |tool - tool_ref| (m) over ticks with t >= `from`.
+    pub fn max_tool_deviation(&self, from: f64) -> [f64; 3] {
+        let mut m = [0.0f64; 3];
+        for (k, t) in self.t.iter().enumerate() {
+            if *t >= from {
+                for (a, ma) in m.iter_mut().enumerate() {
+                    *ma = ma.max((self.tool[k][a] - self.tool_ref[k][a]).abs());
+                }
+            }
+        }
+        m
+    }
+}
+
+/// Run `controller` on `plant` along `reference` with `faults`; `model` is the nominal model
+/// (for the tool positions), `tool` the tool frame. The run starts at the reference's first
+/// configuration, at rest.
+pub fn simulate(
+    model: &Model,
+    plant: &mut Plant,
+    controller: &mut dyn Controller,
+    reference: &Reference,
+    faults: &[Fault],
+    tool: usize,
+    o: &SimOptions,
+) -> Result<SimResult> {
+    let dof = model.dof();
+    if plant.dof() != dof {
+        return Err(input("plant", "built for another robot"));
+    }
+    if !(o.dt.is_finite() && o.dt > 0.0) {
+        return Err(input("dt", format!("must be positive, got {}", o.dt)));
+    }
+    if !(o.settle.is_finite() && o.settle >= 0.0) {
+        return Err(input("settle", format!("must be >= 0, got {}", o.settle)));
+    }
+    if !(o.encoder_noise.is_finite() && o.encoder_noise >= 0.0) {
+        return Err(input(
+            "encoder_noise",
+            format!("must be >= 0, got {}", o.encoder_noise),
+        ));
+    }
+    if o.velocity_cutoff.is_nan() || o.velocity_cutoff <= 0.0 {
+        return Err(input(
+            "velocity_cutoff",
+            format!("must be positive, got {}", o.velocity_cutoff),
+        ));
+    }
+    for (k, f) in faults.iter().enumerate() {
+        f.validate(dof, &format!("faults[{k}]"))?;
+    }
+    controller.reset();
+    let steps = ((reference.duration() + o.settle) / o.dt).round() as usize;
+    let noise = Normal::new(0.0, o.encoder_noise.max(1e-300)).expect("a valid deviation");
+    let mut rng = ChaCha8Rng::seed_from_u64(o.seed);
+    let vmax: Vec<f64> = (0..dof).map(|j| model.limits[j + 1].velocity).collect();
+    // The filter's weight on the new difference.
+    let w = if o.velocity_cutoff.is_finite() {
+        let rc = 1.0 / (2.0 * std::f64::consts::PI * o.velocity_cutoff);
+        o.dt / (rc + o.dt)
+    } else {
+        1.0
+    };
+    let mut q = reference.q[0].clone();
+    let mut qd = vec![0.0; dof];
+    let (mut q_ref, mut qd_ref, mut qdd_ref) = (vec![0.0; dof], vec![0.0; dof], vec![0.0; dof]);
+    let mut y = vec![0.0; dof];
+    let mut y_prev: Option<Vec<f64>> = None;
+    let mut v_est = vec![0.0; dof];
+    let mut tau = vec![0.0; dof];
+    let mut data = Data::new(model);
+    let mut r = SimResult::default();
+    let tool_at = |data: &mut Data, q: &[f64]| {
+        let x = frame_forward_kinematics(model, data, q, tool).translation;
+        [x.x, x.y, x.z]
+    };
+    for k in 0..=steps {
+        let t = k as f64 * o.dt;
+        reference.at(t, &mut q_ref, &mut qd_ref, &mut qdd_ref);
+        // Joints that lock now stay where they are.
+        for f in faults {
+            if f.kind == FaultKind::Locked {
+                let on = f.level(t) > 0.0;
+                if on != plant.is_locked(f.joint) {
+                    plant.set_locked(f.joint, on.then_some(q[f.joint]));
+                }
+            }
+        }
+        y.copy_from_slice(&q);
+        measure(faults, t, &mut y);
+        if o.encoder_noise > 0.0 {
+            for v in y.iter_mut() {
+                *v += noise.sample(&mut rng);
+            }
+        }
+        if let Some(p) = &y_prev {
+            for j in 0..dof {
+                v_est[j] += w * ((y[j] - p[j]) / o.dt - v_est[j]);
+            }
+        }
+        y_prev = Some(y.clone());
+        let tick = Tick {
+            t,
+            dt: o.dt,
+            q: &y,
+            qd: &v_est,
+            q_ref: &q_ref,
+            qd_ref: &qd_ref,
+            qdd_ref: &qdd_ref,
+        };
+        controller.torque(&tick, &mut tau);
+        if let Some(j) = tau.iter().position(|v| !v.is_finite()) {
+            return Err(ControlError::Diverged {
+                t,
+                message: format!("the controller commanded a non-finite torque on joint {j}"),
+            });
+        }
+        r.tau_command.push(tau.clone());
+        plant.saturate(&mut tau);
+        actuate(faults, t, &mut tau);
+        r.t.push(t);
+        r.q.push(q.clone());
+        r.qd.push(qd.clone());
+        r.q_measured.push(y.clone());
+        r.q_ref.push(q_ref.clone());
+        r.tau_actual.push(tau.clone());
+        r.tool.push(tool_at(&mut data, &q));
+        r.tool_ref.push(tool_at(&mut data, &q_ref));
+        if k == steps {
+            break;
+        }
+        plant.step(&mut q, &mut qd, &tau, o.dt);
+        for j in 0..dof {
+            if !(q[j].is_finite() && qd[j].is_finite()) {
+                return Err(ControlError::Diverged {
+                    t: t + o.dt,
+                    message: format!("joint {j}'s state is not finite"),
+                });
+            }
+            if vmax[j].is_finite() && qd[j].abs() > 10.0 * vmax[j] {
+                return Err(ControlError::Diverged {
+                    t: t + o.dt,
+                    message: format!(
+                        "joint {j} runs at {:.1} rad/s, ten times its velocity limit",
+                        qd[j]
+                    ),
+                });
+            }
+        }
+    }
+    Ok(r)
+}

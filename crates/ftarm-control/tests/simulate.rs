@@ -1,0 +1,422 @@
+//! The closed loop on the built-in UR5: plant physics, faults, controllers, errors.
+
+use ftarm_control::{
+    ComputedTorque, ControlError, Fault, FaultKind, Integrator, Payload, Pid, Plant, PlantOptions,
+    Profile, Reference, SimOptions, simulate,
+};
+use ftarm_model::{Data, kinetic_energy, potential_energy};
+use nalgebra::Vector3;
+use std::sync::Arc;
+
+const Q0: [f64; 6] = [0.3, -1.2, 1.4, -1.6, -1.57, 0.2];
+
+fn ur5() -> Arc<ftarm_model::Model> {
+    Arc::new(ftarm_model::builtin("ur5").unwrap())
+}
+
+/// q(t) = Q0 + A (1 - cos(w t)) per joint (at rest at t = 0), sampled every dt for `duration` s,
+/// with exact qd and qdd.
+fn sine(duration: f64, dt: f64) -> Reference {
+    let (amp, w) = ([0.3, 0.2, 0.25, 0.3, 0.3, 0.4], 2.0);
+    let n = (duration / dt).round() as usize;
+    let t: Vec<f64> = (0..=n).map(|k| k as f64 * dt).collect();
+    let f = |d: usize| -> Vec<Vec<f64>> {
+        t.iter()
+            .map(|&s| {
+                (0..6)
+                    .map(|j| match d {
+                        0 => Q0[j] + amp[j] * (1.0 - (w * s).cos()),
+                        1 => amp[j] * w * (w * s).sin(),
+                        _ => amp[j] * w * w * (w * s).cos(),
+                    })
+                    .collect()
+            })
+            .collect()
+    };
+    let (q, qd, qdd) = (f(0), f(1), f(2));
+    Reference::new(t, q, qd, qdd, 6).unwrap()
+}
+
+fn frictionless(integrator: Integrator) -> PlantOptions {
+    PlantOptions {
+        viscous: vec![0.0; 6],
+        coulomb: vec![0.0; 6],
+        payload: None,
+        integrator,
+    }
+}
+
+fn ct(model: &Arc<ftarm_model::Model>) -> ComputedTorque {
+    ComputedTorque::new(model.clone(), &[400.0; 6], &[40.0; 6]).unwrap()
+}
+
+#[test]
+fn free_motion_conserves_energy_with_rk4() {
+    let model = ur5();
+    let tool = model.default_frame();
+    let mut plant = Plant::new(&model, tool, &frictionless(Integrator::Rk4)).unwrap();
+    let (mut q, mut qd) = (Q0.to_vec(), vec![0.5, -0.3, 0.2, 0.4, -0.6, 0.8]);
+    let mut data = Data::new(&model);
+    let energy = |d: &mut Data, q: &[f64], qd: &[f64]| {
+        kinetic_energy(&model, d, q, qd) + potential_energy(&model, d, q)
+    };
+    let e0 = energy(&mut data, &q, &qd);
+    for _ in 0..1000 {
+        plant.step(&mut q, &mut qd, &[0.0; 6], 1e-3);
+    }
+    let e1 = energy(&mut data, &q, &qd);
+    assert!(((e1 - e0) / e0).abs() < 1e-6, "{e0} -> {e1}");
+    // Semi-implicit Euler drifts, but stays bounded over the same second.
+    let mut euler = Plant::new(&model, tool, &frictionless(Integrator::SemiImplicitEuler)).unwrap();
+    let (mut q, mut qd) = (Q0.to_vec(), vec![0.5, -0.3, 0.2, 0.4, -0.6, 0.8]);
+    for _ in 0..1000 {
+        euler.step(&mut q, &mut qd, &[0.0; 6], 1e-3);
+    }
+    let e2 = energy(&mut data, &q, &qd);
+    assert!(((e2 - e0) / e0).abs() < 1e-2, "{e0} -> {e2}");
+}
+
+#[test]
+fn computed_torque_on_the_exact_model_tracks_exactly() {
+    let model = ur5();
+    let tool = model.default_frame();
+    let reference = sine(2.0, 1e-3);
+    let mut plant = Plant::new(&model, tool, &frictionless(Integrator::Rk4)).unwrap();
+    let o = SimOptions {
+        velocity_cutoff: f64::INFINITY,
+        ..SimOptions::default()
+    };
+    let r = simulate(
+        &model,
+        &mut plant,
+        &mut ct(&model),
+        &reference,
+        &[],
+        tool,
+        &o,
+    )
+    .unwrap();
+    assert_eq!(r.t.len(), 2001);
+    let worst = r.max_error(0.0).into_iter().fold(0.0, f64::max);
+    // Only the backward-difference speed estimate separates it from the reference.
+    assert!(worst < 1e-3, "{worst}");
+    // An unknown 1 kg payload makes the same controller err more.
+    let mut heavy = Plant::new(
+        &model,
+        tool,
+        &PlantOptions {
+            payload: Some(Payload {
+                mass: 1.0,
+                offset: Vector3::zeros(),
+            }),
+            ..frictionless(Integrator::Rk4)
+        },
+    )
+    .unwrap();
+    let h = simulate(
+        &model,
+        &mut heavy,
+        &mut ct(&model),
+        &reference,
+        &[],
+        tool,
+        &o,
+    )
+    .unwrap();
+    let worst_heavy = h.max_error(0.0).into_iter().fold(0.0, f64::max);
+    assert!(worst_heavy > 2.0 * worst, "{worst_heavy} vs {worst}");
+}
+
+#[test]
+fn actuator_faults_act_from_their_onset() {
+    let model = ur5();
+    let tool = model.default_frame();
+    let reference = sine(2.0, 1e-3);
+    let o = SimOptions::default();
+    let faults = [
+        Fault {
+            kind: FaultKind::Additive { magnitude: 20.0 },
+            joint: 1,
+            onset: 1.0,
+            profile: Profile::Step,
+        },
+        Fault {
+            kind: FaultKind::LossOfEffectiveness { rho: 0.4 },
+            joint: 2,
+            onset: 1.5,
+            profile: Profile::Step,
+        },
+        Fault {
+            kind: FaultKind::FreeSwinging,
+            joint: 5,
+            onset: 0.5,
+            profile: Profile::Intermittent {
+                period: 0.2,
+                duty: 0.5,
+            },
+        },
+    ];
+    let mut plant = Plant::new(&model, tool, &PlantOptions::default()).unwrap();
+    let r = simulate(
+        &model,
+        &mut plant,
+        &mut ct(&model),
+        &reference,
+        &faults,
+        tool,
+        &o,
+    )
+    .unwrap();
+    let effort = 150.0;
+    for (k, t) in r.t.iter().enumerate() {
+        let (cmd, act) = (&r.tau_command[k], &r.tau_actual[k]);
+        let sat = |j: usize, e: f64| cmd[j].clamp(-e, e);
+        let add = if *t >= 1.0 { 20.0 } else { 0.0 };
+        assert!((act[1] - (sat(1, effort) + add)).abs() < 1e-9, "t = {t}");
+        let keep = if *t >= 1.5 { 0.6 } else { 1.0 };
+        assert!((act[2] - keep * sat(2, effort)).abs() < 1e-9, "t = {t}");
+        let off = *t >= 0.5 && ((t - 0.5) / 0.2).fract() < 0.5;
+        if off {
+            assert_eq!(act[5], 0.0, "t = {t}");
+        } else {
+            assert!((act[5] - sat(5, 28.0)).abs() < 1e-9, "t = {t}");
+        }
+    }
+    // The additive fault pushes joint 2 (index 1) off the reference after 1 s.
+    let before = r.max_error(0.0)[1];
+    let clean = simulate(
+        &model,
+        &mut plant,
+        &mut ct(&model),
+        &reference,
+        &[],
+        tool,
+        &o,
+    )
+    .unwrap();
+    assert!(
+        r.max_error(1.0)[1] > 2.0 * clean.max_error(1.0)[1],
+        "{before}"
+    );
+}
+
+#[test]
+fn locked_joints_stay_put_and_sensor_faults_bias_the_measurement() {
+    let model = ur5();
+    let tool = model.default_frame();
+    let reference = sine(1.0, 1e-3);
+    let o = SimOptions::default();
+    let faults = [
+        Fault {
+            kind: FaultKind::Locked,
+            joint: 0,
+            onset: 0.4,
+            profile: Profile::Step,
+        },
+        Fault {
+            kind: FaultKind::Sensor {
+                alpha: 0.05,
+                beta: 0.01,
+            },
+            joint: 3,
+            onset: 0.6,
+            profile: Profile::Ramp { duration: 0.2 },
+        },
+    ];
+    let mut plant = Plant::new(&model, tool, &PlantOptions::default()).unwrap();
+    let r = simulate(
+        &model,
+        &mut plant,
+        &mut ct(&model),
+        &reference,
+        &faults,
+        tool,
+        &o,
+    )
+    .unwrap();
+    let k_lock = r.t.iter().position(|t| *t >= 0.4).unwrap();
+    let held = r.q[k_lock][0];
+    for k in k_lock..r.t.len() {
+        assert_eq!(r.q[k][0], held);
+        if k > k_lock {
+            assert_eq!(r.qd[k][0], 0.0);
+        }
+    }
+    assert!(
+        r.q[k_lock - 10][0] != held,
+        "the joint moved before it locked"
+    );
+    for (k, t) in r.t.iter().enumerate() {
+        let level = ((t - 0.6) / 0.2).clamp(0.0, 1.0);
+        let expected = (1.0 - 0.05 * level) * r.q[k][3] + 0.01 * level;
+        assert!((r.q_measured[k][3] - expected).abs() < 1e-12, "t = {t}");
+    }
+}
+
+#[test]
+fn encoder_noise_is_seeded() {
+    let model = ur5();
+    let tool = model.default_frame();
+    let reference = sine(0.3, 1e-3);
+    let run = |seed: u64| {
+        let mut plant = Plant::new(&model, tool, &PlantOptions::default()).unwrap();
+        let o = SimOptions {
+            encoder_noise: 1e-4,
+            seed,
+            ..SimOptions::default()
+        };
+        simulate(
+            &model,
+            &mut plant,
+            &mut ct(&model),
+            &reference,
+            &[],
+            tool,
+            &o,
+        )
+        .unwrap()
+    };
+    let (a, b, c) = (run(1), run(1), run(2));
+    assert_eq!(a.q, b.q);
+    assert_eq!(a.q_measured, b.q_measured);
+    assert_ne!(a.q_measured, c.q_measured);
+    let noise: Vec<f64> =
+        a.q.iter()
+            .zip(&a.q_measured)
+            .map(|(q, y)| y[0] - q[0])
+            .collect();
+    let std = (noise.iter().map(|x| x * x).sum::<f64>() / noise.len() as f64).sqrt();
+    assert!((std - 1e-4).abs() < 2e-5, "{std}");
+}
+
+#[test]
+fn pid_tracks_worse_than_computed_torque_and_bad_gains_diverge() {
+    let model = ur5();
+    let tool = model.default_frame();
+    let reference = sine(1.0, 1e-3);
+    let o = SimOptions::default();
+    let mut plant = Plant::new(&model, tool, &PlantOptions::default()).unwrap();
+    let mut pid = Pid::new(model.clone(), &[400.0; 6], &[50.0; 6], &[30.0; 6], true).unwrap();
+    let p = simulate(&model, &mut plant, &mut pid, &reference, &[], tool, &o).unwrap();
+    let c = simulate(
+        &model,
+        &mut plant,
+        &mut ct(&model),
+        &reference,
+        &[],
+        tool,
+        &o,
+    )
+    .unwrap();
+    let (ep, ec) = (p.rms_error(), c.rms_error());
+    assert!(
+        ep.iter().sum::<f64>() > 3.0 * ec.iter().sum::<f64>(),
+        "{ep:?} vs {ec:?}"
+    );
+    let mut wild = Pid::new(model.clone(), &[0.0; 6], &[0.0; 6], &[-0.0; 6], false).unwrap();
+    // No torque at all: the arm falls; it must not be reported as a divergence.
+    assert!(simulate(&model, &mut plant, &mut wild, &reference, &[], tool, &o).is_ok());
+    // A huge additive fault (after saturation) on the light wrist: a runaway speed, reported
+    // with the time it happened.
+    let runaway = [Fault {
+        kind: FaultKind::Additive { magnitude: 1e5 },
+        joint: 5,
+        onset: 0.1,
+        profile: Profile::Step,
+    }];
+    match simulate(
+        &model,
+        &mut plant,
+        &mut ct(&model),
+        &reference,
+        &runaway,
+        tool,
+        &o,
+    ) {
+        Err(ControlError::Diverged { t, message }) => {
+            assert!((0.1..0.11).contains(&t), "{t}: {message}");
+            assert!(
+                message.contains("ten times its velocity limit"),
+                "{message}"
+            );
+        }
+        other => panic!("expected a divergence, got {:?}", other.map(|r| r.t.len())),
+    }
+}
+
+#[test]
+fn bad_inputs_name_the_field() {
+    let model = ur5();
+    let tool = model.default_frame();
+    let reference = sine(0.1, 1e-3);
+    let mut plant = Plant::new(&model, tool, &PlantOptions::default()).unwrap();
+    let bad_fault = [Fault {
+        kind: FaultKind::LossOfEffectiveness { rho: 1.5 },
+        joint: 2,
+        onset: 0.0,
+        profile: Profile::Step,
+    }];
+    let e = simulate(
+        &model,
+        &mut plant,
+        &mut ct(&model),
+        &reference,
+        &bad_fault,
+        tool,
+        &SimOptions::default(),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("faults[0].rho"), "{e}");
+    let wrong_joint = [Fault {
+        joint: 6,
+        ..bad_fault[0]
+    }];
+    let e = simulate(
+        &model,
+        &mut plant,
+        &mut ct(&model),
+        &reference,
+        &wrong_joint,
+        tool,
+        &SimOptions::default(),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("faults[0].joint"), "{e}");
+    let e = Pid::new(model.clone(), &[1.0; 5], &[0.0; 6], &[0.0; 6], false)
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(e.contains("kp"), "{e}");
+    let e = ComputedTorque::new(model.clone(), &[1.0; 6], &[1.0, 1.0, -1.0, 1.0, 1.0, 1.0])
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(e.contains("kd[2]"), "{e}");
+    let e = Reference::new(
+        vec![0.0, 0.0],
+        vec![vec![0.0; 6]; 2],
+        vec![vec![0.0; 6]; 2],
+        vec![vec![0.0; 6]; 2],
+        6,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("trajectory.t[1]"), "{e}");
+    let e = Plant::new(
+        &model,
+        tool,
+        &PlantOptions {
+            payload: Some(Payload {
+                mass: -1.0,
+                offset: Vector3::zeros(),
+            }),
+            ..PlantOptions::default()
+        },
+    )
+    .err()
+    .unwrap()
+    .to_string();
+    assert!(e.contains("payload.mass"), "{e}");
+}
