@@ -12,12 +12,14 @@ from ._core import (
     PlanResult,
     Robot,
     Scene,
+    SimResult,
     SmoothedPath,
     Trajectory,
     __version__,
     builtin_urdf,
     path_metrics,
     plan,
+    simulate,
 )
 from .errors import (
     Error,
@@ -26,6 +28,7 @@ from .errors import (
     NumericalError,
     PlanningError,
     SceneError,
+    SimulationError,
     UrdfError,
     UrdfFileError,
 )
@@ -43,6 +46,8 @@ __all__ = [
     "Robot",
     "Scene",
     "SceneError",
+    "SimResult",
+    "SimulationError",
     "SmoothedPath",
     "Trajectory",
     "UrdfError",
@@ -51,4 +56,5 @@ __all__ = [
     "builtin_urdf",
     "path_metrics",
     "plan",
+    "simulate",
 ]

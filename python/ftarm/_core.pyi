@@ -233,3 +233,46 @@ def plan(
 def path_metrics(
     world: CollisionWorld, scene: Scene, q: ArrayLike, attenuation: float = 0.0
 ) -> dict[str, float]: ...
+
+class SimResult:
+    @property
+    def t(self) -> FloatArray: ...
+    @property
+    def q(self) -> FloatArray: ...
+    @property
+    def qd(self) -> FloatArray: ...
+    @property
+    def q_measured(self) -> FloatArray: ...
+    @property
+    def q_ref(self) -> FloatArray: ...
+    @property
+    def tau_command(self) -> FloatArray: ...
+    @property
+    def tau_actual(self) -> FloatArray: ...
+    @property
+    def tool(self) -> FloatArray: ...
+    @property
+    def tool_ref(self) -> FloatArray: ...
+    def metrics(self, start: float = 0.0) -> dict[str, list[float]]: ...
+    def __len__(self) -> int: ...
+
+def simulate(
+    robot: Robot,
+    trajectory: Trajectory,
+    controller: Literal["ct", "pid"] = "ct",
+    faults: list[dict[str, Any]] | None = None,
+    kp: Sequence[float] | None = None,
+    ki: Sequence[float] | None = None,
+    kd: Sequence[float] | None = None,
+    gravity_compensation: bool = True,
+    dt: float = 1e-3,
+    settle: float = 0.0,
+    integrator: Literal["rk4", "euler"] = "rk4",
+    viscous: Sequence[float] | None = None,
+    coulomb: Sequence[float] | None = None,
+    payload: float = 0.0,
+    payload_offset: tuple[float, float, float] = (0.0, 0.0, 0.0),
+    encoder_noise: float = 0.0,
+    velocity_cutoff: float = 200.0,
+    seed: int = 0,
+) -> SimResult: ...

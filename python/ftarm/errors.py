@@ -36,6 +36,11 @@ class PlanningError(Error, ValueError):
     outside the joint limits (the joint is named)."""
 
 
+class SimulationError(Error, RuntimeError):
+    """A simulation that diverged: a state that turned non-finite or a joint that ran away
+    (the message gives the time and the joint)."""
+
+
 __all__ = [
     "Error",
     "InputError",
@@ -43,6 +48,7 @@ __all__ = [
     "NumericalError",
     "PlanningError",
     "SceneError",
+    "SimulationError",
     "UrdfError",
     "UrdfFileError",
 ]

@@ -144,7 +144,10 @@ pub fn simulate(
         f.validate(dof, &format!("faults[{k}]"))?;
     }
     controller.reset();
-    let steps = ((reference.duration() + o.settle) / o.dt).round() as usize;
+    // Enough ticks to cover the whole reference and the settling time.
+    let steps = ((reference.duration() + o.settle) / o.dt - 1e-9)
+        .ceil()
+        .max(0.0) as usize;
     let noise = Normal::new(0.0, o.encoder_noise.max(1e-300)).expect("a valid deviation");
     let mut rng = ChaCha8Rng::seed_from_u64(o.seed);
     let vmax: Vec<f64> = (0..dof).map(|j| model.limits[j + 1].velocity).collect();

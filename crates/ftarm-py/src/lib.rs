@@ -8,6 +8,7 @@ mod ik;
 mod plan;
 mod robot;
 mod scene;
+mod simulate;
 mod trajectory;
 
 use pyo3::prelude::*;
@@ -30,8 +31,10 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<plan::PlanResult>()?;
     m.add_class::<trajectory::SmoothedPath>()?;
     m.add_class::<trajectory::Trajectory>()?;
+    m.add_class::<simulate::SimResult>()?;
     m.add_function(wrap_pyfunction!(plan::plan, m)?)?;
     m.add_function(wrap_pyfunction!(plan::path_metrics, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(builtin_urdf, m)?)?;
     Ok(())
 }

@@ -1,0 +1,323 @@
+//! `ftarm.simulate`: the closed loop (reference, controller, faults, plant) in one call.
+
+use crate::errors::{ftarm_error, input_error, to_py};
+use crate::robot::Robot;
+use crate::trajectory::Trajectory;
+use ftarm_control::{
+    ComputedTorque, ControlError, Controller, Fault, FaultKind, Integrator, Payload, Pid, Plant,
+    PlantOptions, Profile, Reference, SimOptions,
+};
+use nalgebra::Vector3;
+use numpy::{PyArray1, PyArray2};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+
+fn control_to_py(e: ControlError) -> PyErr {
+    match e {
+        ControlError::Model(m) => to_py(m),
+        ControlError::Input { .. } => input_error(e.to_string()),
+        ControlError::Diverged { .. } => {
+            Python::attach(|py| ftarm_error(py, "SimulationError", e.to_string()))
+        }
+    }
+}
+
+fn rows<'py>(py: Python<'py>, v: &[Vec<f64>], width: usize) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    if v.is_empty() {
+        return Ok(PyArray2::zeros(py, [0, width], false));
+    }
+    Ok(PyArray2::from_vec2(py, v)?)
+}
+
+/// The outcome of `simulate`: arrays with a row per control tick.
+#[pyclass(module = "ftarm._core", frozen)]
+pub struct SimResult {
+    inner: ftarm_control::SimResult,
+    dof: usize,
+}
+
+#[pymethods]
+impl SimResult {
+    /// Times (N,) (s).
+    #[getter]
+    fn t<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, &self.inner.t)
+    }
+    /// True positions (N, dof).
+    #[getter]
+    fn q<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        rows(py, &self.inner.q, self.dof)
+    }
+    /// True speeds (N, dof).
+    #[getter]
+    fn qd<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        rows(py, &self.inner.qd, self.dof)
+    }
+    /// Measured positions (N, dof): noise and sensor faults included.
+    #[getter]
+    fn q_measured<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        rows(py, &self.inner.q_measured, self.dof)
+    }
+    /// The reference positions (N, dof).
+    #[getter]
+    fn q_ref<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        rows(py, &self.inner.q_ref, self.dof)
+    }
+    /// Commanded torques (N, dof), before saturation.
+    #[getter]
+    fn tau_command<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        rows(py, &self.inner.tau_command, self.dof)
+    }
+    /// Torques the actuators gave (N, dof): saturated, then the actuator faults.
+    #[getter]
+    fn tau_actual<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        rows(py, &self.inner.tau_actual, self.dof)
+    }
+    /// The tool point (N, 3) (m, base frame).
+    #[getter]
+    fn tool<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let v: Vec<Vec<f64>> = self.inner.tool.iter().map(|p| p.to_vec()).collect();
+        rows(py, &v, 3)
+    }
+    /// Where the reference puts the tool point (N, 3).
+    #[getter]
+    fn tool_ref<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let v: Vec<Vec<f64>> = self.inner.tool_ref.iter().map(|p| p.to_vec()).collect();
+        rows(py, &v, 3)
+    }
+
+    /// Tracking metrics over the ticks from `start` s: max_error (per joint, rad: the largest
+    /// |q - q_ref|, Fig. 9), rms_error (per joint, over the whole run), tool_max_deviation
+    /// (x, y, z, mm: the largest |tool - tool_ref| per axis, Fig. 10).
+    #[pyo3(signature = (start = 0.0))]
+    fn metrics<'py>(&self, py: Python<'py>, start: f64) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        d.set_item("max_error", self.inner.max_error(start))?;
+        d.set_item("rms_error", self.inner.rms_error())?;
+        let dev = self.inner.max_tool_deviation(start);
+        d.set_item("tool_max_deviation", dev.map(|v| 1e3 * v).to_vec())?;
+        Ok(d)
+    }
+
+    fn __len__(&self) -> usize {
+        self.inner.t.len()
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "SimResult({} ticks, {:.3} s)",
+            self.inner.t.len(),
+            self.inner.t.last().copied().unwrap_or(0.0)
+        )
+    }
+}
+
+fn number(d: &Bound<'_, PyDict>, key: &str, field: &str, default: Option<f64>) -> PyResult<f64> {
+    match d.get_item(key)? {
+        Some(v) => v
+            .extract::<f64>()
+            .map_err(|_| input_error(format!("{field}.{key}: expected a number"))),
+        None => default.ok_or_else(|| input_error(format!("{field}.{key}: missing"))),
+    }
+}
+
+/// One fault from its dict: kind, joint (index or name), onset, profile and the kind's values.
+fn fault_from_dict(robot: &Robot, d: &Bound<'_, PyAny>, field: &str) -> PyResult<Fault> {
+    let d = d
+        .cast::<PyDict>()
+        .map_err(|_| input_error(format!("{field}: expected a dict")))?;
+    let kind: String = d
+        .get_item("kind")?
+        .ok_or_else(|| input_error(format!("{field}.kind: missing")))?
+        .extract()
+        .map_err(|_| input_error(format!("{field}.kind: expected a string")))?;
+    let joint_item = d
+        .get_item("joint")?
+        .ok_or_else(|| input_error(format!("{field}.joint: missing")))?;
+    let names = &robot.model.joint_names[1..];
+    let joint = if let Ok(name) = joint_item.extract::<String>() {
+        names.iter().position(|n| *n == name).ok_or_else(|| {
+            input_error(format!(
+                "{field}.joint: no joint '{name}' (joints: {})",
+                names.join(", ")
+            ))
+        })?
+    } else {
+        joint_item
+            .extract::<usize>()
+            .map_err(|_| input_error(format!("{field}.joint: expected an index or a joint name")))?
+    };
+    let onset = number(d, "onset", field, Some(0.0))?;
+    let profile = match d.get_item("profile")? {
+        None => Profile::Step,
+        Some(p) => match p.extract::<String>()?.as_str() {
+            "step" => Profile::Step,
+            "ramp" => Profile::Ramp {
+                duration: number(d, "duration", field, None)?,
+            },
+            "intermittent" => Profile::Intermittent {
+                period: number(d, "period", field, None)?,
+                duty: number(d, "duty", field, Some(0.5))?,
+            },
+            other => {
+                return Err(input_error(format!(
+                    "{field}.profile: unknown '{other}' (step, ramp, intermittent)"
+                )));
+            }
+        },
+    };
+    let kind = match kind.as_str() {
+        "additive" => FaultKind::Additive {
+            magnitude: number(d, "magnitude", field, None)?,
+        },
+        "effectiveness" => FaultKind::LossOfEffectiveness {
+            rho: number(d, "rho", field, None)?,
+        },
+        "locked" => FaultKind::Locked,
+        "free" => FaultKind::FreeSwinging,
+        "sensor" => FaultKind::Sensor {
+            alpha: number(d, "alpha", field, Some(0.0))?,
+            beta: number(d, "beta", field, Some(0.0))?,
+        },
+        other => {
+            return Err(input_error(format!(
+                "{field}.kind: unknown '{other}' (additive, effectiveness, locked, free, sensor)"
+            )));
+        }
+    };
+    Ok(Fault {
+        kind,
+        joint,
+        onset,
+        profile,
+    })
+}
+
+/// Simulate `robot` tracking `trajectory` (a `Trajectory`, e.g. from `retime`) in closed loop,
+/// wholly in Rust: `controller` "ct" (computed torque on the nominal model; gains `kp`, `kd`)
+/// or "pid" (per joint, anti-windup, `gravity_compensation`; gains `kp`, `ki`, `kd`);
+/// `faults`: dicts with kind ("additive" with `magnitude` N m, Eq. 21; "effectiveness" with
+/// `rho`; "locked"; "free"; "sensor" with `alpha`, `beta`, Eq. 22), `joint` (0-based index or
+/// name), `onset` (s) and `profile` ("step", "ramp" with `duration`, "intermittent" with
+/// `period` and `duty`). The plant: `integrator` "rk4" or "euler" (semi-implicit), friction
+/// `viscous` and `coulomb` per joint (default: the URDF's), an unknown `payload` (kg) at the
+/// tool with `payload_offset` (m, tool frame), torque saturation at the effort limits, hard
+/// stops. Sensing: `encoder_noise` (rad, std, seeded by `seed`), speed by a filtered
+/// difference (`velocity_cutoff` Hz). The run lasts the trajectory plus `settle` s at `dt`.
+/// Raises SimulationError (with the time) if the state turns non-finite or runs away.
+#[pyfunction]
+#[pyo3(signature = (robot, trajectory, controller = "ct", faults = None, kp = None, ki = None, kd = None, gravity_compensation = true, dt = 1e-3, settle = 0.0, integrator = "rk4", viscous = None, coulomb = None, payload = 0.0, payload_offset = (0.0, 0.0, 0.0), encoder_noise = 0.0, velocity_cutoff = 200.0, seed = 0))]
+#[allow(clippy::too_many_arguments)]
+pub fn simulate(
+    py: Python<'_>,
+    robot: &Robot,
+    trajectory: &Trajectory,
+    controller: &str,
+    faults: Option<&Bound<'_, PyList>>,
+    kp: Option<Vec<f64>>,
+    ki: Option<Vec<f64>>,
+    kd: Option<Vec<f64>>,
+    gravity_compensation: bool,
+    dt: f64,
+    settle: f64,
+    integrator: &str,
+    viscous: Option<Vec<f64>>,
+    coulomb: Option<Vec<f64>>,
+    payload: f64,
+    payload_offset: (f64, f64, f64),
+    encoder_noise: f64,
+    velocity_cutoff: f64,
+    seed: u64,
+) -> PyResult<SimResult> {
+    let model = robot.model.clone();
+    let dof = model.dof();
+    if trajectory.dof != dof {
+        return Err(input_error(format!(
+            "trajectory: made for {} joints, the robot has {dof}",
+            trajectory.dof
+        )));
+    }
+    let tr = &trajectory.inner;
+    let reference = Reference::new(
+        tr.t.clone(),
+        tr.q.clone(),
+        tr.qd.clone(),
+        tr.qdd.clone(),
+        dof,
+    )
+    .map_err(control_to_py)?;
+    let faults: Vec<Fault> = match faults {
+        None => Vec::new(),
+        Some(list) => list
+            .iter()
+            .enumerate()
+            .map(|(k, f)| fault_from_dict(robot, &f, &format!("faults[{k}]")))
+            .collect::<PyResult<_>>()?,
+    };
+    let integrator = match integrator {
+        "rk4" => Integrator::Rk4,
+        "euler" => Integrator::SemiImplicitEuler,
+        other => {
+            return Err(input_error(format!(
+                "integrator: expected 'rk4' or 'euler', got '{other}'"
+            )));
+        }
+    };
+    let tool = model.default_frame();
+    let plant_options = PlantOptions {
+        viscous: viscous.unwrap_or_default(),
+        coulomb: coulomb.unwrap_or_default(),
+        payload: (payload != 0.0).then_some(Payload {
+            mass: payload,
+            offset: Vector3::new(payload_offset.0, payload_offset.1, payload_offset.2),
+        }),
+        integrator,
+    };
+    let mut plant = Plant::new(&model, tool, &plant_options).map_err(control_to_py)?;
+    let mut ctl: Box<dyn Controller + Send> = match controller {
+        "ct" => Box::new(
+            ComputedTorque::new(
+                model.clone(),
+                &kp.unwrap_or_else(|| vec![400.0; dof]),
+                &kd.unwrap_or_else(|| vec![40.0; dof]),
+            )
+            .map_err(control_to_py)?,
+        ),
+        "pid" => Box::new(
+            Pid::new(
+                model.clone(),
+                &kp.unwrap_or_else(|| vec![400.0; dof]),
+                &ki.unwrap_or_else(|| vec![50.0; dof]),
+                &kd.unwrap_or_else(|| vec![30.0; dof]),
+                gravity_compensation,
+            )
+            .map_err(control_to_py)?,
+        ),
+        other => {
+            return Err(input_error(format!(
+                "controller: unknown '{other}' (ct, pid)"
+            )));
+        }
+    };
+    let o = SimOptions {
+        dt,
+        settle,
+        encoder_noise,
+        velocity_cutoff,
+        seed,
+    };
+    let r = py
+        .detach(|| {
+            ftarm_control::simulate(
+                &model,
+                &mut plant,
+                ctl.as_mut(),
+                &reference,
+                &faults,
+                tool,
+                &o,
+            )
+        })
+        .map_err(control_to_py)?;
+    Ok(SimResult { inner: r, dof })
+}

@@ -1,0 +1,85 @@
+"""ftarm.simulate: the closed loop in one call, from Python."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import ftarm
+
+
+@pytest.fixture(scope="module")
+def setup():
+    robot = ftarm.Robot.builtin("ur5")
+    scene = ftarm.Scene.builtin("seed3boxes")
+    traj = ftarm.plan(robot, scene).smooth().retime()
+    return robot, traj
+
+
+def test_computed_torque_tracks_the_planned_trajectory(setup):
+    robot, traj = setup
+    r = ftarm.simulate(robot, traj, viscous=[0.0] * 6, coulomb=[0.0] * 6, settle=0.2)
+    t, q = r.t, r.q
+    assert len(r) == t.shape[0] == q.shape[0] and q.shape[1] == 6
+    assert traj.duration + 0.2 <= t[-1] < traj.duration + 0.2 + 1e-3
+    np.testing.assert_allclose(r.q_ref[-1], traj.q[-1])
+    m = r.metrics()
+    assert max(m["max_error"]) < 2e-3
+    # Tool positions are the arm's own.
+    np.testing.assert_allclose(r.tool[100], robot.fk(q[100])[:3, 3], atol=1e-12)
+    assert max(m["tool_max_deviation"]) < 2.0  # mm
+    # An unknown payload and a fault make the same controller err more.
+    worse = ftarm.simulate(
+        robot,
+        traj,
+        payload=1.0,
+        faults=[{"kind": "additive", "joint": "shoulder_lift_joint", "onset": 1.0, "magnitude": 20.0}],
+    )
+    assert worse.metrics(start=1.0)["max_error"][1] > 3 * r.metrics(start=1.0)["max_error"][1]
+
+
+def test_faults_act_on_torques_positions_and_measurements(setup):
+    robot, traj = setup
+    faults = [
+        {"kind": "effectiveness", "joint": 2, "onset": 0.5, "rho": 0.4},
+        {"kind": "free", "joint": 5, "onset": 0.3, "profile": "intermittent", "period": 0.2, "duty": 0.5},
+        {"kind": "locked", "joint": 0, "onset": 0.8},
+        {"kind": "sensor", "joint": 3, "onset": 1.0, "alpha": 0.05, "beta": 0.01, "profile": "ramp", "duration": 0.2},
+    ]
+    r = ftarm.simulate(robot, traj, faults=faults)
+    t, cmd, act = r.t, r.tau_command, r.tau_actual
+    effort = robot.limits["effort"]
+    sat = np.clip(cmd, -effort, effort)
+    np.testing.assert_allclose(act[:, 2], np.where(t >= 0.5, 0.6, 1.0) * sat[:, 2], atol=1e-9)
+    off = (t >= 0.3) & (((t - 0.3) / 0.2) % 1.0 < 0.5)
+    assert (act[off, 5] == 0).all() and np.allclose(act[~off, 5], sat[~off, 5])
+    locked = t >= 0.8
+    assert np.all(r.q[locked, 0] == r.q[locked, 0][0])
+    level = np.clip((t - 1.0) / 0.2, 0.0, 1.0)
+    np.testing.assert_allclose(r.q_measured[:, 3], (1 - 0.05 * level) * r.q[:, 3] + 0.01 * level, atol=1e-12)
+
+
+def test_noise_is_seeded_and_bad_requests_are_named(setup):
+    robot, traj = setup
+    a = ftarm.simulate(robot, traj, encoder_noise=1e-4, seed=3)
+    b = ftarm.simulate(robot, traj, encoder_noise=1e-4, seed=3)
+    c = ftarm.simulate(robot, traj, encoder_noise=1e-4, seed=4)
+    np.testing.assert_array_equal(a.q_measured, b.q_measured)
+    assert not np.array_equal(a.q_measured, c.q_measured)
+    assert np.std(a.q_measured - a.q) == pytest.approx(1e-4, rel=0.1)
+    pid = ftarm.simulate(robot, traj, controller="pid", integrator="euler")
+    assert max(pid.metrics()["rms_error"]) > max(a.metrics()["rms_error"])
+    with pytest.raises(ftarm.InputError, match=r"faults\[0\]\.kind"):
+        ftarm.simulate(robot, traj, faults=[{"kind": "melted", "joint": 0}])
+    with pytest.raises(ftarm.InputError, match=r"faults\[0\]\.joint"):
+        ftarm.simulate(robot, traj, faults=[{"kind": "locked", "joint": "wrist_9"}])
+    with pytest.raises(ftarm.InputError, match=r"faults\[0\]\.rho"):
+        ftarm.simulate(robot, traj, faults=[{"kind": "effectiveness", "joint": 1, "rho": 2.0}])
+    with pytest.raises(ftarm.InputError, match="controller"):
+        ftarm.simulate(robot, traj, controller="fuzzy")
+    with pytest.raises(ftarm.InputError, match=r"kp"):
+        ftarm.simulate(robot, traj, kp=[1.0, 2.0])
+    with pytest.raises(ftarm.InputError, match="payload.mass"):
+        ftarm.simulate(robot, traj, payload=-1.0)
+    with pytest.raises(ftarm.SimulationError, match="t = 0.1"):
+        ftarm.simulate(robot, traj, faults=[{"kind": "additive", "joint": 5, "onset": 0.1, "magnitude": 1e5}])
