@@ -83,3 +83,27 @@ def test_noise_is_seeded_and_bad_requests_are_named(setup):
         ftarm.simulate(robot, traj, payload=-1.0)
     with pytest.raises(ftarm.SimulationError, match="t = 0.1"):
         ftarm.simulate(robot, traj, faults=[{"kind": "additive", "joint": 5, "onset": 0.1, "magnitude": 1e5}])
+
+
+def test_sliding_mode_with_the_momentum_observer_compensates_faults(setup):
+    robot, traj = setup
+    faults = [
+        {"kind": "additive", "joint": 1, "onset": 1.0, "magnitude": 20.0},
+        {"kind": "effectiveness", "joint": 2, "onset": 1.5, "rho": 0.4},
+    ]
+    kw = dict(faults=faults, payload=1.0, settle=0.5, seed=0)
+    plain = ftarm.simulate(robot, traj, controller="smc", **kw)
+    assert plain.fault_estimate is None
+    observed = ftarm.simulate(robot, traj, controller="smc", observer_gain=[50.0] * 6, **kw)
+    est = observed.fault_estimate
+    assert est.shape == observed.q.shape
+    t = observed.t
+    # The lumped estimate on joint 2 (index 1) rises by the fault's 20 N m after its onset.
+    before, after = est[np.searchsorted(t, 0.95), 1], est[np.searchsorted(t, 1.3), 1]
+    assert after - before == pytest.approx(20.0, abs=3.0)
+    e_plain, e_obs = plain.metrics(start=1.0)["max_error"], observed.metrics(start=1.0)["max_error"]
+    assert e_obs[1] < 0.2 * e_plain[1] and e_obs[2] < 0.5 * e_plain[2]
+    with pytest.raises(ftarm.InputError, match=r"observer_gain\[0\]"):
+        ftarm.simulate(robot, traj, controller="smc", observer_gain=[0.0] * 6)
+    with pytest.raises(ftarm.InputError, match="lambda"):
+        ftarm.simulate(robot, traj, controller="smc", lambda_=[0.0] * 6)

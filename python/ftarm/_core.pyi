@@ -250,6 +250,8 @@ class SimResult:
     @property
     def tau_actual(self) -> FloatArray: ...
     @property
+    def fault_estimate(self) -> FloatArray | None: ...
+    @property
     def tool(self) -> FloatArray: ...
     @property
     def tool_ref(self) -> FloatArray: ...
@@ -259,12 +261,16 @@ class SimResult:
 def simulate(
     robot: Robot,
     trajectory: Trajectory,
-    controller: Literal["ct", "pid"] = "ct",
+    controller: Literal["ct", "pid", "smc"] = "ct",
     faults: list[dict[str, Any]] | None = None,
     kp: Sequence[float] | None = None,
     ki: Sequence[float] | None = None,
     kd: Sequence[float] | None = None,
     gravity_compensation: bool = True,
+    lambda_: Sequence[float] | None = None,
+    k: Sequence[float] | None = None,
+    phi: float = 0.05,
+    observer_gain: Sequence[float] | None = None,
     dt: float = 1e-3,
     settle: float = 0.0,
     integrator: Literal["rk4", "euler"] = "rk4",

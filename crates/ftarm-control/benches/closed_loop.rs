@@ -4,7 +4,8 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use ftarm_control::controllers::Tick;
 use ftarm_control::{
-    ComputedTorque, Controller, Integrator, Plant, PlantOptions, Reference, SimOptions, simulate,
+    ComputedTorque, Controller, Integrator, MomentumObserver, Plant, PlantOptions, Reference,
+    SimOptions, Smc, simulate,
 };
 use std::hint::black_box;
 use std::sync::Arc;
@@ -74,6 +75,23 @@ fn closed_loop(c: &mut Criterion) {
                 qdd_ref: &zero,
             };
             ct.torque(black_box(&tick), &mut tau);
+            black_box(&tau);
+        })
+    });
+    let obs = MomentumObserver::new(model.clone(), &[50.0; 6]).unwrap();
+    let mut smc = Smc::new(model.clone(), &[20.0; 6], &[5.0; 6], 0.05, Some(obs)).unwrap();
+    g.bench_function("smc_with_momentum_observer_step", |b| {
+        b.iter(|| {
+            let tick = Tick {
+                t: 0.0,
+                dt: 1e-3,
+                q: &q,
+                qd: &qd,
+                q_ref: &Q0,
+                qd_ref: &zero,
+                qdd_ref: &zero,
+            };
+            smc.torque(black_box(&tick), &mut tau);
             black_box(&tau);
         })
     });

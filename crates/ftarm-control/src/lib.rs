@@ -5,13 +5,15 @@
 pub mod controllers;
 pub mod error;
 pub mod fault;
+pub mod observers;
 pub mod plant;
 pub mod reference;
 pub mod simulate;
 
-pub use controllers::{ComputedTorque, Controller, Pid};
+pub use controllers::{ComputedTorque, Controller, Pid, Smc};
 pub use error::{ControlError, Result};
 pub use fault::{Fault, FaultKind, Profile};
+pub use observers::MomentumObserver;
 pub use plant::{Integrator, Payload, Plant, PlantOptions};
 pub use reference::Reference;
 pub use simulate::{SimOptions, SimResult, simulate};

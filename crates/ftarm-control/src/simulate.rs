@@ -54,6 +54,8 @@ pub struct SimResult {
     pub q_ref: Vec<Vec<f64>>,
     pub tau_command: Vec<Vec<f64>>,
     pub tau_actual: Vec<Vec<f64>>,
+    /// The controller's fault-torque estimate per tick (empty when it keeps none).
+    pub fault_estimate: Vec<Vec<f64>>,
     /// The tool point, and where the reference puts it.
     pub tool: Vec<[f64; 3]>,
     pub tool_ref: Vec<[f64; 3]>,
@@ -213,6 +215,9 @@ pub fn simulate(
             });
         }
         r.tau_command.push(tau.clone());
+        if let Some(e) = controller.estimate() {
+            r.fault_estimate.push(e.to_vec());
+        }
         plant.saturate(&mut tau);
         actuate(faults, t, &mut tau);
         r.t.push(t);

@@ -420,3 +420,70 @@ fn bad_inputs_name_the_field() {
     .to_string();
     assert!(e.contains("payload.mass"), "{e}");
 }
+
+#[test]
+fn the_momentum_observer_estimates_an_additive_fault_and_smc_compensates_it() {
+    use ftarm_control::{MomentumObserver, Smc};
+    let model = ur5();
+    let tool = model.default_frame();
+    let reference = sine(2.0, 1e-3);
+    let o = SimOptions {
+        velocity_cutoff: f64::INFINITY,
+        ..SimOptions::default()
+    };
+    let fault = [Fault {
+        kind: FaultKind::Additive { magnitude: 20.0 },
+        joint: 1,
+        onset: 1.0,
+        profile: Profile::Step,
+    }];
+    let smc = |observer: bool| {
+        let obs = observer.then(|| MomentumObserver::new(model.clone(), &[50.0; 6]).unwrap());
+        Smc::new(model.clone(), &[20.0; 6], &[5.0; 6], 0.05, obs).unwrap()
+    };
+    let mut plant = Plant::new(&model, tool, &frictionless(Integrator::Rk4)).unwrap();
+    let with = simulate(
+        &model,
+        &mut plant,
+        &mut smc(true),
+        &reference,
+        &fault,
+        tool,
+        &o,
+    )
+    .unwrap();
+    // Before the fault the estimate is near zero; 0.2 s after (10 time constants), near 20 N m.
+    let at = |t: f64| with.t.iter().position(|x| *x >= t).unwrap();
+    assert_eq!(with.fault_estimate.len(), with.t.len());
+    assert!(
+        with.fault_estimate[at(0.9)][1].abs() < 1.0,
+        "{:?}",
+        with.fault_estimate[at(0.9)]
+    );
+    let late = with.fault_estimate[at(1.2)][1];
+    assert!((late - 20.0).abs() < 1.0, "{late}");
+    let without = simulate(
+        &model,
+        &mut plant,
+        &mut smc(false),
+        &reference,
+        &fault,
+        tool,
+        &o,
+    )
+    .unwrap();
+    assert!(without.fault_estimate.is_empty());
+    let (a, b) = (with.max_error(1.1)[1], without.max_error(1.1)[1]);
+    assert!(a < 0.2 * b, "with the observer {a}, without {b}");
+    // Bad gains are named.
+    let e = MomentumObserver::new(model.clone(), &[0.0; 6])
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(e.contains("observer_gain[0]"), "{e}");
+    let e = Smc::new(model.clone(), &[1.0; 6], &[1.0; 6], -1.0, None)
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(e.contains("phi"), "{e}");
+}

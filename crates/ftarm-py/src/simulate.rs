@@ -4,8 +4,8 @@ use crate::errors::{ftarm_error, input_error, to_py};
 use crate::robot::Robot;
 use crate::trajectory::Trajectory;
 use ftarm_control::{
-    ComputedTorque, ControlError, Controller, Fault, FaultKind, Integrator, Payload, Pid, Plant,
-    PlantOptions, Profile, Reference, SimOptions,
+    ComputedTorque, ControlError, Controller, Fault, FaultKind, Integrator, MomentumObserver,
+    Payload, Pid, Plant, PlantOptions, Profile, Reference, SimOptions, Smc,
 };
 use nalgebra::Vector3;
 use numpy::{PyArray1, PyArray2};
@@ -72,6 +72,14 @@ impl SimResult {
     #[getter]
     fn tau_actual<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
         rows(py, &self.inner.tau_actual, self.dof)
+    }
+    /// The controller's fault-torque estimate (N, dof) (N m), or None when it keeps none.
+    #[getter]
+    fn fault_estimate<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyArray2<f64>>>> {
+        if self.inner.fault_estimate.is_empty() {
+            return Ok(None);
+        }
+        rows(py, &self.inner.fault_estimate, self.dof).map(Some)
     }
     /// The tool point (N, 3) (m, base frame).
     #[getter]
@@ -194,8 +202,11 @@ fn fault_from_dict(robot: &Robot, d: &Bound<'_, PyAny>, field: &str) -> PyResult
 }
 
 /// Simulate `robot` tracking `trajectory` (a `Trajectory`, e.g. from `retime`) in closed loop,
-/// wholly in Rust: `controller` "ct" (computed torque on the nominal model; gains `kp`, `kd`)
-/// or "pid" (per joint, anti-windup, `gravity_compensation`; gains `kp`, `ki`, `kd`);
+/// wholly in Rust: `controller` "ct" (computed torque on the nominal model; gains `kp`, `kd`),
+/// "pid" (per joint, anti-windup, `gravity_compensation`; gains `kp`, `ki`, `kd`) or "smc"
+/// (sliding mode, Eqs. 16-20: surface slope `lambda_`, switching gain `k` (N m), boundary
+/// layer `phi`; with `observer_gain` (1/s per joint) a generalised-momentum observer's fault
+/// estimate is compensated, Eq. 20, and returned as `fault_estimate`);
 /// `faults`: dicts with kind ("additive" with `magnitude` N m, Eq. 21; "effectiveness" with
 /// `rho`; "locked"; "free"; "sensor" with `alpha`, `beta`, Eq. 22), `joint` (0-based index or
 /// name), `onset` (s) and `profile` ("step", "ramp" with `duration`, "intermittent" with
@@ -206,7 +217,7 @@ fn fault_from_dict(robot: &Robot, d: &Bound<'_, PyAny>, field: &str) -> PyResult
 /// difference (`velocity_cutoff` Hz). The run lasts the trajectory plus `settle` s at `dt`.
 /// Raises SimulationError (with the time) if the state turns non-finite or runs away.
 #[pyfunction]
-#[pyo3(signature = (robot, trajectory, controller = "ct", faults = None, kp = None, ki = None, kd = None, gravity_compensation = true, dt = 1e-3, settle = 0.0, integrator = "rk4", viscous = None, coulomb = None, payload = 0.0, payload_offset = (0.0, 0.0, 0.0), encoder_noise = 0.0, velocity_cutoff = 200.0, seed = 0))]
+#[pyo3(signature = (robot, trajectory, controller = "ct", faults = None, kp = None, ki = None, kd = None, gravity_compensation = true, lambda_ = None, k = None, phi = 0.05, observer_gain = None, dt = 1e-3, settle = 0.0, integrator = "rk4", viscous = None, coulomb = None, payload = 0.0, payload_offset = (0.0, 0.0, 0.0), encoder_noise = 0.0, velocity_cutoff = 200.0, seed = 0))]
 #[allow(clippy::too_many_arguments)]
 pub fn simulate(
     py: Python<'_>,
@@ -218,6 +229,10 @@ pub fn simulate(
     ki: Option<Vec<f64>>,
     kd: Option<Vec<f64>>,
     gravity_compensation: bool,
+    lambda_: Option<Vec<f64>>,
+    k: Option<Vec<f64>>,
+    phi: f64,
+    observer_gain: Option<Vec<f64>>,
     dt: f64,
     settle: f64,
     integrator: &str,
@@ -293,9 +308,25 @@ pub fn simulate(
             )
             .map_err(control_to_py)?,
         ),
+        "smc" => {
+            let observer = observer_gain
+                .map(|g| MomentumObserver::new(model.clone(), &g))
+                .transpose()
+                .map_err(control_to_py)?;
+            Box::new(
+                Smc::new(
+                    model.clone(),
+                    &lambda_.unwrap_or_else(|| vec![20.0; dof]),
+                    &k.unwrap_or_else(|| vec![5.0; dof]),
+                    phi,
+                    observer,
+                )
+                .map_err(control_to_py)?,
+            )
+        }
         other => {
             return Err(input_error(format!(
-                "controller: unknown '{other}' (ct, pid)"
+                "controller: unknown '{other}' (ct, pid, smc)"
             )));
         }
     };

@@ -3,9 +3,11 @@
 
 pub mod computed_torque;
 pub mod pid;
+pub mod smc;
 
 pub use computed_torque::ComputedTorque;
 pub use pid::Pid;
+pub use smc::Smc;
 
 /// What a controller sees at one tick.
 pub struct Tick<'a> {
@@ -25,4 +27,8 @@ pub trait Controller {
     fn torque(&mut self, tick: &Tick<'_>, tau: &mut [f64]);
     /// Back to the state before the first tick (integrators, filters).
     fn reset(&mut self);
+    /// The controller's current estimate of the fault torque per joint, if it keeps one.
+    fn estimate(&self) -> Option<&[f64]> {
+        None
+    }
 }
