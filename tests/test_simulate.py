@@ -107,3 +107,21 @@ def test_sliding_mode_with_the_momentum_observer_compensates_faults(setup):
         ftarm.simulate(robot, traj, controller="smc", observer_gain=[0.0] * 6)
     with pytest.raises(ftarm.InputError, match="lambda"):
         ftarm.simulate(robot, traj, controller="smc", lambda_=[0.0] * 6)
+
+
+def test_an_online_elm_learns_the_fault_torque_from_the_observer(setup):
+    robot, traj = setup
+    faults = [{"kind": "additive", "joint": 1, "onset": 1.0, "magnitude": 20.0}]
+    kw = dict(controller="smc", faults=faults, settle=0.5, observer_gain=[50.0] * 6, seed=0)
+    learned = ftarm.simulate(robot, traj, elm_hidden=32, elm_forgetting=0.98, **kw)
+    est, t = learned.fault_estimate, learned.t
+    jump = est[np.searchsorted(t, 1.4), 1] - est[np.searchsorted(t, 0.95), 1]
+    assert jump == pytest.approx(20.0, abs=4.0)
+    assert max(learned.metrics(start=1.1)["max_error"]) < 0.02
+    # The random layer is seeded: the same seed, the same run.
+    again = ftarm.simulate(robot, traj, elm_hidden=32, elm_forgetting=0.98, **kw)
+    np.testing.assert_array_equal(again.q, learned.q)
+    with pytest.raises(ftarm.InputError, match="elm_hidden"):
+        ftarm.simulate(robot, traj, controller="smc", elm_hidden=8)  # no observer to learn from
+    with pytest.raises(ftarm.InputError, match="forgetting"):
+        ftarm.simulate(robot, traj, elm_hidden=8, elm_forgetting=1.5, **{k: v for k, v in kw.items() if k != "seed"})

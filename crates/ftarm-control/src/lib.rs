@@ -3,6 +3,7 @@
 //! closed loop that runs them all in Rust behind one call.
 
 pub mod controllers;
+pub mod elm;
 pub mod error;
 pub mod fault;
 pub mod observers;
@@ -11,6 +12,7 @@ pub mod reference;
 pub mod simulate;
 
 pub use controllers::{ComputedTorque, Controller, Pid, Smc};
+pub use elm::{Elm, OsElm};
 pub use error::{ControlError, Result};
 pub use fault::{Fault, FaultKind, Profile};
 pub use observers::MomentumObserver;

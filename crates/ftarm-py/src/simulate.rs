@@ -4,8 +4,8 @@ use crate::errors::{ftarm_error, input_error, to_py};
 use crate::robot::Robot;
 use crate::trajectory::Trajectory;
 use ftarm_control::{
-    ComputedTorque, ControlError, Controller, Fault, FaultKind, Integrator, MomentumObserver,
-    Payload, Pid, Plant, PlantOptions, Profile, Reference, SimOptions, Smc,
+    ComputedTorque, ControlError, Controller, Elm, Fault, FaultKind, Integrator, MomentumObserver,
+    OsElm, Payload, Pid, Plant, PlantOptions, Profile, Reference, SimOptions, Smc,
 };
 use nalgebra::Vector3;
 use numpy::{PyArray1, PyArray2};
@@ -206,7 +206,10 @@ fn fault_from_dict(robot: &Robot, d: &Bound<'_, PyAny>, field: &str) -> PyResult
 /// "pid" (per joint, anti-windup, `gravity_compensation`; gains `kp`, `ki`, `kd`) or "smc"
 /// (sliding mode, Eqs. 16-20: surface slope `lambda_`, switching gain `k` (N m), boundary
 /// layer `phi`; with `observer_gain` (1/s per joint) a generalised-momentum observer's fault
-/// estimate is compensated, Eq. 20, and returned as `fault_estimate`);
+/// estimate is compensated, Eq. 20, and returned as `fault_estimate`; with `elm_hidden` > 0
+/// an OS-ELM of that many sigmoid units (Eqs. 7-10; ridge `elm_ridge`, forgetting factor
+/// `elm_forgetting`, random layer seeded by `seed`) learns the fault torque as a function of
+/// (q, qd) from the observer online and its prediction is compensated instead);
 /// `faults`: dicts with kind ("additive" with `magnitude` N m, Eq. 21; "effectiveness" with
 /// `rho`; "locked"; "free"; "sensor" with `alpha`, `beta`, Eq. 22), `joint` (0-based index or
 /// name), `onset` (s) and `profile` ("step", "ramp" with `duration`, "intermittent" with
@@ -217,7 +220,7 @@ fn fault_from_dict(robot: &Robot, d: &Bound<'_, PyAny>, field: &str) -> PyResult
 /// difference (`velocity_cutoff` Hz). The run lasts the trajectory plus `settle` s at `dt`.
 /// Raises SimulationError (with the time) if the state turns non-finite or runs away.
 #[pyfunction]
-#[pyo3(signature = (robot, trajectory, controller = "ct", faults = None, kp = None, ki = None, kd = None, gravity_compensation = true, lambda_ = None, k = None, phi = 0.05, observer_gain = None, dt = 1e-3, settle = 0.0, integrator = "rk4", viscous = None, coulomb = None, payload = 0.0, payload_offset = (0.0, 0.0, 0.0), encoder_noise = 0.0, velocity_cutoff = 200.0, seed = 0))]
+#[pyo3(signature = (robot, trajectory, controller = "ct", faults = None, kp = None, ki = None, kd = None, gravity_compensation = true, lambda_ = None, k = None, phi = 0.05, observer_gain = None, elm_hidden = 0, elm_ridge = 1e-2, elm_forgetting = 0.995, dt = 1e-3, settle = 0.0, integrator = "rk4", viscous = None, coulomb = None, payload = 0.0, payload_offset = (0.0, 0.0, 0.0), encoder_noise = 0.0, velocity_cutoff = 200.0, seed = 0))]
 #[allow(clippy::too_many_arguments)]
 pub fn simulate(
     py: Python<'_>,
@@ -233,6 +236,9 @@ pub fn simulate(
     k: Option<Vec<f64>>,
     phi: f64,
     observer_gain: Option<Vec<f64>>,
+    elm_hidden: usize,
+    elm_ridge: f64,
+    elm_forgetting: f64,
     dt: f64,
     settle: f64,
     integrator: &str,
@@ -313,16 +319,23 @@ pub fn simulate(
                 .map(|g| MomentumObserver::new(model.clone(), &g))
                 .transpose()
                 .map_err(control_to_py)?;
-            Box::new(
-                Smc::new(
-                    model.clone(),
-                    &lambda_.unwrap_or_else(|| vec![20.0; dof]),
-                    &k.unwrap_or_else(|| vec![5.0; dof]),
-                    phi,
-                    observer,
-                )
-                .map_err(control_to_py)?,
+            let mut smc = Smc::new(
+                model.clone(),
+                &lambda_.unwrap_or_else(|| vec![20.0; dof]),
+                &k.unwrap_or_else(|| vec![5.0; dof]),
+                phi,
+                observer,
             )
+            .map_err(control_to_py)?;
+            if elm_hidden > 0 {
+                let elm = Elm::new(2 * dof, elm_hidden, dof, seed).map_err(control_to_py)?;
+                let learner = OsElm::new(elm, elm_ridge, elm_forgetting)
+                    .map_err(|e| input_error(format!("elm_{e}")))?;
+                smc = smc
+                    .with_learner(learner)
+                    .map_err(|e| input_error(format!("elm_hidden: {e} (give observer_gain)")))?;
+            }
+            Box::new(smc)
         }
         other => {
             return Err(input_error(format!(

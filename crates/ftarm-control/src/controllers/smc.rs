@@ -5,12 +5,14 @@
 //!   RNEA (the paper's "+ lambda e'" is the same term with e = q_ref - q);
 //! - switching (Eq. 19): tau_sw = -K sign(s), here -K sat(s / phi) with a boundary layer phi
 //!   against chattering (phi = 0: the pure sign);
-//! - fault compensation (Eq. 20): tau_fc = -F_hat, the disturbance observer's estimate of the
-//!   lumped fault torque (Eq. 21's F(t) plus what the nominal model misses), when an observer
-//!   is given.
+//! - fault compensation (Eq. 20): tau_fc = -F_hat, the estimate of the lumped fault torque
+//!   (Eq. 21's F(t) plus what the nominal model misses): the disturbance observer's, or, with
+//!   an OS-ELM, the machine's prediction F_hat(q, qd), trained online on the observer's
+//!   estimate at every tick (Eqs. 7-10).
 
 use super::pid::gains;
 use super::{Controller, Tick};
+use crate::elm::OsElm;
 use crate::error::{Result, input};
 use crate::observers::MomentumObserver;
 use ftarm_model::{Data, Model, rnea};
@@ -23,6 +25,9 @@ pub struct Smc {
     k: Vec<f64>,
     phi: f64,
     observer: Option<MomentumObserver>,
+    learner: Option<OsElm>,
+    /// The fault torque compensated last tick (the observer's or the machine's).
+    compensated: Vec<f64>,
     effort: Vec<f64>,
     /// The saturated torque sent last tick (what the observer needs).
     last: Option<Vec<f64>>,
@@ -52,6 +57,8 @@ impl Smc {
             k: gains("k", k, dof)?,
             phi,
             observer,
+            learner: None,
+            compensated: vec![0.0; dof],
             effort,
             last: None,
             a: vec![0.0; dof],
@@ -60,10 +67,29 @@ impl Smc {
     }
 }
 
+impl Smc {
+    /// Compensate with an OS-ELM's prediction from (q, qd), trained on the observer's
+    /// estimate (an observer is needed; its inputs: 2 dof, outputs: dof).
+    pub fn with_learner(mut self, learner: OsElm) -> Result<Smc> {
+        let dof = self.lambda.len();
+        if self.observer.is_none() {
+            return Err(input("elm", "needs a disturbance observer to learn from"));
+        }
+        if learner.elm.rho.ncols() != dof || learner.input_count() != 2 * dof {
+            return Err(input(
+                "elm",
+                format!("must map {} inputs (q, qd) to {dof} outputs", 2 * dof),
+            ));
+        }
+        self.learner = Some(learner);
+        Ok(self)
+    }
+}
+
 impl Controller for Smc {
     fn torque(&mut self, t: &Tick<'_>, tau: &mut [f64]) {
         let n = tau.len();
-        let estimate: Option<Vec<f64>> = match (&mut self.observer, &self.last) {
+        let mut estimate: Option<Vec<f64>> = match (&mut self.observer, &self.last) {
             (Some(o), Some(last)) => Some(o.update(t.q, t.qd, last, t.dt).to_vec()),
             (Some(o), None) => {
                 // The first tick: start the observer's momentum reference.
@@ -71,12 +97,17 @@ impl Controller for Smc {
             }
             _ => None,
         };
+        if let (Some(l), Some(d)) = (&mut self.learner, &mut estimate) {
+            let x: Vec<f64> = t.q.iter().chain(t.qd).copied().collect();
+            l.update(&x, d);
+            l.predict(&x, d);
+        }
         for j in 0..n {
             let ed = t.qd[j] - t.qd_ref[j];
             self.a[j] = t.qdd_ref[j] - self.lambda[j] * ed;
         }
         tau.copy_from_slice(rnea(&self.model, &mut self.data, t.q, t.qd, &self.a));
-        for j in 0..n {
+        for (j, tj) in tau.iter_mut().enumerate() {
             let e = t.q[j] - t.q_ref[j];
             let s = (t.qd[j] - t.qd_ref[j]) + self.lambda[j] * e;
             let sw = if self.phi > 0.0 {
@@ -84,10 +115,13 @@ impl Controller for Smc {
             } else {
                 s.signum() * (s != 0.0) as u8 as f64
             };
-            tau[j] -= self.k[j] * sw;
-            if let Some(d) = &estimate {
-                tau[j] -= d[j];
+            *tj -= self.k[j] * sw;
+        }
+        if let Some(d) = &estimate {
+            for (tj, dj) in tau.iter_mut().zip(d) {
+                *tj -= dj;
             }
+            self.compensated.copy_from_slice(d);
         }
         let mut sent = tau.to_vec();
         for (v, e) in sent.iter_mut().zip(&self.effort) {
@@ -100,12 +134,13 @@ impl Controller for Smc {
 
     fn reset(&mut self) {
         self.last = None;
+        self.compensated.iter_mut().for_each(|v| *v = 0.0);
         if let Some(o) = &mut self.observer {
             o.reset();
         }
     }
 
     fn estimate(&self) -> Option<&[f64]> {
-        self.observer.as_ref().map(|o| o.estimate())
+        self.observer.as_ref().map(|_| &self.compensated[..])
     }
 }

@@ -1,0 +1,196 @@
+//! The extreme learning machine of Eqs. 7-10 and its online form (OS-ELM).
+//!
+//! A single hidden layer of L sigmoid units with random input weights w and biases b (seeded,
+//! uniform in [-1, 1], never trained): for an input x, h(x) = sigmoid(w x + b) (a row of the
+//! hidden-layer matrix J of Eq. 7). Only the output weights rho are fitted, as the least-squares
+//! solution of J rho = Y (Eq. 7), rho = J^* Y (Eq. 8) with J^* the Moore-Penrose pseudo-inverse.
+//! Eqs. 9-10 write J^* = (J^T J)^-1 J^T, which squares J's condition number; here J^* comes from
+//! the SVD of J, with an optional ridge term: rho = V diag(s / (s^2 + ridge)) U^T Y, which is the
+//! pseudo-inverse at ridge = 0 and Tikhonov-regularised least squares otherwise.
+//!
+//! OS-ELM (Liang et al., 2006) learns the same rho sample by sample by recursive least squares:
+//! P = (P - P h^T h P / (mu + h P h^T)) / mu, rho += P h^T (y - h rho), from P = I / ridge and
+//! rho = 0, with a forgetting factor mu in (0, 1] (1: every sample counts alike, and after N
+//! samples rho is exactly the ridge solution of those N; below 1 old samples fade, so the
+//! machine follows a fault that changes).
+
+use crate::error::{Result, input};
+use nalgebra::{DMatrix, DVector};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+#[derive(Clone, Debug)]
+pub struct Elm {
+    /// Input weights (L x inputs) and biases (L).
+    w: DMatrix<f64>,
+    b: DVector<f64>,
+    /// Output weights rho (L x outputs).
+    pub rho: DMatrix<f64>,
+}
+
+fn sigmoid(x: f64) -> f64 {
+    1.0 / (1.0 + (-x).exp())
+}
+
+impl Elm {
+    /// `hidden` units for `inputs` inputs and `outputs` outputs; the random layer from `seed`.
+    pub fn new(inputs: usize, hidden: usize, outputs: usize, seed: u64) -> Result<Elm> {
+        if inputs == 0 || hidden == 0 || outputs == 0 {
+            return Err(input(
+                "hidden",
+                "inputs, hidden units and outputs must each be at least 1",
+            ));
+        }
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let w = DMatrix::from_fn(hidden, inputs, |_, _| rng.random_range(-1.0..=1.0));
+        let b = DVector::from_fn(hidden, |_, _| rng.random_range(-1.0..=1.0));
+        Ok(Elm {
+            w,
+            b,
+            rho: DMatrix::zeros(hidden, outputs),
+        })
+    }
+
+    pub fn hidden_units(&self) -> usize {
+        self.b.len()
+    }
+
+    pub fn input_count(&self) -> usize {
+        self.w.ncols()
+    }
+
+    /// h(x) into `h` (length L).
+    pub fn hidden(&self, x: &[f64], h: &mut [f64]) {
+        for (k, hk) in h.iter_mut().enumerate() {
+            let z: f64 = self.b[k]
+                + x.iter()
+                    .enumerate()
+                    .map(|(i, xi)| self.w[(k, i)] * xi)
+                    .sum::<f64>();
+            *hk = sigmoid(z);
+        }
+    }
+
+    /// The output h(x) rho into `out`.
+    pub fn predict(&self, x: &[f64], out: &mut [f64]) {
+        let mut h = vec![0.0; self.hidden_units()];
+        self.hidden(x, &mut h);
+        for (o, out_o) in out.iter_mut().enumerate() {
+            *out_o = h
+                .iter()
+                .enumerate()
+                .map(|(k, hk)| hk * self.rho[(k, o)])
+                .sum();
+        }
+    }
+
+    /// Fit rho to the samples (rows of `x` and `y`) by the SVD pseudo-inverse (Eqs. 7-10),
+    /// with `ridge` >= 0 (0: the plain pseudo-inverse).
+    pub fn fit(&mut self, x: &[Vec<f64>], y: &[Vec<f64>], ridge: f64) -> Result<()> {
+        if x.len() != y.len() || x.is_empty() {
+            return Err(input(
+                "y",
+                format!(
+                    "{} targets for {} inputs (at least one needed)",
+                    y.len(),
+                    x.len()
+                ),
+            ));
+        }
+        if !(ridge.is_finite() && ridge >= 0.0) {
+            return Err(input("ridge", format!("must be >= 0, got {ridge}")));
+        }
+        let (l, m) = (self.hidden_units(), self.rho.ncols());
+        let mut j = DMatrix::zeros(x.len(), l);
+        let mut h = vec![0.0; l];
+        for (r, xr) in x.iter().enumerate() {
+            self.hidden(xr, &mut h);
+            for k in 0..l {
+                j[(r, k)] = h[k];
+            }
+        }
+        let target = DMatrix::from_fn(y.len(), m, |r, c| y[r][c]);
+        let svd = j.svd(true, true);
+        let (u, vt) = (svd.u.unwrap(), svd.v_t.unwrap());
+        let largest = svd.singular_values.max();
+        // Singular values below the rounding floor carry no information (pseudo-inverse).
+        let floor = largest * 1e-12 * x.len().max(l) as f64;
+        let inv = svd.singular_values.map(|s| {
+            if ridge > 0.0 {
+                s / (s * s + ridge)
+            } else if s > floor {
+                1.0 / s
+            } else {
+                0.0
+            }
+        });
+        let uty = u.transpose() * target;
+        let scaled = DMatrix::from_fn(uty.nrows(), m, |r, c| inv[r] * uty[(r, c)]);
+        self.rho = vt.transpose() * scaled;
+        Ok(())
+    }
+}
+
+/// The online sequential ELM: recursive least squares on the output weights.
+#[derive(Clone, Debug)]
+pub struct OsElm {
+    pub elm: Elm,
+    p: DMatrix<f64>,
+    forgetting: f64,
+    h: DVector<f64>,
+    ph: DVector<f64>,
+}
+
+impl OsElm {
+    /// From rho = 0 and P = I / ridge (ridge > 0), forgetting factor in (0, 1].
+    pub fn new(elm: Elm, ridge: f64, forgetting: f64) -> Result<OsElm> {
+        if !(ridge.is_finite() && ridge > 0.0) {
+            return Err(input("ridge", format!("must be positive, got {ridge}")));
+        }
+        if !(forgetting > 0.0 && forgetting <= 1.0) {
+            return Err(input(
+                "forgetting",
+                format!("must be in (0, 1], got {forgetting}"),
+            ));
+        }
+        let l = elm.hidden_units();
+        let mut elm = elm;
+        elm.rho.fill(0.0);
+        Ok(OsElm {
+            elm,
+            p: DMatrix::identity(l, l) / ridge,
+            forgetting,
+            h: DVector::zeros(l),
+            ph: DVector::zeros(l),
+        })
+    }
+
+    /// Learn one sample (x, y).
+    pub fn update(&mut self, x: &[f64], y: &[f64]) {
+        let l = self.elm.hidden_units();
+        self.elm.hidden(x, self.h.as_mut_slice());
+        self.ph.gemv(1.0, &self.p, &self.h, 0.0);
+        let denom = self.forgetting + self.h.dot(&self.ph);
+        // P <- (P - ph ph^T / denom) / mu (P stays symmetric).
+        self.p.ger(-1.0 / denom, &self.ph, &self.ph, 1.0);
+        if self.forgetting < 1.0 {
+            self.p /= self.forgetting;
+        }
+        // rho += k (y - h rho) with the gain k = P_old h / (mu + h P_old h) = ph / denom.
+        for (o, yo) in y.iter().enumerate() {
+            let pred: f64 = (0..l).map(|k| self.h[k] * self.elm.rho[(k, o)]).sum();
+            let err = yo - pred;
+            for k in 0..l {
+                self.elm.rho[(k, o)] += self.ph[k] / denom * err;
+            }
+        }
+    }
+
+    pub fn predict(&self, x: &[f64], out: &mut [f64]) {
+        self.elm.predict(x, out);
+    }
+
+    pub fn input_count(&self) -> usize {
+        self.elm.input_count()
+    }
+}
