@@ -4,8 +4,8 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use ftarm_control::controllers::Tick;
 use ftarm_control::{
-    ComputedTorque, Controller, Integrator, MomentumObserver, Plant, PlantOptions, Reference,
-    SimOptions, Smc, simulate,
+    Compensation, ComputedTorque, Controller, Integrator, MomentumObserver, Plant, PlantOptions,
+    Reference, SimOptions, Smc, simulate,
 };
 use std::hint::black_box;
 use std::sync::Arc;
@@ -78,7 +78,10 @@ fn closed_loop(c: &mut Criterion) {
             black_box(&tau);
         })
     });
-    let obs = MomentumObserver::new(model.clone(), &[50.0; 6]).unwrap();
+    let obs = Compensation::new(
+        MomentumObserver::new(model.clone(), &[50.0; 6]).unwrap(),
+        &model,
+    );
     let mut smc = Smc::new(model.clone(), &[20.0; 6], &[5.0; 6], 0.05, Some(obs)).unwrap();
     g.bench_function("smc_with_momentum_observer_step", |b| {
         b.iter(|| {

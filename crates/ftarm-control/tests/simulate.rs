@@ -423,7 +423,7 @@ fn bad_inputs_name_the_field() {
 
 #[test]
 fn the_momentum_observer_estimates_an_additive_fault_and_smc_compensates_it() {
-    use ftarm_control::{MomentumObserver, Smc};
+    use ftarm_control::{Compensation, MomentumObserver, Smc};
     let model = ur5();
     let tool = model.default_frame();
     let reference = sine(2.0, 1e-3);
@@ -438,7 +438,12 @@ fn the_momentum_observer_estimates_an_additive_fault_and_smc_compensates_it() {
         profile: Profile::Step,
     }];
     let smc = |observer: bool| {
-        let obs = observer.then(|| MomentumObserver::new(model.clone(), &[50.0; 6]).unwrap());
+        let obs = observer.then(|| {
+            Compensation::new(
+                MomentumObserver::new(model.clone(), &[50.0; 6]).unwrap(),
+                &model,
+            )
+        });
         Smc::new(model.clone(), &[20.0; 6], &[5.0; 6], 0.05, obs).unwrap()
     };
     let mut plant = Plant::new(&model, tool, &frictionless(Integrator::Rk4)).unwrap();

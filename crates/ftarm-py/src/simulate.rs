@@ -4,8 +4,9 @@ use crate::errors::{ftarm_error, input_error, to_py};
 use crate::robot::Robot;
 use crate::trajectory::Trajectory;
 use ftarm_control::{
-    ComputedTorque, ControlError, Controller, Elm, Fault, FaultKind, Integrator, MomentumObserver,
-    OsElm, Payload, Pid, Plant, PlantOptions, Profile, Reference, SimOptions, Smc,
+    Compensation, ComputedTorque, ControlError, Controller, Elm, Fault, FaultKind, Integrator,
+    MomentumObserver, OsElm, Payload, Pid, Plant, PlantOptions, Profile, Reference, SimOptions,
+    Smc,
 };
 use nalgebra::Vector3;
 use numpy::{PyArray1, PyArray2};
@@ -315,27 +316,38 @@ pub fn simulate(
             .map_err(control_to_py)?,
         ),
         "smc" => {
-            let observer = observer_gain
-                .map(|g| MomentumObserver::new(model.clone(), &g))
-                .transpose()
-                .map_err(control_to_py)?;
-            let mut smc = Smc::new(
-                model.clone(),
-                &lambda_.unwrap_or_else(|| vec![20.0; dof]),
-                &k.unwrap_or_else(|| vec![5.0; dof]),
-                phi,
-                observer,
+            let compensation = match observer_gain {
+                None if elm_hidden > 0 => {
+                    return Err(input_error(
+                        "elm_hidden: the ELM learns from the disturbance observer: give observer_gain",
+                    ));
+                }
+                None => None,
+                Some(g) => {
+                    let observer =
+                        MomentumObserver::new(model.clone(), &g).map_err(control_to_py)?;
+                    let c = Compensation::new(observer, &model);
+                    Some(if elm_hidden > 0 {
+                        let elm =
+                            Elm::new(2 * dof, elm_hidden, dof, seed).map_err(control_to_py)?;
+                        let learner = OsElm::new(elm, elm_ridge, elm_forgetting)
+                            .map_err(|e| input_error(format!("elm_{e}")))?;
+                        c.with_learner(learner).map_err(control_to_py)?
+                    } else {
+                        c
+                    })
+                }
+            };
+            Box::new(
+                Smc::new(
+                    model.clone(),
+                    &lambda_.unwrap_or_else(|| vec![20.0; dof]),
+                    &k.unwrap_or_else(|| vec![5.0; dof]),
+                    phi,
+                    compensation,
+                )
+                .map_err(control_to_py)?,
             )
-            .map_err(control_to_py)?;
-            if elm_hidden > 0 {
-                let elm = Elm::new(2 * dof, elm_hidden, dof, seed).map_err(control_to_py)?;
-                let learner = OsElm::new(elm, elm_ridge, elm_forgetting)
-                    .map_err(|e| input_error(format!("elm_{e}")))?;
-                smc = smc
-                    .with_learner(learner)
-                    .map_err(|e| input_error(format!("elm_hidden: {e} (give observer_gain)")))?;
-            }
-            Box::new(smc)
         }
         other => {
             return Err(input_error(format!(

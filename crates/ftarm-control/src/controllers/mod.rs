@@ -1,10 +1,12 @@
 //! Controllers: each turns the measured state and the reference into a torque command, on the
 //! nominal model (it knows nothing of the payload, the friction or the faults).
 
+pub mod compensation;
 pub mod computed_torque;
 pub mod pid;
 pub mod smc;
 
+pub use compensation::Compensation;
 pub use computed_torque::ComputedTorque;
 pub use pid::Pid;
 pub use smc::Smc;

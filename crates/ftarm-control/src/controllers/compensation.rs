@@ -1,0 +1,85 @@
+//! The fault compensation the sliding-mode controllers share (Eq. 20's F_hat, Eq. 15's Delta):
+//! a disturbance observer's estimate of the lumped fault torque, or an OS-ELM's prediction of
+//! it from (q, qd), trained online on the observer's estimate at every tick (Eqs. 7-10). It
+//! keeps the saturated torque sent last tick, which the observer needs.
+
+use crate::elm::OsElm;
+use crate::error::{Result, input};
+use crate::observers::MomentumObserver;
+
+pub struct Compensation {
+    observer: MomentumObserver,
+    learner: Option<OsElm>,
+    effort: Vec<f64>,
+    last: Option<Vec<f64>>,
+    estimate: Vec<f64>,
+    x: Vec<f64>,
+}
+
+impl Compensation {
+    /// From an observer of `model` (whose effort limits say what was really sent).
+    pub fn new(observer: MomentumObserver, model: &ftarm_model::Model) -> Compensation {
+        let dof = model.dof();
+        let effort = (0..dof).map(|j| model.limits[j + 1].effort).collect();
+        Compensation {
+            observer,
+            learner: None,
+            effort,
+            last: None,
+            estimate: vec![0.0; dof],
+            x: vec![0.0; 2 * dof],
+        }
+    }
+
+    /// Predict with an OS-ELM (2 dof inputs: q then qd; dof outputs) trained on the observer.
+    pub fn with_learner(mut self, learner: OsElm) -> Result<Compensation> {
+        let dof = self.effort.len();
+        if learner.elm.rho.ncols() != dof || learner.input_count() != 2 * dof {
+            return Err(input(
+                "elm",
+                format!("must map {} inputs (q, qd) to {dof} outputs", 2 * dof),
+            ));
+        }
+        self.learner = Some(learner);
+        Ok(self)
+    }
+
+    /// The fault torque to compensate at (q, qd), dt after the last command.
+    pub fn update(&mut self, q: &[f64], qd: &[f64], dt: f64) -> &[f64] {
+        let d = match &self.last {
+            Some(last) => self.observer.update(q, qd, last, dt),
+            // The first tick: the observer takes its momentum reference.
+            None => self.observer.update(q, qd, &vec![0.0; q.len()], 0.0),
+        };
+        self.estimate.copy_from_slice(d);
+        if let Some(l) = &mut self.learner {
+            self.x[..q.len()].copy_from_slice(q);
+            self.x[q.len()..].copy_from_slice(qd);
+            l.update(&self.x, &self.estimate);
+            l.predict(&self.x, &mut self.estimate);
+        }
+        &self.estimate
+    }
+
+    /// Record the command sent this tick (saturated here as the drives will).
+    pub fn sent(&mut self, tau: &[f64]) {
+        let mut s = tau.to_vec();
+        for (v, e) in s.iter_mut().zip(&self.effort) {
+            if e.is_finite() && *e > 0.0 {
+                *v = v.clamp(-e, *e);
+            }
+        }
+        self.last = Some(s);
+    }
+
+    /// The last estimate compensated.
+    pub fn estimate(&self) -> &[f64] {
+        &self.estimate
+    }
+
+    pub fn reset(&mut self) {
+        self.observer.reset();
+        self.last = None;
+        self.estimate.iter_mut().for_each(|v| *v = 0.0);
+    }
+}
