@@ -125,3 +125,22 @@ def test_an_online_elm_learns_the_fault_torque_from_the_observer(setup):
         ftarm.simulate(robot, traj, controller="smc", elm_hidden=8)  # no observer to learn from
     with pytest.raises(ftarm.InputError, match="forgetting"):
         ftarm.simulate(robot, traj, elm_hidden=8, elm_forgetting=1.5, **{k: v for k, v in kw.items() if k != "seed"})
+
+
+def test_the_papers_ntsm_controller_with_compensation(setup):
+    robot, traj = setup
+    faults = [
+        {"kind": "additive", "joint": 1, "onset": 1.0, "magnitude": 20.0},
+        {"kind": "effectiveness", "joint": 2, "onset": 1.5, "rho": 0.4},
+    ]
+    kw = dict(faults=faults, payload=1.0, encoder_noise=1e-4, settle=1.0, seed=0)
+    gains = dict(eta1=[40.0] * 6, eta2=[40.0] * 6, observer_gain=[100.0] * 6)
+    ntsm = ftarm.simulate(robot, traj, controller="ntsm", **gains, **kw)
+    pid = ftarm.simulate(robot, traj, controller="pid", **kw)
+    assert max(ntsm.metrics(start=1.05)["max_error"]) < 0.004
+    assert max(ntsm.metrics(start=1.05)["tool_max_deviation"]) < 1.0  # mm
+    assert sum(ntsm.metrics()["rms_error"]) < 0.2 * sum(pid.metrics()["rms_error"])
+    with pytest.raises(ftarm.InputError, match="p:"):
+        ftarm.simulate(robot, traj, controller="ntsm", p=0.5)
+    with pytest.raises(ftarm.InputError, match="observer_gain"):
+        ftarm.simulate(robot, traj, controller="pid", observer_gain=[50.0] * 6)

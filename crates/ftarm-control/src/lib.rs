@@ -11,7 +11,7 @@ pub mod plant;
 pub mod reference;
 pub mod simulate;
 
-pub use controllers::{Compensation, ComputedTorque, Controller, Pid, Smc};
+pub use controllers::{Compensation, ComputedTorque, Controller, Ntsm, Pid, Smc};
 pub use elm::{Elm, OsElm};
 pub use error::{ControlError, Result};
 pub use fault::{Fault, FaultKind, Profile};

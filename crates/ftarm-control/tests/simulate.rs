@@ -492,3 +492,143 @@ fn the_momentum_observer_estimates_an_additive_fault_and_smc_compensates_it() {
         .to_string();
     assert!(e.contains("phi"), "{e}");
 }
+
+#[test]
+fn the_papers_ntsm_controller_holds_the_arm_through_actuator_faults() {
+    use ftarm_control::{Compensation, MomentumObserver, Ntsm};
+    let model = ur5();
+    let tool = model.default_frame();
+    let reference = sine(2.5, 1e-3);
+    let faults = [
+        Fault {
+            kind: FaultKind::Additive { magnitude: 20.0 },
+            joint: 1,
+            onset: 1.0,
+            profile: Profile::Step,
+        },
+        Fault {
+            kind: FaultKind::LossOfEffectiveness { rho: 0.4 },
+            joint: 2,
+            onset: 1.5,
+            profile: Profile::Step,
+        },
+    ];
+    let o = SimOptions {
+        encoder_noise: 1e-4,
+        ..SimOptions::default()
+    };
+    let ntsm = |compensate: bool| {
+        let c = compensate.then(|| {
+            Compensation::new(
+                MomentumObserver::new(model.clone(), &[100.0; 6]).unwrap(),
+                &model,
+            )
+        });
+        Ntsm::new(
+            model.clone(),
+            &[40.0; 6],
+            &[40.0; 6],
+            &[5.0; 6],
+            2.0,
+            1.0,
+            0.05,
+            c,
+        )
+        .unwrap()
+    };
+    let plant_options = PlantOptions {
+        payload: Some(Payload {
+            mass: 1.0,
+            offset: Vector3::zeros(),
+        }),
+        ..PlantOptions::default()
+    };
+    let mut plant = Plant::new(&model, tool, &plant_options).unwrap();
+    let with = simulate(
+        &model,
+        &mut plant,
+        &mut ntsm(true),
+        &reference,
+        &faults,
+        tool,
+        &o,
+    )
+    .unwrap();
+    let without = simulate(
+        &model,
+        &mut plant,
+        &mut ntsm(false),
+        &reference,
+        &faults,
+        tool,
+        &o,
+    )
+    .unwrap();
+    // From 50 ms after the first fault on: every joint within 0.004 rad with compensation.
+    let worst = with.max_error(1.05).into_iter().fold(0.0, f64::max);
+    assert!(worst < 4e-3, "{worst}");
+    assert!(without.max_error(1.05)[1] > 10.0 * with.max_error(1.05)[1]);
+    // The terminal term: p must exceed 1, l be positive.
+    let e = Ntsm::new(
+        model.clone(),
+        &[1.0; 6],
+        &[1.0; 6],
+        &[1.0; 6],
+        1.0,
+        1.0,
+        0.0,
+        None,
+    )
+    .err()
+    .unwrap()
+    .to_string();
+    assert!(e.starts_with("p:"), "{e}");
+    let e = Ntsm::new(
+        model.clone(),
+        &[1.0; 6],
+        &[1.0; 6],
+        &[1.0; 6],
+        2.0,
+        0.0,
+        0.0,
+        None,
+    )
+    .err()
+    .unwrap()
+    .to_string();
+    assert!(e.starts_with("l:"), "{e}");
+}
+
+#[test]
+fn the_ntsm_surface_is_what_its_equivalent_control_differentiates() {
+    // d sigma / dt = a'' + eta1 a' + (p eta2 / l) |a|^((p-1)/p) a', by finite differences along
+    // a(t) = 0.3 sin(3 t) (crossing a = 0 between samples, where the terminal term stays
+    // finite; at a = 0 exactly the difference quotient itself is off by h^0.44).
+    use ftarm_control::Ntsm;
+    let model = ur5();
+    let (p, l, eta1, eta2) = (1.8, 1.3, 7.0, 4.0);
+    let c = Ntsm::new(
+        model.clone(),
+        &[eta1; 6],
+        &[eta2; 6],
+        &[0.0; 6],
+        p,
+        l,
+        0.0,
+        None,
+    )
+    .unwrap();
+    let a = |t: f64| 0.3 * (3.0 * t).sin();
+    let ad = |t: f64| 0.9 * (3.0 * t).cos();
+    let add = |t: f64| -2.7 * (3.0 * t).sin();
+    for k in 1..50 {
+        let t = k as f64 * 0.05;
+        let h = 1e-6;
+        let fd = (c.sigma(0, a(t + h), ad(t + h)) - c.sigma(0, a(t - h), ad(t - h))) / (2.0 * h);
+        let exact = add(t) + eta1 * ad(t) + p * eta2 / l * a(t).abs().powf((p - 1.0) / p) * ad(t);
+        assert!(
+            (fd - exact).abs() < 1e-5 * (1.0 + exact.abs()),
+            "t = {t}: {fd} vs {exact}"
+        );
+    }
+}

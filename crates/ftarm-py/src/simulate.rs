@@ -5,8 +5,8 @@ use crate::robot::Robot;
 use crate::trajectory::Trajectory;
 use ftarm_control::{
     Compensation, ComputedTorque, ControlError, Controller, Elm, Fault, FaultKind, Integrator,
-    MomentumObserver, OsElm, Payload, Pid, Plant, PlantOptions, Profile, Reference, SimOptions,
-    Smc,
+    MomentumObserver, Ntsm, OsElm, Payload, Pid, Plant, PlantOptions, Profile, Reference,
+    SimOptions, Smc,
 };
 use nalgebra::Vector3;
 use numpy::{PyArray1, PyArray2};
@@ -206,7 +206,9 @@ fn fault_from_dict(robot: &Robot, d: &Bound<'_, PyAny>, field: &str) -> PyResult
 /// wholly in Rust: `controller` "ct" (computed torque on the nominal model; gains `kp`, `kd`),
 /// "pid" (per joint, anti-windup, `gravity_compensation`; gains `kp`, `ki`, `kd`) or "smc"
 /// (sliding mode, Eqs. 16-20: surface slope `lambda_`, switching gain `k` (N m), boundary
-/// layer `phi`; with `observer_gain` (1/s per joint) a generalised-momentum observer's fault
+/// layer `phi`) or "ntsm" (the paper's SM fault-tolerant controller, Eqs. 11-15: gains `eta1`,
+/// `eta2`, terminal exponents `p` > 1 and `l` > 0, reaching gain `k` with boundary layer
+/// `phi`); for both, with `observer_gain` (1/s per joint) a generalised-momentum observer's fault
 /// estimate is compensated, Eq. 20, and returned as `fault_estimate`; with `elm_hidden` > 0
 /// an OS-ELM of that many sigmoid units (Eqs. 7-10; ridge `elm_ridge`, forgetting factor
 /// `elm_forgetting`, random layer seeded by `seed`) learns the fault torque as a function of
@@ -221,7 +223,7 @@ fn fault_from_dict(robot: &Robot, d: &Bound<'_, PyAny>, field: &str) -> PyResult
 /// difference (`velocity_cutoff` Hz). The run lasts the trajectory plus `settle` s at `dt`.
 /// Raises SimulationError (with the time) if the state turns non-finite or runs away.
 #[pyfunction]
-#[pyo3(signature = (robot, trajectory, controller = "ct", faults = None, kp = None, ki = None, kd = None, gravity_compensation = true, lambda_ = None, k = None, phi = 0.05, observer_gain = None, elm_hidden = 0, elm_ridge = 1e-2, elm_forgetting = 0.995, dt = 1e-3, settle = 0.0, integrator = "rk4", viscous = None, coulomb = None, payload = 0.0, payload_offset = (0.0, 0.0, 0.0), encoder_noise = 0.0, velocity_cutoff = 200.0, seed = 0))]
+#[pyo3(signature = (robot, trajectory, controller = "ct", faults = None, kp = None, ki = None, kd = None, gravity_compensation = true, lambda_ = None, k = None, phi = 0.05, eta1 = None, eta2 = None, p = 2.0, l = 1.0, observer_gain = None, elm_hidden = 0, elm_ridge = 1e-2, elm_forgetting = 0.995, dt = 1e-3, settle = 0.0, integrator = "rk4", viscous = None, coulomb = None, payload = 0.0, payload_offset = (0.0, 0.0, 0.0), encoder_noise = 0.0, velocity_cutoff = 200.0, seed = 0))]
 #[allow(clippy::too_many_arguments)]
 pub fn simulate(
     py: Python<'_>,
@@ -236,6 +238,10 @@ pub fn simulate(
     lambda_: Option<Vec<f64>>,
     k: Option<Vec<f64>>,
     phi: f64,
+    eta1: Option<Vec<f64>>,
+    eta2: Option<Vec<f64>>,
+    p: f64,
+    l: f64,
     observer_gain: Option<Vec<f64>>,
     elm_hidden: usize,
     elm_ridge: f64,
@@ -296,6 +302,31 @@ pub fn simulate(
         integrator,
     };
     let mut plant = Plant::new(&model, tool, &plant_options).map_err(control_to_py)?;
+    let compensation = match observer_gain {
+        None if elm_hidden > 0 => {
+            return Err(input_error(
+                "elm_hidden: the ELM learns from the disturbance observer: give observer_gain",
+            ));
+        }
+        None => None,
+        Some(g) => {
+            let observer = MomentumObserver::new(model.clone(), &g).map_err(control_to_py)?;
+            let c = Compensation::new(observer, &model);
+            Some(if elm_hidden > 0 {
+                let elm = Elm::new(2 * dof, elm_hidden, dof, seed).map_err(control_to_py)?;
+                let learner = OsElm::new(elm, elm_ridge, elm_forgetting)
+                    .map_err(|e| input_error(format!("elm_{e}")))?;
+                c.with_learner(learner).map_err(control_to_py)?
+            } else {
+                c
+            })
+        }
+    };
+    if compensation.is_some() && !matches!(controller, "smc" | "ntsm") {
+        return Err(input_error(format!(
+            "observer_gain: fault compensation is part of the sliding-mode controllers (smc, ntsm), not of '{controller}'"
+        )));
+    }
     let mut ctl: Box<dyn Controller + Send> = match controller {
         "ct" => Box::new(
             ComputedTorque::new(
@@ -315,43 +346,32 @@ pub fn simulate(
             )
             .map_err(control_to_py)?,
         ),
-        "smc" => {
-            let compensation = match observer_gain {
-                None if elm_hidden > 0 => {
-                    return Err(input_error(
-                        "elm_hidden: the ELM learns from the disturbance observer: give observer_gain",
-                    ));
-                }
-                None => None,
-                Some(g) => {
-                    let observer =
-                        MomentumObserver::new(model.clone(), &g).map_err(control_to_py)?;
-                    let c = Compensation::new(observer, &model);
-                    Some(if elm_hidden > 0 {
-                        let elm =
-                            Elm::new(2 * dof, elm_hidden, dof, seed).map_err(control_to_py)?;
-                        let learner = OsElm::new(elm, elm_ridge, elm_forgetting)
-                            .map_err(|e| input_error(format!("elm_{e}")))?;
-                        c.with_learner(learner).map_err(control_to_py)?
-                    } else {
-                        c
-                    })
-                }
-            };
-            Box::new(
-                Smc::new(
-                    model.clone(),
-                    &lambda_.unwrap_or_else(|| vec![20.0; dof]),
-                    &k.unwrap_or_else(|| vec![5.0; dof]),
-                    phi,
-                    compensation,
-                )
-                .map_err(control_to_py)?,
+        "smc" => Box::new(
+            Smc::new(
+                model.clone(),
+                &lambda_.unwrap_or_else(|| vec![20.0; dof]),
+                &k.unwrap_or_else(|| vec![5.0; dof]),
+                phi,
+                compensation,
             )
-        }
+            .map_err(control_to_py)?,
+        ),
+        "ntsm" => Box::new(
+            Ntsm::new(
+                model.clone(),
+                &eta1.unwrap_or_else(|| vec![20.0; dof]),
+                &eta2.unwrap_or_else(|| vec![10.0; dof]),
+                &k.unwrap_or_else(|| vec![5.0; dof]),
+                p,
+                l,
+                phi,
+                compensation,
+            )
+            .map_err(control_to_py)?,
+        ),
         other => {
             return Err(input_error(format!(
-                "controller: unknown '{other}' (ct, pid, smc)"
+                "controller: unknown '{other}' (ct, pid, smc, ntsm)"
             )));
         }
     };

@@ -3,11 +3,13 @@
 
 pub mod compensation;
 pub mod computed_torque;
+pub mod ntsm;
 pub mod pid;
 pub mod smc;
 
 pub use compensation::Compensation;
 pub use computed_torque::ComputedTorque;
+pub use ntsm::Ntsm;
 pub use pid::Pid;
 pub use smc::Smc;
 

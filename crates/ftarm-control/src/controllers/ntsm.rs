@@ -1,0 +1,124 @@
+//! The paper's sliding-mode fault-tolerant controller, Eqs. 11-15, with a = q - q_ref (Eq. 11):
+//! chi = chi_e + chi_f + chi_a (Eq. 13), where
+//! - chi_e = M(q) (qdd_ref - g - eta1 a' - (p eta2 / l) |a|^((p-1)/p) a') (Eq. 14), g being the
+//!   acceleration the nominal model's Coriolis and gravity terms give (so M g = -(C qd + G)):
+//!   one RNEA of (q, qd, qdd_ref - eta1 a' - (p eta2 / l) |a|^((p-1)/p) a');
+//! - chi_f = M(q) Delta (Eq. 15), the fault estimate: here the compensation of the lumped fault
+//!   torque, -F_hat (see [`Compensation`]), which is M times the fault's acceleration;
+//! - chi_a = -M(q) K sat(sigma / phi), the function (reaching) term, on the surface
+//!   sigma = a' + eta1 a + (p^2 eta2 / (l (2p - 1))) |a|^((2p-1)/p) sign(a), whose derivative
+//!   under chi_e and chi_f is -K sat(sigma / phi): chi_e's terms are exactly sigma's.
+//!
+//! Non-singular: with p > 1 the exponent (p - 1) / p lies in (0, 1), so the terminal term and
+//! its derivative stay finite at a = 0 (a terminal surface a' + |a|^(q/p) with q < p would not).
+//! Gains: eta1, eta2, K >= 0 per joint; p > 1 and l > 0.
+
+use super::compensation::Compensation;
+use super::pid::gains;
+use super::smc::switching;
+use super::{Controller, Tick};
+use crate::error::{Result, input};
+use ftarm_model::{Data, Model, crba, rnea};
+use std::sync::Arc;
+
+pub struct Ntsm {
+    model: Arc<Model>,
+    data: Data,
+    eta1: Vec<f64>,
+    eta2: Vec<f64>,
+    k: Vec<f64>,
+    p: f64,
+    l: f64,
+    phi: f64,
+    compensation: Option<Compensation>,
+    acc: Vec<f64>,
+    reach: Vec<f64>,
+}
+
+impl Ntsm {
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        model: Arc<Model>,
+        eta1: &[f64],
+        eta2: &[f64],
+        k: &[f64],
+        p: f64,
+        l: f64,
+        phi: f64,
+        compensation: Option<Compensation>,
+    ) -> Result<Ntsm> {
+        let dof = model.dof();
+        if !(p.is_finite() && p > 1.0) {
+            return Err(input(
+                "p",
+                format!(
+                    "must exceed 1 (the terminal term's exponent (p - 1) / p in (0, 1)), got {p}"
+                ),
+            ));
+        }
+        if !(l.is_finite() && l > 0.0) {
+            return Err(input("l", format!("must be positive, got {l}")));
+        }
+        if !(phi.is_finite() && phi >= 0.0) {
+            return Err(input("phi", format!("must be >= 0, got {phi}")));
+        }
+        Ok(Ntsm {
+            data: Data::new(&model),
+            eta1: gains("eta1", eta1, dof)?,
+            eta2: gains("eta2", eta2, dof)?,
+            k: gains("k", k, dof)?,
+            p,
+            l,
+            phi,
+            compensation,
+            acc: vec![0.0; dof],
+            reach: vec![0.0; dof],
+            model,
+        })
+    }
+
+    /// The sliding variable sigma of joint j at error a and its rate ad.
+    pub fn sigma(&self, j: usize, a: f64, ad: f64) -> f64 {
+        let (p, l) = (self.p, self.l);
+        let c = p * p * self.eta2[j] / (l * (2.0 * p - 1.0));
+        ad + self.eta1[j] * a + c * a.abs().powf((2.0 * p - 1.0) / p) * a.signum()
+    }
+}
+
+impl Controller for Ntsm {
+    fn torque(&mut self, t: &Tick<'_>, tau: &mut [f64]) {
+        let n = tau.len();
+        let (p, l) = (self.p, self.l);
+        for j in 0..n {
+            let a = t.q[j] - t.q_ref[j];
+            let ad = t.qd[j] - t.qd_ref[j];
+            let terminal = p * self.eta2[j] / l * a.abs().powf((p - 1.0) / p) * ad;
+            self.acc[j] = t.qdd_ref[j] - self.eta1[j] * ad - terminal;
+            self.reach[j] = self.k[j] * switching(self.sigma(j, a, ad), self.phi);
+        }
+        // chi_e: M (qdd_ref - eta1 a' - terminal) + C qd + G.
+        tau.copy_from_slice(rnea(&self.model, &mut self.data, t.q, t.qd, &self.acc));
+        // chi_a = -M K sat(sigma / phi).
+        let m = crba(&self.model, &mut self.data, t.q);
+        for (i, ti) in tau.iter_mut().enumerate() {
+            *ti -= (0..n).map(|j| m[(i, j)] * self.reach[j]).sum::<f64>();
+        }
+        // chi_f: the fault compensation.
+        if let Some(c) = &mut self.compensation {
+            for (ti, di) in tau.iter_mut().zip(c.update(t.q, t.qd, t.dt)) {
+                *ti -= di;
+            }
+            c.sent(tau);
+        }
+    }
+
+    fn reset(&mut self) {
+        if let Some(c) = &mut self.compensation {
+            c.reset();
+        }
+    }
+
+    fn estimate(&self) -> Option<&[f64]> {
+        self.compensation.as_ref().map(Compensation::estimate)
+    }
+}
