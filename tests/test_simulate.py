@@ -144,3 +144,24 @@ def test_the_papers_ntsm_controller_with_compensation(setup):
         ftarm.simulate(robot, traj, controller="ntsm", p=0.5)
     with pytest.raises(ftarm.InputError, match="observer_gain"):
         ftarm.simulate(robot, traj, controller="pid", observer_gain=[50.0] * 6)
+
+
+def test_the_fault_tolerance_scenario_runs_and_ranks_the_controllers():
+    from ftarm import scenarios
+
+    table = scenarios.fault_tolerance(
+        seeds=2, controllers={k: scenarios.CONTROLLERS[k] for k in ["pid", "ntsm + observer"]}
+    )
+    pid, ntsm = table["pid"], table["ntsm + observer"]
+    assert set(pid) == {
+        "max_error_after_actuator_faults",
+        "max_error_after_sensor_fault",
+        "tool_max_deviation",
+        "rms_error",
+        "mean_moving_deviation",
+        "angular_deviation",
+    }
+    assert len(pid["tool_max_deviation"]) == 3
+    assert ntsm["rms_error"] < 0.7 * pid["rms_error"]
+    assert ntsm["mean_moving_deviation"] < 0.2 * pid["mean_moving_deviation"]
+    assert "ntsm + observer" in scenarios.format_fault_tolerance(table)

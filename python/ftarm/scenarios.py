@@ -1,0 +1,127 @@
+"""Scenarios: the paper's experiments, with the definitions ftarm states for them.
+
+``fault_tolerance`` is the fault-tolerance benchmark (Figs. 9-10, Table 2): the built-in UR5 on
+the improved A* trajectory of seed3boxes (smoothed, retimed at a quarter of the URDF's velocity
+limits so that it still moves when the last fault begins), at 1 kHz, with encoder noise of
+1e-4 rad, a 1 kg payload the controllers do not know, and three faults (joints numbered from 1
+at the base, as in the paper; the API's indices are 0-based): +20 N m additive on joint 2 at
+1.0 s, 40% loss of effectiveness on joint 3 at 1.5 s, a sensor fault alpha = 0.05,
+beta = 0.01 rad on joint 4 at 2.0 s. Every controller runs on the same seeds.
+
+Metrics per run (the medians over the seeds are reported):
+- ``max_error_after_actuator_faults`` (rad): the largest true |q - q_ref| over all joints from
+  50 ms after the first actuator fault's onset to the end;
+- ``max_error_after_sensor_fault`` (rad): the same from 250 ms after the sensor fault's onset;
+- ``tool_max_deviation`` (mm, x, y, z): the largest |tool - tool_ref| per axis from 50 ms
+  after the first actuator fault (Fig. 10);
+- ``rms_error`` (rad): the RMS of q - q_ref over the run and the joints;
+- ``mean_moving_deviation`` (mm, Table 2): the mean over the run of |tool - tool_ref|;
+- ``angular_deviation`` (rad, Table 2): the mean over the run and the joints of |q - q_ref|.
+"""
+
+from __future__ import annotations
+
+import statistics
+from typing import Any
+
+import numpy as np
+
+from . import Robot, Scene, plan, simulate
+
+#: The benchmark's faults, 0-based joint indices.
+FAULTS: list[dict[str, Any]] = [
+    {"kind": "additive", "joint": 1, "onset": 1.0, "magnitude": 20.0},
+    {"kind": "effectiveness", "joint": 2, "onset": 1.5, "rho": 0.4},
+    {"kind": "sensor", "joint": 3, "onset": 2.0, "alpha": 0.05, "beta": 0.01},
+]
+
+#: Each controller's settings in the benchmark (ftarm.simulate's arguments).
+CONTROLLERS: dict[str, dict[str, Any]] = {
+    "pid": {"controller": "pid"},
+    "ct": {"controller": "ct"},
+    "smc": {"controller": "smc"},
+    "smc + observer": {"controller": "smc", "observer_gain": [50.0] * 6},
+    "ntsm + observer": {
+        "controller": "ntsm",
+        "eta1": [40.0] * 6,
+        "eta2": [40.0] * 6,
+        "observer_gain": [100.0] * 6,
+    },
+    "ntsm + observer + OS-ELM": {
+        "controller": "ntsm",
+        "eta1": [40.0] * 6,
+        "eta2": [40.0] * 6,
+        "observer_gain": [100.0] * 6,
+        "elm_hidden": 32,
+        "elm_forgetting": 0.98,
+    },
+}
+
+
+def fault_tolerance_trajectory(robot: Robot | None = None):
+    """The benchmark's reference: IASA on seed3boxes, smoothed, retimed at 1 kHz."""
+    robot = robot or Robot.builtin("ur5")
+    res = plan(robot, Scene.builtin("seed3boxes"))
+    if not res.success:
+        raise RuntimeError(f"the benchmark's plan failed: {res.reason}")
+    return res.smooth().retime(velocity_scale=0.25, dt=1e-3)
+
+
+def run_metrics(r) -> dict[str, Any]:
+    """The benchmark's metrics of one SimResult (see the module's docs)."""
+    t = r.t
+    err = np.abs(r.q - r.q_ref)
+    first_actuator = min(f["onset"] for f in FAULTS if f["kind"] != "sensor")
+    sensor = next(f["onset"] for f in FAULTS if f["kind"] == "sensor")
+    after_act = t >= first_actuator + 0.05
+    after_sensor = t >= sensor + 0.25
+    tool_dev = np.abs(r.tool - r.tool_ref)
+    return {
+        "max_error_after_actuator_faults": float(err[after_act].max()),
+        "max_error_after_sensor_fault": float(err[after_sensor].max()) if after_sensor.any() else float("nan"),
+        "tool_max_deviation": (1e3 * tool_dev[after_act].max(axis=0)).tolist(),
+        "rms_error": float(np.sqrt(np.mean((r.q - r.q_ref) ** 2))),
+        "mean_moving_deviation": float(1e3 * np.linalg.norm(r.tool - r.tool_ref, axis=1).mean()),
+        "angular_deviation": float(err.mean()),
+    }
+
+
+def fault_tolerance(seeds: int = 30, controllers: dict[str, dict[str, Any]] | None = None) -> dict[str, dict]:
+    """Run the benchmark; for each controller the medians over `seeds` seeds of the metrics."""
+    robot = Robot.builtin("ur5")
+    traj = fault_tolerance_trajectory(robot)
+    out = {}
+    for name, kw in (controllers or CONTROLLERS).items():
+        runs = [
+            run_metrics(
+                simulate(
+                    robot, traj, faults=FAULTS, payload=1.0, encoder_noise=1e-4, settle=0.5, seed=seed, **kw
+                )
+            )
+            for seed in range(seeds)
+        ]
+        med = {}
+        for key in runs[0]:
+            vals = [r[key] for r in runs]
+            if isinstance(vals[0], list):
+                med[key] = [statistics.median(v[a] for v in vals) for a in range(3)]
+            else:
+                med[key] = statistics.median(vals)
+        out[name] = med
+    return out
+
+
+def format_fault_tolerance(table: dict[str, dict]) -> str:
+    """The benchmark's table, one row per controller."""
+    head = (
+        f"{'controller':26s} {'err act (rad)':>13s} {'err sensor':>10s} {'tool x/y/z (mm)':>20s} "
+        f"{'rms (rad)':>10s} {'MMD (mm)':>9s} {'AD (rad)':>9s}"
+    )
+    rows = [head]
+    for name, m in table.items():
+        tool = "/".join(f"{v:.2f}" for v in m["tool_max_deviation"])
+        rows.append(
+            f"{name:26s} {m['max_error_after_actuator_faults']:13.4f} {m['max_error_after_sensor_fault']:10.4f} "
+            f"{tool:>20s} {m['rms_error']:10.5f} {m['mean_moving_deviation']:9.3f} {m['angular_deviation']:9.5f}"
+        )
+    return "\n".join(rows)
