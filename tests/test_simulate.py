@@ -81,6 +81,12 @@ def test_noise_is_seeded_and_bad_requests_are_named(setup):
         ftarm.simulate(robot, traj, kp=[1.0, 2.0])
     with pytest.raises(ftarm.InputError, match="payload.mass"):
         ftarm.simulate(robot, traj, payload=-1.0)
+    with pytest.raises(ftarm.InputError, match="ticks"):
+        ftarm.simulate(robot, traj, settle=1e9)
+    with pytest.raises(ftarm.InputError, match="dt"):
+        ftarm.simulate(robot, traj, dt=float("nan"))
+    with pytest.raises(ftarm.InputError, match="hidden"):
+        ftarm.simulate(robot, traj, controller="smc", observer_gain=[50.0] * 6, elm_hidden=100_000)
     with pytest.raises(ftarm.SimulationError, match="t = 0.1"):
         ftarm.simulate(robot, traj, faults=[{"kind": "additive", "joint": 5, "onset": 0.1, "magnitude": 1e5}])
 

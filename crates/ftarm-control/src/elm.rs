@@ -19,6 +19,9 @@ use nalgebra::{DMatrix, DVector};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+/// The most hidden units a machine may have (OS-ELM's P is hidden x hidden: 32 MB here).
+pub const MAX_HIDDEN: usize = 2048;
+
 #[derive(Clone, Debug)]
 pub struct Elm {
     /// Input weights (L x inputs) and biases (L).
@@ -39,6 +42,14 @@ impl Elm {
             return Err(input(
                 "hidden",
                 "inputs, hidden units and outputs must each be at least 1",
+            ));
+        }
+        if hidden > MAX_HIDDEN {
+            return Err(input(
+                "hidden",
+                format!(
+                    "at most {MAX_HIDDEN} units (OS-ELM keeps a hidden x hidden matrix), got {hidden}"
+                ),
             ));
         }
         let mut rng = ChaCha8Rng::seed_from_u64(seed);

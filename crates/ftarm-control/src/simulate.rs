@@ -19,6 +19,9 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 
+/// The most control ticks one run may take (every tick is kept in the result).
+pub const MAX_TICKS: usize = 20_000_000;
+
 #[derive(Clone, Debug)]
 pub struct SimOptions {
     /// Control period (s).
@@ -147,9 +150,18 @@ pub fn simulate(
     }
     controller.reset();
     // Enough ticks to cover the whole reference and the settling time.
-    let steps = ((reference.duration() + o.settle) / o.dt - 1e-9)
+    let ticks = ((reference.duration() + o.settle) / o.dt - 1e-9)
         .ceil()
-        .max(0.0) as usize;
+        .max(0.0);
+    if ticks > MAX_TICKS as f64 {
+        return Err(input(
+            "dt",
+            format!(
+                "the run would take {ticks:.0} ticks (duration + settle over dt); at most {MAX_TICKS}"
+            ),
+        ));
+    }
+    let steps = ticks as usize;
     let noise = Normal::new(0.0, o.encoder_noise.max(1e-300)).expect("a valid deviation");
     let mut rng = ChaCha8Rng::seed_from_u64(o.seed);
     let vmax: Vec<f64> = (0..dof).map(|j| model.limits[j + 1].velocity).collect();
@@ -164,7 +176,7 @@ pub fn simulate(
     let mut qd = vec![0.0; dof];
     let (mut q_ref, mut qd_ref, mut qdd_ref) = (vec![0.0; dof], vec![0.0; dof], vec![0.0; dof]);
     let mut y = vec![0.0; dof];
-    let mut y_prev: Option<Vec<f64>> = None;
+    let mut y_prev = vec![0.0; dof];
     let mut v_est = vec![0.0; dof];
     let mut tau = vec![0.0; dof];
     let mut data = Data::new(model);
@@ -192,12 +204,12 @@ pub fn simulate(
                 *v += noise.sample(&mut rng);
             }
         }
-        if let Some(p) = &y_prev {
+        if k > 0 {
             for j in 0..dof {
-                v_est[j] += w * ((y[j] - p[j]) / o.dt - v_est[j]);
+                v_est[j] += w * ((y[j] - y_prev[j]) / o.dt - v_est[j]);
             }
         }
-        y_prev = Some(y.clone());
+        y_prev.copy_from_slice(&y);
         let tick = Tick {
             t,
             dt: o.dt,

@@ -2,7 +2,7 @@
 
 use crate::errors::{ftarm_error, input_error, to_py};
 use crate::robot::Robot;
-use crate::trajectory::Trajectory;
+use crate::trajectory::{Trajectory, rows};
 use ftarm_control::{
     Compensation, ComputedTorque, ControlError, Controller, Elm, Fault, FaultKind, Integrator,
     MomentumObserver, Ntsm, OsElm, Payload, Pid, Plant, PlantOptions, Profile, Reference,
@@ -21,13 +21,6 @@ fn control_to_py(e: ControlError) -> PyErr {
             Python::attach(|py| ftarm_error(py, "SimulationError", e.to_string()))
         }
     }
-}
-
-fn rows<'py>(py: Python<'py>, v: &[Vec<f64>], width: usize) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    if v.is_empty() {
-        return Ok(PyArray2::zeros(py, [0, width], false));
-    }
-    Ok(PyArray2::from_vec2(py, v)?)
 }
 
 /// The outcome of `simulate`: arrays with a row per control tick.

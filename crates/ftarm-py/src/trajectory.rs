@@ -8,7 +8,12 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::sync::Arc;
 
-fn rows<'py>(py: Python<'py>, v: &[Vec<f64>], width: usize) -> PyResult<Bound<'py, PyArray2<f64>>> {
+/// Rows as an (N, width) array ((0, width) when there are none).
+pub fn rows<'py>(
+    py: Python<'py>,
+    v: &[Vec<f64>],
+    width: usize,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
     if v.is_empty() {
         return Ok(PyArray2::zeros(py, [0, width], false));
     }

@@ -11,7 +11,9 @@ pub struct Compensation {
     observer: MomentumObserver,
     learner: Option<OsElm>,
     effort: Vec<f64>,
-    last: Option<Vec<f64>>,
+    /// The saturated command sent last tick, once there is one.
+    last: Vec<f64>,
+    started: bool,
     estimate: Vec<f64>,
     x: Vec<f64>,
 }
@@ -25,7 +27,8 @@ impl Compensation {
             observer,
             learner: None,
             effort,
-            last: None,
+            last: vec![0.0; dof],
+            started: false,
             estimate: vec![0.0; dof],
             x: vec![0.0; 2 * dof],
         }
@@ -46,11 +49,9 @@ impl Compensation {
 
     /// The fault torque to compensate at (q, qd), dt after the last command.
     pub fn update(&mut self, q: &[f64], qd: &[f64], dt: f64) -> &[f64] {
-        let d = match &self.last {
-            Some(last) => self.observer.update(q, qd, last, dt),
-            // The first tick: the observer takes its momentum reference.
-            None => self.observer.update(q, qd, &vec![0.0; q.len()], 0.0),
-        };
+        // On the first tick the observer takes its momentum reference (no time has passed).
+        let dt = if self.started { dt } else { 0.0 };
+        let d = self.observer.update(q, qd, &self.last, dt);
         self.estimate.copy_from_slice(d);
         if let Some(l) = &mut self.learner {
             self.x[..q.len()].copy_from_slice(q);
@@ -63,13 +64,14 @@ impl Compensation {
 
     /// Record the command sent this tick (saturated here as the drives will).
     pub fn sent(&mut self, tau: &[f64]) {
-        let mut s = tau.to_vec();
-        for (v, e) in s.iter_mut().zip(&self.effort) {
-            if e.is_finite() && *e > 0.0 {
-                *v = v.clamp(-e, *e);
-            }
+        for ((l, t), e) in self.last.iter_mut().zip(tau).zip(&self.effort) {
+            *l = if e.is_finite() && *e > 0.0 {
+                t.clamp(-e, *e)
+            } else {
+                *t
+            };
         }
-        self.last = Some(s);
+        self.started = true;
     }
 
     /// The last estimate compensated.
@@ -79,7 +81,8 @@ impl Compensation {
 
     pub fn reset(&mut self) {
         self.observer.reset();
-        self.last = None;
+        self.last.iter_mut().for_each(|v| *v = 0.0);
+        self.started = false;
         self.estimate.iter_mut().for_each(|v| *v = 0.0);
     }
 }

@@ -17,6 +17,7 @@ pub struct MomentumObserver {
     p0: Option<Vec<f64>>,
     r: Vec<f64>,
     beta: Vec<f64>,
+    p: Vec<f64>,
 }
 
 impl MomentumObserver {
@@ -37,6 +38,7 @@ impl MomentumObserver {
             p0: None,
             r: vec![0.0; dof],
             beta: vec![0.0; dof],
+            p: vec![0.0; dof],
             model,
         })
     }
@@ -56,9 +58,9 @@ impl MomentumObserver {
     pub fn update(&mut self, q: &[f64], qd: &[f64], tau: &[f64], dt: f64) -> &[f64] {
         let n = q.len();
         let m = crba(&self.model, &mut self.data, q);
-        let p: Vec<f64> = (0..n)
-            .map(|i| (0..n).map(|j| m[(i, j)] * qd[j]).sum())
-            .collect();
+        for (i, pi) in self.p.iter_mut().enumerate() {
+            *pi = (0..n).map(|j| m[(i, j)] * qd[j]).sum();
+        }
         let c = coriolis_matrix(&self.model, &mut self.data, q, qd);
         // beta = G - C^T qd
         for i in 0..n {
@@ -68,10 +70,10 @@ impl MomentumObserver {
         for (b, gi) in self.beta.iter_mut().zip(g) {
             *b += gi;
         }
-        let p0 = self.p0.get_or_insert_with(|| p.clone());
+        let p0 = self.p0.get_or_insert_with(|| self.p.clone());
         for i in 0..n {
             self.integral[i] += dt * (tau[i] - self.beta[i] + self.r[i]);
-            self.r[i] = self.gain[i] * (p[i] - p0[i] - self.integral[i]);
+            self.r[i] = self.gain[i] * (self.p[i] - p0[i] - self.integral[i]);
         }
         &self.r
     }

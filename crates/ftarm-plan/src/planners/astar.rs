@@ -15,12 +15,12 @@
 //! lattice and heuristic, no shortcuts.
 
 use super::cost::{CostModel, PointCost, Weights};
+use super::open::Open;
 use super::shortcut::shortcut;
 use super::{PlanResult, check_endpoint, distance};
 use crate::collision::{CollisionData, CollisionWorld, EdgeMode};
 use crate::dose::DoseField;
 use crate::error::{Result, input};
-use std::cmp::Ordering;
 use std::collections::{BinaryHeap, HashMap, HashSet};
 use std::time::Instant;
 
@@ -66,34 +66,6 @@ pub enum Variant {
     Improved,
     /// Plain A*: uniform (length) cost, no shortcuts.
     Plain,
-}
-
-#[derive(Clone, Copy)]
-struct Open {
-    f: f64,
-    g: f64,
-    node: usize,
-}
-
-impl PartialEq for Open {
-    fn eq(&self, o: &Self) -> bool {
-        self.cmp(o) == Ordering::Equal
-    }
-}
-impl Eq for Open {}
-impl PartialOrd for Open {
-    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
-        Some(self.cmp(o))
-    }
-}
-impl Ord for Open {
-    // A max-heap on -f; ties broken towards larger g (deeper nodes), then by node index so the
-    // order is fully determined.
-    fn cmp(&self, o: &Self) -> Ordering {
-        o.f.total_cmp(&self.f)
-            .then(self.g.total_cmp(&o.g))
-            .then(o.node.cmp(&self.node))
-    }
 }
 
 /// What is known of a lattice node, kept across searches.

@@ -6,6 +6,7 @@ pub mod annealing;
 pub mod astar;
 pub mod cost;
 pub mod metrics;
+mod open;
 pub mod rrt;
 pub mod shortcut;
 pub mod teb;

@@ -16,6 +16,7 @@
 //! shortcuts the path in joint space (Eq. 1 with a in rad), as on the lattice; plain A* does not.
 
 use super::cost::{CostModel, PointCost, Weights};
+use super::open::Open;
 use super::shortcut::shortcut;
 use super::{PlanResult, check_endpoint};
 use crate::collision::{CollisionData, CollisionWorld, EdgeMode};
@@ -25,7 +26,6 @@ use crate::planners::astar::Variant;
 use ftarm_model::spatial::Se3;
 use ftarm_model::{Data, IkOptions, frame_forward_kinematics, ik};
 use nalgebra::{Matrix3, Vector3};
-use std::cmp::Ordering;
 use std::collections::{BinaryHeap, HashMap};
 use std::time::Instant;
 
@@ -62,33 +62,6 @@ impl Default for WorkspaceOptions {
             shortcut: true,
             attenuation: 0.0,
         }
-    }
-}
-
-#[derive(Clone, Copy)]
-struct Open {
-    f: f64,
-    g: f64,
-    node: usize,
-}
-
-impl PartialEq for Open {
-    fn eq(&self, o: &Self) -> bool {
-        self.cmp(o) == Ordering::Equal
-    }
-}
-impl Eq for Open {}
-impl PartialOrd for Open {
-    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
-        Some(self.cmp(o))
-    }
-}
-impl Ord for Open {
-    // A max-heap on -f; ties towards larger g, then by node index (a total order).
-    fn cmp(&self, o: &Self) -> Ordering {
-        o.f.total_cmp(&self.f)
-            .then(self.g.total_cmp(&o.g))
-            .then(o.node.cmp(&self.node))
     }
 }
 
