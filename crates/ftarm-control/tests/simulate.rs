@@ -632,3 +632,50 @@ fn the_ntsm_surface_is_what_its_equivalent_control_differentiates() {
         );
     }
 }
+
+#[test]
+fn iterative_learning_lowers_the_error_from_trial_to_trial() {
+    use ftarm_control::ilc;
+    let model = ur5();
+    let tool = model.default_frame();
+    let reference = sine(1.5, 1e-3);
+    let mut plant = Plant::new(&model, tool, &PlantOptions::default()).unwrap();
+    let o = SimOptions::default();
+    let r = ilc(
+        &model,
+        &mut plant,
+        &reference,
+        &[],
+        tool,
+        &o,
+        8,
+        &[300.0; 6],
+        &[30.0; 6],
+        &[150.0; 6],
+        &[10.0; 6],
+    )
+    .unwrap();
+    assert_eq!(r.trials.len(), 8);
+    let total: Vec<f64> = r.rms_error.iter().map(|e| e.iter().sum()).collect();
+    // The first trial is a plain PD without gravity compensation; learning removes most of it.
+    assert!(total[7] < 0.2 * total[0], "{total:?}");
+    assert!(total.windows(2).all(|w| w[1] < w[0] * 1.05), "{total:?}");
+    assert_eq!(r.feed_forward.len(), r.trials[0].t.len());
+    let e = ilc(
+        &model,
+        &mut plant,
+        &reference,
+        &[],
+        tool,
+        &o,
+        0,
+        &[1.0; 6],
+        &[1.0; 6],
+        &[1.0; 6],
+        &[1.0; 6],
+    )
+    .err()
+    .unwrap()
+    .to_string();
+    assert!(e.contains("trials"), "{e}");
+}
