@@ -171,3 +171,17 @@ def test_the_fault_tolerance_scenario_runs_and_ranks_the_controllers():
     assert ntsm["rms_error"] < 0.7 * pid["rms_error"]
     assert ntsm["mean_moving_deviation"] < 0.2 * pid["mean_moving_deviation"]
     assert "ntsm + observer" in scenarios.format_fault_tolerance(table)
+
+
+def test_iterative_learning_converges_over_trials(setup):
+    robot, traj = setup
+    out = ftarm.ilc(robot, traj, trials=6, payload=1.0, seed=0)
+    rms = out["rms_error"].sum(axis=1)
+    assert out["rms_error"].shape == (6, 6)
+    assert rms[-1] < 0.3 * rms[0]
+    assert max(out["last"].metrics()["rms_error"]) < max(out["first"].metrics()["rms_error"])
+    assert out["feed_forward"].shape == out["last"].q.shape
+    with pytest.raises(ftarm.InputError, match="trials"):
+        ftarm.ilc(robot, traj, trials=0)
+    with pytest.raises(ftarm.InputError, match="gamma_p"):
+        ftarm.ilc(robot, traj, gamma_p=[1.0])

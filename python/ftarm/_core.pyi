@@ -289,3 +289,18 @@ def simulate(
     velocity_cutoff: float = 200.0,
     seed: int = 0,
 ) -> SimResult: ...
+
+def ilc(
+    robot: Robot,
+    trajectory: Trajectory,
+    trials: int = 10,
+    kp: Sequence[float] | None = None,
+    kd: Sequence[float] | None = None,
+    gamma_p: Sequence[float] | None = None,
+    gamma_d: Sequence[float] | None = None,
+    faults: list[dict[str, Any]] | None = None,
+    payload: float = 0.0,
+    encoder_noise: float = 0.0,
+    dt: float = 1e-3,
+    seed: int = 0,
+) -> dict[str, Any]: ...

@@ -390,3 +390,97 @@ pub fn simulate(
         .map_err(control_to_py)?;
     Ok(SimResult { inner: r, dof })
 }
+
+/// Iterative learning control (Eqs. 5-6): `trials` closed-loop runs of `trajectory` with a PD
+/// (`kp`, `kd`; no gravity compensation) plus a feed-forward torque learnt from trial to trial,
+/// u_{k+1}(t) = u_k(t) + `gamma_p` e_k(t) + `gamma_d` e_k'(t), under the same `faults`,
+/// `payload`, `encoder_noise` and `seed` (as in `simulate`). Returns a dict: rms_error
+/// (trials, dof) per trial and joint, first and last (the first and last trials' SimResult),
+/// feed_forward (N, dof) learnt.
+#[pyfunction]
+#[pyo3(signature = (robot, trajectory, trials = 10, kp = None, kd = None, gamma_p = None, gamma_d = None, faults = None, payload = 0.0, encoder_noise = 0.0, dt = 1e-3, seed = 0))]
+#[allow(clippy::too_many_arguments)]
+pub fn ilc<'py>(
+    py: Python<'py>,
+    robot: &Robot,
+    trajectory: &Trajectory,
+    trials: usize,
+    kp: Option<Vec<f64>>,
+    kd: Option<Vec<f64>>,
+    gamma_p: Option<Vec<f64>>,
+    gamma_d: Option<Vec<f64>>,
+    faults: Option<&Bound<'py, PyList>>,
+    payload: f64,
+    encoder_noise: f64,
+    dt: f64,
+    seed: u64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let model = robot.model.clone();
+    let dof = model.dof();
+    if trajectory.dof != dof {
+        return Err(input_error(format!(
+            "trajectory: made for {} joints, the robot has {dof}",
+            trajectory.dof
+        )));
+    }
+    let tr = &trajectory.inner;
+    let reference = Reference::new(
+        tr.t.clone(),
+        tr.q.clone(),
+        tr.qd.clone(),
+        tr.qdd.clone(),
+        dof,
+    )
+    .map_err(control_to_py)?;
+    let faults: Vec<Fault> = match faults {
+        None => Vec::new(),
+        Some(list) => list
+            .iter()
+            .enumerate()
+            .map(|(k, f)| fault_from_dict(robot, &f, &format!("faults[{k}]")))
+            .collect::<PyResult<_>>()?,
+    };
+    let tool = model.default_frame();
+    let plant_options = PlantOptions {
+        payload: (payload != 0.0).then_some(Payload {
+            mass: payload,
+            offset: Vector3::zeros(),
+        }),
+        ..PlantOptions::default()
+    };
+    let mut plant = Plant::new(&model, tool, &plant_options).map_err(control_to_py)?;
+    let o = SimOptions {
+        dt,
+        encoder_noise,
+        seed,
+        ..SimOptions::default()
+    };
+    let (kp, kd) = (
+        kp.unwrap_or_else(|| vec![300.0; dof]),
+        kd.unwrap_or_else(|| vec![30.0; dof]),
+    );
+    let (gp, gd) = (
+        gamma_p.unwrap_or_else(|| vec![150.0; dof]),
+        gamma_d.unwrap_or_else(|| vec![10.0; dof]),
+    );
+    let r = py
+        .detach(|| {
+            ftarm_control::ilc(
+                &model, &mut plant, &reference, &faults, tool, &o, trials, &kp, &kd, &gp, &gd,
+            )
+        })
+        .map_err(control_to_py)?;
+    let d = PyDict::new(py);
+    d.set_item("rms_error", rows(py, &r.rms_error, dof)?)?;
+    d.set_item("feed_forward", rows(py, &r.feed_forward, dof)?)?;
+    let mut trials = r.trials;
+    let last = trials.pop().expect("at least one trial");
+    let first = if trials.is_empty() {
+        last.clone()
+    } else {
+        trials.swap_remove(0)
+    };
+    d.set_item("first", SimResult { inner: first, dof })?;
+    d.set_item("last", SimResult { inner: last, dof })?;
+    Ok(d)
+}
