@@ -183,5 +183,7 @@ def test_iterative_learning_converges_over_trials(setup):
     assert out["feed_forward"].shape == out["last"].q.shape
     with pytest.raises(ftarm.InputError, match="trials"):
         ftarm.ilc(robot, traj, trials=0)
+    with pytest.raises(ftarm.InputError, match="trials"):
+        ftarm.ilc(robot, traj, trials=10**6)
     with pytest.raises(ftarm.InputError, match="gamma_p"):
         ftarm.ilc(robot, traj, gamma_p=[1.0])

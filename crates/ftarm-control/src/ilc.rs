@@ -39,10 +39,15 @@ impl Controller for WithFeedForward<'_> {
     }
 }
 
-/// The trials: every trial's run, its RMS error per joint, and the learnt feed-forward.
+/// The most trials one call may run.
+pub const MAX_TRIALS: usize = 1000;
+
+/// The trials: every trial's RMS error per joint, the first and the last trial's run, and
+/// the learnt feed-forward.
 pub struct IlcResult {
-    pub trials: Vec<SimResult>,
     pub rms_error: Vec<Vec<f64>>,
+    pub first: SimResult,
+    pub last: SimResult,
     pub feed_forward: Vec<Vec<f64>>,
 }
 
@@ -63,8 +68,11 @@ pub fn ilc(
     gamma_d: &[f64],
 ) -> Result<IlcResult> {
     let dof = model.dof();
-    if trials == 0 {
-        return Err(crate::error::input("trials", "must be at least 1"));
+    if trials == 0 || trials > MAX_TRIALS {
+        return Err(crate::error::input(
+            "trials",
+            format!("must be in 1..={MAX_TRIALS}, got {trials}"),
+        ));
     }
     let (gp, gd) = (
         gains("gamma_p", gamma_p, dof)?,
@@ -72,11 +80,9 @@ pub fn ilc(
     );
     let mut pd = Pid::new(model.clone(), kp, &vec![0.0; dof], kd, false)?;
     let mut u: Vec<Vec<f64>> = Vec::new();
-    let mut out = IlcResult {
-        trials: Vec::new(),
-        rms_error: Vec::new(),
-        feed_forward: Vec::new(),
-    };
+    let mut rms_error = Vec::new();
+    let mut first = None;
+    let mut last = None;
     for _ in 0..trials {
         let mut c = WithFeedForward {
             feedback: &mut pd,
@@ -84,7 +90,7 @@ pub fn ilc(
             tick: 0,
         };
         let r = simulate(model, plant, &mut c, reference, faults, tool, o)?;
-        out.rms_error.push(r.rms_error());
+        rms_error.push(r.rms_error());
         // Eq. 6: the update from this trial's measured error and its rate.
         let n = r.t.len();
         if u.len() != n {
@@ -101,8 +107,17 @@ pub fn ilc(
                 *ukj += gp[j] * e(k, j) + gd[j] * ed;
             }
         }
-        out.trials.push(r);
+        if first.is_none() {
+            first = Some(r);
+        } else {
+            last = Some(r);
+        }
     }
-    out.feed_forward = u;
-    Ok(out)
+    let first = first.expect("at least one trial");
+    Ok(IlcResult {
+        rms_error,
+        last: last.unwrap_or_else(|| first.clone()),
+        first,
+        feed_forward: u,
+    })
 }

@@ -655,12 +655,13 @@ fn iterative_learning_lowers_the_error_from_trial_to_trial() {
         &[10.0; 6],
     )
     .unwrap();
-    assert_eq!(r.trials.len(), 8);
+    assert_eq!(r.rms_error.len(), 8);
     let total: Vec<f64> = r.rms_error.iter().map(|e| e.iter().sum()).collect();
     // The first trial is a plain PD without gravity compensation; learning removes most of it.
     assert!(total[7] < 0.2 * total[0], "{total:?}");
     assert!(total.windows(2).all(|w| w[1] < w[0] * 1.05), "{total:?}");
-    assert_eq!(r.feed_forward.len(), r.trials[0].t.len());
+    assert_eq!(r.feed_forward.len(), r.last.t.len());
+    assert_eq!(r.last.rms_error(), r.rms_error[7]);
     let e = ilc(
         &model,
         &mut plant,

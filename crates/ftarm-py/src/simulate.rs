@@ -473,14 +473,13 @@ pub fn ilc<'py>(
     let d = PyDict::new(py);
     d.set_item("rms_error", rows(py, &r.rms_error, dof)?)?;
     d.set_item("feed_forward", rows(py, &r.feed_forward, dof)?)?;
-    let mut trials = r.trials;
-    let last = trials.pop().expect("at least one trial");
-    let first = if trials.is_empty() {
-        last.clone()
-    } else {
-        trials.swap_remove(0)
-    };
-    d.set_item("first", SimResult { inner: first, dof })?;
-    d.set_item("last", SimResult { inner: last, dof })?;
+    d.set_item(
+        "first",
+        SimResult {
+            inner: r.first,
+            dof,
+        },
+    )?;
+    d.set_item("last", SimResult { inner: r.last, dof })?;
     Ok(d)
 }
