@@ -195,6 +195,37 @@ fn fault_from_dict(robot: &Robot, d: &Bound<'_, PyAny>, field: &str) -> PyResult
     })
 }
 
+/// The trajectory as the closed loop's reference, checked against the robot.
+fn reference_of(trajectory: &Trajectory, dof: usize) -> PyResult<Reference> {
+    if trajectory.dof != dof {
+        return Err(input_error(format!(
+            "trajectory: made for {} joints, the robot has {dof}",
+            trajectory.dof
+        )));
+    }
+    let tr = &trajectory.inner;
+    Reference::new(
+        tr.t.clone(),
+        tr.q.clone(),
+        tr.qd.clone(),
+        tr.qdd.clone(),
+        dof,
+    )
+    .map_err(control_to_py)
+}
+
+/// The faults from their dicts (each error names `faults[k].field`).
+fn faults_of(robot: &Robot, faults: Option<&Bound<'_, PyList>>) -> PyResult<Vec<Fault>> {
+    match faults {
+        None => Ok(Vec::new()),
+        Some(list) => list
+            .iter()
+            .enumerate()
+            .map(|(k, f)| fault_from_dict(robot, &f, &format!("faults[{k}]")))
+            .collect(),
+    }
+}
+
 /// Simulate `robot` tracking `trajectory` (a `Trajectory`, e.g. from `retime`) in closed loop,
 /// wholly in Rust: `controller` "ct" (computed torque on the nominal model; gains `kp`, `kd`),
 /// "pid" (per joint, anti-windup, `gravity_compensation`; gains `kp`, `ki`, `kd`) or "smc"
@@ -252,29 +283,8 @@ pub fn simulate(
 ) -> PyResult<SimResult> {
     let model = robot.model.clone();
     let dof = model.dof();
-    if trajectory.dof != dof {
-        return Err(input_error(format!(
-            "trajectory: made for {} joints, the robot has {dof}",
-            trajectory.dof
-        )));
-    }
-    let tr = &trajectory.inner;
-    let reference = Reference::new(
-        tr.t.clone(),
-        tr.q.clone(),
-        tr.qd.clone(),
-        tr.qdd.clone(),
-        dof,
-    )
-    .map_err(control_to_py)?;
-    let faults: Vec<Fault> = match faults {
-        None => Vec::new(),
-        Some(list) => list
-            .iter()
-            .enumerate()
-            .map(|(k, f)| fault_from_dict(robot, &f, &format!("faults[{k}]")))
-            .collect::<PyResult<_>>()?,
-    };
+    let reference = reference_of(trajectory, dof)?;
+    let faults = faults_of(robot, faults)?;
     let integrator = match integrator {
         "rk4" => Integrator::Rk4,
         "euler" => Integrator::SemiImplicitEuler,
@@ -417,29 +427,8 @@ pub fn ilc<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let model = robot.model.clone();
     let dof = model.dof();
-    if trajectory.dof != dof {
-        return Err(input_error(format!(
-            "trajectory: made for {} joints, the robot has {dof}",
-            trajectory.dof
-        )));
-    }
-    let tr = &trajectory.inner;
-    let reference = Reference::new(
-        tr.t.clone(),
-        tr.q.clone(),
-        tr.qd.clone(),
-        tr.qdd.clone(),
-        dof,
-    )
-    .map_err(control_to_py)?;
-    let faults: Vec<Fault> = match faults {
-        None => Vec::new(),
-        Some(list) => list
-            .iter()
-            .enumerate()
-            .map(|(k, f)| fault_from_dict(robot, &f, &format!("faults[{k}]")))
-            .collect::<PyResult<_>>()?,
-    };
+    let reference = reference_of(trajectory, dof)?;
+    let faults = faults_of(robot, faults)?;
     let tool = model.default_frame();
     let plant_options = PlantOptions {
         payload: (payload != 0.0).then_some(Payload {
