@@ -8,15 +8,20 @@ at the base, as in the paper; the API's indices are 0-based): +20 N m additive o
 1.0 s, 40% loss of effectiveness on joint 3 at 1.5 s, a sensor fault alpha = 0.05,
 beta = 0.01 rad on joint 4 at 2.0 s. Every controller runs on the same seeds.
 
-Metrics per run (the medians over the seeds are reported):
+Metrics per run (the medians over the seeds are reported, and the worst where it says so):
 - ``max_error_after_actuator_faults`` (rad): the largest true |q - q_ref| over all joints from
-  50 ms after the first actuator fault's onset to the end;
-- ``max_error_after_sensor_fault`` (rad): the same from 250 ms after the sensor fault's onset;
-- ``tool_max_deviation`` (mm, x, y, z): the largest |tool - tool_ref| per axis from 50 ms
-  after the first actuator fault (Fig. 10);
+  50 ms after the first actuator fault's onset to the end, except the 50 ms after each
+  actuator fault's onset and the 250 ms after the sensor fault's (the target's window);
+- ``max_error_after_sensor_fault`` (rad): the largest from 250 ms after the sensor fault's
+  onset;
+- ``tool_max_deviation`` (mm, x, y, z): the largest |tool - tool_ref| per axis over the
+  target's window (Fig. 10);
 - ``rms_error`` (rad): the RMS of q - q_ref over the run and the joints;
 - ``mean_moving_deviation`` (mm, Table 2): the mean over the run of |tool - tool_ref|;
-- ``angular_deviation`` (rad, Table 2): the mean over the run and the joints of |q - q_ref|.
+- ``angular_deviation`` (rad, Table 2): the mean over the run and the joints of |q - q_ref|;
+- with the fault monitor (``diagnosis``): ``detection_delay`` (ms, per fault: the alarm after
+  the onset of a diagnosis of the right joint and kind; inf if none), ``isolation_delay`` (ms,
+  when that diagnosis named the type), ``wrong_diagnoses`` (diagnoses matching no fault).
 """
 
 from __future__ import annotations
@@ -55,6 +60,22 @@ CONTROLLERS: dict[str, dict[str, Any]] = {
         "elm_hidden": 32,
         "elm_forgetting": 0.98,
     },
+    "ntsm + monitor": {
+        "controller": "ntsm",
+        "eta1": [60.0] * 6,
+        "eta2": [60.0] * 6,
+        "k": [20.0] * 6,
+        "diagnosis": True,
+    },
+    "ntsm + monitor + OS-ELM": {
+        "controller": "ntsm",
+        "eta1": [60.0] * 6,
+        "eta2": [60.0] * 6,
+        "k": [20.0] * 6,
+        "diagnosis": True,
+        "elm_hidden": 32,
+        "elm_forgetting": 0.98,
+    },
 }
 
 
@@ -74,9 +95,12 @@ def run_metrics(r) -> dict[str, Any]:
     first_actuator = min(f["onset"] for f in FAULTS if f["kind"] != "sensor")
     sensor = next(f["onset"] for f in FAULTS if f["kind"] == "sensor")
     after_act = t >= first_actuator + 0.05
+    for f in FAULTS:
+        grace = 0.25 if f["kind"] == "sensor" else 0.05
+        after_act &= ~((t >= f["onset"]) & (t < f["onset"] + grace))
     after_sensor = t >= sensor + 0.25
     tool_dev = np.abs(r.tool - r.tool_ref)
-    return {
+    out = {
         "max_error_after_actuator_faults": float(err[after_act].max()),
         "max_error_after_sensor_fault": float(err[after_sensor].max()) if after_sensor.any() else float("nan"),
         "tool_max_deviation": (1e3 * tool_dev[after_act].max(axis=0)).tolist(),
@@ -84,6 +108,13 @@ def run_metrics(r) -> dict[str, Any]:
         "mean_moving_deviation": float(1e3 * np.linalg.norm(r.tool - r.tool_ref, axis=1).mean()),
         "angular_deviation": float(err.mean()),
     }
+    if r.q_estimate is not None:
+        rep = r.diagnosis_report()
+        ms = lambda v: float("inf") if v is None else 1e3 * v  # noqa: E731
+        out["detection_delay"] = [ms(f["detection_delay"]) for f in rep["faults"]]
+        out["isolation_delay"] = [ms(f["isolation_delay"]) for f in rep["faults"]]
+        out["wrong_diagnoses"] = len(rep["false_alarms"])
+    return out
 
 
 def fault_tolerance(seeds: int = 30, controllers: dict[str, dict[str, Any]] | None = None) -> dict[str, dict]:
@@ -100,15 +131,31 @@ def fault_tolerance(seeds: int = 30, controllers: dict[str, dict[str, Any]] | No
             )
             for seed in range(seeds)
         ]
-        med = {}
+        med: dict[str, Any] = {}
         for key in runs[0]:
             vals = [r[key] for r in runs]
             if isinstance(vals[0], list):
-                med[key] = [statistics.median(v[a] for v in vals) for a in range(3)]
+                med[key] = [statistics.median(v[a] for v in vals) for a in range(len(vals[0]))]
+                # The targets hold at every instant of every run: the worst run counts.
+                med["worst_" + key] = [max(v[a] for v in vals) for a in range(len(vals[0]))]
             else:
                 med[key] = statistics.median(vals)
+                med["worst_" + key] = max(vals)
+        if "wrong_diagnoses" in runs[0]:
+            med["wrong_diagnoses"] = sum(r["wrong_diagnoses"] for r in runs)
         out[name] = med
     return out
+
+
+def false_alarms(seeds: int = 30, controller: str = "ntsm + monitor") -> int:
+    """Diagnoses raised over `seeds` fault-free runs of the benchmark (seeds 1000 on)."""
+    robot = Robot.builtin("ur5")
+    traj = fault_tolerance_trajectory(robot)
+    kw = CONTROLLERS[controller]
+    return sum(
+        len(simulate(robot, traj, payload=1.0, encoder_noise=1e-4, settle=0.5, seed=1000 + s, **kw).diagnoses)
+        for s in range(seeds)
+    )
 
 
 def format_fault_tolerance(table: dict[str, dict]) -> str:
@@ -123,5 +170,18 @@ def format_fault_tolerance(table: dict[str, dict]) -> str:
         rows.append(
             f"{name:26s} {m['max_error_after_actuator_faults']:13.4f} {m['max_error_after_sensor_fault']:10.4f} "
             f"{tool:>20s} {m['rms_error']:10.5f} {m['mean_moving_deviation']:9.3f} {m['angular_deviation']:9.5f}"
+        )
+    rows.append("")
+    rows.append(
+        f"{'worst run':26s} {'err (rad)':>13s} {'tool x/y/z (mm)':>20s} {'detect (ms)':>18s} "
+        f"{'isolate (ms)':>18s} {'wrong':>6s}"
+    )
+    for name, m in table.items():
+        tool = "/".join(f"{v:.2f}" for v in m["worst_tool_max_deviation"])
+        det = "/".join(f"{v:.0f}" for v in m.get("worst_detection_delay", []))
+        iso = "/".join(f"{v:.0f}" for v in m.get("worst_isolation_delay", []))
+        wrong = m.get("wrong_diagnoses", "")
+        rows.append(
+            f"{name:26s} {m['worst_max_error_after_actuator_faults']:13.4f} {tool:>20s} {det:>18s} {iso:>18s} {wrong!s:>6s}"
         )
     return "\n".join(rows)

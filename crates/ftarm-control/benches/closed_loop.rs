@@ -73,6 +73,7 @@ fn closed_loop(c: &mut Criterion) {
                 q_ref: &Q0,
                 qd_ref: &zero,
                 qdd_ref: &zero,
+                disturbance: None,
             };
             ct.torque(black_box(&tick), &mut tau);
             black_box(&tau);
@@ -93,6 +94,7 @@ fn closed_loop(c: &mut Criterion) {
                 q_ref: &Q0,
                 qd_ref: &zero,
                 qdd_ref: &zero,
+                disturbance: None,
             };
             smc.torque(black_box(&tick), &mut tau);
             black_box(&tau);

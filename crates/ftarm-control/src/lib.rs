@@ -3,6 +3,7 @@
 //! closed loop that runs them all in Rust behind one call.
 
 pub mod controllers;
+pub mod diagnosis;
 pub mod elm;
 pub mod error;
 pub mod fault;
@@ -13,6 +14,7 @@ pub mod reference;
 pub mod simulate;
 
 pub use controllers::{Compensation, ComputedTorque, Controller, Ntsm, Pid, Smc};
+pub use diagnosis::{Diagnosed, Diagnosis, Monitor, MonitorOptions};
 pub use elm::{Elm, OsElm};
 pub use error::{ControlError, Result};
 pub use fault::{Fault, FaultKind, Profile};
@@ -20,4 +22,4 @@ pub use ilc::{IlcResult, ilc};
 pub use observers::MomentumObserver;
 pub use plant::{Integrator, Payload, Plant, PlantOptions};
 pub use reference::Reference;
-pub use simulate::{SimOptions, SimResult, simulate};
+pub use simulate::{DiagnosisReport, FaultOutcome, SimOptions, SimResult, simulate};

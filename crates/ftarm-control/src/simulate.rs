@@ -5,11 +5,14 @@
 //! joints are held, and the plant advances by dt.
 //!
 //! The speed estimate is the measured position's backward difference through a first-order
-//! low-pass filter (cutoff `velocity_cutoff` Hz), as an encoder-only drive has it.
+//! low-pass filter (cutoff `velocity_cutoff` Hz), as an encoder-only drive has it. With a fault
+//! monitor (see [`crate::diagnosis`]) the controller sees the monitor's estimates instead:
+//! positions with sensor faults corrected, the filter's speeds, and its fault-torque estimate.
 //! A run whose state turns non-finite, or whose speed exceeds ten times a joint's velocity
 //! limit, stops with [`ControlError::Diverged`] and the time it happened.
 
 use crate::controllers::{Controller, Tick};
+use crate::diagnosis::{Diagnosis, Monitor, MonitorOptions};
 use crate::error::{ControlError, Result, input};
 use crate::fault::{Fault, FaultKind, actuate, measure};
 use crate::plant::Plant;
@@ -33,6 +36,8 @@ pub struct SimOptions {
     /// Cutoff of the speed estimate's low-pass filter (Hz); infinite: the raw difference.
     pub velocity_cutoff: f64,
     pub seed: u64,
+    /// Fault detection and isolation, and the estimates the controller then sees.
+    pub monitor: Option<MonitorOptions>,
 }
 
 impl Default for SimOptions {
@@ -43,6 +48,7 @@ impl Default for SimOptions {
             encoder_noise: 0.0,
             velocity_cutoff: 200.0,
             seed: 0,
+            monitor: None,
         }
     }
 }
@@ -62,9 +68,73 @@ pub struct SimResult {
     /// The tool point, and where the reference puts it.
     pub tool: Vec<[f64; 3]>,
     pub tool_ref: Vec<[f64; 3]>,
+    /// With a monitor: its diagnoses, and per tick its position estimate and its detector's
+    /// residual torque.
+    pub diagnoses: Vec<Diagnosis>,
+    pub q_estimate: Vec<Vec<f64>>,
+    pub residual: Vec<Vec<f64>>,
+    /// The faults the run had.
+    pub faults: Vec<Fault>,
+}
+
+/// How the monitor did against one fault of the run.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FaultOutcome {
+    /// The first diagnosis on the fault's joint, of its kind, from its onset: its alarm and its
+    /// decision delays after the onset (s).
+    pub detection_delay: Option<f64>,
+    pub isolation_delay: Option<f64>,
+}
+
+/// The monitor's diagnoses against the run's faults.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DiagnosisReport {
+    /// One per fault, in the order given.
+    pub faults: Vec<FaultOutcome>,
+    /// Diagnoses that match no fault (wrong joint, wrong kind, or before any onset).
+    pub false_alarms: Vec<Diagnosis>,
+}
+
+/// The diagnosed kind a fault should be reported as.
+fn kind_name(k: &FaultKind) -> &'static str {
+    match k {
+        FaultKind::Additive { .. } => "additive",
+        FaultKind::LossOfEffectiveness { .. } => "effectiveness",
+        FaultKind::Locked => "locked",
+        FaultKind::FreeSwinging => "free",
+        FaultKind::Sensor { .. } => "sensor",
+    }
 }
 
 impl SimResult {
+    /// Each fault's detection, and the false alarms (see [`DiagnosisReport`]).
+    pub fn diagnosis_report(&self) -> DiagnosisReport {
+        let matches = |d: &Diagnosis, f: &Fault| {
+            d.joint == f.joint && d.fault.name() == kind_name(&f.kind) && d.detected >= f.onset
+        };
+        let faults = self
+            .faults
+            .iter()
+            .map(|f| {
+                let d = self.diagnoses.iter().find(|d| matches(d, f));
+                FaultOutcome {
+                    detection_delay: d.map(|d| d.detected - f.onset),
+                    isolation_delay: d.map(|d| d.isolated - f.onset),
+                }
+            })
+            .collect();
+        let false_alarms = self
+            .diagnoses
+            .iter()
+            .filter(|d| !self.faults.iter().any(|f| matches(d, f)))
+            .copied()
+            .collect();
+        DiagnosisReport {
+            faults,
+            false_alarms,
+        }
+    }
+
     /// Per joint, the largest |q - q_ref| (rad or m) over ticks with t >= `from`.
     pub fn max_error(&self, from: f64) -> Vec<f64> {
         let dof = self.q.first().map_or(0, Vec::len);
@@ -181,6 +251,12 @@ pub fn simulate(
     let mut tau = vec![0.0; dof];
     let mut data = Data::new(model);
     let mut r = SimResult::default();
+    let mut monitor = match &o.monitor {
+        Some(m) => Some(Monitor::new(std::sync::Arc::new(model.clone()), o.dt, m)?),
+        None => None,
+    };
+    // The saturated command sent over the last period.
+    let mut sent = vec![0.0; dof];
     let tool_at = |data: &mut Data, q: &[f64]| {
         let x = frame_forward_kinematics(model, data, q, tool).translation;
         [x.x, x.y, x.z]
@@ -210,14 +286,32 @@ pub fn simulate(
             }
         }
         y_prev.copy_from_slice(&y);
-        let tick = Tick {
-            t,
-            dt: o.dt,
-            q: &y,
-            qd: &v_est,
-            q_ref: &q_ref,
-            qd_ref: &qd_ref,
-            qdd_ref: &qdd_ref,
+        if let Some(m) = &mut monitor {
+            m.update(t, &y, &sent, &q_ref);
+            r.q_estimate.push(m.q().to_vec());
+            r.residual.push(m.residual().to_vec());
+        }
+        let tick = match &monitor {
+            Some(m) => Tick {
+                t,
+                dt: o.dt,
+                q: m.q(),
+                qd: m.qd(),
+                q_ref: &q_ref,
+                qd_ref: &qd_ref,
+                qdd_ref: &qdd_ref,
+                disturbance: Some(m.disturbance()),
+            },
+            None => Tick {
+                t,
+                dt: o.dt,
+                q: &y,
+                qd: &v_est,
+                q_ref: &q_ref,
+                qd_ref: &qd_ref,
+                qdd_ref: &qdd_ref,
+                disturbance: None,
+            },
         };
         controller.torque(&tick, &mut tau);
         if let Some(j) = tau.iter().position(|v| !v.is_finite()) {
@@ -231,6 +325,7 @@ pub fn simulate(
             r.fault_estimate.push(e.to_vec());
         }
         plant.saturate(&mut tau);
+        sent.copy_from_slice(&tau);
         actuate(faults, t, &mut tau);
         r.t.push(t);
         r.q.push(q.clone());
@@ -262,5 +357,9 @@ pub fn simulate(
             }
         }
     }
+    if let Some(m) = monitor {
+        r.diagnoses = m.diagnoses().to_vec();
+    }
+    r.faults = faults.to_vec();
     Ok(r)
 }

@@ -5,8 +5,8 @@ use crate::robot::Robot;
 use crate::trajectory::{Trajectory, rows};
 use ftarm_control::{
     Compensation, ComputedTorque, ControlError, Controller, Elm, Fault, FaultKind, Integrator,
-    MomentumObserver, Ntsm, OsElm, Payload, Pid, Plant, PlantOptions, Profile, Reference,
-    SimOptions, Smc,
+    MomentumObserver, MonitorOptions, Ntsm, OsElm, Payload, Pid, Plant, PlantOptions, Profile,
+    Reference, SimOptions, Smc,
 };
 use nalgebra::Vector3;
 use numpy::{PyArray1, PyArray2};
@@ -101,6 +101,60 @@ impl SimResult {
         Ok(d)
     }
 
+    /// The fault monitor's position estimate (N, dof), sensor faults corrected; None without
+    /// a monitor.
+    #[getter]
+    fn q_estimate<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyArray2<f64>>>> {
+        if self.inner.q_estimate.is_empty() {
+            return Ok(None);
+        }
+        rows(py, &self.inner.q_estimate, self.dof).map(Some)
+    }
+    /// The detector's residual torque (N, dof) (N m); None without a monitor.
+    #[getter]
+    fn residual<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyArray2<f64>>>> {
+        if self.inner.residual.is_empty() {
+            return Ok(None);
+        }
+        rows(py, &self.inner.residual, self.dof).map(Some)
+    }
+    /// The monitor's diagnoses, in order: dicts with detected and isolated (s), joint (0-based),
+    /// kind ("additive", "effectiveness", "free", "locked", "sensor") and the estimates
+    /// (magnitude N m; rho; alpha, beta with alpha_std, beta_std).
+    #[getter]
+    fn diagnoses<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
+        self.inner
+            .diagnoses
+            .iter()
+            .map(|d| diagnosis_dict(py, d))
+            .collect()
+    }
+    /// Per fault given, in order, a dict: detection_delay and isolation_delay (s after the
+    /// onset; None if never diagnosed as its joint and kind); and false_alarms: the diagnoses
+    /// that match no fault.
+    fn diagnosis_report<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let r = self.inner.diagnosis_report();
+        let d = PyDict::new(py);
+        let per: PyResult<Vec<_>> = r
+            .faults
+            .iter()
+            .map(|f| {
+                let e = PyDict::new(py);
+                e.set_item("detection_delay", f.detection_delay)?;
+                e.set_item("isolation_delay", f.isolation_delay)?;
+                Ok(e)
+            })
+            .collect();
+        d.set_item("faults", per?)?;
+        let wrong: PyResult<Vec<_>> = r
+            .false_alarms
+            .iter()
+            .map(|x| diagnosis_dict(py, x))
+            .collect();
+        d.set_item("false_alarms", wrong?)?;
+        Ok(d)
+    }
+
     fn __len__(&self) -> usize {
         self.inner.t.len()
     }
@@ -112,6 +166,94 @@ impl SimResult {
             self.inner.t.last().copied().unwrap_or(0.0)
         )
     }
+}
+
+fn diagnosis_dict<'py>(
+    py: Python<'py>,
+    d: &ftarm_control::Diagnosis,
+) -> PyResult<Bound<'py, PyDict>> {
+    use ftarm_control::Diagnosed;
+    let e = PyDict::new(py);
+    e.set_item("detected", d.detected)?;
+    e.set_item("isolated", d.isolated)?;
+    e.set_item("joint", d.joint)?;
+    e.set_item("kind", d.fault.name())?;
+    match d.fault {
+        Diagnosed::Additive { magnitude } => e.set_item("magnitude", magnitude)?,
+        Diagnosed::Effectiveness { rho } => e.set_item("rho", rho)?,
+        Diagnosed::Sensor {
+            alpha,
+            beta,
+            alpha_std,
+            beta_std,
+        } => {
+            e.set_item("alpha", alpha)?;
+            e.set_item("beta", beta)?;
+            e.set_item("alpha_std", alpha_std)?;
+            e.set_item("beta_std", beta_std)?;
+        }
+        Diagnosed::FreeSwinging | Diagnosed::Locked => {}
+    }
+    Ok(e)
+}
+
+/// The monitor's options: None or False (no monitor), True (the defaults, noise from the
+/// encoder's), or a dict overriding some of them.
+fn monitor_of(
+    diagnosis: Option<&Bound<'_, PyAny>>,
+    encoder_noise: f64,
+) -> PyResult<Option<MonitorOptions>> {
+    let Some(v) = diagnosis else {
+        return Ok(None);
+    };
+    let mut o = MonitorOptions {
+        noise: encoder_noise,
+        ..MonitorOptions::default()
+    };
+    if let Ok(on) = v.extract::<bool>() {
+        return Ok(on.then_some(o));
+    }
+    let d = v
+        .cast::<PyDict>()
+        .map_err(|_| input_error("diagnosis: expected True, False or a dict of options"))?;
+    for (key, val) in d.iter() {
+        let key: String = key
+            .extract()
+            .map_err(|_| input_error("diagnosis: option names are strings"))?;
+        let num = || {
+            val.extract::<f64>()
+                .map_err(|_| input_error(format!("diagnosis.{key}: expected a number")))
+        };
+        let count = || {
+            val.extract::<usize>()
+                .map_err(|_| input_error(format!("diagnosis.{key}: expected a whole number")))
+        };
+        match key.as_str() {
+            "noise" => o.noise = num()?,
+            "disturbance_rate" => o.disturbance_rate = num()?,
+            "sensor_alpha_std" => o.sensor_alpha_std = num()?,
+            "window" => o.window = count()?,
+            "threshold_sigma" => o.threshold_sigma = num()?,
+            "threshold_floor" => {
+                o.threshold_floor = match val.extract::<f64>() {
+                    Ok(x) => vec![x],
+                    Err(_) => val.extract::<Vec<f64>>().map_err(|_| {
+                        input_error("diagnosis.threshold_floor: expected a number or a list")
+                    })?,
+                }
+            }
+            "baseline_time" => o.baseline_time = num()?,
+            "persistence" => o.persistence = count()?,
+            "classify_after" => o.classify_after = count()?,
+            "jump_sigma" => o.jump_sigma = num()?,
+            other => {
+                return Err(input_error(format!(
+                    "diagnosis: unknown option '{other}' (noise, disturbance_rate, sensor_alpha_std, window, threshold_sigma, threshold_floor, baseline_time, persistence, classify_after, jump_sigma)"
+                )));
+            }
+        }
+    }
+    Ok(Some(o))
 }
 
 fn number(d: &Bound<'_, PyDict>, key: &str, field: &str, default: Option<f64>) -> PyResult<f64> {
@@ -247,7 +389,7 @@ fn faults_of(robot: &Robot, faults: Option<&Bound<'_, PyList>>) -> PyResult<Vec<
 /// difference (`velocity_cutoff` Hz). The run lasts the trajectory plus `settle` s at `dt`.
 /// Raises SimulationError (with the time) if the state turns non-finite or runs away.
 #[pyfunction]
-#[pyo3(signature = (robot, trajectory, controller = "ct", faults = None, kp = None, ki = None, kd = None, gravity_compensation = true, lambda_ = None, k = None, phi = 0.05, eta1 = None, eta2 = None, p = 2.0, l = 1.0, observer_gain = None, elm_hidden = 0, elm_ridge = 1e-2, elm_forgetting = 0.995, dt = 1e-3, settle = 0.0, integrator = "rk4", viscous = None, coulomb = None, payload = 0.0, payload_offset = (0.0, 0.0, 0.0), encoder_noise = 0.0, velocity_cutoff = 200.0, seed = 0))]
+#[pyo3(signature = (robot, trajectory, controller = "ct", faults = None, kp = None, ki = None, kd = None, gravity_compensation = true, lambda_ = None, k = None, phi = 0.05, eta1 = None, eta2 = None, p = 2.0, l = 1.0, observer_gain = None, elm_hidden = 0, elm_ridge = 1e-2, elm_forgetting = 0.995, dt = 1e-3, settle = 0.0, integrator = "rk4", viscous = None, coulomb = None, payload = 0.0, payload_offset = (0.0, 0.0, 0.0), encoder_noise = 0.0, velocity_cutoff = 200.0, diagnosis = None, seed = 0))]
 #[allow(clippy::too_many_arguments)]
 pub fn simulate(
     py: Python<'_>,
@@ -279,8 +421,10 @@ pub fn simulate(
     payload_offset: (f64, f64, f64),
     encoder_noise: f64,
     velocity_cutoff: f64,
+    diagnosis: Option<&Bound<'_, PyAny>>,
     seed: u64,
 ) -> PyResult<SimResult> {
+    let monitor = monitor_of(diagnosis, encoder_noise)?;
     let model = robot.model.clone();
     let dof = model.dof();
     let reference = reference_of(trajectory, dof)?;
@@ -305,25 +449,30 @@ pub fn simulate(
         integrator,
     };
     let mut plant = Plant::new(&model, tool, &plant_options).map_err(control_to_py)?;
-    let compensation = match observer_gain {
-        None if elm_hidden > 0 => {
+    // The compensated estimate: the controller's own observer's, else the monitor's.
+    let source = match (observer_gain, &monitor) {
+        (Some(g), _) => Some(Compensation::new(
+            MomentumObserver::new(model.clone(), &g).map_err(control_to_py)?,
+            &model,
+        )),
+        (None, Some(_)) if matches!(controller, "smc" | "ntsm") => {
+            Some(Compensation::from_monitor(&model))
+        }
+        (None, _) if elm_hidden > 0 => {
             return Err(input_error(
-                "elm_hidden: the ELM learns from the disturbance observer: give observer_gain",
+                "elm_hidden: the ELM learns from a disturbance estimate: give observer_gain or diagnosis",
             ));
         }
-        None => None,
-        Some(g) => {
-            let observer = MomentumObserver::new(model.clone(), &g).map_err(control_to_py)?;
-            let c = Compensation::new(observer, &model);
-            Some(if elm_hidden > 0 {
-                let elm = Elm::new(2 * dof, elm_hidden, dof, seed).map_err(control_to_py)?;
-                let learner = OsElm::new(elm, elm_ridge, elm_forgetting)
-                    .map_err(|e| input_error(format!("elm_{e}")))?;
-                c.with_learner(learner).map_err(control_to_py)?
-            } else {
-                c
-            })
+        (None, _) => None,
+    };
+    let compensation = match source {
+        Some(c) if elm_hidden > 0 => {
+            let elm = Elm::new(2 * dof, elm_hidden, dof, seed).map_err(control_to_py)?;
+            let learner = OsElm::new(elm, elm_ridge, elm_forgetting)
+                .map_err(|e| input_error(format!("elm_{e}")))?;
+            Some(c.with_learner(learner).map_err(control_to_py)?)
         }
+        other => other,
     };
     if compensation.is_some() && !matches!(controller, "smc" | "ntsm") {
         return Err(input_error(format!(
@@ -384,6 +533,7 @@ pub fn simulate(
         encoder_noise,
         velocity_cutoff,
         seed,
+        monitor,
     };
     let r = py
         .detach(|| {

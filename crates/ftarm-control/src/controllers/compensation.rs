@@ -1,14 +1,17 @@
 //! The fault compensation the sliding-mode controllers share (Eq. 20's F_hat, Eq. 15's Delta):
-//! a disturbance observer's estimate of the lumped fault torque, or an OS-ELM's prediction of
-//! it from (q, qd), trained online on the observer's estimate at every tick (Eqs. 7-10). It
-//! keeps the saturated torque sent last tick, which the observer needs.
+//! an estimate of the lumped fault torque, from the controller's own generalised-momentum
+//! observer or from the fault monitor's Kalman filter (given with the tick), or an OS-ELM's
+//! prediction of it from (q, qd), trained online on that estimate at every tick (Eqs. 7-10).
+//! It keeps the saturated torque sent last tick, which the observer needs.
 
+use super::Tick;
 use crate::elm::OsElm;
 use crate::error::{Result, input};
 use crate::observers::MomentumObserver;
 
 pub struct Compensation {
-    observer: MomentumObserver,
+    /// None: the estimate comes with each tick (from the fault monitor).
+    observer: Option<MomentumObserver>,
     learner: Option<OsElm>,
     effort: Vec<f64>,
     /// The saturated command sent last tick, once there is one.
@@ -21,10 +24,17 @@ pub struct Compensation {
 impl Compensation {
     /// From an observer of `model` (whose effort limits say what was really sent).
     pub fn new(observer: MomentumObserver, model: &ftarm_model::Model) -> Compensation {
+        let mut c = Compensation::from_monitor(model);
+        c.observer = Some(observer);
+        c
+    }
+
+    /// Compensating the estimate each tick carries (the fault monitor's).
+    pub fn from_monitor(model: &ftarm_model::Model) -> Compensation {
         let dof = model.dof();
         let effort = (0..dof).map(|j| model.limits[j + 1].effort).collect();
         Compensation {
-            observer,
+            observer: None,
             learner: None,
             effort,
             last: vec![0.0; dof],
@@ -47,12 +57,19 @@ impl Compensation {
         Ok(self)
     }
 
-    /// The fault torque to compensate at (q, qd), dt after the last command.
-    pub fn update(&mut self, q: &[f64], qd: &[f64], dt: f64) -> &[f64] {
-        // On the first tick the observer takes its momentum reference (no time has passed).
-        let dt = if self.started { dt } else { 0.0 };
-        let d = self.observer.update(q, qd, &self.last, dt);
-        self.estimate.copy_from_slice(d);
+    /// The fault torque to compensate at this tick.
+    pub fn update(&mut self, tick: &Tick<'_>) -> &[f64] {
+        let (q, qd) = (tick.q, tick.qd);
+        match (&mut self.observer, tick.disturbance) {
+            (Some(o), _) => {
+                // On the first tick the observer takes its momentum reference.
+                let dt = if self.started { tick.dt } else { 0.0 };
+                self.estimate
+                    .copy_from_slice(o.update(q, qd, &self.last, dt));
+            }
+            (None, Some(d)) => self.estimate.copy_from_slice(d),
+            (None, None) => self.estimate.iter_mut().for_each(|v| *v = 0.0),
+        }
         if let Some(l) = &mut self.learner {
             self.x[..q.len()].copy_from_slice(q);
             self.x[q.len()..].copy_from_slice(qd);
@@ -80,7 +97,9 @@ impl Compensation {
     }
 
     pub fn reset(&mut self) {
-        self.observer.reset();
+        if let Some(o) = &mut self.observer {
+            o.reset();
+        }
         self.last.iter_mut().for_each(|v| *v = 0.0);
         self.started = false;
         self.estimate.iter_mut().for_each(|v| *v = 0.0);

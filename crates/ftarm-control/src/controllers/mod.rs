@@ -17,13 +17,16 @@ pub use smc::Smc;
 pub struct Tick<'a> {
     pub t: f64,
     pub dt: f64,
-    /// Measured positions and the speed estimate.
+    /// Measured positions and the speed estimate (the fault monitor's estimates, sensor faults
+    /// corrected, when a monitor runs).
     pub q: &'a [f64],
     pub qd: &'a [f64],
     /// The reference.
     pub q_ref: &'a [f64],
     pub qd_ref: &'a [f64],
     pub qdd_ref: &'a [f64],
+    /// The fault monitor's estimate of the lumped fault torque, when a monitor runs.
+    pub disturbance: Option<&'a [f64]>,
 }
 
 pub trait Controller {

@@ -1,0 +1,488 @@
+//! Fault detection, isolation and identification from residuals, and the state estimate a
+//! controller can use in their presence.
+//!
+//! Every tick the [`Monitor`] takes the measured positions and the torque sent over the last
+//! period, and:
+//! 1. runs the model-based Kalman filter (see [`JointKalman`]): q, qd and the unexplained
+//!    acceleration w per joint, whose torque M(q) w is the lumped fault estimate;
+//! 2. tests each joint's innovation for a jump no motion can make within a period (more than
+//!    `jump_sigma` innovation deviations plus 1.5 |qd| dt, the most a joint that stops dead
+//!    can leave): a sensor fault (Eq. 22). The joint's filter then estimates alpha and beta by
+//!    analytical redundancy (the model's motion against the measured one) and the corrected
+//!    position (y - beta) / (1 - alpha) replaces the measurement;
+//! 3. estimates each joint's unexplained acceleration over a sliding window (see `window`),
+//!    maps it to torques by M(q) and subtracts a slow baseline (the payload, friction and
+//!    whatever else the model misses before any fault): the residual r. A joint whose |r|
+//!    exceeds `threshold_sigma` of its noise plus `threshold_floor` N m for `persistence`
+//!    ticks is in alarm; the joint with the largest r over its threshold is isolated (an
+//!    actuator fault puts its torque on its own joint's row);
+//! 4. `classify_after` ticks later, names the fault: locked (the joint holds still while its
+//!    reference moves), otherwise additive or loss of effectiveness (see `classify`), rho above
+//!    0.9 being reported as free swinging.
+//!
+//! Each joint's actuator and sensor are diagnosed once; faults that come and go are reported
+//! at their first onset.
+
+pub mod classify;
+pub mod window;
+
+use crate::error::{Result, input};
+use crate::observers::JointKalman;
+use classify::{Hypothesis, classify};
+use ftarm_model::{Model, aba, crba};
+use nalgebra::DMatrix;
+use std::collections::VecDeque;
+use std::sync::Arc;
+use window::{Kernel, Window};
+
+#[derive(Clone, Debug)]
+pub struct MonitorOptions {
+    /// The encoder noise the filters assume (rad or m, standard deviation).
+    pub noise: f64,
+    /// How fast the unexplained acceleration may change in the Kalman filter (rad/s^2/sqrt(s)).
+    pub disturbance_rate: f64,
+    /// The prior standard deviation of a faulty sensor's gain error alpha: how far the filter
+    /// may attribute the measured motion to alpha rather than to the joint moving.
+    pub sensor_alpha_std: f64,
+    /// Samples in the detection window.
+    pub window: usize,
+    pub threshold_sigma: f64,
+    /// N m (or N) per joint; one value for all, or one per joint.
+    pub threshold_floor: Vec<f64>,
+    /// Time constant of the residual's baseline (s).
+    pub baseline_time: f64,
+    pub persistence: usize,
+    pub classify_after: usize,
+    pub jump_sigma: f64,
+}
+
+impl Default for MonitorOptions {
+    fn default() -> Self {
+        MonitorOptions {
+            noise: 1e-4,
+            disturbance_rate: 80.0,
+            sensor_alpha_std: 0.02,
+            window: 25,
+            threshold_sigma: 5.0,
+            threshold_floor: vec![1.0],
+            baseline_time: 0.2,
+            persistence: 1,
+            classify_after: 30,
+            jump_sigma: 8.0,
+        }
+    }
+}
+
+/// What a diagnosis says the fault is, with its estimated size.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Diagnosed {
+    Additive {
+        magnitude: f64,
+    },
+    Effectiveness {
+        rho: f64,
+    },
+    FreeSwinging,
+    Locked,
+    /// alpha, beta and their standard deviations (the latest estimates).
+    Sensor {
+        alpha: f64,
+        beta: f64,
+        alpha_std: f64,
+        beta_std: f64,
+    },
+}
+
+impl Diagnosed {
+    /// The kind's name, as in the fault descriptions.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Diagnosed::Additive { .. } => "additive",
+            Diagnosed::Effectiveness { .. } => "effectiveness",
+            Diagnosed::FreeSwinging => "free",
+            Diagnosed::Locked => "locked",
+            Diagnosed::Sensor { .. } => "sensor",
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Diagnosis {
+    /// When the alarm was raised (s).
+    pub detected: f64,
+    /// When the joint and the type were decided (s).
+    pub isolated: f64,
+    pub joint: usize,
+    pub fault: Diagnosed,
+}
+
+/// The last few ticks of one joint, for classification.
+#[derive(Default)]
+struct History {
+    residual: VecDeque<f64>,
+    tau: VecDeque<f64>,
+    y: VecDeque<f64>,
+    q_ref: VecDeque<f64>,
+}
+
+const HISTORY: usize = 256;
+
+struct Alarm {
+    joint: usize,
+    detected: f64,
+    /// Tick index of the alarm.
+    tick: usize,
+    /// Ticks since the alarm.
+    age: usize,
+}
+
+pub struct Monitor {
+    model: Arc<Model>,
+    data: ftarm_model::Data,
+    o: MonitorOptions,
+    dt: f64,
+    kalman: JointKalman,
+    kernel: Kernel,
+    windows: Vec<Window>,
+    floor: Vec<f64>,
+    m: DMatrix<f64>,
+    a: Vec<f64>,
+    w: Vec<f64>,
+    c2: Vec<f64>,
+    q: Vec<f64>,
+    qd: Vec<f64>,
+    disturbance: Vec<f64>,
+    baseline: Vec<f64>,
+    baseline_count: Vec<usize>,
+    residual: Vec<f64>,
+    over: Vec<usize>,
+    actuator_done: Vec<bool>,
+    history: Vec<History>,
+    tick: usize,
+    alarm: Option<Alarm>,
+    diagnoses: Vec<Diagnosis>,
+    /// For each joint with a sensor diagnosis, its index in `diagnoses`.
+    sensor_event: Vec<Option<usize>>,
+}
+
+impl Monitor {
+    pub fn new(model: Arc<Model>, dt: f64, o: &MonitorOptions) -> Result<Monitor> {
+        let dof = model.dof();
+        let positive = |name: &str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(input(name, format!("must be positive, got {v}")))
+            }
+        };
+        positive("dt", dt)?;
+        positive("diagnosis.disturbance_rate", o.disturbance_rate)?;
+        positive("diagnosis.sensor_alpha_std", o.sensor_alpha_std)?;
+        positive("diagnosis.threshold_sigma", o.threshold_sigma)?;
+        positive("diagnosis.baseline_time", o.baseline_time)?;
+        positive("diagnosis.jump_sigma", o.jump_sigma)?;
+        if !(o.noise.is_finite() && o.noise >= 0.0) {
+            return Err(input(
+                "diagnosis.noise",
+                format!("must be >= 0, got {}", o.noise),
+            ));
+        }
+        if !(5..=200).contains(&o.window) {
+            return Err(input(
+                "diagnosis.window",
+                format!("must be 5 to 200 samples, got {}", o.window),
+            ));
+        }
+        if o.persistence == 0 || o.classify_after == 0 {
+            return Err(input(
+                "diagnosis.persistence",
+                "persistence and classify_after must be at least 1 tick",
+            ));
+        }
+        if o.window + o.persistence + o.classify_after + 8 > HISTORY / 2 {
+            return Err(input(
+                "diagnosis.window",
+                format!(
+                    "window + persistence + classify_after must stay under {}",
+                    HISTORY / 2 - 8
+                ),
+            ));
+        }
+        let floor = match o.threshold_floor.as_slice() {
+            [one] => vec![*one; dof],
+            many => crate::controllers::pid::gains("diagnosis.threshold_floor", many, dof)?,
+        };
+        if let Some(j) = floor.iter().position(|f| *f < 0.0) {
+            return Err(input(
+                &format!("diagnosis.threshold_floor[{j}]"),
+                "must be >= 0",
+            ));
+        }
+        let history = (0..dof).map(|_| History::default()).collect();
+        Ok(Monitor {
+            data: ftarm_model::Data::new(&model),
+            kalman: JointKalman::new(dof, dt, o.noise, o.disturbance_rate),
+            kernel: Kernel::new(o.window, dt),
+            windows: (0..dof).map(|_| Window::new(o.window)).collect(),
+            floor,
+            m: DMatrix::zeros(dof, dof),
+            a: vec![0.0; dof],
+            w: vec![0.0; dof],
+            c2: vec![0.0; dof],
+            q: vec![0.0; dof],
+            qd: vec![0.0; dof],
+            disturbance: vec![0.0; dof],
+            baseline: vec![0.0; dof],
+            baseline_count: vec![0; dof],
+            residual: vec![0.0; dof],
+            over: vec![0; dof],
+            actuator_done: vec![false; dof],
+            history,
+            tick: 0,
+            alarm: None,
+            diagnoses: Vec::new(),
+            sensor_event: vec![None; dof],
+            o: o.clone(),
+            dt,
+            model,
+        })
+    }
+
+    pub fn reset(&mut self) {
+        self.kalman.reset();
+        self.windows.iter_mut().for_each(Window::clear);
+        for v in [
+            &mut self.w,
+            &mut self.disturbance,
+            &mut self.baseline,
+            &mut self.residual,
+        ] {
+            v.iter_mut().for_each(|x| *x = 0.0);
+        }
+        self.baseline_count.iter_mut().for_each(|c| *c = 0);
+        self.over.iter_mut().for_each(|c| *c = 0);
+        self.actuator_done.iter_mut().for_each(|d| *d = false);
+        for h in &mut self.history {
+            h.residual.clear();
+            h.tau.clear();
+            h.y.clear();
+            h.q_ref.clear();
+        }
+        self.tick = 0;
+        self.alarm = None;
+        self.diagnoses.clear();
+        self.sensor_event.iter_mut().for_each(|e| *e = None);
+    }
+
+    /// The estimated positions (sensor faults corrected), speeds, and fault torques.
+    pub fn q(&self) -> &[f64] {
+        &self.q
+    }
+    pub fn qd(&self) -> &[f64] {
+        &self.qd
+    }
+    pub fn disturbance(&self) -> &[f64] {
+        &self.disturbance
+    }
+    /// The residual torque of the detector (N m per joint).
+    pub fn residual(&self) -> &[f64] {
+        &self.residual
+    }
+    pub fn diagnoses(&self) -> &[Diagnosis] {
+        &self.diagnoses
+    }
+
+    /// One tick at time t: the measurement `y`, the torque `sent` over the last period
+    /// (ignored at the first tick), and the reference position (for telling locked joints).
+    pub fn update(&mut self, t: f64, y: &[f64], sent: &[f64], q_ref: &[f64]) {
+        let n = y.len();
+        if !self.kalman.is_started() {
+            for (j, yj) in y.iter().enumerate() {
+                self.kalman.update(j, 0.0, *yj);
+                self.windows[j].push(*yj, 0.0);
+            }
+            self.kalman.mark_started();
+            self.q.copy_from_slice(y);
+            self.qd.iter_mut().for_each(|v| *v = 0.0);
+            self.m.copy_from(crba(&self.model, &mut self.data, y));
+            self.tick = 1;
+            return;
+        }
+        // The nominal acceleration over the last period, from the last estimate.
+        self.a
+            .copy_from_slice(aba(&self.model, &mut self.data, &self.q, &self.qd, sent));
+        let innovation_std = self.kalman.innovation_var().sqrt();
+        for j in 0..n {
+            if self.kalman.sensor[j].is_none() {
+                let (q_pred, v_pred) = self.kalman.predict(j, self.a[j]);
+                let jump = y[j] - q_pred;
+                let bound = self.o.jump_sigma * innovation_std + 1.5 * v_pred.abs() * self.dt;
+                if jump.abs() > bound {
+                    self.kalman
+                        .enter_sensor_mode(j, q_pred, jump, self.o.sensor_alpha_std);
+                    self.windows[j].clear();
+                    self.sensor_event[j] = Some(self.diagnoses.len());
+                    self.diagnoses.push(Diagnosis {
+                        detected: t,
+                        isolated: t,
+                        joint: j,
+                        fault: Diagnosed::Sensor {
+                            alpha: 0.0,
+                            beta: jump,
+                            alpha_std: self.o.sensor_alpha_std,
+                            beta_std: 0.0,
+                        },
+                    });
+                    // The jump is not an acceleration: the residuals' alarm starts over.
+                    self.over.iter_mut().for_each(|c| *c = 0);
+                    if self.alarm.as_ref().is_some_and(|a| a.joint == j) {
+                        self.alarm = None;
+                    }
+                    self.kalman.update(j, self.a[j], y[j]);
+                    continue;
+                }
+            }
+            self.kalman.update(j, self.a[j], y[j]);
+        }
+        // Estimates, corrected measurements and the window residuals.
+        for j in 0..n {
+            let (q, qd) = self.kalman.state(j);
+            self.q[j] = q;
+            self.qd[j] = qd;
+            let yc = self.kalman.corrected(j, y[j]);
+            if let (Some([alpha, beta, sa, sb]), Some(e)) =
+                (self.kalman.sensor_estimate(j), self.sensor_event[j])
+            {
+                self.diagnoses[e].fault = Diagnosed::Sensor {
+                    alpha,
+                    beta,
+                    alpha_std: sa,
+                    beta_std: sb,
+                };
+            }
+            let w = self.kalman.unexplained(j);
+            self.w[j] = w;
+            self.windows[j].push(yc, self.a[j]);
+            self.c2[j] = self.windows[j].estimate(&self.kernel).unwrap_or(w);
+        }
+        self.m.copy_from(crba(&self.model, &mut self.data, &self.q));
+        for i in 0..n {
+            self.disturbance[i] = (0..n).map(|k| self.m[(i, k)] * self.w[k]).sum();
+        }
+        self.detect(t, sent, q_ref);
+        self.tick += 1;
+    }
+
+    fn detect(&mut self, t: f64, sent: &[f64], q_ref: &[f64]) {
+        let n = self.c2.len();
+        let sigma_c2 = self.kernel.noise_gain * self.o.noise.max(1e-6);
+        let mut worst: Option<(usize, f64)> = None;
+        for i in 0..n {
+            let torque: f64 = (0..n).map(|k| self.m[(i, k)] * self.c2[k]).sum();
+            let frozen = self.alarm.as_ref().is_some_and(|a| a.joint == i);
+            if !frozen {
+                self.baseline_count[i] += 1;
+                let wb = (1.0 / self.baseline_count[i] as f64).max(self.dt / self.o.baseline_time);
+                // Warm-up: the baseline follows closely until the residual is meaningful.
+                self.baseline[i] += wb * (torque - self.baseline[i]);
+            }
+            self.residual[i] = torque - self.baseline[i];
+            let h = &mut self.history[i];
+            for (v, x) in [
+                (&mut h.residual, self.residual[i]),
+                (&mut h.tau, sent[i]),
+                (&mut h.y, self.q[i]),
+                (&mut h.q_ref, q_ref[i]),
+            ] {
+                if v.len() == HISTORY {
+                    v.pop_front();
+                }
+                v.push_back(x);
+            }
+            let noise: f64 = (0..n)
+                .map(|k| (self.m[(i, k)] * sigma_c2).powi(2))
+                .sum::<f64>()
+                .sqrt();
+            let threshold = self.o.threshold_sigma * noise + self.floor[i];
+            // No alarms until the baseline has seen a window's worth of residuals.
+            let ready = self.baseline_count[i] > 2 * self.o.window;
+            if ready && !self.actuator_done[i] && self.kalman.sensor[i].is_none() {
+                if self.residual[i].abs() > threshold {
+                    self.over[i] += 1;
+                } else {
+                    self.over[i] = 0;
+                }
+                let score = self.residual[i].abs() / threshold;
+                if self.over[i] >= self.o.persistence && worst.is_none_or(|(_, s)| score > s) {
+                    worst = Some((i, score));
+                }
+            }
+        }
+        match &mut self.alarm {
+            None => {
+                if let Some((joint, _)) = worst {
+                    self.alarm = Some(Alarm {
+                        joint,
+                        detected: t,
+                        tick: self.tick,
+                        age: 0,
+                    });
+                }
+            }
+            Some(a) => {
+                a.age += 1;
+                if a.age >= self.o.classify_after {
+                    let (joint, detected, alarm_tick) = (a.joint, a.detected, a.tick);
+                    self.alarm = None;
+                    self.over[joint] = 0;
+                    self.actuator_done[joint] = true;
+                    if let Some(fault) = self.identify(joint, alarm_tick) {
+                        self.diagnoses.push(Diagnosis {
+                            detected,
+                            isolated: t,
+                            joint,
+                            fault,
+                        });
+                    }
+                }
+            }
+        }
+    }
+
+    /// The type and size of the actuator fault on `joint`, alarmed at tick `alarm_tick`.
+    fn identify(&self, joint: usize, alarm_tick: usize) -> Option<Diagnosed> {
+        let h = &self.history[joint];
+        let (residual, tau): (Vec<f64>, Vec<f64>) = (
+            h.residual.iter().copied().collect(),
+            h.tau.iter().copied().collect(),
+        );
+        let len = residual.len();
+        // History index of the alarm's tick.
+        let alarm = len.checked_sub(self.tick - alarm_tick + 1)?;
+        let span = self.o.window + self.o.persistence;
+        let earliest = alarm.saturating_sub(span);
+        // Locked: the joint held still from before the alarm while its reference moved.
+        let band = 6.0 * self.o.noise.max(1e-6) + 1e-5;
+        let still =
+            h.y.range(earliest..)
+                .all(|y| (y - h.y[alarm]).abs() <= band);
+        let moved = (h.q_ref[len - 1] - h.q_ref[earliest]).abs() > 3.0 * band;
+        if still && moved {
+            return Some(Diagnosed::Locked);
+        }
+        let fit = classify(
+            &residual,
+            &tau,
+            &self.kernel,
+            earliest..alarm + 1,
+            earliest.saturating_sub(5),
+        )?;
+        Some(match fit.hypothesis {
+            Hypothesis::Additive => Diagnosed::Additive {
+                magnitude: fit.value,
+            },
+            Hypothesis::Effectiveness if fit.value > 0.9 => Diagnosed::FreeSwinging,
+            Hypothesis::Effectiveness => Diagnosed::Effectiveness { rho: fit.value },
+        })
+    }
+}

@@ -1,0 +1,127 @@
+//! The sliding-window estimate of a joint's unexplained acceleration, the detector's residual.
+//!
+//! Over the last N samples y_0..y_{N-1} (period dt) with the nominal model's acceleration a_m
+//! over the period before sample m, the positions the model alone gives from rest at 0 are
+//! p_i = sum_{m=1..i} a_m dt^2 (i - m + 1/2). y - p = c0 + c1 t + c2 t^2 / 2 is fitted by least
+//! squares: c2, the mean acceleration the model does not explain over the window, is linear in
+//! the samples, c2 = sum h_i y_i - sum g_m a_m, with h the last row of the design matrix's
+//! pseudo-inverse and g_m = sum_{i >= m} h_i dt^2 (i - m + 1/2). An unexplained acceleration
+//! u applied over the window gives c2 = sum g_m u_m: the same kernel makes the regressors of
+//! the fault hypotheses (see `classify`). Unlike a recursive filter, the window forgets a
+//! sample after N periods, so a fault's signature is complete N periods after its onset.
+
+use nalgebra::DMatrix;
+
+pub struct Kernel {
+    pub h: Vec<f64>,
+    pub g: Vec<f64>,
+    /// The standard deviation of c2 per unit of measurement noise.
+    pub noise_gain: f64,
+}
+
+impl Kernel {
+    /// The kernel of an `n`-sample window (n >= 4) at period `dt`.
+    pub fn new(n: usize, dt: f64) -> Kernel {
+        let a = DMatrix::from_fn(n, 3, |i, c| {
+            let t = i as f64 * dt;
+            [1.0, t, 0.5 * t * t][c]
+        });
+        let pinv = a
+            .pseudo_inverse(1e-300)
+            .expect("the window's design matrix has full rank");
+        let h: Vec<f64> = (0..n).map(|i| pinv[(2, i)]).collect();
+        let g = (0..n)
+            .map(|m| {
+                if m == 0 {
+                    return 0.0;
+                }
+                (m..n)
+                    .map(|i| h[i] * dt * dt * ((i - m) as f64 + 0.5))
+                    .sum()
+            })
+            .collect();
+        let noise_gain = h.iter().map(|v| v * v).sum::<f64>().sqrt();
+        Kernel { h, g, noise_gain }
+    }
+
+    pub fn len(&self) -> usize {
+        self.h.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.h.is_empty()
+    }
+}
+
+/// One joint's last N (position, acceleration) samples.
+pub struct Window {
+    y: Vec<f64>,
+    a: Vec<f64>,
+    head: usize,
+    filled: usize,
+}
+
+impl Window {
+    pub fn new(n: usize) -> Window {
+        Window {
+            y: vec![0.0; n],
+            a: vec![0.0; n],
+            head: 0,
+            filled: 0,
+        }
+    }
+
+    pub fn clear(&mut self) {
+        self.filled = 0;
+        self.head = 0;
+    }
+
+    /// Add a sample: the position and the nominal acceleration over the period before it.
+    pub fn push(&mut self, y: f64, a: f64) {
+        let n = self.y.len();
+        self.y[self.head] = y;
+        self.a[self.head] = a;
+        self.head = (self.head + 1) % n;
+        self.filled = (self.filled + 1).min(n);
+    }
+
+    /// c2 once the window is full.
+    pub fn estimate(&self, k: &Kernel) -> Option<f64> {
+        let n = self.y.len();
+        if self.filled < n {
+            return None;
+        }
+        // The oldest sample sits at head.
+        let y0 = self.y[self.head];
+        let mut c2 = 0.0;
+        for i in 0..n {
+            let s = (self.head + i) % n;
+            // Positions relative to the oldest keep the sum well conditioned.
+            c2 += k.h[i] * (self.y[s] - y0) - k.g[i] * self.a[s];
+        }
+        Some(c2)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn recovers_the_unexplained_acceleration_and_the_kernel_sums_to_one() {
+        let dt = 1e-3;
+        let k = Kernel::new(25, dt);
+        assert!((k.g.iter().sum::<f64>() - 1.0).abs() < 1e-9);
+        let mut w = Window::new(25);
+        // True acceleration a + u, the model knows a: c2 = u.
+        let (mut q, mut v) = (0.3, -0.2);
+        for i in 0..40 {
+            let a = (i as f64 * 0.1).sin();
+            let u = 2.5;
+            q += dt * v + 0.5 * dt * dt * (a + u);
+            v += dt * (a + u);
+            w.push(q, a);
+        }
+        assert!((w.estimate(&k).unwrap() - 2.5).abs() < 1e-6);
+    }
+}

@@ -1,0 +1,256 @@
+//! A model-based Kalman filter per joint: the state (q, qd) and the acceleration the nominal
+//! model does not explain, w, from the measured positions and the torque sent.
+//!
+//! Per joint, over one control period with the nominal acceleration a = ABA(q, qd, tau_sent)
+//! held: q+ = q + dt qd + dt^2/2 (a + w), qd+ = qd + dt (a + w), w+ = w + xi (a random walk of
+//! standard deviation `disturbance_rate` sqrt(dt) per period), y = q + nu (encoder noise).
+//! The gains are the steady state of the Riccati recursion, computed once. The lumped fault
+//! torque is d = M(q) w (the torque that explains the unexplained accelerations): a lower-noise
+//! estimate than the momentum observer's when the speed comes from differentiated encoders.
+//!
+//! A joint whose sensor is known to be faulty (Eq. 22: y = (1 - alpha) q + beta) switches to an
+//! extended filter on (q, qd, w, alpha, beta) (see [`SensorFilter`]).
+
+use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
+
+type Vector5 = SVector<f64, 5>;
+type Matrix5 = SMatrix<f64, 5, 5>;
+
+/// Steady-state gain of the (q, qd, w) filter for period `dt`, noise variance `r`, and random
+/// walk variance `qw` per period of w.
+fn steady_gain(dt: f64, r: f64, qw: f64) -> (Vector3<f64>, f64) {
+    let f = Matrix3::new(1.0, dt, 0.5 * dt * dt, 0.0, 1.0, dt, 0.0, 0.0, 1.0);
+    let mut p = Matrix3::identity();
+    let mut k = Vector3::zeros();
+    let mut s = r;
+    for _ in 0..100_000 {
+        let mut pp = f * p * f.transpose();
+        pp[(2, 2)] += qw;
+        s = pp[(0, 0)] + r;
+        let k_new = pp.column(0) / s;
+        p = pp - k_new * pp.row(0);
+        let done = (k_new - k).norm() <= 1e-13 * k_new.norm();
+        k = k_new;
+        if done {
+            break;
+        }
+    }
+    (k, s)
+}
+
+/// The extended filter of a joint whose sensor has failed, on state (q, qd, w, alpha, c) with
+/// y = (1 - alpha) (q - q0) + q0 + c: q0 is the position at the onset and c = beta - alpha q0
+/// the jump the fault made there. Written so, alpha only matters as the joint moves away from
+/// q0: a joint that holds still says nothing of alpha, and needs nothing of it to be corrected.
+/// alpha is identified only as far as the model's motion (the nominal acceleration plus the
+/// slowly varying w) disagrees with the measured one; its prior keeps it from absorbing motion.
+#[derive(Clone, Debug)]
+pub struct SensorFilter {
+    pub x: Vector5,
+    pub p: Matrix5,
+    pub q0: f64,
+}
+
+pub struct JointKalman {
+    dt: f64,
+    r: f64,
+    /// The random walk variance of w per period.
+    qw: f64,
+    gain: Vector3<f64>,
+    innovation_var: f64,
+    /// Per joint: q, qd, w.
+    pub x: Vec<Vector3<f64>>,
+    pub sensor: Vec<Option<SensorFilter>>,
+    started: bool,
+}
+
+impl JointKalman {
+    /// `noise`: the encoder's standard deviation (rad or m, floored at 1e-6); `disturbance_rate`:
+    /// how fast the unexplained acceleration may change (rad/s^2 per sqrt(s)).
+    pub fn new(dof: usize, dt: f64, noise: f64, disturbance_rate: f64) -> JointKalman {
+        let r = noise.max(1e-6).powi(2);
+        let qw = disturbance_rate.powi(2) * dt;
+        let (gain, innovation_var) = steady_gain(dt, r, qw);
+        JointKalman {
+            dt,
+            r,
+            qw,
+            gain,
+            innovation_var,
+            x: vec![Vector3::zeros(); dof],
+            sensor: vec![None; dof],
+            started: false,
+        }
+    }
+
+    pub fn reset(&mut self) {
+        self.x.iter_mut().for_each(|x| *x = Vector3::zeros());
+        self.sensor.iter_mut().for_each(|s| *s = None);
+        self.started = false;
+    }
+
+    /// The variance of a healthy joint's innovation.
+    pub fn innovation_var(&self) -> f64 {
+        self.innovation_var
+    }
+
+    /// Position and speed estimates of joint j.
+    pub fn state(&self, j: usize) -> (f64, f64) {
+        match &self.sensor[j] {
+            Some(s) => (s.x[0], s.x[1]),
+            None => (self.x[j][0], self.x[j][1]),
+        }
+    }
+
+    /// Advance joint j over one period under nominal acceleration `a`, then correct with the
+    /// measurement `y`; returns the innovation (measured minus predicted). The first call only
+    /// initialises (at y, at rest).
+    pub fn update(&mut self, j: usize, a: f64, y: f64) -> f64 {
+        let dt = self.dt;
+        if let Some(s) = &mut self.sensor[j] {
+            let mut f = Matrix5::identity();
+            f[(0, 1)] = dt;
+            f[(0, 2)] = 0.5 * dt * dt;
+            f[(1, 2)] = dt;
+            let acc = a + s.x[2];
+            s.x[0] += dt * s.x[1] + 0.5 * dt * dt * acc;
+            s.x[1] += dt * acc;
+            s.p = f * s.p * f.transpose();
+            s.p[(2, 2)] += self.qw;
+            // alpha and beta drift slowly, if at all.
+            s.p[(3, 3)] += 1e-12;
+            s.p[(4, 4)] += 1e-14;
+            let (dq, alpha, c) = (s.x[0] - s.q0, s.x[3], s.x[4]);
+            let h = Vector5::new(1.0 - alpha, 0.0, 0.0, -dq, 1.0);
+            let nu = y - ((1.0 - alpha) * dq + s.q0 + c);
+            let ph = s.p * h;
+            let var = h.dot(&ph) + self.r;
+            let k = ph / var;
+            s.x += k * nu;
+            s.p -= k * ph.transpose();
+            s.p = 0.5 * (s.p + s.p.transpose());
+            return nu;
+        }
+        let x = &mut self.x[j];
+        if !self.started {
+            *x = Vector3::new(y, 0.0, 0.0);
+            return 0.0;
+        }
+        let acc = a + x[2];
+        x[0] += dt * x[1] + 0.5 * dt * dt * acc;
+        x[1] += dt * acc;
+        let nu = y - x[0];
+        *x += self.gain * nu;
+        nu
+    }
+
+    /// Called once every joint had its first update.
+    pub fn mark_started(&mut self) {
+        self.started = true;
+    }
+
+    pub fn is_started(&self) -> bool {
+        self.started
+    }
+
+    /// Switch joint j to the sensor-fault filter after a jump `jump` (measured minus predicted)
+    /// at the predicted position `q`: beta - alpha q = jump is then known closely, alpha only to
+    /// `alpha_std`.
+    pub fn enter_sensor_mode(&mut self, j: usize, q: f64, jump: f64, alpha_std: f64) {
+        let (qd, w) = (self.x[j][1], self.x[j][2]);
+        let p = Matrix5::from_diagonal(&Vector5::new(
+            self.innovation_var,
+            1e-4,
+            self.qw * 100.0,
+            alpha_std * alpha_std,
+            self.innovation_var + self.r,
+        ));
+        self.sensor[j] = Some(SensorFilter {
+            x: Vector5::new(q, qd + self.dt * w, w, 0.0, jump),
+            p,
+            q0: q,
+        });
+    }
+
+    /// The unexplained acceleration w of joint j.
+    pub fn unexplained(&self, j: usize) -> f64 {
+        match &self.sensor[j] {
+            Some(s) => s.x[2],
+            None => self.x[j][2],
+        }
+    }
+
+    /// The estimated (alpha, beta) of joint j's sensor with their standard deviations.
+    pub fn sensor_estimate(&self, j: usize) -> Option<[f64; 4]> {
+        self.sensor[j].as_ref().map(|s| {
+            // beta = c + alpha q0.
+            let q0 = s.q0;
+            let var_b = s.p[(4, 4)] + q0 * q0 * s.p[(3, 3)] + 2.0 * q0 * s.p[(3, 4)];
+            [
+                s.x[3],
+                s.x[4] + s.x[3] * q0,
+                s.p[(3, 3)].sqrt(),
+                var_b.max(0.0).sqrt(),
+            ]
+        })
+    }
+
+    /// Joint j's measurement `y` corrected for its sensor fault (y itself for a healthy one).
+    pub fn corrected(&self, j: usize, y: f64) -> f64 {
+        match &self.sensor[j] {
+            None => y,
+            Some(s) => (y - s.q0 - s.x[4]) / (1.0 - s.x[3]) + s.q0,
+        }
+    }
+
+    /// Joint j's healthy filter's prediction (q, qd) one period on under nominal acceleration
+    /// `a`, before this tick's correction.
+    pub fn predict(&self, j: usize, a: f64) -> (f64, f64) {
+        let dt = self.dt;
+        let x = &self.x[j];
+        let acc = a + x[2];
+        (x[0] + dt * x[1] + 0.5 * dt * dt * acc, x[1] + dt * acc)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tracks_a_constant_unexplained_acceleration() {
+        let dt = 1e-3;
+        let mut k = JointKalman::new(1, dt, 1e-4, 30.0);
+        let (mut q, mut v) = (0.2, 0.0);
+        k.update(0, 0.0, q);
+        k.mark_started();
+        for _ in 0..300 {
+            q += dt * v + 0.5 * dt * dt * 3.0;
+            v += dt * 3.0;
+            k.update(0, 0.0, q);
+        }
+        assert!((k.x[0][2] - 3.0).abs() < 1e-3, "{}", k.x[0][2]);
+        assert!((k.x[0][1] - v).abs() < 1e-4);
+    }
+
+    #[test]
+    fn sensor_filter_separates_gain_and_offset_on_a_moving_joint() {
+        let dt = 1e-3;
+        let mut k = JointKalman::new(1, dt, 1e-6, 0.01);
+        let (alpha, beta) = (0.05, 0.01);
+        let (mut q, mut v) = (0.5, 0.0);
+        k.update(0, 0.0, q);
+        k.mark_started();
+        k.enter_sensor_mode(0, q, -alpha * q + beta, 0.1);
+        for i in 0..2000 {
+            let a = 2.0 * (i as f64 * dt * 3.0).sin();
+            q += dt * v + 0.5 * dt * dt * a;
+            v += dt * a;
+            k.update(0, a, (1.0 - alpha) * q + beta);
+        }
+        let [a, b, _, _] = k.sensor_estimate(0).unwrap();
+        assert!((a - alpha).abs() < 5e-3, "alpha {a}");
+        assert!((b - beta).abs() < 1e-3, "beta {b}");
+        assert!((k.state(0).0 - q).abs() < 1e-4);
+    }
+}
