@@ -312,10 +312,10 @@ impl Monitor {
         self.a
             .copy_from_slice(aba(&self.model, &mut self.data, &self.q, &self.qd, sent));
         let innovation_std = self.kalman.innovation_var().sqrt();
-        for j in 0..n {
+        for (j, &yj) in y.iter().enumerate() {
             if self.kalman.sensor[j].is_none() {
                 let (q_pred, v_pred) = self.kalman.predict(j, self.a[j]);
-                let jump = y[j] - q_pred;
+                let jump = yj - q_pred;
                 let bound = self.o.jump_sigma * innovation_std + 1.5 * v_pred.abs() * self.dt;
                 if jump.abs() > bound {
                     self.kalman
@@ -338,18 +338,18 @@ impl Monitor {
                     if self.alarm.as_ref().is_some_and(|a| a.joint == j) {
                         self.alarm = None;
                     }
-                    self.kalman.update(j, self.a[j], y[j]);
+                    self.kalman.update(j, self.a[j], yj);
                     continue;
                 }
             }
-            self.kalman.update(j, self.a[j], y[j]);
+            self.kalman.update(j, self.a[j], yj);
         }
         // Estimates, corrected measurements and the window residuals.
-        for j in 0..n {
+        for (j, &yj) in y.iter().enumerate() {
             let (q, qd) = self.kalman.state(j);
             self.q[j] = q;
             self.qd[j] = qd;
-            let yc = self.kalman.corrected(j, y[j]);
+            let yc = self.kalman.corrected(j, yj);
             if let (Some([alpha, beta, sa, sb]), Some(e)) =
                 (self.kalman.sensor_estimate(j), self.sensor_event[j])
             {
