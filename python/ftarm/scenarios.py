@@ -44,6 +44,7 @@ FAULTS: list[dict[str, Any]] = [
 CONTROLLERS: dict[str, dict[str, Any]] = {
     "pid": {"controller": "pid"},
     "ct": {"controller": "ct"},
+    "mpc": {"controller": "mpc"},
     "smc": {"controller": "smc"},
     "smc + observer": {"controller": "smc", "observer_gain": [50.0] * 6},
     "ntsm + observer": {

@@ -13,7 +13,7 @@ pub mod plant;
 pub mod reference;
 pub mod simulate;
 
-pub use controllers::{Compensation, ComputedTorque, Controller, Ntsm, Pid, Smc};
+pub use controllers::{Compensation, ComputedTorque, Controller, Mpc, MpcOptions, Ntsm, Pid, Smc};
 pub use diagnosis::{Diagnosed, Diagnosis, Monitor, MonitorOptions};
 pub use elm::{Elm, OsElm};
 pub use error::{ControlError, Result};

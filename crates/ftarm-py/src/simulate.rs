@@ -5,8 +5,8 @@ use crate::robot::Robot;
 use crate::trajectory::{Trajectory, rows};
 use ftarm_control::{
     Compensation, ComputedTorque, ControlError, Controller, Elm, Fault, FaultKind, Integrator,
-    MomentumObserver, MonitorOptions, Ntsm, OsElm, Payload, Pid, Plant, PlantOptions, Profile,
-    Reference, SimOptions, Smc,
+    MomentumObserver, MonitorOptions, Mpc, MpcOptions, Ntsm, OsElm, Payload, Pid, Plant,
+    PlantOptions, Profile, Reference, SimOptions, Smc,
 };
 use nalgebra::Vector3;
 use numpy::{PyArray1, PyArray2};
@@ -374,7 +374,9 @@ fn faults_of(robot: &Robot, faults: Option<&Bound<'_, PyList>>) -> PyResult<Vec<
 /// (sliding mode, Eqs. 16-20: surface slope `lambda_`, switching gain `k` (N m), boundary
 /// layer `phi`) or "ntsm" (the paper's SM fault-tolerant controller, Eqs. 11-15: gains `eta1`,
 /// `eta2`, terminal exponents `p` > 1 and `l` > 0, reaching gain `k` with boundary layer
-/// `phi`); for both, with `observer_gain` (1/s per joint) a generalised-momentum observer's fault
+/// `phi`); "mpc" (linear MPC on the feedback-linearised dynamics with the torque limits as
+/// constraints, a QP solved by Clarabel every tick: `mpc_horizon` steps of `mpc_step` s,
+/// `mpc_weights` (position, speed, correction)); for smc and ntsm, with `observer_gain` (1/s per joint) a generalised-momentum observer's fault
 /// estimate is compensated, Eq. 20, and returned as `fault_estimate`; with `elm_hidden` > 0
 /// an OS-ELM of that many sigmoid units (Eqs. 7-10; ridge `elm_ridge`, forgetting factor
 /// `elm_forgetting`, random layer seeded by `seed`) learns the fault torque as a function of
@@ -389,7 +391,7 @@ fn faults_of(robot: &Robot, faults: Option<&Bound<'_, PyList>>) -> PyResult<Vec<
 /// difference (`velocity_cutoff` Hz). The run lasts the trajectory plus `settle` s at `dt`.
 /// Raises SimulationError (with the time) if the state turns non-finite or runs away.
 #[pyfunction]
-#[pyo3(signature = (robot, trajectory, controller = "ct", faults = None, kp = None, ki = None, kd = None, gravity_compensation = true, lambda_ = None, k = None, phi = 0.05, eta1 = None, eta2 = None, p = 2.0, l = 1.0, observer_gain = None, elm_hidden = 0, elm_ridge = 1e-2, elm_forgetting = 0.995, dt = 1e-3, settle = 0.0, integrator = "rk4", viscous = None, coulomb = None, payload = 0.0, payload_offset = (0.0, 0.0, 0.0), encoder_noise = 0.0, velocity_cutoff = 200.0, diagnosis = None, seed = 0))]
+#[pyo3(signature = (robot, trajectory, controller = "ct", faults = None, kp = None, ki = None, kd = None, gravity_compensation = true, lambda_ = None, k = None, phi = 0.05, eta1 = None, eta2 = None, p = 2.0, l = 1.0, observer_gain = None, elm_hidden = 0, elm_ridge = 1e-2, elm_forgetting = 0.995, dt = 1e-3, settle = 0.0, integrator = "rk4", viscous = None, coulomb = None, payload = 0.0, payload_offset = (0.0, 0.0, 0.0), encoder_noise = 0.0, velocity_cutoff = 200.0, diagnosis = None, mpc_horizon = 10, mpc_step = 0.01, mpc_weights = (1.0, 0.0, 6.25e-6), seed = 0))]
 #[allow(clippy::too_many_arguments)]
 pub fn simulate(
     py: Python<'_>,
@@ -422,6 +424,9 @@ pub fn simulate(
     encoder_noise: f64,
     velocity_cutoff: f64,
     diagnosis: Option<&Bound<'_, PyAny>>,
+    mpc_horizon: usize,
+    mpc_step: f64,
+    mpc_weights: (f64, f64, f64),
     seed: u64,
 ) -> PyResult<SimResult> {
     let monitor = monitor_of(diagnosis, encoder_noise)?;
@@ -521,9 +526,22 @@ pub fn simulate(
             )
             .map_err(control_to_py)?,
         ),
+        "mpc" => Box::new(
+            Mpc::new(
+                model.clone(),
+                &MpcOptions {
+                    horizon: mpc_horizon,
+                    step: mpc_step,
+                    position_weight: mpc_weights.0,
+                    velocity_weight: mpc_weights.1,
+                    effort_weight: mpc_weights.2,
+                },
+            )
+            .map_err(control_to_py)?,
+        ),
         other => {
             return Err(input_error(format!(
-                "controller: unknown '{other}' (ct, pid, smc, ntsm)"
+                "controller: unknown '{other}' (ct, pid, smc, ntsm, mpc)"
             )));
         }
     };

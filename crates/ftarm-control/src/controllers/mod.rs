@@ -3,12 +3,14 @@
 
 pub mod compensation;
 pub mod computed_torque;
+pub mod mpc;
 pub mod ntsm;
 pub mod pid;
 pub mod smc;
 
 pub use compensation::Compensation;
 pub use computed_torque::ComputedTorque;
+pub use mpc::{Mpc, MpcOptions};
 pub use ntsm::Ntsm;
 pub use pid::Pid;
 pub use smc::Smc;

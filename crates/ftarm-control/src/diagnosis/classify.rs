@@ -6,7 +6,7 @@
 //! kernel applied to d (see `window`), so each hypothesis gives a regressor phi(s) =
 //! sum_m g_m u(s - N + 1 + m) with u = 1 or -tau_sent after c, and its parameter by least
 //! squares. Onsets are scanned over the candidates; the hypothesis and onset with the smaller
-//! residual sum of squares win. They differ once the command moves, which a compensating
+//! residual sum of squares win (rho outside [0, 1] being no loss of effectiveness). They differ once the command moves, which a compensating
 //! controller makes it do as soon as it reacts.
 
 use super::window::Kernel;
@@ -66,6 +66,10 @@ pub fn classify(
                 continue;
             }
             let value = pr / pp;
+            // A loss of effectiveness loses between none and all of the command.
+            if hypothesis == Hypothesis::Effectiveness && !(0.0..=1.0).contains(&value) {
+                continue;
+            }
             let rss = (total - value * pr).max(0.0);
             let fit = Fit {
                 hypothesis,

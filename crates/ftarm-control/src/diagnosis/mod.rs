@@ -363,7 +363,8 @@ impl Monitor {
             let w = self.kalman.unexplained(j);
             self.w[j] = w;
             self.windows[j].push(yc, self.a[j]);
-            self.c2[j] = self.windows[j].estimate(&self.kernel).unwrap_or(w);
+            // A window refilling after a sensor fault keeps its last estimate.
+            self.c2[j] = self.windows[j].estimate(&self.kernel).unwrap_or(self.c2[j]);
         }
         self.m.copy_from(crba(&self.model, &mut self.data, &self.q));
         for i in 0..n {

@@ -1,0 +1,167 @@
+//! The fault monitor and the MPC baseline on the built-in UR5 tracking a slow sine.
+
+use ftarm_control::{
+    Compensation, ControlError, Diagnosed, Fault, FaultKind, MonitorOptions, Mpc, MpcOptions, Ntsm,
+    Plant, PlantOptions, Profile, Reference, SimOptions, SimResult, simulate,
+};
+use std::sync::Arc;
+
+const Q0: [f64; 6] = [0.3, -1.2, 1.4, -1.6, -1.57, 0.2];
+
+fn ur5() -> Arc<ftarm_model::Model> {
+    Arc::new(ftarm_model::builtin("ur5").unwrap())
+}
+
+fn sine(duration: f64) -> Reference {
+    let (amp, w, dt) = ([0.3, 0.1, 0.15, 0.2, 0.2, 0.3], 1.0, 1e-3);
+    let n = (duration / dt).round() as usize;
+    let t: Vec<f64> = (0..=n).map(|k| k as f64 * dt).collect();
+    let f = |d: usize| -> Vec<Vec<f64>> {
+        t.iter()
+            .map(|&s| {
+                (0..6)
+                    .map(|j| match d {
+                        0 => Q0[j] + amp[j] * (1.0 - (w * s).cos()),
+                        1 => amp[j] * w * (w * s).sin(),
+                        _ => amp[j] * w * w * (w * s).cos(),
+                    })
+                    .collect()
+            })
+            .collect()
+    };
+    Reference::new(t.clone(), f(0), f(1), f(2), 6).unwrap()
+}
+
+fn run(faults: &[Fault], seed: u64) -> SimResult {
+    let model = ur5();
+    let tool = model.default_frame();
+    let mut plant = Plant::new(&model, tool, &PlantOptions::default()).unwrap();
+    let mut ctl = Ntsm::new(
+        model.clone(),
+        &[60.0; 6],
+        &[60.0; 6],
+        &[20.0; 6],
+        2.0,
+        1.0,
+        0.05,
+        Some(Compensation::from_monitor(&model)),
+    )
+    .unwrap();
+    let o = SimOptions {
+        encoder_noise: 1e-4,
+        seed,
+        monitor: Some(MonitorOptions::default()),
+        ..SimOptions::default()
+    };
+    simulate(&model, &mut plant, &mut ctl, &sine(2.0), faults, tool, &o).unwrap()
+}
+
+fn step(kind: FaultKind, joint: usize, onset: f64) -> Fault {
+    Fault {
+        kind,
+        joint,
+        onset,
+        profile: Profile::Step,
+    }
+}
+
+#[test]
+fn a_fault_free_run_raises_no_alarm() {
+    for seed in 0..3 {
+        let r = run(&[], seed);
+        assert!(r.diagnoses.is_empty(), "seed {seed}: {:?}", r.diagnoses);
+    }
+}
+
+#[test]
+fn actuator_faults_are_detected_on_their_joint_and_sized() {
+    // Against the command's sign: no loss of effectiveness could do this.
+    let faults = [step(FaultKind::Additive { magnitude: -25.0 }, 1, 0.8)];
+    let r = run(&faults, 0);
+    let rep = r.diagnosis_report();
+    assert!(rep.false_alarms.is_empty(), "{:?}", r.diagnoses);
+    let delay = rep.faults[0].detection_delay.expect("detected");
+    assert!(delay < 0.03, "{delay}");
+    let Diagnosed::Additive { magnitude } = r.diagnoses[0].fault else {
+        panic!("{:?}", r.diagnoses[0]);
+    };
+    assert!((magnitude + 25.0).abs() < 5.0, "{magnitude}");
+    // With the monitor's compensation the arm holds its trajectory after the fault.
+    assert!(
+        r.max_error(0.85).iter().all(|e| *e < 4e-3),
+        "{:?}",
+        r.max_error(0.85)
+    );
+}
+
+#[test]
+fn a_sensor_fault_is_isolated_at_once_and_corrected() {
+    let faults = [step(
+        FaultKind::Sensor {
+            alpha: 0.05,
+            beta: 0.01,
+        },
+        3,
+        1.0,
+    )];
+    let r = run(&faults, 1);
+    assert_eq!(r.diagnoses.len(), 1, "{:?}", r.diagnoses);
+    let d = r.diagnoses[0];
+    assert_eq!((d.joint, d.fault.name()), (3, "sensor"));
+    assert!((d.detected - 1.0).abs() < 1.5e-3);
+    // The true joint keeps near its reference although its sensor lies by ~0.09 rad; what is
+    // left is alpha's error times how far the joint moved from where the fault began.
+    let e = r.max_error(1.0);
+    assert!(e[3] < 1e-2, "{e:?}");
+    let k = r.t.len() - 1;
+    assert!((r.q_estimate[k][3] - r.q[k][3]).abs() < 1e-2);
+    // beta - alpha q0 (the jump) is what the fault did at the onset.
+    let Diagnosed::Sensor { alpha, beta, .. } = d.fault else {
+        unreachable!()
+    };
+    let q0 = r.q[1000][3];
+    assert!(((beta - alpha * q0) - (0.01 - 0.05 * q0)).abs() < 1e-3);
+}
+
+#[test]
+fn mpc_keeps_the_torque_limits_and_tracks() {
+    let model = ur5();
+    let tool = model.default_frame();
+    let mut plant = Plant::new(&model, tool, &PlantOptions::default()).unwrap();
+    let mut mpc = Mpc::new(model.clone(), &MpcOptions::default()).unwrap();
+    let reference = sine(1.0);
+    let o = SimOptions::default();
+    let r = simulate(&model, &mut plant, &mut mpc, &reference, &[], tool, &o).unwrap();
+    assert!(
+        r.max_error(0.0).iter().all(|e| *e < 5e-3),
+        "{:?}",
+        r.max_error(0.0)
+    );
+    // A limit on the elbow below what the free run asks makes the constraint bind.
+    let free_peak = r.tau_command.iter().map(|t| t[2].abs()).fold(0.0, f64::max);
+    let limit = 0.8 * free_peak;
+    let mut tight = (*model).clone();
+    tight.limits[3].effort = limit;
+    let mut limited = Mpc::new(Arc::new(tight), &MpcOptions::default()).unwrap();
+    let r2 = simulate(&model, &mut plant, &mut limited, &reference, &[], tool, &o).unwrap();
+    let peak = r2
+        .tau_command
+        .iter()
+        .map(|t| t[2].abs())
+        .fold(0.0, f64::max);
+    assert!(peak <= limit + 1e-3, "{peak} > {limit}");
+    assert!(
+        peak > 0.95 * limit,
+        "the limit should bind: {peak} vs {limit}"
+    );
+    assert!(matches!(
+        Mpc::new(
+            model.clone(),
+            &MpcOptions {
+                horizon: 0,
+                ..MpcOptions::default()
+            }
+        ),
+        Err(ControlError::Input { .. })
+    ));
+}
