@@ -159,7 +159,7 @@ def test_the_fault_tolerance_scenario_runs_and_ranks_the_controllers():
         seeds=2, controllers={k: scenarios.CONTROLLERS[k] for k in ["pid", "ntsm + observer"]}
     )
     pid, ntsm = table["pid"], table["ntsm + observer"]
-    assert set(pid) == {
+    names = {
         "max_error_after_actuator_faults",
         "max_error_after_sensor_fault",
         "tool_max_deviation",
@@ -167,6 +167,8 @@ def test_the_fault_tolerance_scenario_runs_and_ranks_the_controllers():
         "mean_moving_deviation",
         "angular_deviation",
     }
+    assert set(pid) == names | {"worst_" + n for n in names}
+    assert pid["worst_rms_error"] >= pid["rms_error"]
     assert len(pid["tool_max_deviation"]) == 3
     assert ntsm["rms_error"] < 0.7 * pid["rms_error"]
     assert ntsm["mean_moving_deviation"] < 0.2 * pid["mean_moving_deviation"]
@@ -187,3 +189,36 @@ def test_iterative_learning_converges_over_trials(setup):
         ftarm.ilc(robot, traj, trials=10**6)
     with pytest.raises(ftarm.InputError, match="gamma_p"):
         ftarm.ilc(robot, traj, gamma_p=[1.0])
+
+
+def test_the_monitor_diagnoses_and_corrects_the_benchmark_faults():
+    from ftarm import scenarios
+
+    robot = ftarm.Robot.builtin("ur5")
+    traj = scenarios.fault_tolerance_trajectory(robot)
+    kw = scenarios.CONTROLLERS["ntsm + monitor"]
+    r = ftarm.simulate(robot, traj, faults=scenarios.FAULTS, payload=1.0, encoder_noise=1e-4, settle=0.5, seed=3, **kw)
+    rep = r.diagnosis_report()
+    delays = [f["detection_delay"] for f in rep["faults"]]
+    assert all(d is not None and d < 0.025 for d in delays), rep
+    kinds = {(d["joint"], d["kind"]) for d in r.diagnoses}
+    assert (3, "sensor") in kinds and (2, "effectiveness") in kinds
+    assert r.q_estimate.shape == r.q.shape and r.residual.shape == r.q.shape
+    m = scenarios.run_metrics(r)
+    assert m["max_error_after_actuator_faults"] < 4e-3
+    assert max(m["tool_max_deviation"]) < 1.0
+    # Without the monitor the sensor fault drags the true joint away.
+    plain = ftarm.simulate(robot, traj, faults=scenarios.FAULTS, payload=1.0, encoder_noise=1e-4, settle=0.5, seed=3)
+    assert scenarios.run_metrics(plain)["max_error_after_sensor_fault"] > 0.05
+    with pytest.raises(ftarm.InputError, match="diagnosis: unknown option 'windw'"):
+        ftarm.simulate(robot, traj, diagnosis={"windw": 3})
+    with pytest.raises(ftarm.InputError, match="diagnosis.window"):
+        ftarm.simulate(robot, traj, diagnosis={"window": 2})
+
+
+def test_mpc_tracks_and_names_bad_options(setup):
+    robot, traj = setup
+    r = ftarm.simulate(robot, traj, controller="mpc", viscous=[0.0] * 6, coulomb=[0.0] * 6)
+    assert max(r.metrics()["max_error"]) < 5e-3
+    with pytest.raises(ftarm.InputError, match="mpc_horizon"):
+        ftarm.simulate(robot, traj, controller="mpc", mpc_horizon=0)

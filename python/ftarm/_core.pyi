@@ -252,6 +252,13 @@ class SimResult:
     @property
     def fault_estimate(self) -> FloatArray | None: ...
     @property
+    def q_estimate(self) -> FloatArray | None: ...
+    @property
+    def residual(self) -> FloatArray | None: ...
+    @property
+    def diagnoses(self) -> list[dict[str, Any]]: ...
+    def diagnosis_report(self) -> dict[str, Any]: ...
+    @property
     def tool(self) -> FloatArray: ...
     @property
     def tool_ref(self) -> FloatArray: ...
@@ -261,7 +268,7 @@ class SimResult:
 def simulate(
     robot: Robot,
     trajectory: Trajectory,
-    controller: Literal["ct", "pid", "smc", "ntsm"] = "ct",
+    controller: Literal["ct", "pid", "smc", "ntsm", "mpc"] = "ct",
     faults: list[dict[str, Any]] | None = None,
     kp: Sequence[float] | None = None,
     ki: Sequence[float] | None = None,
@@ -287,6 +294,10 @@ def simulate(
     payload_offset: tuple[float, float, float] = (0.0, 0.0, 0.0),
     encoder_noise: float = 0.0,
     velocity_cutoff: float = 200.0,
+    diagnosis: bool | dict[str, Any] | None = None,
+    mpc_horizon: int = 10,
+    mpc_step: float = 0.01,
+    mpc_weights: tuple[float, float, float] = (1.0, 0.0, 6.25e-6),
     seed: int = 0,
 ) -> SimResult: ...
 
