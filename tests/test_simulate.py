@@ -214,6 +214,11 @@ def test_the_monitor_diagnoses_and_corrects_the_benchmark_faults():
         ftarm.simulate(robot, traj, diagnosis={"windw": 3})
     with pytest.raises(ftarm.InputError, match="diagnosis.window"):
         ftarm.simulate(robot, traj, diagnosis={"window": 2})
+    for bad in ({"threshold_floor": float("nan")}, {"threshold_floor": [1.0, 2.0]}, {"noise": float("nan")}):
+        with pytest.raises(ftarm.InputError, match="diagnosis"):
+            ftarm.simulate(robot, traj, diagnosis=bad)
+    with pytest.raises(ftarm.InputError, match="diagnosis: expected True, False or a dict"):
+        ftarm.simulate(robot, traj, diagnosis="yes")
 
 
 def test_mpc_tracks_and_names_bad_options(setup):
@@ -222,3 +227,7 @@ def test_mpc_tracks_and_names_bad_options(setup):
     assert max(r.metrics()["max_error"]) < 5e-3
     with pytest.raises(ftarm.InputError, match="mpc_horizon"):
         ftarm.simulate(robot, traj, controller="mpc", mpc_horizon=0)
+    with pytest.raises(ftarm.InputError, match="mpc_step"):
+        ftarm.simulate(robot, traj, controller="mpc", mpc_step=float("nan"))
+    with pytest.raises(ftarm.InputError, match=r"mpc_weights\[2\]"):
+        ftarm.simulate(robot, traj, controller="mpc", mpc_weights=(1.0, 0.0, 0.0))

@@ -79,6 +79,14 @@ impl Compensation {
         &self.estimate
     }
 
+    /// Subtract this tick's fault estimate from the command `tau` and record what is sent.
+    pub fn apply(&mut self, tick: &Tick<'_>, tau: &mut [f64]) {
+        for (ti, di) in tau.iter_mut().zip(self.update(tick)) {
+            *ti -= di;
+        }
+        self.sent(tau);
+    }
+
     /// Record the command sent this tick (saturated here as the drives will).
     pub fn sent(&mut self, tau: &[f64]) {
         for ((l, t), e) in self.last.iter_mut().zip(tau).zip(&self.effort) {

@@ -105,10 +105,7 @@ impl Controller for Ntsm {
         }
         // chi_f: the fault compensation.
         if let Some(c) = &mut self.compensation {
-            for (ti, di) in tau.iter_mut().zip(c.update(t)) {
-                *ti -= di;
-            }
-            c.sent(tau);
+            c.apply(t, tau);
         }
     }
 

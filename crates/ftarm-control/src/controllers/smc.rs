@@ -76,10 +76,7 @@ impl Controller for Smc {
             *tj -= self.k[j] * switching(s, self.phi);
         }
         if let Some(c) = &mut self.compensation {
-            for (tj, dj) in tau.iter_mut().zip(c.update(t)) {
-                *tj -= dj;
-            }
-            c.sent(tau);
+            c.apply(t, tau);
         }
     }
 

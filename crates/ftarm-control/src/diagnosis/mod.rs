@@ -208,16 +208,12 @@ impl Monitor {
                 ),
             ));
         }
+        // One value stands for every joint; either way each is checked.
         let floor = match o.threshold_floor.as_slice() {
             [one] => vec![*one; dof],
-            many => crate::controllers::pid::gains("diagnosis.threshold_floor", many, dof)?,
+            many => many.to_vec(),
         };
-        if let Some(j) = floor.iter().position(|f| *f < 0.0) {
-            return Err(input(
-                &format!("diagnosis.threshold_floor[{j}]"),
-                "must be >= 0",
-            ));
-        }
+        let floor = crate::controllers::pid::gains("diagnosis.threshold_floor", &floor, dof)?;
         let history = (0..dof).map(|_| History::default()).collect();
         Ok(Monitor {
             data: ftarm_model::Data::new(&model),
