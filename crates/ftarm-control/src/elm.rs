@@ -12,7 +12,8 @@
 //! P = (P - P h^T h P / (mu + h P h^T)) / mu, rho += P h^T (y - h rho), from P = I / ridge and
 //! rho = 0, with a forgetting factor mu in (0, 1] (1: every sample counts alike, and after N
 //! samples rho is exactly the ridge solution of those N; below 1 old samples fade, so the
-//! machine follows a fault that changes).
+//! machine follows a fault that changes; P's trace is bounded by its initial value against
+//! windup where the inputs do not excite it).
 
 use crate::error::{Result, input};
 use nalgebra::{DMatrix, DVector};
@@ -148,6 +149,7 @@ pub struct OsElm {
     pub elm: Elm,
     p: DMatrix<f64>,
     forgetting: f64,
+    max_trace: f64,
     h: DVector<f64>,
     ph: DVector<f64>,
 }
@@ -171,6 +173,7 @@ impl OsElm {
             elm,
             p: DMatrix::identity(l, l) / ridge,
             forgetting,
+            max_trace: l as f64 / ridge,
             h: DVector::zeros(l),
             ph: DVector::zeros(l),
         })
@@ -184,7 +187,9 @@ impl OsElm {
         let denom = self.forgetting + self.h.dot(&self.ph);
         // P <- (P - ph ph^T / denom) / mu (P stays symmetric).
         self.p.ger(-1.0 / denom, &self.ph, &self.ph, 1.0);
-        if self.forgetting < 1.0 {
+        // Forgetting divides P by mu; in directions the inputs do not excite P would grow
+        // without bound (covariance windup), so P's trace is kept at most its initial value.
+        if self.forgetting < 1.0 && self.p.trace() / self.forgetting <= self.max_trace {
             self.p /= self.forgetting;
         }
         // rho += k (y - h rho) with the gain k = P_old h / (mu + h P_old h) = ph / denom.
@@ -203,5 +208,24 @@ impl OsElm {
 
     pub fn input_count(&self) -> usize {
         self.elm.input_count()
+    }
+}
+
+/// How to build an OS-ELM: hidden units, ridge, forgetting factor, and the random layer's seed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct OsElmOptions {
+    pub hidden: usize,
+    pub ridge: f64,
+    pub forgetting: f64,
+    pub seed: u64,
+}
+
+impl OsElmOptions {
+    pub fn build(&self, inputs: usize, outputs: usize) -> Result<OsElm> {
+        let elm = Elm::new(inputs, self.hidden, outputs, self.seed)?;
+        OsElm::new(elm, self.ridge, self.forgetting).map_err(|e| match e {
+            crate::ControlError::Input { arg, message } => input(&format!("elm_{arg}"), message),
+            other => other,
+        })
     }
 }

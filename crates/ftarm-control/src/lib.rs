@@ -15,7 +15,7 @@ pub mod simulate;
 
 pub use controllers::{Compensation, ComputedTorque, Controller, Mpc, MpcOptions, Ntsm, Pid, Smc};
 pub use diagnosis::{Diagnosed, Diagnosis, Monitor, MonitorOptions};
-pub use elm::{Elm, OsElm};
+pub use elm::{Elm, OsElm, OsElmOptions};
 pub use error::{ControlError, Result};
 pub use fault::{Fault, FaultKind, Profile};
 pub use ilc::{IlcResult, ilc};

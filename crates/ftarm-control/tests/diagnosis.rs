@@ -2,7 +2,7 @@
 
 use ftarm_control::{
     Compensation, ControlError, Diagnosed, Fault, FaultKind, MonitorOptions, Mpc, MpcOptions, Ntsm,
-    Plant, PlantOptions, Profile, Reference, SimOptions, SimResult, simulate,
+    OsElmOptions, Plant, PlantOptions, Profile, Reference, SimOptions, SimResult, simulate,
 };
 use std::sync::Arc;
 
@@ -33,6 +33,10 @@ fn sine(duration: f64) -> Reference {
 }
 
 fn run(faults: &[Fault], seed: u64) -> SimResult {
+    run_with(faults, seed, MonitorOptions::default())
+}
+
+fn run_with(faults: &[Fault], seed: u64, monitor: MonitorOptions) -> SimResult {
     let model = ur5();
     let tool = model.default_frame();
     let mut plant = Plant::new(&model, tool, &PlantOptions::default()).unwrap();
@@ -50,7 +54,7 @@ fn run(faults: &[Fault], seed: u64) -> SimResult {
     let o = SimOptions {
         encoder_noise: 1e-4,
         seed,
-        monitor: Some(MonitorOptions::default()),
+        monitor: Some(monitor),
         ..SimOptions::default()
     };
     simulate(&model, &mut plant, &mut ctl, &sine(2.0), faults, tool, &o).unwrap()
@@ -164,4 +168,35 @@ fn mpc_keeps_the_torque_limits_and_tracks() {
         ),
         Err(ControlError::Input { .. })
     ));
+}
+
+#[test]
+fn an_online_elm_in_the_monitor_keeps_detection_and_tracking() {
+    let faults = [step(FaultKind::Additive { magnitude: -25.0 }, 1, 0.8)];
+    let o = MonitorOptions {
+        learner: Some(OsElmOptions {
+            hidden: 32,
+            ridge: 1e-2,
+            forgetting: 0.98,
+            seed: 4,
+        }),
+        ..MonitorOptions::default()
+    };
+    let r = run_with(&faults, 0, o);
+    let rep = r.diagnosis_report();
+    assert!(
+        rep.faults[0].detection_delay.is_some_and(|d| d < 0.03),
+        "{:?}",
+        r.diagnoses
+    );
+    assert!(
+        r.max_error(0.85).iter().all(|e| *e < 4e-3),
+        "{:?}",
+        r.max_error(0.85)
+    );
+    // The compensated estimate, averaged over the last half second, is the fault, on its joint.
+    let last = &r.fault_estimate[r.t.len() - 500..];
+    let mean = |j: usize| last.iter().map(|e| e[j]).sum::<f64>() / last.len() as f64;
+    assert!((mean(1) + 25.0).abs() < 3.0, "{}", mean(1));
+    assert!(mean(2).abs() < 3.0, "{}", mean(2));
 }

@@ -5,8 +5,8 @@ use crate::robot::Robot;
 use crate::trajectory::{Trajectory, rows};
 use ftarm_control::{
     Compensation, ComputedTorque, ControlError, Controller, Elm, Fault, FaultKind, Integrator,
-    MomentumObserver, MonitorOptions, Mpc, MpcOptions, Ntsm, OsElm, Payload, Pid, Plant,
-    PlantOptions, Profile, Reference, SimOptions, Smc,
+    MomentumObserver, MonitorOptions, Mpc, MpcOptions, Ntsm, OsElm, OsElmOptions, Payload, Pid,
+    Plant, PlantOptions, Profile, Reference, SimOptions, Smc,
 };
 use nalgebra::Vector3;
 use numpy::{PyArray1, PyArray2};
@@ -454,6 +454,7 @@ pub fn simulate(
         integrator,
     };
     let mut plant = Plant::new(&model, tool, &plant_options).map_err(control_to_py)?;
+    let observer_gain_given = observer_gain.as_ref().map(|_| ());
     // The compensated estimate: the controller's own observer's, else the monitor's.
     let source = match (observer_gain, &monitor) {
         (Some(g), _) => Some(Compensation::new(
@@ -470,8 +471,10 @@ pub fn simulate(
         }
         (None, _) => None,
     };
+    // Without an observer of its own the learner works inside the monitor.
+    let elm_in_monitor = elm_hidden > 0 && observer_gain_given.is_none() && monitor.is_some();
     let compensation = match source {
-        Some(c) if elm_hidden > 0 => {
+        Some(c) if elm_hidden > 0 && !elm_in_monitor => {
             let elm = Elm::new(2 * dof, elm_hidden, dof, seed).map_err(control_to_py)?;
             let learner = OsElm::new(elm, elm_ridge, elm_forgetting)
                 .map_err(|e| input_error(format!("elm_{e}")))?;
@@ -545,6 +548,15 @@ pub fn simulate(
             )));
         }
     };
+    let monitor = monitor.map(|m| MonitorOptions {
+        learner: elm_in_monitor.then(|| OsElmOptions {
+            hidden: elm_hidden,
+            ridge: elm_ridge,
+            forgetting: elm_forgetting,
+            seed,
+        }),
+        ..m
+    });
     let o = SimOptions {
         dt,
         settle,

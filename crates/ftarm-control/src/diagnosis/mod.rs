@@ -22,10 +22,17 @@
 //!
 //! Each joint's actuator and sensor are diagnosed once; faults that come and go are reported
 //! at their first onset.
+//!
+//! With a learner (an OS-ELM, Eqs. 7-10), the fault torque is learnt as a function of (q, qd):
+//! its prediction p enters the Kalman filter as a known torque (the nominal acceleration is
+//! then ABA(q, qd, tau_sent + p)), the filter estimates only what p misses, and the estimate
+//! given to the controller is p + M w, on which the learner trains at every tick. Detection
+//! keeps using the model alone, so what the learner has absorbed still raises alarms.
 
 pub mod classify;
 pub mod window;
 
+use crate::elm::{OsElm, OsElmOptions};
 use crate::error::{Result, input};
 use crate::observers::JointKalman;
 use classify::{Hypothesis, classify};
@@ -54,6 +61,8 @@ pub struct MonitorOptions {
     pub persistence: usize,
     pub classify_after: usize,
     pub jump_sigma: f64,
+    /// An OS-ELM learning the fault torque from (q, qd) (see the module's docs).
+    pub learner: Option<OsElmOptions>,
 }
 
 impl Default for MonitorOptions {
@@ -69,6 +78,7 @@ impl Default for MonitorOptions {
             persistence: 1,
             classify_after: 30,
             jump_sigma: 8.0,
+            learner: None,
         }
     }
 }
@@ -147,7 +157,13 @@ pub struct Monitor {
     floor: Vec<f64>,
     m: DMatrix<f64>,
     a: Vec<f64>,
+    /// The Kalman filter's acceleration input (a, plus the learner's prediction's).
+    a_filter: Vec<f64>,
     w: Vec<f64>,
+    learner: Option<OsElm>,
+    prediction: Vec<f64>,
+    features: Vec<f64>,
+    shifted: Vec<f64>,
     c2: Vec<f64>,
     q: Vec<f64>,
     qd: Vec<f64>,
@@ -215,7 +231,7 @@ impl Monitor {
         };
         let floor = crate::controllers::pid::gains("diagnosis.threshold_floor", &floor, dof)?;
         let history = (0..dof).map(|_| History::default()).collect();
-        Ok(Monitor {
+        Monitor {
             data: ftarm_model::Data::new(&model),
             kalman: JointKalman::new(dof, dt, o.noise, o.disturbance_rate),
             kernel: Kernel::new(o.window, dt),
@@ -223,7 +239,12 @@ impl Monitor {
             floor,
             m: DMatrix::zeros(dof, dof),
             a: vec![0.0; dof],
+            a_filter: vec![0.0; dof],
             w: vec![0.0; dof],
+            learner: None,
+            prediction: vec![0.0; dof],
+            features: vec![0.0; 2 * dof],
+            shifted: vec![0.0; dof],
             c2: vec![0.0; dof],
             q: vec![0.0; dof],
             qd: vec![0.0; dof],
@@ -241,11 +262,37 @@ impl Monitor {
             o: o.clone(),
             dt,
             model,
-        })
+        }
+        .with_learner_options()
+    }
+
+    fn with_learner_options(self) -> Result<Monitor> {
+        match self.o.learner.clone() {
+            None => Ok(self),
+            Some(l) => {
+                let n = self.w.len();
+                let learner = l.build(2 * n, n)?;
+                self.with_learner(learner)
+            }
+        }
+    }
+
+    /// Learn the fault torque online with an OS-ELM of 2 dof inputs (q, qd) and dof outputs.
+    pub fn with_learner(mut self, learner: OsElm) -> Result<Monitor> {
+        let dof = self.w.len();
+        if learner.elm.rho.ncols() != dof || learner.input_count() != 2 * dof {
+            return Err(input(
+                "elm",
+                format!("must map {} inputs (q, qd) to {dof} outputs", 2 * dof),
+            ));
+        }
+        self.learner = Some(learner);
+        Ok(self)
     }
 
     pub fn reset(&mut self) {
         self.kalman.reset();
+        self.prediction.iter_mut().for_each(|v| *v = 0.0);
         self.windows.iter_mut().for_each(Window::clear);
         for v in [
             &mut self.w,
@@ -307,10 +354,24 @@ impl Monitor {
         // The nominal acceleration over the last period, from the last estimate.
         self.a
             .copy_from_slice(aba(&self.model, &mut self.data, &self.q, &self.qd, sent));
+        if self.learner.is_some() {
+            for ((s, t), p) in self.shifted.iter_mut().zip(sent).zip(&self.prediction) {
+                *s = t + p;
+            }
+            self.a_filter.copy_from_slice(aba(
+                &self.model,
+                &mut self.data,
+                &self.q,
+                &self.qd,
+                &self.shifted,
+            ));
+        } else {
+            self.a_filter.copy_from_slice(&self.a);
+        }
         let innovation_std = self.kalman.innovation_var().sqrt();
         for (j, &yj) in y.iter().enumerate() {
             if self.kalman.sensor[j].is_none() {
-                let (q_pred, v_pred) = self.kalman.predict(j, self.a[j]);
+                let (q_pred, v_pred) = self.kalman.predict(j, self.a_filter[j]);
                 let jump = yj - q_pred;
                 let bound = self.o.jump_sigma * innovation_std + 1.5 * v_pred.abs() * self.dt;
                 if jump.abs() > bound {
@@ -334,11 +395,11 @@ impl Monitor {
                     if self.alarm.as_ref().is_some_and(|a| a.joint == j) {
                         self.alarm = None;
                     }
-                    self.kalman.update(j, self.a[j], yj);
+                    self.kalman.update(j, self.a_filter[j], yj);
                     continue;
                 }
             }
-            self.kalman.update(j, self.a[j], yj);
+            self.kalman.update(j, self.a_filter[j], yj);
         }
         // Estimates, corrected measurements and the window residuals.
         for (j, &yj) in y.iter().enumerate() {
@@ -364,7 +425,15 @@ impl Monitor {
         }
         self.m.copy_from(crba(&self.model, &mut self.data, &self.q));
         for i in 0..n {
-            self.disturbance[i] = (0..n).map(|k| self.m[(i, k)] * self.w[k]).sum();
+            self.disturbance[i] =
+                self.prediction[i] + (0..n).map(|k| self.m[(i, k)] * self.w[k]).sum::<f64>();
+        }
+        if let Some(l) = &mut self.learner {
+            self.features[..n].copy_from_slice(&self.q);
+            self.features[n..].copy_from_slice(&self.qd);
+            l.update(&self.features, &self.disturbance);
+            // What the learner expects over the coming period.
+            l.predict(&self.features, &mut self.prediction);
         }
         self.detect(t, sent, q_ref);
         self.tick += 1;
