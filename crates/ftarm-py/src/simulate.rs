@@ -549,7 +549,7 @@ pub fn simulate(
         }
     };
     let monitor = monitor.map(|m| MonitorOptions {
-        learner: elm_in_monitor.then(|| OsElmOptions {
+        learner: elm_in_monitor.then_some(OsElmOptions {
             hidden: elm_hidden,
             ridge: elm_ridge,
             forgetting: elm_forgetting,
