@@ -75,7 +75,7 @@ CONTROLLERS: dict[str, dict[str, Any]] = {
         "k": [20.0] * 6,
         "diagnosis": True,
         "elm_hidden": 32,
-        "elm_forgetting": 0.98,
+        "elm_forgetting": 0.999,
     },
 }
 

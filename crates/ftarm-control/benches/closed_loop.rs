@@ -1,11 +1,14 @@
 //! The closed loop's parts on the built-in UR5: one plant step (RK4, semi-implicit Euler), one
-//! computed-torque step, and 10 s of closed loop at 1 kHz.
+//! controller step (computed torque, SMC with its observer, NTSM on the monitor), one monitor
+//! update with its online ELM, and 10 s of closed loop at 1 kHz (computed torque; the full FT
+//! loop with monitor, ELM, noise, payload and faults).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use ftarm_control::controllers::Tick;
 use ftarm_control::{
-    Compensation, ComputedTorque, Controller, Integrator, MomentumObserver, Plant, PlantOptions,
-    Reference, SimOptions, Smc, simulate,
+    Compensation, ComputedTorque, Controller, Fault, FaultKind, Integrator, MomentumObserver,
+    Monitor, MonitorOptions, Ntsm, OsElmOptions, Payload, Plant, PlantOptions, Profile, Reference,
+    SimOptions, Smc, simulate,
 };
 use std::hint::black_box;
 use std::sync::Arc;
@@ -29,6 +32,20 @@ fn reference(duration: f64) -> Reference {
     };
     let rows = |d| t.iter().map(|&s| row(d, s)).collect();
     Reference::new(t.clone(), rows(0), rows(1), rows(2), 6).unwrap()
+}
+
+fn ntsm_on_monitor(model: &Arc<ftarm_model::Model>) -> Ntsm {
+    Ntsm::new(
+        model.clone(),
+        &[60.0; 6],
+        &[60.0; 6],
+        &[20.0; 6],
+        2.0,
+        1.0,
+        0.05,
+        Some(Compensation::from_monitor(model)),
+    )
+    .unwrap()
 }
 
 fn closed_loop(c: &mut Criterion) {
@@ -100,8 +117,108 @@ fn closed_loop(c: &mut Criterion) {
             black_box(&tau);
         })
     });
+    // One tick of the fault monitor with its online ELM, then of the FT controller on it.
+    let monitor_options = MonitorOptions {
+        learner: Some(OsElmOptions {
+            hidden: 32,
+            ridge: 1e-2,
+            forgetting: 0.999,
+            seed: 0,
+        }),
+        ..MonitorOptions::default()
+    };
+    let mut plain = Monitor::new(model.clone(), 1e-3, &MonitorOptions::default()).unwrap();
+    let sent = [1.0, -40.0, -15.0, 1.0, 0.5, 0.1];
+    plain.update(0.0, &Q0, &sent, &Q0);
+    let mut k = 0usize;
+    g.bench_function("monitor_update", |b| {
+        b.iter(|| {
+            k += 1;
+            let y: Vec<f64> = Q0.iter().map(|v| v + 1e-5 * ((k % 7) as f64)).collect();
+            plain.update(k as f64 * 1e-3, black_box(&y), &sent, &Q0);
+            black_box(plain.disturbance());
+        })
+    });
+    let mut monitor = Monitor::new(model.clone(), 1e-3, &monitor_options).unwrap();
+    monitor.update(0.0, &Q0, &sent, &Q0);
+    g.bench_function("monitor_with_elm_update", |b| {
+        b.iter(|| {
+            k += 1;
+            // A small ripple keeps the filters and the window moving.
+            let y: Vec<f64> = Q0.iter().map(|v| v + 1e-5 * ((k % 7) as f64)).collect();
+            monitor.update(k as f64 * 1e-3, black_box(&y), &sent, &Q0);
+            black_box(monitor.disturbance());
+        })
+    });
+    let mut ntsm = ntsm_on_monitor(&model);
+    g.bench_function("ntsm_on_monitor_step", |b| {
+        b.iter(|| {
+            let tick = Tick {
+                t: 0.0,
+                dt: 1e-3,
+                q: &q,
+                qd: &qd,
+                q_ref: &Q0,
+                qd_ref: &zero,
+                qdd_ref: &zero,
+                disturbance: Some(&sent),
+            };
+            ntsm.torque(black_box(&tick), &mut tau);
+            black_box(&tau);
+        })
+    });
     let r = reference(10.0);
     g.sample_size(10);
+    // The full loop: SM FT controller, monitor (Kalman observer, detection), online ELM,
+    // encoder noise, an unknown payload and three faults.
+    let faults = [
+        Fault {
+            kind: FaultKind::Additive { magnitude: 20.0 },
+            joint: 1,
+            onset: 1.0,
+            profile: Profile::Step,
+        },
+        Fault {
+            kind: FaultKind::LossOfEffectiveness { rho: 0.4 },
+            joint: 2,
+            onset: 1.5,
+            profile: Profile::Step,
+        },
+        Fault {
+            kind: FaultKind::Sensor {
+                alpha: 0.05,
+                beta: 0.01,
+            },
+            joint: 3,
+            onset: 2.0,
+            profile: Profile::Step,
+        },
+    ];
+    let sim = SimOptions {
+        encoder_noise: 1e-4,
+        monitor: Some(monitor_options.clone()),
+        ..SimOptions::default()
+    };
+    for (name, integrator) in [
+        ("ft_loop_10s_rk4", Integrator::Rk4),
+        ("ft_loop_10s_euler", Integrator::SemiImplicitEuler),
+    ] {
+        let o = PlantOptions {
+            integrator,
+            payload: Some(Payload {
+                mass: 1.0,
+                offset: nalgebra::Vector3::zeros(),
+            }),
+            ..PlantOptions::default()
+        };
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                let mut plant = Plant::new(&model, tool, &o).unwrap();
+                let mut ctl = ntsm_on_monitor(&model);
+                black_box(simulate(&model, &mut plant, &mut ctl, &r, &faults, tool, &sim).unwrap())
+            })
+        });
+    }
     for (name, integrator) in [
         ("closed_loop_10s_rk4", Integrator::Rk4),
         ("closed_loop_10s_euler", Integrator::SemiImplicitEuler),

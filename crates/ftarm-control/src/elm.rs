@@ -9,11 +9,11 @@
 //! pseudo-inverse at ridge = 0 and Tikhonov-regularised least squares otherwise.
 //!
 //! OS-ELM (Liang et al., 2006) learns the same rho sample by sample by recursive least squares:
-//! P = (P - P h^T h P / (mu + h P h^T)) / mu, rho += P h^T (y - h rho), from P = I / ridge and
+//! P = P - P h^T h P / (mu + h P h^T) (with forgetting, below), rho += P h^T (y - h rho), from P = I / ridge and
 //! rho = 0, with a forgetting factor mu in (0, 1] (1: every sample counts alike, and after N
 //! samples rho is exactly the ridge solution of those N; below 1 old samples fade, so the
-//! machine follows a fault that changes; P's trace is bounded by its initial value against
-//! windup where the inputs do not excite it).
+//! machine follows a fault that changes). Forgetting is directional: only along the sample's
+//! hidden activations, so P stays bounded where the inputs do not excite it.
 
 use crate::error::{Result, input};
 use nalgebra::{DMatrix, DVector};
@@ -147,9 +147,9 @@ impl Elm {
 #[derive(Clone, Debug)]
 pub struct OsElm {
     pub elm: Elm,
-    p: DMatrix<f64>,
+    /// The inverse information matrix of the recursive least squares.
+    pub p: DMatrix<f64>,
     forgetting: f64,
-    max_trace: f64,
     h: DVector<f64>,
     ph: DVector<f64>,
 }
@@ -173,7 +173,6 @@ impl OsElm {
             elm,
             p: DMatrix::identity(l, l) / ridge,
             forgetting,
-            max_trace: l as f64 / ridge,
             h: DVector::zeros(l),
             ph: DVector::zeros(l),
         })
@@ -181,23 +180,44 @@ impl OsElm {
 
     /// Learn one sample (x, y).
     pub fn update(&mut self, x: &[f64], y: &[f64]) {
-        let l = self.elm.hidden_units();
         self.elm.hidden(x, self.h.as_mut_slice());
-        self.ph.gemv(1.0, &self.p, &self.h, 0.0);
-        let denom = self.forgetting + self.h.dot(&self.ph);
-        // P <- (P - ph ph^T / denom) / mu (P stays symmetric).
-        self.p.ger(-1.0 / denom, &self.ph, &self.ph, 1.0);
-        // Forgetting divides P by mu; in directions the inputs do not excite P would grow
-        // without bound (covariance windup), so P's trace is kept at most its initial value.
-        if self.forgetting < 1.0 && self.p.trace() / self.forgetting <= self.max_trace {
-            self.p /= self.forgetting;
+        self.learn(y);
+    }
+
+    /// Learn (x, y), then predict at x into `out`: the hidden layer is evaluated once.
+    pub fn update_predict(&mut self, x: &[f64], y: &[f64], out: &mut [f64]) {
+        self.elm.hidden(x, self.h.as_mut_slice());
+        self.learn(y);
+        let l = self.elm.hidden_units();
+        for (o, v) in out.iter_mut().enumerate() {
+            *v = (0..l).map(|k| self.h[k] * self.elm.rho[(k, o)]).sum();
         }
+    }
+
+    /// One recursive least-squares step on the hidden activations in `h`, with directional
+    /// forgetting (Kulhavy, 1987): only the information along h is forgotten, by mu, so P does
+    /// not grow in directions the inputs leave unexcited (the windup of P / mu). With
+    /// r = h P h and ph = P h, P <- P + ph ph^T ((1 - mu) / (mu r) - 1 / (mu (mu + r))) and the
+    /// gain is ph / (mu + r); at mu = 1 this is plain RLS.
+    fn learn(&mut self, y: &[f64]) {
+        let l = self.elm.hidden_units();
+        self.ph.gemv(1.0, &self.p, &self.h, 0.0);
+        let mu = self.forgetting;
+        let r = self.h.dot(&self.ph);
+        let denom = mu + r;
+        let forget = if mu < 1.0 && r > 0.0 {
+            (1.0 - mu) / (mu * r)
+        } else {
+            0.0
+        };
+        self.p
+            .ger(forget - 1.0 / (mu * denom), &self.ph, &self.ph, 1.0);
         // rho += k (y - h rho) with the gain k = P_old h / (mu + h P_old h) = ph / denom.
         for (o, yo) in y.iter().enumerate() {
             let pred: f64 = (0..l).map(|k| self.h[k] * self.elm.rho[(k, o)]).sum();
-            let err = yo - pred;
+            let err = (yo - pred) / denom;
             for k in 0..l {
-                self.elm.rho[(k, o)] += self.ph[k] / denom * err;
+                self.elm.rho[(k, o)] += self.ph[k] * err;
             }
         }
     }

@@ -76,8 +76,18 @@ fn os_elm_reaches_the_ridge_solution_and_forgets_when_asked() {
         m.predict(&x[0], &mut out);
         out[0]
     };
-    assert!((run(0.98) - 3.0).abs() < 1e-2, "{}", run(0.98));
+    // Directional forgetting forgets only along the samples' activations: it follows the step
+    // most of the way in 500 samples, where equal weights stay halfway.
+    assert!((run(0.98) - 3.0).abs() < 0.3, "{}", run(0.98));
     assert!((run(1.0) - 2.0).abs() < 0.3, "{}", run(1.0));
+    // No windup: inputs that excite only part of the hidden layer's space for a long time
+    // leave P bounded by its start (P / mu every sample would multiply it by 1e8 here).
+    let mut m = OsElm::new(Elm::new(2, 10, 1, 5).unwrap(), 1e-2, 0.98).unwrap();
+    for k in 0..1000 {
+        m.update(&[0.3, 0.1 * (k % 3) as f64], &[1.0]);
+    }
+    let worst = (0..10).map(|i| m.p[(i, i)]).fold(0.0, f64::max);
+    assert!(worst <= 1.0 / 1e-2 + 1e-9, "{worst}");
     // Seeded random layer; bad settings are named.
     let (a, b) = (Elm::new(2, 5, 1, 1).unwrap(), Elm::new(2, 5, 1, 1).unwrap());
     let (mut ha, mut hb) = (vec![0.0; 5], vec![0.0; 5]);

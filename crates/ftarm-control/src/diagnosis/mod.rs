@@ -161,6 +161,8 @@ pub struct Monitor {
     a_filter: Vec<f64>,
     w: Vec<f64>,
     learner: Option<OsElm>,
+    /// M at the estimate, factored, for the learner's torque (with a learner only).
+    cholesky: Option<nalgebra::Cholesky<f64, nalgebra::Dyn>>,
     prediction: Vec<f64>,
     features: Vec<f64>,
     shifted: Vec<f64>,
@@ -242,6 +244,7 @@ impl Monitor {
             a_filter: vec![0.0; dof],
             w: vec![0.0; dof],
             learner: None,
+            cholesky: None,
             prediction: vec![0.0; dof],
             features: vec![0.0; 2 * dof],
             shifted: vec![0.0; dof],
@@ -354,19 +357,17 @@ impl Monitor {
         // The nominal acceleration over the last period, from the last estimate.
         self.a
             .copy_from_slice(aba(&self.model, &mut self.data, &self.q, &self.qd, sent));
+        self.a_filter.copy_from_slice(&self.a);
         if self.learner.is_some() {
-            for ((s, t), p) in self.shifted.iter_mut().zip(sent).zip(&self.prediction) {
-                *s = t + p;
+            // ABA is linear in the torque: ABA(tau + p) = ABA(tau) + M^-1 p, M at the same q.
+            self.shifted.copy_from_slice(&self.prediction);
+            if let Some(ch) = &self.cholesky {
+                let mut x = nalgebra::DVectorViewMut::from_slice(&mut self.shifted, n);
+                ch.solve_mut(&mut x);
             }
-            self.a_filter.copy_from_slice(aba(
-                &self.model,
-                &mut self.data,
-                &self.q,
-                &self.qd,
-                &self.shifted,
-            ));
-        } else {
-            self.a_filter.copy_from_slice(&self.a);
+            for (a, s) in self.a_filter.iter_mut().zip(&self.shifted) {
+                *a += s;
+            }
         }
         let innovation_std = self.kalman.innovation_var().sqrt();
         for (j, &yj) in y.iter().enumerate() {
@@ -431,9 +432,9 @@ impl Monitor {
         if let Some(l) = &mut self.learner {
             self.features[..n].copy_from_slice(&self.q);
             self.features[n..].copy_from_slice(&self.qd);
-            l.update(&self.features, &self.disturbance);
-            // What the learner expects over the coming period.
-            l.predict(&self.features, &mut self.prediction);
+            // Learn, and predict what the coming period brings.
+            l.update_predict(&self.features, &self.disturbance, &mut self.prediction);
+            self.cholesky = self.m.clone().cholesky();
         }
         self.detect(t, sent, q_ref);
         self.tick += 1;
