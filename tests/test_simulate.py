@@ -231,3 +231,17 @@ def test_mpc_tracks_and_names_bad_options(setup):
         ftarm.simulate(robot, traj, controller="mpc", mpc_step=float("nan"))
     with pytest.raises(ftarm.InputError, match=r"mpc_weights\[2\]"):
         ftarm.simulate(robot, traj, controller="mpc", mpc_weights=(1.0, 0.0, 0.0))
+
+
+def test_super_twisting_sliding_mode_from_python(setup):
+    robot, traj = setup
+    faults = [{"kind": "additive", "joint": 1, "onset": 0.5, "magnitude": 20.0}]
+    plain = ftarm.simulate(robot, traj, controller="smc", faults=faults, viscous=[0.0] * 6, coulomb=[0.0] * 6)
+    st = ftarm.simulate(
+        robot, traj, controller="smc", switching="super_twisting", faults=faults, viscous=[0.0] * 6, coulomb=[0.0] * 6
+    )
+    assert st.metrics(start=0.8)["max_error"][1] < 0.2 * plain.metrics(start=0.8)["max_error"][1]
+    with pytest.raises(ftarm.InputError, match="switching"):
+        ftarm.simulate(robot, traj, controller="ntsm", switching="super_twisting")
+    with pytest.raises(ftarm.InputError, match=r"st_k1\[0\]"):
+        ftarm.simulate(robot, traj, controller="smc", switching="super_twisting", st_k1=[0.0] * 6)

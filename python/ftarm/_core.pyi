@@ -298,6 +298,9 @@ def simulate(
     mpc_horizon: int = 10,
     mpc_step: float = 0.01,
     mpc_weights: tuple[float, float, float] = (1.0, 0.0, 6.25e-6),
+    switching: Literal["boundary", "super_twisting"] = "boundary",
+    st_k1: Sequence[float] | None = None,
+    st_k2: Sequence[float] | None = None,
     seed: int = 0,
 ) -> SimResult: ...
 

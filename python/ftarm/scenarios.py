@@ -47,6 +47,7 @@ CONTROLLERS: dict[str, dict[str, Any]] = {
     "mpc": {"controller": "mpc"},
     "smc": {"controller": "smc"},
     "smc + observer": {"controller": "smc", "observer_gain": [50.0] * 6},
+    "smc super-twisting": {"controller": "smc", "switching": "super_twisting"},
     "ntsm + observer": {
         "controller": "ntsm",
         "eta1": [40.0] * 6,

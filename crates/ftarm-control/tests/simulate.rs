@@ -494,6 +494,49 @@ fn the_momentum_observer_estimates_an_additive_fault_and_smc_compensates_it() {
 }
 
 #[test]
+fn super_twisting_rejects_a_constant_fault_that_the_boundary_layer_leaves() {
+    use ftarm_control::Smc;
+    let model = ur5();
+    let tool = model.default_frame();
+    let reference = sine(2.0, 1e-3);
+    let o = SimOptions {
+        velocity_cutoff: f64::INFINITY,
+        ..SimOptions::default()
+    };
+    let fault = [Fault {
+        kind: FaultKind::Additive { magnitude: 20.0 },
+        joint: 1,
+        onset: 1.0,
+        profile: Profile::Step,
+    }];
+    let mut plant = Plant::new(&model, tool, &frictionless(Integrator::Rk4)).unwrap();
+    let mut run = |smc: Smc| {
+        let mut smc = smc;
+        simulate(&model, &mut plant, &mut smc, &reference, &fault, tool, &o).unwrap()
+    };
+    let base = || Smc::new(model.clone(), &[20.0; 6], &[5.0; 6], 0.05, None).unwrap();
+    let layer = run(base());
+    let twisting = run(base().with_super_twisting(&[20.0; 6], &[400.0; 6]).unwrap());
+    // The integral of sign(s) builds the torque the fault takes away; the boundary layer's
+    // bounded switching cannot.
+    let (a, b) = (twisting.max_error(1.5)[1], layer.max_error(1.5)[1]);
+    assert!(a < 0.1 * b, "super-twisting {a}, boundary layer {b}");
+    // Continuous: no jump of the switching gain's size between ticks (until the reference
+    // ends, where its acceleration drops to zero).
+    let jump = twisting.tau_command[1500..1990]
+        .windows(2)
+        .map(|w| (w[1][1] - w[0][1]).abs())
+        .fold(0.0, f64::max);
+    assert!(jump < 5.0, "{jump}");
+    let e = base()
+        .with_super_twisting(&[0.0; 6], &[1.0; 6])
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(e.contains("st_k1[0]"), "{e}");
+}
+
+#[test]
 fn the_papers_ntsm_controller_holds_the_arm_through_actuator_faults() {
     use ftarm_control::{Compensation, MomentumObserver, Ntsm};
     let model = ur5();

@@ -372,7 +372,8 @@ fn faults_of(robot: &Robot, faults: Option<&Bound<'_, PyList>>) -> PyResult<Vec<
 /// wholly in Rust: `controller` "ct" (computed torque on the nominal model; gains `kp`, `kd`),
 /// "pid" (per joint, anti-windup, `gravity_compensation`; gains `kp`, `ki`, `kd`) or "smc"
 /// (sliding mode, Eqs. 16-20: surface slope `lambda_`, switching gain `k` (N m), boundary
-/// layer `phi`) or "ntsm" (the paper's SM fault-tolerant controller, Eqs. 11-15: gains `eta1`,
+/// layer `phi`; or with `switching="super_twisting"` the super-twisting term, gains `st_k1`,
+/// `st_k2` per joint) or "ntsm" (the paper's SM fault-tolerant controller, Eqs. 11-15: gains `eta1`,
 /// `eta2`, terminal exponents `p` > 1 and `l` > 0, reaching gain `k` with boundary layer
 /// `phi`); "mpc" (linear MPC on the feedback-linearised dynamics with the torque limits as
 /// constraints, a QP solved by Clarabel every tick: `mpc_horizon` steps of `mpc_step` s,
@@ -391,7 +392,7 @@ fn faults_of(robot: &Robot, faults: Option<&Bound<'_, PyList>>) -> PyResult<Vec<
 /// difference (`velocity_cutoff` Hz). The run lasts the trajectory plus `settle` s at `dt`.
 /// Raises SimulationError (with the time) if the state turns non-finite or runs away.
 #[pyfunction]
-#[pyo3(signature = (robot, trajectory, controller = "ct", faults = None, kp = None, ki = None, kd = None, gravity_compensation = true, lambda_ = None, k = None, phi = 0.05, eta1 = None, eta2 = None, p = 2.0, l = 1.0, observer_gain = None, elm_hidden = 0, elm_ridge = 1e-2, elm_forgetting = 0.995, dt = 1e-3, settle = 0.0, integrator = "rk4", viscous = None, coulomb = None, payload = 0.0, payload_offset = (0.0, 0.0, 0.0), encoder_noise = 0.0, velocity_cutoff = 200.0, diagnosis = None, mpc_horizon = 10, mpc_step = 0.01, mpc_weights = (1.0, 0.0, 6.25e-6), seed = 0))]
+#[pyo3(signature = (robot, trajectory, controller = "ct", faults = None, kp = None, ki = None, kd = None, gravity_compensation = true, lambda_ = None, k = None, phi = 0.05, eta1 = None, eta2 = None, p = 2.0, l = 1.0, observer_gain = None, elm_hidden = 0, elm_ridge = 1e-2, elm_forgetting = 0.995, dt = 1e-3, settle = 0.0, integrator = "rk4", viscous = None, coulomb = None, payload = 0.0, payload_offset = (0.0, 0.0, 0.0), encoder_noise = 0.0, velocity_cutoff = 200.0, diagnosis = None, mpc_horizon = 10, mpc_step = 0.01, mpc_weights = (1.0, 0.0, 6.25e-6), switching = "boundary", st_k1 = None, st_k2 = None, seed = 0))]
 #[allow(clippy::too_many_arguments)]
 pub fn simulate(
     py: Python<'_>,
@@ -427,8 +428,25 @@ pub fn simulate(
     mpc_horizon: usize,
     mpc_step: f64,
     mpc_weights: (f64, f64, f64),
+    switching: &str,
+    st_k1: Option<Vec<f64>>,
+    st_k2: Option<Vec<f64>>,
     seed: u64,
 ) -> PyResult<SimResult> {
+    let super_twisting = match switching {
+        "boundary" => false,
+        "super_twisting" => true,
+        other => {
+            return Err(input_error(format!(
+                "switching: expected 'boundary' or 'super_twisting', got '{other}'"
+            )));
+        }
+    };
+    if super_twisting && controller != "smc" {
+        return Err(input_error(format!(
+            "switching: super-twisting is an option of the 'smc' controller, not of '{controller}'"
+        )));
+    }
     let monitor = monitor_of(diagnosis, encoder_noise)?;
     let model = robot.model.clone();
     let dof = model.dof();
@@ -506,16 +524,25 @@ pub fn simulate(
             )
             .map_err(control_to_py)?,
         ),
-        "smc" => Box::new(
-            Smc::new(
+        "smc" => {
+            let smc = Smc::new(
                 model.clone(),
                 &lambda_.unwrap_or_else(|| vec![20.0; dof]),
                 &k.unwrap_or_else(|| vec![5.0; dof]),
                 phi,
                 compensation,
             )
-            .map_err(control_to_py)?,
-        ),
+            .map_err(control_to_py)?;
+            Box::new(if super_twisting {
+                smc.with_super_twisting(
+                    &st_k1.unwrap_or_else(|| vec![20.0; dof]),
+                    &st_k2.unwrap_or_else(|| vec![400.0; dof]),
+                )
+                .map_err(control_to_py)?
+            } else {
+                smc
+            })
+        }
         "ntsm" => Box::new(
             Ntsm::new(
                 model.clone(),

@@ -13,7 +13,7 @@ pub use computed_torque::ComputedTorque;
 pub use mpc::{Mpc, MpcOptions};
 pub use ntsm::Ntsm;
 pub use pid::Pid;
-pub use smc::Smc;
+pub use smc::{Smc, Switching};
 
 /// What a controller sees at one tick.
 pub struct Tick<'a> {

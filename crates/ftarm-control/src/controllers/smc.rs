@@ -4,7 +4,10 @@
 //! - equivalent control (Eq. 18): tau_eq = M(q) (qdd_ref - lambda e') + C(q, qd) qd + G(q), one
 //!   RNEA (the paper's "+ lambda e'" is the same term with e = q_ref - q);
 //! - switching (Eq. 19): tau_sw = -K sign(s), here -K sat(s / phi) with a boundary layer phi
-//!   against chattering (phi = 0: the pure sign);
+//!   against chattering (phi = 0: the pure sign), or the super-twisting algorithm (Levant,
+//!   1993), continuous in s: tau_sw = -k1 |s|^(1/2) sign(s) + z, z' = -k2 sign(s) (per joint,
+//!   N m; z integrated at the control period), which drives s and s' to zero in finite time
+//!   against disturbances of bounded rate without a discontinuous torque;
 //! - fault compensation (Eq. 20): tau_fc = -F_hat, the estimate of the lumped fault torque
 //!   (Eq. 21's F(t) plus what the nominal model misses; see [`Compensation`]), when given.
 
@@ -15,12 +18,24 @@ use crate::error::{Result, input};
 use ftarm_model::{Data, Model, rnea};
 use std::sync::Arc;
 
+/// The switching term of Eq. 19.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Switching {
+    /// -K sat(s / phi).
+    BoundaryLayer,
+    /// -k1 |s|^(1/2) sign(s) + z, z' = -k2 sign(s), gains per joint.
+    SuperTwisting { k1: Vec<f64>, k2: Vec<f64> },
+}
+
 pub struct Smc {
     model: Arc<Model>,
     data: Data,
     lambda: Vec<f64>,
     k: Vec<f64>,
     phi: f64,
+    switching: Switching,
+    /// The super-twisting integrals.
+    z: Vec<f64>,
     compensation: Option<Compensation>,
     a: Vec<f64>,
 }
@@ -57,10 +72,29 @@ impl Smc {
             lambda,
             k: gains("k", k, dof)?,
             phi,
+            switching: Switching::BoundaryLayer,
+            z: vec![0.0; dof],
             compensation,
             a: vec![0.0; dof],
             model,
         })
+    }
+}
+
+impl Smc {
+    /// Use the super-twisting switching term with gains `k1` (N m / sqrt(rad/s)) and `k2`
+    /// (N m / s), positive per joint.
+    pub fn with_super_twisting(mut self, k1: &[f64], k2: &[f64]) -> Result<Smc> {
+        let dof = self.lambda.len();
+        let (k1, k2) = (gains("st_k1", k1, dof)?, gains("st_k2", k2, dof)?);
+        if let Some(j) = k1.iter().zip(&k2).position(|(a, b)| *a <= 0.0 || *b <= 0.0) {
+            return Err(input(
+                &format!("st_k1[{j}]"),
+                "super-twisting gains k1 and k2 must be positive",
+            ));
+        }
+        self.switching = Switching::SuperTwisting { k1, k2 };
+        Ok(self)
     }
 }
 
@@ -73,7 +107,13 @@ impl Controller for Smc {
         tau.copy_from_slice(rnea(&self.model, &mut self.data, t.q, t.qd, &self.a));
         for (j, tj) in tau.iter_mut().enumerate() {
             let s = (t.qd[j] - t.qd_ref[j]) + self.lambda[j] * (t.q[j] - t.q_ref[j]);
-            *tj -= self.k[j] * switching(s, self.phi);
+            match &self.switching {
+                Switching::BoundaryLayer => *tj -= self.k[j] * switching(s, self.phi),
+                Switching::SuperTwisting { k1, k2 } => {
+                    *tj += -k1[j] * s.abs().sqrt() * s.signum() + self.z[j];
+                    self.z[j] -= t.dt * k2[j] * switching(s, 0.0);
+                }
+            }
         }
         if let Some(c) = &mut self.compensation {
             c.apply(t, tau);
@@ -81,6 +121,7 @@ impl Controller for Smc {
     }
 
     fn reset(&mut self) {
+        self.z.iter_mut().for_each(|v| *v = 0.0);
         if let Some(c) = &mut self.compensation {
             c.reset();
         }
