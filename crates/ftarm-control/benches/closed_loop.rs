@@ -91,6 +91,7 @@ fn closed_loop(c: &mut Criterion) {
                 qd_ref: &zero,
                 qdd_ref: &zero,
                 disturbance: None,
+                mass: None,
             };
             ct.torque(black_box(&tick), &mut tau);
             black_box(&tau);
@@ -112,6 +113,7 @@ fn closed_loop(c: &mut Criterion) {
                 qd_ref: &zero,
                 qdd_ref: &zero,
                 disturbance: None,
+                mass: None,
             };
             smc.torque(black_box(&tick), &mut tau);
             black_box(&tau);
@@ -162,6 +164,7 @@ fn closed_loop(c: &mut Criterion) {
                 qd_ref: &zero,
                 qdd_ref: &zero,
                 disturbance: Some(&sent),
+                mass: None,
             };
             ntsm.torque(black_box(&tick), &mut tau);
             black_box(&tau);

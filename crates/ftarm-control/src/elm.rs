@@ -73,13 +73,16 @@ impl Elm {
 
     /// h(x) into `h` (length L).
     pub fn hidden(&self, x: &[f64], h: &mut [f64]) {
-        for (k, hk) in h.iter_mut().enumerate() {
-            let z: f64 = self.b[k]
-                + x.iter()
-                    .enumerate()
-                    .map(|(i, xi)| self.w[(k, i)] * xi)
-                    .sum::<f64>();
-            *hk = sigmoid(z);
+        // w x + b column by column (w is stored by columns), then the sigmoid.
+        let l = h.len();
+        h.copy_from_slice(self.b.as_slice());
+        for (col, xi) in self.w.as_slice().chunks_exact(l).zip(x) {
+            for (hk, wk) in h.iter_mut().zip(col) {
+                *hk += wk * xi;
+            }
+        }
+        for hk in h.iter_mut() {
+            *hk = sigmoid(*hk);
         }
     }
 
@@ -189,8 +192,9 @@ impl OsElm {
         self.elm.hidden(x, self.h.as_mut_slice());
         self.learn(y);
         let l = self.elm.hidden_units();
-        for (o, v) in out.iter_mut().enumerate() {
-            *v = (0..l).map(|k| self.h[k] * self.elm.rho[(k, o)]).sum();
+        let h = self.h.as_slice();
+        for (v, col) in out.iter_mut().zip(self.elm.rho.as_slice().chunks_exact(l)) {
+            *v = col.iter().zip(h).map(|(r, hk)| r * hk).sum();
         }
     }
 
@@ -212,12 +216,14 @@ impl OsElm {
         };
         self.p
             .ger(forget - 1.0 / (mu * denom), &self.ph, &self.ph, 1.0);
-        // rho += k (y - h rho) with the gain k = P_old h / (mu + h P_old h) = ph / denom.
-        for (o, yo) in y.iter().enumerate() {
-            let pred: f64 = (0..l).map(|k| self.h[k] * self.elm.rho[(k, o)]).sum();
+        // rho += k (y - h rho) with the gain k = P_old h / (mu + h P_old h) = ph / denom; rho's
+        // columns (one per output) are contiguous.
+        let (h, ph) = (self.h.as_slice(), self.ph.as_slice());
+        for (col, yo) in self.elm.rho.as_mut_slice().chunks_exact_mut(l).zip(y) {
+            let pred: f64 = col.iter().zip(h).map(|(r, hk)| r * hk).sum();
             let err = (yo - pred) / denom;
-            for k in 0..l {
-                self.elm.rho[(k, o)] += self.ph[k] * err;
+            for (r, pk) in col.iter_mut().zip(ph) {
+                *r += pk * err;
             }
         }
     }

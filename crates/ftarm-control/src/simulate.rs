@@ -301,6 +301,7 @@ pub fn simulate(
                 qd_ref: &qd_ref,
                 qdd_ref: &qdd_ref,
                 disturbance: Some(m.disturbance()),
+                mass: Some(m.mass()),
             },
             None => Tick {
                 t,
@@ -311,6 +312,7 @@ pub fn simulate(
                 qd_ref: &qd_ref,
                 qdd_ref: &qdd_ref,
                 disturbance: None,
+                mass: None,
             },
         };
         controller.torque(&tick, &mut tau);

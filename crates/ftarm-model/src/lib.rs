@@ -27,6 +27,7 @@ pub use algorithms::gravity::gravity;
 pub use algorithms::ik::{IkOptions, IkResult, ik};
 pub use algorithms::jacobian::{ReferenceFrame, frame_jacobian};
 pub use algorithms::kinematics::{forward_kinematics, frame_forward_kinematics, frame_placement};
+pub use algorithms::ltdl::{ltdl, ltdl_solve};
 pub use algorithms::manipulability::manipulability;
 pub use algorithms::minverse::minverse;
 pub use algorithms::rnea::{nonlinear_effects, rnea};

@@ -29,6 +29,8 @@ pub struct Tick<'a> {
     pub qdd_ref: &'a [f64],
     /// The fault monitor's estimate of the lumped fault torque, when a monitor runs.
     pub disturbance: Option<&'a [f64]>,
+    /// The nominal mass matrix at `q`, when a monitor has it (saves the controller a CRBA).
+    pub mass: Option<&'a nalgebra::DMatrix<f64>>,
 }
 
 pub trait Controller {

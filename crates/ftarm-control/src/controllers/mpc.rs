@@ -147,7 +147,10 @@ impl Controller for Mpc {
     fn torque(&mut self, t: &Tick<'_>, tau: &mut [f64]) {
         let n = tau.len();
         let h = self.o.horizon;
-        let m = crba(&self.model, &mut self.data, t.q).clone();
+        let m = match t.mass {
+            Some(m) => m.clone(),
+            None => crba(&self.model, &mut self.data, t.q).clone(),
+        };
         let bias = nonlinear_effects(&self.model, &mut self.data, t.q, t.qd).to_vec();
         // Linear term per joint from its current error.
         let mut lin = vec![0.0; n * h];

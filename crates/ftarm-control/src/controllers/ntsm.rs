@@ -99,7 +99,10 @@ impl Controller for Ntsm {
         // chi_e: M (qdd_ref - eta1 a' - terminal) + C qd + G.
         tau.copy_from_slice(rnea(&self.model, &mut self.data, t.q, t.qd, &self.acc));
         // chi_a = -M K sat(sigma / phi).
-        let m = crba(&self.model, &mut self.data, t.q);
+        let m = match t.mass {
+            Some(m) => m,
+            None => crba(&self.model, &mut self.data, t.q),
+        };
         for (i, ti) in tau.iter_mut().enumerate() {
             *ti -= (0..n).map(|j| m[(i, j)] * self.reach[j]).sum::<f64>();
         }

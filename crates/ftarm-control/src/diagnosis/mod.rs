@@ -36,7 +36,7 @@ use crate::elm::{OsElm, OsElmOptions};
 use crate::error::{Result, input};
 use crate::observers::JointKalman;
 use classify::{Hypothesis, classify};
-use ftarm_model::{Model, aba, crba};
+use ftarm_model::{Model, crba, ltdl, ltdl_solve, nonlinear_effects};
 use nalgebra::DMatrix;
 use std::collections::VecDeque;
 use std::sync::Arc;
@@ -161,11 +161,8 @@ pub struct Monitor {
     a_filter: Vec<f64>,
     w: Vec<f64>,
     learner: Option<OsElm>,
-    /// M at the estimate, factored, for the learner's torque (with a learner only).
-    cholesky: Option<nalgebra::Cholesky<f64, nalgebra::Dyn>>,
     prediction: Vec<f64>,
     features: Vec<f64>,
-    shifted: Vec<f64>,
     c2: Vec<f64>,
     q: Vec<f64>,
     qd: Vec<f64>,
@@ -244,10 +241,8 @@ impl Monitor {
             a_filter: vec![0.0; dof],
             w: vec![0.0; dof],
             learner: None,
-            cholesky: None,
             prediction: vec![0.0; dof],
             features: vec![0.0; 2 * dof],
-            shifted: vec![0.0; dof],
             c2: vec![0.0; dof],
             q: vec![0.0; dof],
             qd: vec![0.0; dof],
@@ -350,24 +345,25 @@ impl Monitor {
             self.kalman.mark_started();
             self.q.copy_from_slice(y);
             self.qd.iter_mut().for_each(|v| *v = 0.0);
-            self.m.copy_from(crba(&self.model, &mut self.data, y));
+            self.factor_mass(y);
             self.tick = 1;
             return;
         }
-        // The nominal acceleration over the last period, from the last estimate.
-        self.a
-            .copy_from_slice(aba(&self.model, &mut self.data, &self.q, &self.qd, sent));
-        self.a_filter.copy_from_slice(&self.a);
+        // The nominal acceleration over the last period, from the last estimate:
+        // M^-1 (tau - C qd - G), M factored at that estimate at the end of the last tick.
+        let h = nonlinear_effects(&self.model, &mut self.data, &self.q, &self.qd);
+        for ((a, t), hi) in self.a.iter_mut().zip(sent).zip(h) {
+            *a = t - hi;
+        }
+        // With a learner, its torque is known too: the filter's input is M^-1 (tau + p - C qd - G).
+        for ((f, a), p) in self.a_filter.iter_mut().zip(&self.a).zip(&self.prediction) {
+            *f = a + p;
+        }
+        ltdl_solve(&self.model, &self.data, &mut self.a);
         if self.learner.is_some() {
-            // ABA is linear in the torque: ABA(tau + p) = ABA(tau) + M^-1 p, M at the same q.
-            self.shifted.copy_from_slice(&self.prediction);
-            if let Some(ch) = &self.cholesky {
-                let mut x = nalgebra::DVectorViewMut::from_slice(&mut self.shifted, n);
-                ch.solve_mut(&mut x);
-            }
-            for (a, s) in self.a_filter.iter_mut().zip(&self.shifted) {
-                *a += s;
-            }
+            ltdl_solve(&self.model, &self.data, &mut self.a_filter);
+        } else {
+            self.a_filter.copy_from_slice(&self.a);
         }
         let innovation_std = self.kalman.innovation_var().sqrt();
         for (j, &yj) in y.iter().enumerate() {
@@ -424,7 +420,9 @@ impl Monitor {
             // A window refilling after a sensor fault keeps its last estimate.
             self.c2[j] = self.windows[j].estimate(&self.kernel).unwrap_or(self.c2[j]);
         }
-        self.m.copy_from(crba(&self.model, &mut self.data, &self.q));
+        let q = std::mem::take(&mut self.q);
+        self.factor_mass(&q);
+        self.q = q;
         for i in 0..n {
             self.disturbance[i] =
                 self.prediction[i] + (0..n).map(|k| self.m[(i, k)] * self.w[k]).sum::<f64>();
@@ -434,10 +432,20 @@ impl Monitor {
             self.features[n..].copy_from_slice(&self.qd);
             // Learn, and predict what the coming period brings.
             l.update_predict(&self.features, &self.disturbance, &mut self.prediction);
-            self.cholesky = self.m.clone().cholesky();
         }
         self.detect(t, sent, q_ref);
         self.tick += 1;
+    }
+
+    /// M at `q` into `m`, and its factor (in the workspace) for the next tick's solves.
+    fn factor_mass(&mut self, q: &[f64]) {
+        self.m.copy_from(crba(&self.model, &mut self.data, q));
+        ltdl(&self.model, &mut self.data);
+    }
+
+    /// The mass matrix at the position estimate.
+    pub fn mass(&self) -> &DMatrix<f64> {
+        &self.m
     }
 
     fn detect(&mut self, t: f64, sent: &[f64], q_ref: &[f64]) {

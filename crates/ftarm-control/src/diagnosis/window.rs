@@ -91,15 +91,30 @@ impl Window {
         if self.filled < n {
             return None;
         }
-        // The oldest sample sits at head.
+        // The oldest sample sits at head: the window is y[head..] then y[..head].
         let y0 = self.y[self.head];
-        let mut c2 = 0.0;
-        for i in 0..n {
-            let s = (self.head + i) % n;
+        let split = n - self.head;
+        let part = |ys: &[f64], as_: &[f64], hs: &[f64], gs: &[f64]| -> f64 {
             // Positions relative to the oldest keep the sum well conditioned.
-            c2 += k.h[i] * (self.y[s] - y0) - k.g[i] * self.a[s];
-        }
-        Some(c2)
+            ys.iter()
+                .zip(as_)
+                .zip(hs.iter().zip(gs))
+                .map(|((y, a), (h, g))| h * (y - y0) - g * a)
+                .sum::<f64>()
+        };
+        Some(
+            part(
+                &self.y[self.head..],
+                &self.a[self.head..],
+                &k.h[..split],
+                &k.g[..split],
+            ) + part(
+                &self.y[..self.head],
+                &self.a[..self.head],
+                &k.h[split..],
+                &k.g[split..],
+            ),
+        )
     }
 }
 
