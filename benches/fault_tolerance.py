@@ -1,6 +1,8 @@
 """The fault-tolerance benchmark (Figs. 9-10, Table 2): every controller on the same seeds.
 
-python benches/fault_tolerance.py --seeds 30
+python benches/fault_tolerance.py --seeds 30 [--plots DIR]
+
+With --plots, the paper's Figs. 9 and 10 for seed 0 go to DIR (needs matplotlib).
 """
 
 import argparse
@@ -10,8 +12,16 @@ from ftarm import scenarios
 
 ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
 ap.add_argument("--seeds", type=int, default=30)
+ap.add_argument("--plots", help="directory for Figs. 9-10 (seed 0)")
 args = ap.parse_args()
 t0 = time.perf_counter()
 table = scenarios.fault_tolerance(seeds=args.seeds)
 print(f"fault-tolerance benchmark, {args.seeds} seeds, medians ({time.perf_counter() - t0:.1f} s)")
 print(scenarios.format_fault_tolerance(table))
+print(f"fault-free runs of 'ntsm + monitor': {scenarios.false_alarms(args.seeds)} diagnoses in {args.seeds}")
+if args.plots:
+    from ftarm import plots
+
+    shown = {k: scenarios.CONTROLLERS[k] for k in ["pid", "mpc", "ntsm + observer", "ntsm + monitor + OS-ELM"]}
+    for p in plots.save_fault_tolerance_figures(scenarios.fault_tolerance_runs(0, shown), args.plots, scenarios.FAULTS):
+        print(f"wrote {p}")

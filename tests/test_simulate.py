@@ -245,3 +245,20 @@ def test_super_twisting_sliding_mode_from_python(setup):
         ftarm.simulate(robot, traj, controller="ntsm", switching="super_twisting")
     with pytest.raises(ftarm.InputError, match=r"st_k1\[0\]"):
         ftarm.simulate(robot, traj, controller="smc", switching="super_twisting", st_k1=[0.0] * 6)
+
+
+def test_the_benchmark_figures_draw_the_runs(tmp_path):
+    pytest.importorskip("matplotlib")
+    from ftarm import plots, scenarios
+
+    runs = scenarios.fault_tolerance_runs(0, {k: scenarios.CONTROLLERS[k] for k in ["pid", "ntsm + monitor"]})
+    fig = plots.tracking_error_figure(runs, scenarios.FAULTS)
+    assert len(fig.axes) == 6
+    r = runs["ntsm + monitor"]
+    line = fig.axes[1].lines[1]
+    np.testing.assert_allclose(line.get_ydata(), np.abs(r.q[:, 1] - r.q_ref[:, 1]) + 1e-7)
+    fig = plots.tool_deviation_figure(runs)
+    np.testing.assert_allclose(fig.axes[2].lines[0].get_ydata(), 1e3 * (runs["pid"].tool[:, 2] - runs["pid"].tool_ref[:, 2]))
+    paths = plots.save_fault_tolerance_figures(runs, tmp_path, scenarios.FAULTS)
+    assert [p.name for p in paths] == ["fig9_tracking_error.png", "fig10_tool_deviation.png"]
+    assert all(p.stat().st_size > 10_000 for p in paths)

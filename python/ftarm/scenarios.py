@@ -149,6 +149,16 @@ def fault_tolerance(seeds: int = 30, controllers: dict[str, dict[str, Any]] | No
     return out
 
 
+def fault_tolerance_runs(seed: int = 0, controllers: dict[str, dict[str, Any]] | None = None) -> dict[str, Any]:
+    """One seed of the benchmark: each controller's SimResult (for the figures of ftarm.plots)."""
+    robot = Robot.builtin("ur5")
+    traj = fault_tolerance_trajectory(robot)
+    return {
+        name: simulate(robot, traj, faults=FAULTS, payload=1.0, encoder_noise=1e-4, settle=0.5, seed=seed, **kw)
+        for name, kw in (controllers or CONTROLLERS).items()
+    }
+
+
 def false_alarms(seeds: int = 30, controller: str = "ntsm + monitor") -> int:
     """Diagnoses raised over `seeds` fault-free runs of the benchmark (seeds 1000 on)."""
     robot = Robot.builtin("ur5")
