@@ -123,7 +123,7 @@ fn closed_loop(c: &mut Criterion) {
     let monitor_options = MonitorOptions {
         learner: Some(OsElmOptions {
             hidden: 32,
-            ridge: 1e-2,
+            ridge: 1.0,
             forgetting: 0.999,
             seed: 0,
         }),

@@ -70,7 +70,7 @@ fn main() {
         monitor: Some(MonitorOptions {
             learner: Some(OsElmOptions {
                 hidden: 32,
-                ridge: 1e-2,
+                ridge: 1.0,
                 forgetting: 0.999,
                 seed: 0,
             }),

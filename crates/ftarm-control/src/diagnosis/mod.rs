@@ -53,6 +53,12 @@ pub struct MonitorOptions {
     pub sensor_alpha_std: f64,
     /// Samples in the detection window.
     pub window: usize,
+    /// None: the window estimates a constant unexplained acceleration over itself. Some(k):
+    /// it tests for a step of it k samples before its end instead ([`Kernel::step`]), which
+    /// detects sooner (about 12 ms against 15 for the benchmark's faults, with a 60-sample
+    /// window and k = 15) but also flags the changes an unmodelled payload makes when the
+    /// reference's acceleration jumps.
+    pub step_onset: Option<usize>,
     pub threshold_sigma: f64,
     /// N m (or N) per joint; one value for all, or one per joint.
     pub threshold_floor: Vec<f64>,
@@ -72,6 +78,7 @@ impl Default for MonitorOptions {
             disturbance_rate: 80.0,
             sensor_alpha_std: 0.02,
             window: 25,
+            step_onset: None,
             threshold_sigma: 5.0,
             threshold_floor: vec![1.0],
             baseline_time: 0.2,
@@ -208,6 +215,17 @@ impl Monitor {
                 format!("must be 5 to 200 samples, got {}", o.window),
             ));
         }
+        if let Some(k) = o.step_onset
+            && !(2..o.window - 2).contains(&k)
+        {
+            return Err(input(
+                "diagnosis.step_onset",
+                format!(
+                    "must be 2 to window - 3 ({}) samples, got {k}",
+                    o.window - 3
+                ),
+            ));
+        }
         if o.persistence == 0 || o.classify_after == 0 {
             return Err(input(
                 "diagnosis.persistence",
@@ -233,7 +251,10 @@ impl Monitor {
         Monitor {
             data: ftarm_model::Data::new(&model),
             kalman: JointKalman::new(dof, dt, o.noise, o.disturbance_rate),
-            kernel: Kernel::new(o.window, dt),
+            kernel: match o.step_onset {
+                None => Kernel::new(o.window, dt),
+                Some(k) => Kernel::step(o.window, k, dt),
+            },
             windows: (0..dof).map(|_| Window::new(o.window)).collect(),
             floor,
             m: DMatrix::zeros(dof, dof),
@@ -455,7 +476,9 @@ impl Monitor {
         for i in 0..n {
             let torque: f64 = (0..n).map(|k| self.m[(i, k)] * self.c2[k]).sum();
             let frozen = self.alarm.as_ref().is_some_and(|a| a.joint == i);
-            if !frozen {
+            // The baseline starts once every window holds real samples.
+            let filled = self.tick >= self.o.window;
+            if filled && !frozen {
                 self.baseline_count[i] += 1;
                 let wb = (1.0 / self.baseline_count[i] as f64).max(self.dt / self.o.baseline_time);
                 // Warm-up: the baseline follows closely until the residual is meaningful.

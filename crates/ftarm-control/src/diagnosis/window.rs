@@ -1,5 +1,8 @@
 //! The sliding-window estimate of a joint's unexplained acceleration, the detector's residual.
 //!
+//! Two kernels: a constant unexplained acceleration over the window ([`Kernel::new`]), or a step
+//! of it at a given onset within the window ([`Kernel::step`], the monitor's).
+//!
 //! Over the last N samples y_0..y_{N-1} (period dt) with the nominal model's acceleration a_m
 //! over the period before sample m, the positions the model alone gives from rest at 0 are
 //! p_i = sum_{m=1..i} a_m dt^2 (i - m + 1/2). y - p = c0 + c1 t + c2 t^2 / 2 is fitted by least
@@ -30,6 +33,32 @@ impl Kernel {
             .pseudo_inverse(1e-300)
             .expect("the window's design matrix has full rank");
         let h: Vec<f64> = (0..n).map(|i| pinv[(2, i)]).collect();
+        Kernel::from_h(h, dt)
+    }
+
+    /// The kernel of a step in acceleration `onset` samples before the end of an `n`-sample
+    /// window (a generalised likelihood-ratio test at that onset): y - p = c0 + c1 t + c r(t)
+    /// with r(t) = max(0, t - t_onset)^2 / 2, c by least squares. Fitting only the step (not a
+    /// constant acceleration over the window) leaves less noise and sees a fresh step sooner;
+    /// a steady unexplained acceleration gives a constant output, which the baseline removes.
+    pub fn step(n: usize, onset: usize, dt: f64) -> Kernel {
+        let t: Vec<f64> = (0..n).map(|i| i as f64 * dt).collect();
+        let t_on = t[n - 1] - onset as f64 * dt;
+        let r = nalgebra::DVector::from_fn(n, |i, _| 0.5 * (t[i] - t_on).max(0.0).powi(2));
+        let a = DMatrix::from_fn(n, 2, |i, c| if c == 0 { 1.0 } else { t[i] });
+        // r's part orthogonal to (1, t).
+        let coef = a
+            .clone()
+            .svd(true, true)
+            .solve(&r, 1e-300)
+            .expect("the window's design matrix has full rank");
+        let rt = &r - &a * coef;
+        let h: Vec<f64> = (rt.clone() / rt.norm_squared()).iter().copied().collect();
+        Kernel::from_h(h, dt)
+    }
+
+    fn from_h(h: Vec<f64>, dt: f64) -> Kernel {
+        let n = h.len();
         let g = (0..n)
             .map(|m| {
                 if m == 0 {
@@ -138,5 +167,32 @@ mod tests {
             w.push(q, a);
         }
         assert!((w.estimate(&k).unwrap() - 2.5).abs() < 1e-6);
+    }
+
+    #[test]
+    fn the_step_kernel_sees_a_step_at_its_onset_and_ignores_linear_motion() {
+        let dt = 1e-3;
+        let k = Kernel::step(60, 15, dt);
+        let mut w = Window::new(60);
+        // Known accelerations and any linear motion give nothing; a step of u at the kernel's
+        // onset gives u.
+        let (mut q, mut v) = (0.3, -0.2);
+        for i in 0..120 {
+            let a = (i as f64 * 0.05).cos();
+            let u = if i >= 120 - 15 { 4.0 } else { 0.0 };
+            q += dt * v + 0.5 * dt * dt * (a + u);
+            v += dt * (a + u);
+            w.push(q, a);
+            if i == 100 {
+                assert!(w.estimate(&k).unwrap().abs() < 1e-6);
+            }
+        }
+        assert!(
+            (w.estimate(&k).unwrap() - 4.0).abs() < 1e-6,
+            "{}",
+            w.estimate(&k).unwrap()
+        );
+        // Less noise than the whole-window fit of 25 samples.
+        assert!(k.noise_gain < Kernel::new(25, dt).noise_gain);
     }
 }
