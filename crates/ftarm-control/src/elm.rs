@@ -150,7 +150,8 @@ impl Elm {
 #[derive(Clone, Debug)]
 pub struct OsElm {
     pub elm: Elm,
-    /// The inverse information matrix of the recursive least squares.
+    /// The inverse information matrix of the recursive least squares (symmetric: its lower
+    /// triangle holds it).
     pub p: DMatrix<f64>,
     forgetting: f64,
     h: DVector<f64>,
@@ -205,7 +206,8 @@ impl OsElm {
     /// gain is ph / (mu + r); at mu = 1 this is plain RLS.
     fn learn(&mut self, y: &[f64]) {
         let l = self.elm.hidden_units();
-        self.ph.gemv(1.0, &self.p, &self.h, 0.0);
+        // P is symmetric: only its lower triangle is read and kept up to date.
+        self.ph.sygemv(1.0, &self.p, &self.h, 0.0);
         let mu = self.forgetting;
         let r = self.h.dot(&self.ph);
         let denom = mu + r;
@@ -215,7 +217,7 @@ impl OsElm {
             0.0
         };
         self.p
-            .ger(forget - 1.0 / (mu * denom), &self.ph, &self.ph, 1.0);
+            .syger(forget - 1.0 / (mu * denom), &self.ph, &self.ph, 1.0);
         // rho += k (y - h rho) with the gain k = P_old h / (mu + h P_old h) = ph / denom; rho's
         // columns (one per output) are contiguous.
         let (h, ph) = (self.h.as_slice(), self.ph.as_slice());

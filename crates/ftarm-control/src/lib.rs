@@ -11,6 +11,7 @@ pub mod ilc;
 pub mod observers;
 pub mod plant;
 pub mod reference;
+pub mod rows;
 pub mod simulate;
 
 pub use controllers::{Compensation, ComputedTorque, Controller, Mpc, MpcOptions, Ntsm, Pid, Smc};
@@ -22,4 +23,5 @@ pub use ilc::{IlcResult, ilc};
 pub use observers::MomentumObserver;
 pub use plant::{Integrator, Payload, Plant, PlantOptions};
 pub use reference::Reference;
+pub use rows::Rows;
 pub use simulate::{DiagnosisReport, FaultOutcome, SimOptions, SimResult, simulate};

@@ -17,6 +17,7 @@ use crate::error::{ControlError, Result, input};
 use crate::fault::{Fault, FaultKind, actuate, measure};
 use crate::plant::Plant;
 use crate::reference::Reference;
+use crate::rows::Rows;
 use ftarm_model::{Data, Model, frame_forward_kinematics};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -57,22 +58,22 @@ impl Default for SimOptions {
 #[derive(Clone, Debug, Default)]
 pub struct SimResult {
     pub t: Vec<f64>,
-    pub q: Vec<Vec<f64>>,
-    pub qd: Vec<Vec<f64>>,
-    pub q_measured: Vec<Vec<f64>>,
-    pub q_ref: Vec<Vec<f64>>,
-    pub tau_command: Vec<Vec<f64>>,
-    pub tau_actual: Vec<Vec<f64>>,
+    pub q: Rows,
+    pub qd: Rows,
+    pub q_measured: Rows,
+    pub q_ref: Rows,
+    pub tau_command: Rows,
+    pub tau_actual: Rows,
     /// The controller's fault-torque estimate per tick (empty when it keeps none).
-    pub fault_estimate: Vec<Vec<f64>>,
+    pub fault_estimate: Rows,
     /// The tool point, and where the reference puts it.
     pub tool: Vec<[f64; 3]>,
     pub tool_ref: Vec<[f64; 3]>,
     /// With a monitor: its diagnoses, and per tick its position estimate and its detector's
     /// residual torque.
     pub diagnoses: Vec<Diagnosis>,
-    pub q_estimate: Vec<Vec<f64>>,
-    pub residual: Vec<Vec<f64>>,
+    pub q_estimate: Rows,
+    pub residual: Rows,
     /// The faults the run had.
     pub faults: Vec<Fault>,
 }
@@ -137,7 +138,7 @@ impl SimResult {
 
     /// Per joint, the largest |q - q_ref| (rad or m) over ticks with t >= `from`.
     pub fn max_error(&self, from: f64) -> Vec<f64> {
-        let dof = self.q.first().map_or(0, Vec::len);
+        let dof = self.q.width();
         let mut m = vec![0.0f64; dof];
         for (k, t) in self.t.iter().enumerate() {
             if *t >= from {
@@ -151,14 +152,14 @@ impl SimResult {
 
     /// Per joint, the RMS of q - q_ref over every tick.
     pub fn rms_error(&self) -> Vec<f64> {
-        let dof = self.q.first().map_or(0, Vec::len);
+        let dof = self.q.width();
         let n = self.t.len().max(1) as f64;
         (0..dof)
             .map(|j| {
                 (self
                     .q
                     .iter()
-                    .zip(&self.q_ref)
+                    .zip(self.q_ref.iter())
                     .map(|(a, b)| (a[j] - b[j]).powi(2))
                     .sum::<f64>()
                     / n)
@@ -250,7 +251,23 @@ pub fn simulate(
     let mut v_est = vec![0.0; dof];
     let mut tau = vec![0.0; dof];
     let mut data = Data::new(model);
-    let mut r = SimResult::default();
+    let rows = || Rows::with_capacity(dof, steps + 1);
+    let mut r = SimResult {
+        t: Vec::with_capacity(steps + 1),
+        q: rows(),
+        qd: rows(),
+        q_measured: rows(),
+        q_ref: rows(),
+        tau_command: rows(),
+        tau_actual: rows(),
+        fault_estimate: Rows::with_capacity(dof, 0),
+        tool: Vec::with_capacity(steps + 1),
+        tool_ref: Vec::with_capacity(steps + 1),
+        diagnoses: Vec::new(),
+        q_estimate: Rows::with_capacity(dof, if o.monitor.is_some() { steps + 1 } else { 0 }),
+        residual: Rows::with_capacity(dof, if o.monitor.is_some() { steps + 1 } else { 0 }),
+        faults: Vec::new(),
+    };
     let mut monitor = match &o.monitor {
         Some(m) => Some(Monitor::new(std::sync::Arc::new(model.clone()), o.dt, m)?),
         None => None,
@@ -288,8 +305,8 @@ pub fn simulate(
         y_prev.copy_from_slice(&y);
         if let Some(m) = &mut monitor {
             m.update(t, &y, &sent, &q_ref);
-            r.q_estimate.push(m.q().to_vec());
-            r.residual.push(m.residual().to_vec());
+            r.q_estimate.push(m.q());
+            r.residual.push(m.residual());
         }
         let tick = match &monitor {
             Some(m) => Tick {
@@ -322,19 +339,19 @@ pub fn simulate(
                 message: format!("the controller commanded a non-finite torque on joint {j}"),
             });
         }
-        r.tau_command.push(tau.clone());
+        r.tau_command.push(&tau);
         if let Some(e) = controller.estimate() {
-            r.fault_estimate.push(e.to_vec());
+            r.fault_estimate.push(e);
         }
         plant.saturate(&mut tau);
         sent.copy_from_slice(&tau);
         actuate(faults, t, &mut tau);
         r.t.push(t);
-        r.q.push(q.clone());
-        r.qd.push(qd.clone());
-        r.q_measured.push(y.clone());
-        r.q_ref.push(q_ref.clone());
-        r.tau_actual.push(tau.clone());
+        r.q.push(&q);
+        r.qd.push(&qd);
+        r.q_measured.push(&y);
+        r.q_ref.push(&q_ref);
+        r.tau_actual.push(&tau);
         r.tool.push(tool_at(&mut data, &q));
         r.tool_ref.push(tool_at(&mut data, &q_ref));
         if k == steps {

@@ -195,7 +195,7 @@ fn an_online_elm_in_the_monitor_keeps_detection_and_tracking() {
         r.max_error(0.85)
     );
     // The compensated estimate, averaged over the last half second, is the fault, on its joint.
-    let last = &r.fault_estimate[r.t.len() - 500..];
+    let last: Vec<&[f64]> = r.fault_estimate.iter().skip(r.t.len() - 500).collect();
     let mean = |j: usize| last.iter().map(|e| e[j]).sum::<f64>() / last.len() as f64;
     assert!((mean(1) + 25.0).abs() < 3.0, "{}", mean(1));
     assert!(mean(2).abs() < 3.0, "{}", mean(2));

@@ -282,7 +282,7 @@ fn encoder_noise_is_seeded() {
     assert_ne!(a.q_measured, c.q_measured);
     let noise: Vec<f64> =
         a.q.iter()
-            .zip(&a.q_measured)
+            .zip(a.q_measured.iter())
             .map(|(q, y)| y[0] - q[0])
             .collect();
     let std = (noise.iter().map(|x| x * x).sum::<f64>() / noise.len() as f64).sqrt();
@@ -463,7 +463,7 @@ fn the_momentum_observer_estimates_an_additive_fault_and_smc_compensates_it() {
     assert!(
         with.fault_estimate[at(0.9)][1].abs() < 1.0,
         "{:?}",
-        with.fault_estimate[at(0.9)]
+        &with.fault_estimate[at(0.9)]
     );
     let late = with.fault_estimate[at(1.2)][1];
     assert!((late - 20.0).abs() < 1.0, "{late}");
@@ -523,7 +523,8 @@ fn super_twisting_rejects_a_constant_fault_that_the_boundary_layer_leaves() {
     assert!(a < 0.1 * b, "super-twisting {a}, boundary layer {b}");
     // Continuous: no jump of the switching gain's size between ticks (until the reference
     // ends, where its acceleration drops to zero).
-    let jump = twisting.tau_command[1500..1990]
+    let commands: Vec<&[f64]> = twisting.tau_command.iter().collect();
+    let jump = commands[1500..1990]
         .windows(2)
         .map(|w| (w[1][1] - w[0][1]).abs())
         .fold(0.0, f64::max);

@@ -9,7 +9,7 @@ use ftarm_control::{
     Plant, PlantOptions, Profile, Reference, SimOptions, Smc,
 };
 use nalgebra::Vector3;
-use numpy::{PyArray1, PyArray2};
+use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
@@ -27,7 +27,6 @@ fn control_to_py(e: ControlError) -> PyErr {
 #[pyclass(module = "ftarm._core", frozen)]
 pub struct SimResult {
     inner: ftarm_control::SimResult,
-    dof: usize,
 }
 
 #[pymethods]
@@ -40,32 +39,32 @@ impl SimResult {
     /// True positions (N, dof).
     #[getter]
     fn q<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        rows(py, &self.inner.q, self.dof)
+        series(py, &self.inner.q)
     }
     /// True speeds (N, dof).
     #[getter]
     fn qd<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        rows(py, &self.inner.qd, self.dof)
+        series(py, &self.inner.qd)
     }
     /// Measured positions (N, dof): noise and sensor faults included.
     #[getter]
     fn q_measured<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        rows(py, &self.inner.q_measured, self.dof)
+        series(py, &self.inner.q_measured)
     }
     /// The reference positions (N, dof).
     #[getter]
     fn q_ref<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        rows(py, &self.inner.q_ref, self.dof)
+        series(py, &self.inner.q_ref)
     }
     /// Commanded torques (N, dof), before saturation.
     #[getter]
     fn tau_command<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        rows(py, &self.inner.tau_command, self.dof)
+        series(py, &self.inner.tau_command)
     }
     /// Torques the actuators gave (N, dof): saturated, then the actuator faults.
     #[getter]
     fn tau_actual<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        rows(py, &self.inner.tau_actual, self.dof)
+        series(py, &self.inner.tau_actual)
     }
     /// The controller's fault-torque estimate (N, dof) (N m), or None when it keeps none.
     #[getter]
@@ -73,19 +72,17 @@ impl SimResult {
         if self.inner.fault_estimate.is_empty() {
             return Ok(None);
         }
-        rows(py, &self.inner.fault_estimate, self.dof).map(Some)
+        series(py, &self.inner.fault_estimate).map(Some)
     }
     /// The tool point (N, 3) (m, base frame).
     #[getter]
     fn tool<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let v: Vec<Vec<f64>> = self.inner.tool.iter().map(|p| p.to_vec()).collect();
-        rows(py, &v, 3)
+        points(py, &self.inner.tool)
     }
     /// Where the reference puts the tool point (N, 3).
     #[getter]
     fn tool_ref<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let v: Vec<Vec<f64>> = self.inner.tool_ref.iter().map(|p| p.to_vec()).collect();
-        rows(py, &v, 3)
+        points(py, &self.inner.tool_ref)
     }
 
     /// Tracking metrics over the ticks from `start` s: max_error (per joint, rad: the largest
@@ -108,7 +105,7 @@ impl SimResult {
         if self.inner.q_estimate.is_empty() {
             return Ok(None);
         }
-        rows(py, &self.inner.q_estimate, self.dof).map(Some)
+        series(py, &self.inner.q_estimate).map(Some)
     }
     /// The detector's residual torque (N, dof) (N m); None without a monitor.
     #[getter]
@@ -116,7 +113,7 @@ impl SimResult {
         if self.inner.residual.is_empty() {
             return Ok(None);
         }
-        rows(py, &self.inner.residual, self.dof).map(Some)
+        series(py, &self.inner.residual).map(Some)
     }
     /// The monitor's diagnoses, in order: dicts with detected and isolated (s), joint (0-based),
     /// kind ("additive", "effectiveness", "free", "locked", "sensor") and the estimates
@@ -166,6 +163,16 @@ impl SimResult {
             self.inner.t.last().copied().unwrap_or(0.0)
         )
     }
+}
+
+/// Points as an (N, 3) array.
+fn points<'py>(py: Python<'py>, p: &[[f64; 3]]) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    PyArray1::from_slice(py, p.as_flattened()).reshape([p.len(), 3])
+}
+
+/// A series as an (N, width) array, copied once from its flat buffer.
+fn series<'py>(py: Python<'py>, r: &ftarm_control::Rows) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    PyArray1::from_slice(py, r.as_flat()).reshape([r.len(), r.width()])
 }
 
 fn diagnosis_dict<'py>(
@@ -606,7 +613,7 @@ pub fn simulate(
             )
         })
         .map_err(control_to_py)?;
-    Ok(SimResult { inner: r, dof })
+    Ok(SimResult { inner: r })
 }
 
 /// Iterative learning control (Eqs. 5-6): `trials` closed-loop runs of `trajectory` with a PD
@@ -670,13 +677,7 @@ pub fn ilc<'py>(
     let d = PyDict::new(py);
     d.set_item("rms_error", rows(py, &r.rms_error, dof)?)?;
     d.set_item("feed_forward", rows(py, &r.feed_forward, dof)?)?;
-    d.set_item(
-        "first",
-        SimResult {
-            inner: r.first,
-            dof,
-        },
-    )?;
-    d.set_item("last", SimResult { inner: r.last, dof })?;
+    d.set_item("first", SimResult { inner: r.first })?;
+    d.set_item("last", SimResult { inner: r.last })?;
     Ok(d)
 }
