@@ -92,6 +92,7 @@ fn closed_loop(c: &mut Criterion) {
                 qdd_ref: &zero,
                 disturbance: None,
                 mass: None,
+                bias: None,
             };
             ct.torque(black_box(&tick), &mut tau);
             black_box(&tau);
@@ -114,6 +115,7 @@ fn closed_loop(c: &mut Criterion) {
                 qdd_ref: &zero,
                 disturbance: None,
                 mass: None,
+                bias: None,
             };
             smc.torque(black_box(&tick), &mut tau);
             black_box(&tau);
@@ -165,6 +167,7 @@ fn closed_loop(c: &mut Criterion) {
                 qdd_ref: &zero,
                 disturbance: Some(&sent),
                 mass: None,
+                bias: None,
             };
             ntsm.torque(black_box(&tick), &mut tau);
             black_box(&tau);

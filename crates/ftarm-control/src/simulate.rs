@@ -319,6 +319,7 @@ pub fn simulate(
                 qdd_ref: &qdd_ref,
                 disturbance: Some(m.disturbance()),
                 mass: Some(m.mass()),
+                bias: Some(m.bias()),
             },
             None => Tick {
                 t,
@@ -330,6 +331,7 @@ pub fn simulate(
                 qdd_ref: &qdd_ref,
                 disturbance: None,
                 mass: None,
+                bias: None,
             },
         };
         controller.torque(&tick, &mut tau);

@@ -151,7 +151,10 @@ impl Controller for Mpc {
             Some(m) => m.clone(),
             None => crba(&self.model, &mut self.data, t.q).clone(),
         };
-        let bias = nonlinear_effects(&self.model, &mut self.data, t.q, t.qd).to_vec();
+        let bias = match t.bias {
+            Some(b) => b.to_vec(),
+            None => nonlinear_effects(&self.model, &mut self.data, t.q, t.qd).to_vec(),
+        };
         // Linear term per joint from its current error.
         let mut lin = vec![0.0; n * h];
         for j in 0..n {

@@ -1,11 +1,11 @@
 //! The paper's sliding-mode fault-tolerant controller, Eqs. 11-15, with a = q - q_ref (Eq. 11):
 //! chi = chi_e + chi_f + chi_a (Eq. 13), where
 //! - chi_e = M(q) (qdd_ref - g - eta1 a' - (p eta2 / l) |a|^((p-1)/p) a') (Eq. 14), g being the
-//!   acceleration the nominal model's Coriolis and gravity terms give (so M g = -(C qd + G)):
-//!   one RNEA of (q, qd, qdd_ref - eta1 a' - (p eta2 / l) |a|^((p-1)/p) a');
+//!   acceleration the nominal model's Coriolis and gravity terms give (so M g = -(C qd + G));
 //! - chi_f = M(q) Delta (Eq. 15), the fault estimate: here the compensation of the lumped fault
 //!   torque, -F_hat (see [`Compensation`]), which is M times the fault's acceleration;
-//! - chi_a = -M(q) K sat(sigma / phi), the function (reaching) term, on the surface
+//! - chi_a = -M(q) K sat(sigma / phi), the function (reaching) term (chi_e + chi_a is one
+//!   inverse dynamics of (q, qd, qdd_ref - eta1 a' - terminal - K sat(sigma / phi))), on the surface
 //!   sigma = a' + eta1 a + (p^2 eta2 / (l (2p - 1))) |a|^((2p-1)/p) sign(a), whose derivative
 //!   under chi_e and chi_f is -K sat(sigma / phi): chi_e's terms are exactly sigma's.
 //!
@@ -18,7 +18,7 @@ use super::pid::gains;
 use super::smc::switching;
 use super::{Controller, Tick};
 use crate::error::{Result, input};
-use ftarm_model::{Data, Model, crba, rnea};
+use ftarm_model::{Data, Model};
 use std::sync::Arc;
 
 pub struct Ntsm {
@@ -96,16 +96,12 @@ impl Controller for Ntsm {
             self.acc[j] = t.qdd_ref[j] - self.eta1[j] * ad - terminal;
             self.reach[j] = self.k[j] * switching(self.sigma(j, a, ad), self.phi);
         }
-        // chi_e: M (qdd_ref - eta1 a' - terminal) + C qd + G.
-        tau.copy_from_slice(rnea(&self.model, &mut self.data, t.q, t.qd, &self.acc));
-        // chi_a = -M K sat(sigma / phi).
-        let m = match t.mass {
-            Some(m) => m,
-            None => crba(&self.model, &mut self.data, t.q),
-        };
-        for (i, ti) in tau.iter_mut().enumerate() {
-            *ti -= (0..n).map(|j| m[(i, j)] * self.reach[j]).sum::<f64>();
+        // chi_e + chi_a = M (qdd_ref - eta1 a' - terminal - K sat(sigma / phi)) + C qd + G: one
+        // inverse dynamics.
+        for (acc, reach) in self.acc.iter_mut().zip(&self.reach) {
+            *acc -= reach;
         }
+        t.inverse_dynamics(&self.model, &mut self.data, &self.acc, tau);
         // chi_f: the fault compensation.
         if let Some(c) = &mut self.compensation {
             c.apply(t, tau);

@@ -15,7 +15,7 @@ use super::compensation::Compensation;
 use super::pid::gains;
 use super::{Controller, Tick};
 use crate::error::{Result, input};
-use ftarm_model::{Data, Model, rnea};
+use ftarm_model::{Data, Model};
 use std::sync::Arc;
 
 /// The switching term of Eq. 19.
@@ -104,7 +104,7 @@ impl Controller for Smc {
             let ed = t.qd[j] - t.qd_ref[j];
             self.a[j] = t.qdd_ref[j] - self.lambda[j] * ed;
         }
-        tau.copy_from_slice(rnea(&self.model, &mut self.data, t.q, t.qd, &self.a));
+        t.inverse_dynamics(&self.model, &mut self.data, &self.a, tau);
         for (j, tj) in tau.iter_mut().enumerate() {
             let s = (t.qd[j] - t.qd_ref[j]) + self.lambda[j] * (t.q[j] - t.q_ref[j]);
             match &self.switching {

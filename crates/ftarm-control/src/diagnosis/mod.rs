@@ -166,6 +166,8 @@ pub struct Monitor {
     a: Vec<f64>,
     /// The Kalman filter's acceleration input (a, plus the learner's prediction's).
     a_filter: Vec<f64>,
+    /// C qd + G at the estimate.
+    bias: Vec<f64>,
     w: Vec<f64>,
     learner: Option<OsElm>,
     prediction: Vec<f64>,
@@ -260,6 +262,7 @@ impl Monitor {
             m: DMatrix::zeros(dof, dof),
             a: vec![0.0; dof],
             a_filter: vec![0.0; dof],
+            bias: vec![0.0; dof],
             w: vec![0.0; dof],
             learner: None,
             prediction: vec![0.0; dof],
@@ -367,13 +370,14 @@ impl Monitor {
             self.q.copy_from_slice(y);
             self.qd.iter_mut().for_each(|v| *v = 0.0);
             self.factor_mass(y);
+            self.bias
+                .copy_from_slice(nonlinear_effects(&self.model, &mut self.data, y, &self.qd));
             self.tick = 1;
             return;
         }
         // The nominal acceleration over the last period, from the last estimate:
         // M^-1 (tau - C qd - G), M factored at that estimate at the end of the last tick.
-        let h = nonlinear_effects(&self.model, &mut self.data, &self.q, &self.qd);
-        for ((a, t), hi) in self.a.iter_mut().zip(sent).zip(h) {
+        for ((a, t), hi) in self.a.iter_mut().zip(sent).zip(&self.bias) {
             *a = t - hi;
         }
         // With a learner, its torque is known too: the filter's input is M^-1 (tau + p - C qd - G).
@@ -444,6 +448,13 @@ impl Monitor {
         let q = std::mem::take(&mut self.q);
         self.factor_mass(&q);
         self.q = q;
+        // C qd + G at the new estimate: the next tick's model needs it, and so may the controller.
+        self.bias.copy_from_slice(nonlinear_effects(
+            &self.model,
+            &mut self.data,
+            &self.q,
+            &self.qd,
+        ));
         for i in 0..n {
             self.disturbance[i] =
                 self.prediction[i] + (0..n).map(|k| self.m[(i, k)] * self.w[k]).sum::<f64>();
@@ -462,6 +473,11 @@ impl Monitor {
     fn factor_mass(&mut self, q: &[f64]) {
         self.m.copy_from(crba(&self.model, &mut self.data, q));
         ltdl(&self.model, &mut self.data);
+    }
+
+    /// C(q, qd) qd + G(q) of the nominal model at the estimate.
+    pub fn bias(&self) -> &[f64] {
+        &self.bias
     }
 
     /// The mass matrix at the position estimate.
