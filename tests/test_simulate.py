@@ -201,6 +201,9 @@ def test_the_monitor_diagnoses_and_corrects_the_benchmark_faults():
     rep = r.diagnosis_report()
     delays = [f["detection_delay"] for f in rep["faults"]]
     assert all(d is not None and d < 0.025 for d in delays), rep
+    assert rep["faults"][2]["diagnosed_as"] == "sensor" and rep["faults"][2]["isolation_delay"] < 1e-3
+    assert all(f["diagnosed_as"] in ("additive", "effectiveness") for f in rep["faults"][:2])
+    assert rep["false_alarms"] == []
     kinds = {(d["joint"], d["kind"]) for d in r.diagnoses}
     assert (3, "sensor") in kinds and (2, "effectiveness") in kinds
     assert r.q_estimate.shape == r.q.shape and r.residual.shape == r.q.shape

@@ -20,8 +20,10 @@ Metrics per run (the medians over the seeds are reported, and the worst where it
 - ``mean_moving_deviation`` (mm, Table 2): the mean over the run of |tool - tool_ref|;
 - ``angular_deviation`` (rad, Table 2): the mean over the run and the joints of |q - q_ref|;
 - with the fault monitor (``diagnosis``): ``detection_delay`` (ms, per fault: the alarm after
-  the onset of a diagnosis of the right joint and kind; inf if none), ``isolation_delay`` (ms,
-  when that diagnosis named the type), ``wrong_diagnoses`` (diagnoses matching no fault).
+  the onset of the first diagnosis on its joint and of its class, actuator or sensor; inf if
+  none), ``isolation_delay`` (ms, when that diagnosis also named the right type; inf if not),
+  ``wrong_type`` (faults detected but given the wrong type) and ``false_alarms`` (diagnoses
+  matching no fault); over the seeds, these two are summed.
 """
 
 from __future__ import annotations
@@ -116,7 +118,8 @@ def run_metrics(r) -> dict[str, Any]:
         ms = lambda v: float("inf") if v is None else 1e3 * v  # noqa: E731
         out["detection_delay"] = [ms(f["detection_delay"]) for f in rep["faults"]]
         out["isolation_delay"] = [ms(f["isolation_delay"]) for f in rep["faults"]]
-        out["wrong_diagnoses"] = len(rep["false_alarms"])
+        out["wrong_type"] = sum(f["detection_delay"] is not None and f["isolation_delay"] is None for f in rep["faults"])
+        out["false_alarms"] = len(rep["false_alarms"])
     return out
 
 
@@ -144,8 +147,9 @@ def fault_tolerance(seeds: int = 30, controllers: dict[str, dict[str, Any]] | No
             else:
                 med[key] = statistics.median(vals)
                 med["worst_" + key] = max(vals)
-        if "wrong_diagnoses" in runs[0]:
-            med["wrong_diagnoses"] = sum(r["wrong_diagnoses"] for r in runs)
+        for key in ("wrong_type", "false_alarms"):
+            if key in runs[0]:
+                med[key] = sum(r[key] for r in runs)
         out[name] = med
     return out
 
@@ -187,14 +191,15 @@ def format_fault_tolerance(table: dict[str, dict]) -> str:
     rows.append("")
     rows.append(
         f"{'worst run':26s} {'err (rad)':>13s} {'tool x/y/z (mm)':>20s} {'detect (ms)':>18s} "
-        f"{'isolate (ms)':>18s} {'wrong':>6s}"
+        f"{'isolate (ms)':>18s} {'wrong type':>10s} {'false alarms':>12s}"
     )
     for name, m in table.items():
         tool = "/".join(f"{v:.2f}" for v in m["worst_tool_max_deviation"])
         det = "/".join(f"{v:.0f}" for v in m.get("worst_detection_delay", []))
         iso = "/".join(f"{v:.0f}" for v in m.get("worst_isolation_delay", []))
-        wrong = m.get("wrong_diagnoses", "")
+        wrong, false = m.get("wrong_type", ""), m.get("false_alarms", "")
         rows.append(
-            f"{name:26s} {m['worst_max_error_after_actuator_faults']:13.4f} {tool:>20s} {det:>18s} {iso:>18s} {wrong!s:>6s}"
+            f"{name:26s} {m['worst_max_error_after_actuator_faults']:13.4f} {tool:>20s} {det:>18s} {iso:>18s} "
+            f"{wrong!s:>10s} {false!s:>12s}"
         )
     return "\n".join(rows)

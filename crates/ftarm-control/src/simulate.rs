@@ -81,9 +81,11 @@ pub struct SimResult {
 /// How the monitor did against one fault of the run.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FaultOutcome {
-    /// The first diagnosis on the fault's joint, of its kind, from its onset: its alarm and its
-    /// decision delays after the onset (s).
+    /// The first diagnosis on the fault's joint and of its class (actuator or sensor) from its
+    /// onset: its alarm's delay after the onset (s), the type it named, and, when that type is
+    /// the fault's, its decision's delay.
     pub detection_delay: Option<f64>,
+    pub diagnosed_as: Option<&'static str>,
     pub isolation_delay: Option<f64>,
 }
 
@@ -92,7 +94,7 @@ pub struct FaultOutcome {
 pub struct DiagnosisReport {
     /// One per fault, in the order given.
     pub faults: Vec<FaultOutcome>,
-    /// Diagnoses that match no fault (wrong joint, wrong kind, or before any onset).
+    /// Diagnoses that match no fault (no fault of their class on their joint by then).
     pub false_alarms: Vec<Diagnosis>,
 }
 
@@ -110,17 +112,22 @@ fn kind_name(k: &FaultKind) -> &'static str {
 impl SimResult {
     /// Each fault's detection, and the false alarms (see [`DiagnosisReport`]).
     pub fn diagnosis_report(&self) -> DiagnosisReport {
+        let sensor = |name: &str| name == "sensor";
         let matches = |d: &Diagnosis, f: &Fault| {
-            d.joint == f.joint && d.fault.name() == kind_name(&f.kind) && d.detected >= f.onset
+            d.joint == f.joint
+                && sensor(d.fault.name()) == sensor(kind_name(&f.kind))
+                && d.detected >= f.onset
         };
         let faults = self
             .faults
             .iter()
             .map(|f| {
                 let d = self.diagnoses.iter().find(|d| matches(d, f));
+                let right = d.filter(|d| d.fault.name() == kind_name(&f.kind));
                 FaultOutcome {
                     detection_delay: d.map(|d| d.detected - f.onset),
-                    isolation_delay: d.map(|d| d.isolated - f.onset),
+                    diagnosed_as: d.map(|d| d.fault.name()),
+                    isolation_delay: right.map(|d| d.isolated - f.onset),
                 }
             })
             .collect();

@@ -126,9 +126,10 @@ impl SimResult {
             .map(|d| diagnosis_dict(py, d))
             .collect()
     }
-    /// Per fault given, in order, a dict: detection_delay and isolation_delay (s after the
-    /// onset; None if never diagnosed as its joint and kind); and false_alarms: the diagnoses
-    /// that match no fault.
+    /// Per fault given, in order, a dict: detection_delay (s after the onset of the first
+    /// diagnosis on its joint and of its class, actuator or sensor; None if none),
+    /// diagnosed_as (the type that diagnosis named), isolation_delay (s, when that type is the
+    /// fault's, else None); and false_alarms: the diagnoses that match no fault.
     fn diagnosis_report<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let r = self.inner.diagnosis_report();
         let d = PyDict::new(py);
@@ -138,6 +139,7 @@ impl SimResult {
             .map(|f| {
                 let e = PyDict::new(py);
                 e.set_item("detection_delay", f.detection_delay)?;
+                e.set_item("diagnosed_as", f.diagnosed_as)?;
                 e.set_item("isolation_delay", f.isolation_delay)?;
                 Ok(e)
             })

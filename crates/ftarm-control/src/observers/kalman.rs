@@ -14,6 +14,10 @@
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 
 type Vector5 = SVector<f64, 5>;
+
+/// How far (rad or m) a joint with a faulty sensor must have moved from where the fault began
+/// before its gain error alpha is learnt.
+const MIN_EXCURSION: f64 = 0.02;
 type Matrix5 = SMatrix<f64, 5, 5>;
 
 /// Steady-state gain of the (q, qd, w) filter for period `dt`, noise variance `r`, and random
@@ -125,9 +129,18 @@ impl JointKalman {
             let nu = y - ((1.0 - alpha) * dq + s.q0 + c);
             let ph = s.p * h;
             let var = h.dot(&ph) + self.r;
-            let k = ph / var;
+            let mut k = ph / var;
+            // alpha is seen only through the joint's excursion from q0. Closer than that, the
+            // measurement says nothing of it that noise and drift could not say as well, so it
+            // is a consider parameter (Schmidt-Kalman): kept in the covariance, so the other
+            // states allow for it, but not updated. The gain is then not the optimal one, so
+            // the covariance takes the Joseph form.
+            if dq.abs() < MIN_EXCURSION {
+                k[3] = 0.0;
+            }
             s.x += k * nu;
-            s.p -= k * ph.transpose();
+            let ikh = Matrix5::identity() - k * h.transpose();
+            s.p = ikh * s.p * ikh.transpose() + k * k.transpose() * self.r;
             s.p = 0.5 * (s.p + s.p.transpose());
             return nu;
         }
@@ -234,6 +247,29 @@ mod tests {
     }
 
     #[test]
+    fn a_sensor_on_a_joint_that_holds_still_leaves_alpha_at_its_prior() {
+        let dt = 1e-3;
+        let mut k = JointKalman::new(1, dt, 1e-4, 30.0);
+        let q = -1.87;
+        k.update(0, 0.0, q);
+        k.mark_started();
+        let (alpha, beta) = (0.05, 0.01);
+        k.enter_sensor_mode(0, q, -alpha * q + beta, 0.02);
+        let mut rng = 12345u64;
+        for _ in 0..1500 {
+            // A little noise and a 1 mrad wander: nothing that tells alpha from beta.
+            rng = rng.wrapping_mul(6364136223846793005).wrapping_add(1);
+            let noise = 1e-4 * (((rng >> 33) as f64 / (1u64 << 31) as f64) - 0.5);
+            k.update(0, 0.0, (1.0 - alpha) * q + beta + noise);
+        }
+        let [a, b, sa, _] = k.sensor_estimate(0).unwrap();
+        assert_eq!(a, 0.0);
+        assert!((sa - 0.02).abs() < 1e-6, "{sa}");
+        // The jump itself is known.
+        assert!(((b - a * q) - (beta - alpha * q)).abs() < 1e-4);
+    }
+
+    #[test]
     fn sensor_filter_separates_gain_and_offset_on_a_moving_joint() {
         let dt = 1e-3;
         let mut k = JointKalman::new(1, dt, 1e-6, 0.01);
@@ -251,6 +287,8 @@ mod tests {
         let [a, b, _, _] = k.sensor_estimate(0).unwrap();
         assert!((a - alpha).abs() < 5e-3, "alpha {a}");
         assert!((b - beta).abs() < 1e-3, "beta {b}");
-        assert!((k.state(0).0 - q).abs() < 1e-4);
+        // What is left of the position is alpha's error over the excursion from 0.5.
+        let bound = 1e-5 + 1.5 * (a - alpha).abs() * (q - 0.5).abs();
+        assert!((k.state(0).0 - q).abs() < bound, "{} vs {q}", k.state(0).0);
     }
 }
