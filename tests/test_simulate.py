@@ -265,3 +265,19 @@ def test_the_benchmark_figures_draw_the_runs(tmp_path):
     paths = plots.save_fault_tolerance_figures(runs, tmp_path, scenarios.FAULTS)
     assert [p.name for p in paths] == ["fig9_tracking_error.png", "fig10_tool_deviation.png"]
     assert all(p.stat().st_size > 10_000 for p in paths)
+
+
+def test_the_monitor_allows_for_an_unknown_payloads_inertia():
+    from ftarm import scenarios
+
+    robot = ftarm.Robot.builtin("ur5")
+    traj = scenarios.fault_tolerance_trajectory(robot)
+    kw = dict(scenarios.CONTROLLERS["ntsm + monitor"])
+    # No encoder noise to hide it: the unknown 1 kg reacts to the reference's acceleration jumps.
+    r = ftarm.simulate(robot, traj, payload=1.0, settle=0.5, **kw)
+    assert r.diagnoses == []
+    kw["diagnosis"] = {"inertia_uncertainty": 0.0}
+    blind = ftarm.simulate(robot, traj, payload=1.0, settle=0.5, **kw)
+    assert blind.diagnoses, "a detector that trusts the model's inertia should alarm here"
+    with pytest.raises(ftarm.InputError, match="diagnosis.inertia_uncertainty"):
+        ftarm.simulate(robot, traj, diagnosis={"inertia_uncertainty": -1.0})

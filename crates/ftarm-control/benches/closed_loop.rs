@@ -133,24 +133,24 @@ fn closed_loop(c: &mut Criterion) {
     };
     let mut plain = Monitor::new(model.clone(), 1e-3, &MonitorOptions::default()).unwrap();
     let sent = [1.0, -40.0, -15.0, 1.0, 0.5, 0.1];
-    plain.update(0.0, &Q0, &sent, &Q0);
+    plain.update(0.0, &Q0, &sent, &Q0, &[0.0; 6]);
     let mut k = 0usize;
     g.bench_function("monitor_update", |b| {
         b.iter(|| {
             k += 1;
             let y: Vec<f64> = Q0.iter().map(|v| v + 1e-5 * ((k % 7) as f64)).collect();
-            plain.update(k as f64 * 1e-3, black_box(&y), &sent, &Q0);
+            plain.update(k as f64 * 1e-3, black_box(&y), &sent, &Q0, &[0.0; 6]);
             black_box(plain.disturbance());
         })
     });
     let mut monitor = Monitor::new(model.clone(), 1e-3, &monitor_options).unwrap();
-    monitor.update(0.0, &Q0, &sent, &Q0);
+    monitor.update(0.0, &Q0, &sent, &Q0, &[0.0; 6]);
     g.bench_function("monitor_with_elm_update", |b| {
         b.iter(|| {
             k += 1;
             // A small ripple keeps the filters and the window moving.
             let y: Vec<f64> = Q0.iter().map(|v| v + 1e-5 * ((k % 7) as f64)).collect();
-            monitor.update(k as f64 * 1e-3, black_box(&y), &sent, &Q0);
+            monitor.update(k as f64 * 1e-3, black_box(&y), &sent, &Q0, &[0.0; 6]);
             black_box(monitor.disturbance());
         })
     });

@@ -311,7 +311,7 @@ pub fn simulate(
         }
         y_prev.copy_from_slice(&y);
         if let Some(m) = &mut monitor {
-            m.update(t, &y, &sent, &q_ref);
+            m.update(t, &y, &sent, &q_ref, &qdd_ref);
             r.q_estimate.push(m.q());
             r.residual.push(m.residual());
         }

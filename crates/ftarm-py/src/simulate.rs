@@ -253,12 +253,13 @@ fn monitor_of(
                 }
             }
             "baseline_time" => o.baseline_time = num()?,
+            "inertia_uncertainty" => o.inertia_uncertainty = num()?,
             "persistence" => o.persistence = count()?,
             "classify_after" => o.classify_after = count()?,
             "jump_sigma" => o.jump_sigma = num()?,
             other => {
                 return Err(input_error(format!(
-                    "diagnosis: unknown option '{other}' (noise, disturbance_rate, sensor_alpha_std, window, step_onset, threshold_sigma, threshold_floor, baseline_time, persistence, classify_after, jump_sigma)"
+                    "diagnosis: unknown option '{other}' (noise, disturbance_rate, sensor_alpha_std, window, step_onset, threshold_sigma, threshold_floor, inertia_uncertainty, baseline_time, persistence, classify_after, jump_sigma)"
                 )));
             }
         }

@@ -13,8 +13,9 @@
 //! 3. estimates each joint's unexplained acceleration over a sliding window (see `window`),
 //!    maps it to torques by M(q) and subtracts a slow baseline (the payload, friction and
 //!    whatever else the model misses before any fault): the residual r. A joint whose |r|
-//!    exceeds `threshold_sigma` of its noise plus `threshold_floor` N m for `persistence`
-//!    ticks is in alarm; the joint with the largest r over its threshold is isolated (an
+//!    exceeds `threshold_sigma` of its noise plus `threshold_floor` N m, plus what an inertia
+//!    error of `inertia_uncertainty` M can do while the reference's acceleration changes, for
+//!    `persistence` ticks is in alarm; the joint with the largest r over its threshold is isolated (an
 //!    actuator fault puts its torque on its own joint's row);
 //! 4. `classify_after` ticks later, names the fault: locked (the joint holds still while its
 //!    reference moves), otherwise additive or loss of effectiveness (see `classify`), rho above
@@ -62,6 +63,11 @@ pub struct MonitorOptions {
     pub threshold_sigma: f64,
     /// N m (or N) per joint; one value for all, or one per joint.
     pub threshold_floor: Vec<f64>,
+    /// The share of the mass matrix the model may miss (an unknown payload's inertia, say): while
+    /// the reference's acceleration is D away from its own baseline (the residual's time
+    /// constant), the thresholds rise by inertia_uncertainty sum_k |M_ik| D_k, the most such a
+    /// model error can move the residual from its baseline.
+    pub inertia_uncertainty: f64,
     /// Time constant of the residual's baseline (s).
     pub baseline_time: f64,
     pub persistence: usize,
@@ -81,6 +87,7 @@ impl Default for MonitorOptions {
             step_onset: None,
             threshold_sigma: 5.0,
             threshold_floor: vec![1.0],
+            inertia_uncertainty: 0.5,
             baseline_time: 0.2,
             persistence: 1,
             classify_after: 30,
@@ -161,6 +168,9 @@ pub struct Monitor {
     kalman: JointKalman,
     kernel: Kernel,
     windows: Vec<Window>,
+    /// The reference's acceleration, and its baseline.
+    qdd_ref: Vec<f64>,
+    reference_baseline: Vec<f64>,
     floor: Vec<f64>,
     m: DMatrix<f64>,
     a: Vec<f64>,
@@ -204,6 +214,12 @@ impl Monitor {
         positive("diagnosis.sensor_alpha_std", o.sensor_alpha_std)?;
         positive("diagnosis.threshold_sigma", o.threshold_sigma)?;
         positive("diagnosis.baseline_time", o.baseline_time)?;
+        if !(o.inertia_uncertainty.is_finite() && o.inertia_uncertainty >= 0.0) {
+            return Err(input(
+                "diagnosis.inertia_uncertainty",
+                format!("must be >= 0, got {}", o.inertia_uncertainty),
+            ));
+        }
         positive("diagnosis.jump_sigma", o.jump_sigma)?;
         if !(o.noise.is_finite() && o.noise >= 0.0) {
             return Err(input(
@@ -258,6 +274,8 @@ impl Monitor {
                 Some(k) => Kernel::step(o.window, k, dt),
             },
             windows: (0..dof).map(|_| Window::new(o.window)).collect(),
+            qdd_ref: vec![0.0; dof],
+            reference_baseline: vec![0.0; dof],
             floor,
             m: DMatrix::zeros(dof, dof),
             a: vec![0.0; dof],
@@ -316,6 +334,7 @@ impl Monitor {
         self.kalman.reset();
         self.prediction.iter_mut().for_each(|v| *v = 0.0);
         self.windows.iter_mut().for_each(Window::clear);
+        self.reference_baseline.iter_mut().for_each(|v| *v = 0.0);
         for v in [
             &mut self.w,
             &mut self.disturbance,
@@ -359,7 +378,9 @@ impl Monitor {
 
     /// One tick at time t: the measurement `y`, the torque `sent` over the last period
     /// (ignored at the first tick), and the reference position (for telling locked joints).
-    pub fn update(&mut self, t: f64, y: &[f64], sent: &[f64], q_ref: &[f64]) {
+    /// `qdd_ref`: the reference's acceleration (for the thresholds' model-error term).
+    pub fn update(&mut self, t: f64, y: &[f64], sent: &[f64], q_ref: &[f64], qdd_ref: &[f64]) {
+        self.qdd_ref.copy_from_slice(qdd_ref);
         let n = y.len();
         if !self.kalman.is_started() {
             for (j, yj) in y.iter().enumerate() {
@@ -487,6 +508,7 @@ impl Monitor {
 
     fn detect(&mut self, t: f64, sent: &[f64], q_ref: &[f64]) {
         let n = self.c2.len();
+
         let sigma_c2 = self.kernel.noise_gain * self.o.noise.max(1e-6);
         let mut worst: Option<(usize, f64)> = None;
         for i in 0..n {
@@ -494,11 +516,15 @@ impl Monitor {
             let frozen = self.alarm.as_ref().is_some_and(|a| a.joint == i);
             // The baseline starts once every window holds real samples.
             let filled = self.tick >= self.o.window;
-            if filled && !frozen {
+            if filled {
                 self.baseline_count[i] += 1;
                 let wb = (1.0 / self.baseline_count[i] as f64).max(self.dt / self.o.baseline_time);
-                // Warm-up: the baseline follows closely until the residual is meaningful.
-                self.baseline[i] += wb * (torque - self.baseline[i]);
+                // Warm-up: the baseline follows closely until the residual is meaningful. The
+                // reference's acceleration gets a baseline of the same memory.
+                self.reference_baseline[i] += wb * (self.qdd_ref[i] - self.reference_baseline[i]);
+                if !frozen {
+                    self.baseline[i] += wb * (torque - self.baseline[i]);
+                }
             }
             self.residual[i] = torque - self.baseline[i];
             let h = &mut self.history[i];
@@ -517,7 +543,13 @@ impl Monitor {
                 .map(|k| (self.m[(i, k)] * sigma_c2).powi(2))
                 .sum::<f64>()
                 .sqrt();
-            let threshold = self.o.threshold_sigma * noise + self.floor[i];
+            let model_error: f64 = self.o.inertia_uncertainty
+                * (0..n)
+                    .map(|k| {
+                        self.m[(i, k)].abs() * (self.qdd_ref[k] - self.reference_baseline[k]).abs()
+                    })
+                    .sum::<f64>();
+            let threshold = self.o.threshold_sigma * noise + self.floor[i] + model_error;
             // No alarms until the baseline has seen a window's worth of residuals.
             let ready = self.baseline_count[i] > 2 * self.o.window;
             if ready && !self.actuator_done[i] && self.kalman.sensor[i].is_none() {
