@@ -52,21 +52,21 @@ pub struct MonitorOptions {
     /// The prior standard deviation of a faulty sensor's gain error alpha: how far the filter
     /// may attribute the measured motion to alpha rather than to the joint moving.
     pub sensor_alpha_std: f64,
-    /// Samples in the detection window.
+    /// Samples of the window whose constant unexplained acceleration the fault's type is
+    /// identified from (and detected from, without a step detector).
     pub window: usize,
-    /// None: the window estimates a constant unexplained acceleration over itself. Some(k):
-    /// it tests for a step of it k samples before its end instead ([`Kernel::step`]), which
-    /// detects sooner (about 12 ms against 15 for the benchmark's faults, with a 60-sample
-    /// window and k = 15) but also flags the changes an unmodelled payload makes when the
-    /// reference's acceleration jumps.
+    /// Some(k): detect with a test for a fresh step of unexplained acceleration k samples
+    /// before the end of a `step_window`-sample window ([`Kernel::step`]), which sees a fault
+    /// sooner than the constant fit; None: detect with the constant fit.
     pub step_onset: Option<usize>,
+    pub step_window: usize,
     pub threshold_sigma: f64,
     /// N m (or N) per joint; one value for all, or one per joint.
     pub threshold_floor: Vec<f64>,
     /// The share of the mass matrix the model may miss (an unknown payload's inertia, say): while
     /// the reference's acceleration is D away from its own baseline (the residual's time
-    /// constant), the thresholds rise by inertia_uncertainty sum_k |M_ik| D_k, the most such a
-    /// model error can move the residual from its baseline.
+    /// constant), the thresholds rise by inertia_uncertainty sum_k |M_ik| D_k (times the
+    /// kernel's largest step response), the most such a model error can move the residual.
     pub inertia_uncertainty: f64,
     /// Time constant of the residual's baseline (s).
     pub baseline_time: f64,
@@ -84,13 +84,14 @@ impl Default for MonitorOptions {
             disturbance_rate: 80.0,
             sensor_alpha_std: 0.02,
             window: 25,
-            step_onset: None,
+            step_onset: Some(15),
+            step_window: 60,
             threshold_sigma: 5.0,
             threshold_floor: vec![1.0],
-            inertia_uncertainty: 0.5,
+            inertia_uncertainty: 1.0,
             baseline_time: 0.2,
             persistence: 1,
-            classify_after: 30,
+            classify_after: 33,
             jump_sigma: 8.0,
             learner: None,
         }
@@ -166,7 +167,11 @@ pub struct Monitor {
     o: MonitorOptions,
     dt: f64,
     kalman: JointKalman,
+    /// The identification kernel, and the detection kernel.
     kernel: Kernel,
+    detector: Kernel,
+    /// Samples every window keeps (the longer kernel's).
+    span: usize,
     windows: Vec<Window>,
     /// The reference's acceleration, and its baseline.
     qdd_ref: Vec<f64>,
@@ -187,6 +192,9 @@ pub struct Monitor {
     qd: Vec<f64>,
     disturbance: Vec<f64>,
     baseline: Vec<f64>,
+    /// The identification kernel's estimate, and its baseline.
+    c2_fit: Vec<f64>,
+    baseline_fit: Vec<f64>,
     baseline_count: Vec<usize>,
     residual: Vec<f64>,
     over: Vec<usize>,
@@ -233,24 +241,34 @@ impl Monitor {
                 format!("must be 5 to 200 samples, got {}", o.window),
             ));
         }
-        if let Some(k) = o.step_onset
-            && !(2..o.window - 2).contains(&k)
-        {
-            return Err(input(
-                "diagnosis.step_onset",
-                format!(
-                    "must be 2 to window - 3 ({}) samples, got {k}",
-                    o.window - 3
-                ),
-            ));
+        if let Some(k) = o.step_onset {
+            if !(5..=200).contains(&o.step_window) {
+                return Err(input(
+                    "diagnosis.step_window",
+                    format!("must be 5 to 200 samples, got {}", o.step_window),
+                ));
+            }
+            if !(2..o.step_window - 2).contains(&k) {
+                return Err(input(
+                    "diagnosis.step_onset",
+                    format!(
+                        "must be 2 to step_window - 3 ({}) samples, got {k}",
+                        o.step_window - 3
+                    ),
+                ));
+            }
         }
+        let span = match o.step_onset {
+            Some(_) => o.window.max(o.step_window),
+            None => o.window,
+        };
         if o.persistence == 0 || o.classify_after == 0 {
             return Err(input(
                 "diagnosis.persistence",
                 "persistence and classify_after must be at least 1 tick",
             ));
         }
-        if o.window + o.persistence + o.classify_after + 8 > HISTORY / 2 {
+        if o.window.max(o.step_window) + o.persistence + o.classify_after + 8 > HISTORY / 2 {
             return Err(input(
                 "diagnosis.window",
                 format!(
@@ -269,11 +287,13 @@ impl Monitor {
         Monitor {
             data: ftarm_model::Data::new(&model),
             kalman: JointKalman::new(dof, dt, o.noise, o.disturbance_rate),
-            kernel: match o.step_onset {
+            kernel: Kernel::new(o.window, dt),
+            detector: match o.step_onset {
                 None => Kernel::new(o.window, dt),
-                Some(k) => Kernel::step(o.window, k, dt),
+                Some(k) => Kernel::step(o.step_window, k, dt),
             },
-            windows: (0..dof).map(|_| Window::new(o.window)).collect(),
+            span,
+            windows: (0..dof).map(|_| Window::new(span)).collect(),
             qdd_ref: vec![0.0; dof],
             reference_baseline: vec![0.0; dof],
             floor,
@@ -290,6 +310,8 @@ impl Monitor {
             qd: vec![0.0; dof],
             disturbance: vec![0.0; dof],
             baseline: vec![0.0; dof],
+            c2_fit: vec![0.0; dof],
+            baseline_fit: vec![0.0; dof],
             baseline_count: vec![0; dof],
             residual: vec![0.0; dof],
             over: vec![0; dof],
@@ -339,6 +361,7 @@ impl Monitor {
             &mut self.w,
             &mut self.disturbance,
             &mut self.baseline,
+            &mut self.baseline_fit,
             &mut self.residual,
         ] {
             v.iter_mut().for_each(|x| *x = 0.0);
@@ -464,7 +487,12 @@ impl Monitor {
             self.w[j] = w;
             self.windows[j].push(yc, self.a[j]);
             // A window refilling after a sensor fault keeps its last estimate.
-            self.c2[j] = self.windows[j].estimate(&self.kernel).unwrap_or(self.c2[j]);
+            self.c2[j] = self.windows[j]
+                .estimate(&self.detector)
+                .unwrap_or(self.c2[j]);
+            self.c2_fit[j] = self.windows[j]
+                .estimate(&self.kernel)
+                .unwrap_or(self.c2_fit[j]);
         }
         let q = std::mem::take(&mut self.q);
         self.factor_mass(&q);
@@ -509,13 +537,14 @@ impl Monitor {
     fn detect(&mut self, t: f64, sent: &[f64], q_ref: &[f64]) {
         let n = self.c2.len();
 
-        let sigma_c2 = self.kernel.noise_gain * self.o.noise.max(1e-6);
+        let sigma_c2 = self.detector.noise_gain * self.o.noise.max(1e-6);
         let mut worst: Option<(usize, f64)> = None;
         for i in 0..n {
             let torque: f64 = (0..n).map(|k| self.m[(i, k)] * self.c2[k]).sum();
+            let torque_fit: f64 = (0..n).map(|k| self.m[(i, k)] * self.c2_fit[k]).sum();
             let frozen = self.alarm.as_ref().is_some_and(|a| a.joint == i);
             // The baseline starts once every window holds real samples.
-            let filled = self.tick >= self.o.window;
+            let filled = self.tick >= self.span;
             if filled {
                 self.baseline_count[i] += 1;
                 let wb = (1.0 / self.baseline_count[i] as f64).max(self.dt / self.o.baseline_time);
@@ -524,12 +553,14 @@ impl Monitor {
                 self.reference_baseline[i] += wb * (self.qdd_ref[i] - self.reference_baseline[i]);
                 if !frozen {
                     self.baseline[i] += wb * (torque - self.baseline[i]);
+                    self.baseline_fit[i] += wb * (torque_fit - self.baseline_fit[i]);
                 }
             }
             self.residual[i] = torque - self.baseline[i];
+            let residual_fit = torque_fit - self.baseline_fit[i];
             let h = &mut self.history[i];
             for (v, x) in [
-                (&mut h.residual, self.residual[i]),
+                (&mut h.residual, residual_fit),
                 (&mut h.tau, sent[i]),
                 (&mut h.y, self.q[i]),
                 (&mut h.q_ref, q_ref[i]),
@@ -544,6 +575,7 @@ impl Monitor {
                 .sum::<f64>()
                 .sqrt();
             let model_error: f64 = self.o.inertia_uncertainty
+                * self.detector.step_gain
                 * (0..n)
                     .map(|k| {
                         self.m[(i, k)].abs() * (self.qdd_ref[k] - self.reference_baseline[k]).abs()
@@ -551,7 +583,7 @@ impl Monitor {
                     .sum::<f64>();
             let threshold = self.o.threshold_sigma * noise + self.floor[i] + model_error;
             // No alarms until the baseline has seen a window's worth of residuals.
-            let ready = self.baseline_count[i] > 2 * self.o.window;
+            let ready = self.baseline_count[i] > 2 * self.span;
             if ready && !self.actuator_done[i] && self.kalman.sensor[i].is_none() {
                 if self.residual[i].abs() > threshold {
                     self.over[i] += 1;

@@ -20,6 +20,10 @@ pub struct Kernel {
     pub g: Vec<f64>,
     /// The standard deviation of c2 per unit of measurement noise.
     pub noise_gain: f64,
+    /// The largest |c2| a unit step of unexplained acceleration gives, whatever its onset in
+    /// the window (at least 1: a step that has filled the window gives the kernel's full
+    /// response).
+    pub step_gain: f64,
 }
 
 impl Kernel {
@@ -59,7 +63,7 @@ impl Kernel {
 
     fn from_h(h: Vec<f64>, dt: f64) -> Kernel {
         let n = h.len();
-        let g = (0..n)
+        let g: Vec<f64> = (0..n)
             .map(|m| {
                 if m == 0 {
                     return 0.0;
@@ -70,7 +74,16 @@ impl Kernel {
             })
             .collect();
         let noise_gain = h.iter().map(|v| v * v).sum::<f64>().sqrt();
-        Kernel { h, g, noise_gain }
+        // A step c samples back: c2 = sum of g over the last c intervals.
+        let step_gain = (0..n)
+            .map(|c| g[n - c..].iter().sum::<f64>().abs())
+            .fold(1.0f64, f64::max);
+        Kernel {
+            h,
+            g,
+            noise_gain,
+            step_gain,
+        }
     }
 
     pub fn len(&self) -> usize {
@@ -114,15 +127,15 @@ impl Window {
         self.filled = (self.filled + 1).min(n);
     }
 
-    /// c2 once the window is full.
+    /// c2 of kernel `k` over the window's last k.len() samples, once they are there.
     pub fn estimate(&self, k: &Kernel) -> Option<f64> {
-        let n = self.y.len();
-        if self.filled < n {
+        let (n, l) = (self.y.len(), k.len());
+        if self.filled < l || l > n {
             return None;
         }
-        // The oldest sample sits at head: the window is y[head..] then y[..head].
-        let y0 = self.y[self.head];
-        let split = n - self.head;
+        // The oldest sample sits at head; the kernel's first is l samples before the newest.
+        let first = (self.head + n - l) % n;
+        let y0 = self.y[first];
         let part = |ys: &[f64], as_: &[f64], hs: &[f64], gs: &[f64]| -> f64 {
             // Positions relative to the oldest keep the sum well conditioned.
             ys.iter()
@@ -131,19 +144,23 @@ impl Window {
                 .map(|((y, a), (h, g))| h * (y - y0) - g * a)
                 .sum::<f64>()
         };
-        Some(
-            part(
-                &self.y[self.head..],
-                &self.a[self.head..],
-                &k.h[..split],
-                &k.g[..split],
-            ) + part(
-                &self.y[..self.head],
-                &self.a[..self.head],
+        // The kernel's samples run from `first` to the end of the buffer, then wrap.
+        let split = (n - first).min(l);
+        let mut c2 = part(
+            &self.y[first..first + split],
+            &self.a[first..first + split],
+            &k.h[..split],
+            &k.g[..split],
+        );
+        if split < l {
+            c2 += part(
+                &self.y[..l - split],
+                &self.a[..l - split],
                 &k.h[split..],
                 &k.g[split..],
-            ),
-        )
+            );
+        }
+        Some(c2)
     }
 }
 
@@ -167,6 +184,16 @@ mod tests {
             w.push(q, a);
         }
         assert!((w.estimate(&k).unwrap() - 2.5).abs() < 1e-6);
+        // A longer buffer serves the same kernel over its last samples.
+        let mut long = Window::new(60);
+        let (mut q, mut v) = (0.3, -0.2);
+        for i in 0..90 {
+            let a = (i as f64 * 0.1).sin();
+            q += dt * v + 0.5 * dt * dt * (a + 1.5);
+            v += dt * (a + 1.5);
+            long.push(q, a);
+        }
+        assert!((long.estimate(&k).unwrap() - 1.5).abs() < 1e-6);
     }
 
     #[test]
