@@ -36,6 +36,7 @@ pub mod window;
 use crate::elm::{OsElm, OsElmOptions};
 use crate::error::{Result, input};
 use crate::observers::JointKalman;
+use crate::observers::kalman::ENCODER_RESOLUTION;
 use classify::{Hypothesis, classify};
 use ftarm_model::{Model, crba, ltdl, ltdl_solve, nonlinear_effects};
 use nalgebra::DMatrix;
@@ -537,7 +538,7 @@ impl Monitor {
     fn detect(&mut self, t: f64, sent: &[f64], q_ref: &[f64]) {
         let n = self.c2.len();
 
-        let sigma_c2 = self.detector.noise_gain * self.o.noise.max(1e-6);
+        let sigma_c2 = self.detector.noise_gain * self.o.noise.max(ENCODER_RESOLUTION);
         let mut worst: Option<(usize, f64)> = None;
         for i in 0..n {
             let torque: f64 = (0..n).map(|k| self.m[(i, k)] * self.c2[k]).sum();
@@ -640,7 +641,7 @@ impl Monitor {
         let span = self.o.window + self.o.persistence;
         let earliest = alarm.saturating_sub(span);
         // Locked: the joint held still from before the alarm while its reference moved.
-        let band = 6.0 * self.o.noise.max(1e-6) + 1e-5;
+        let band = 6.0 * self.o.noise.max(ENCODER_RESOLUTION) + 1e-5;
         let still =
             h.y.range(earliest..)
                 .all(|y| (y - h.y[alarm]).abs() <= band);

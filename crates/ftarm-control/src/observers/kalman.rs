@@ -15,6 +15,10 @@ use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 
 type Vector5 = SVector<f64, 5>;
 
+/// The finest measurement the filters assume: one count of an 18-bit encoder (2 pi / 2^18 rad),
+/// so that a simulation without noise does not make them trust the model beyond any real arm.
+pub const ENCODER_RESOLUTION: f64 = 2.0 * std::f64::consts::PI / 262_144.0;
+
 /// How far (rad or m) a joint with a faulty sensor must have moved from where the fault began
 /// before its gain error alpha is learnt.
 const MIN_EXCURSION: f64 = 0.02;
@@ -69,10 +73,11 @@ pub struct JointKalman {
 }
 
 impl JointKalman {
-    /// `noise`: the encoder's standard deviation (rad or m, floored at 1e-6); `disturbance_rate`:
+    /// `noise`: the encoder's standard deviation (rad or m, floored at [`ENCODER_RESOLUTION`]);
+    /// `disturbance_rate`:
     /// how fast the unexplained acceleration may change (rad/s^2 per sqrt(s)).
     pub fn new(dof: usize, dt: f64, noise: f64, disturbance_rate: f64) -> JointKalman {
-        let r = noise.max(1e-6).powi(2);
+        let r = noise.max(ENCODER_RESOLUTION).powi(2);
         let qw = disturbance_rate.powi(2) * dt;
         let (gain, innovation_var) = steady_gain(dt, r, qw);
         JointKalman {
