@@ -77,11 +77,23 @@ impl Ntsm {
         })
     }
 
+    /// x^e for x >= 0; with the paper's p = 2 the exponents are 1/2 and 3/2, which a square
+    /// root gives exactly and far faster than powf.
+    fn power(&self, x: f64, e: f64) -> f64 {
+        if e == 0.5 {
+            x.sqrt()
+        } else if e == 1.5 {
+            x * x.sqrt()
+        } else {
+            x.powf(e)
+        }
+    }
+
     /// The sliding variable sigma of joint j at error a and its rate ad.
     pub fn sigma(&self, j: usize, a: f64, ad: f64) -> f64 {
         let (p, l) = (self.p, self.l);
         let c = p * p * self.eta2[j] / (l * (2.0 * p - 1.0));
-        ad + self.eta1[j] * a + c * a.abs().powf((2.0 * p - 1.0) / p) * a.signum()
+        ad + self.eta1[j] * a + c * self.power(a.abs(), (2.0 * p - 1.0) / p) * a.signum()
     }
 }
 
@@ -92,7 +104,7 @@ impl Controller for Ntsm {
         for j in 0..n {
             let a = t.q[j] - t.q_ref[j];
             let ad = t.qd[j] - t.qd_ref[j];
-            let terminal = p * self.eta2[j] / l * a.abs().powf((p - 1.0) / p) * ad;
+            let terminal = p * self.eta2[j] / l * self.power(a.abs(), (p - 1.0) / p) * ad;
             self.acc[j] = t.qdd_ref[j] - self.eta1[j] * ad - terminal;
             self.reach[j] = self.k[j] * switching(self.sigma(j, a, ad), self.phi);
         }
