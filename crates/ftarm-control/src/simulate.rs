@@ -54,7 +54,8 @@ impl Default for SimOptions {
     }
 }
 
-/// One run: every array has a row per tick (N rows of dof, or of 3 for the tool).
+/// One run: every array has a row per tick (N rows of dof). The tool's positions follow from
+/// q and q_ref by forward kinematics when asked for, which keeps them out of the loop.
 #[derive(Clone, Debug, Default)]
 pub struct SimResult {
     pub t: Vec<f64>,
@@ -66,9 +67,9 @@ pub struct SimResult {
     pub tau_actual: Rows,
     /// The controller's fault-torque estimate per tick (empty when it keeps none).
     pub fault_estimate: Rows,
-    /// The tool point, and where the reference puts it.
-    pub tool: Vec<[f64; 3]>,
-    pub tool_ref: Vec<[f64; 3]>,
+    /// The nominal model and its tool frame, for the tool's positions (computed when asked).
+    pub model: Option<std::sync::Arc<Model>>,
+    pub tool_frame: usize,
     /// With a monitor: its diagnoses, and per tick its position estimate and its detector's
     /// residual torque.
     pub diagnoses: Vec<Diagnosis>,
@@ -175,13 +176,38 @@ impl SimResult {
             .collect()
     }
 
+    /// The tool point (m, base frame) at every tick's positions in `rows` (q or q_ref).
+    fn tool_along(&self, rows: &Rows) -> Vec<[f64; 3]> {
+        let Some(model) = &self.model else {
+            return Vec::new();
+        };
+        let mut data = Data::new(model);
+        rows.iter()
+            .map(|q| {
+                let x = frame_forward_kinematics(model, &mut data, q, self.tool_frame).translation;
+                [x.x, x.y, x.z]
+            })
+            .collect()
+    }
+
+    /// The tool point per tick (m, base frame).
+    pub fn tool(&self) -> Vec<[f64; 3]> {
+        self.tool_along(&self.q)
+    }
+
+    /// Where the reference puts the tool point, per tick.
+    pub fn tool_ref(&self) -> Vec<[f64; 3]> {
+        self.tool_along(&self.q_ref)
+    }
+
     /// Per axis (x, y, z), the largest |tool - tool_ref| (m) over ticks with t >= `from`.
     pub fn max_tool_deviation(&self, from: f64) -> [f64; 3] {
+        let (tool, tool_ref) = (self.tool(), self.tool_ref());
         let mut m = [0.0f64; 3];
         for (k, t) in self.t.iter().enumerate() {
             if *t >= from {
                 for (a, ma) in m.iter_mut().enumerate() {
-                    *ma = ma.max((self.tool[k][a] - self.tool_ref[k][a]).abs());
+                    *ma = ma.max((tool[k][a] - tool_ref[k][a]).abs());
                 }
             }
         }
@@ -257,8 +283,8 @@ pub fn simulate(
     let mut y_prev = vec![0.0; dof];
     let mut v_est = vec![0.0; dof];
     let mut tau = vec![0.0; dof];
-    let mut data = Data::new(model);
     let rows = || Rows::with_capacity(dof, steps + 1);
+    let shared = std::sync::Arc::new(model.clone());
     let mut r = SimResult {
         t: Vec::with_capacity(steps + 1),
         q: rows(),
@@ -268,23 +294,19 @@ pub fn simulate(
         tau_command: rows(),
         tau_actual: rows(),
         fault_estimate: Rows::with_capacity(dof, 0),
-        tool: Vec::with_capacity(steps + 1),
-        tool_ref: Vec::with_capacity(steps + 1),
+        model: Some(shared.clone()),
+        tool_frame: tool,
         diagnoses: Vec::new(),
         q_estimate: Rows::with_capacity(dof, if o.monitor.is_some() { steps + 1 } else { 0 }),
         residual: Rows::with_capacity(dof, if o.monitor.is_some() { steps + 1 } else { 0 }),
         faults: Vec::new(),
     };
     let mut monitor = match &o.monitor {
-        Some(m) => Some(Monitor::new(std::sync::Arc::new(model.clone()), o.dt, m)?),
+        Some(m) => Some(Monitor::new(shared.clone(), o.dt, m)?),
         None => None,
     };
     // The saturated command sent over the last period.
     let mut sent = vec![0.0; dof];
-    let tool_at = |data: &mut Data, q: &[f64]| {
-        let x = frame_forward_kinematics(model, data, q, tool).translation;
-        [x.x, x.y, x.z]
-    };
     for k in 0..=steps {
         let t = k as f64 * o.dt;
         reference.at(t, &mut q_ref, &mut qd_ref, &mut qdd_ref);
@@ -361,8 +383,6 @@ pub fn simulate(
         r.q_measured.push(&y);
         r.q_ref.push(&q_ref);
         r.tau_actual.push(&tau);
-        r.tool.push(tool_at(&mut data, &q));
-        r.tool_ref.push(tool_at(&mut data, &q_ref));
         if k == steps {
             break;
         }

@@ -77,12 +77,12 @@ impl SimResult {
     /// The tool point (N, 3) (m, base frame).
     #[getter]
     fn tool<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        points(py, &self.inner.tool)
+        points(py, &self.inner.tool())
     }
     /// Where the reference puts the tool point (N, 3).
     #[getter]
     fn tool_ref<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        points(py, &self.inner.tool_ref)
+        points(py, &self.inner.tool_ref())
     }
 
     /// Tracking metrics over the ticks from `start` s: max_error (per joint, rad: the largest
