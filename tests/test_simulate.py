@@ -202,7 +202,11 @@ def test_the_monitor_diagnoses_and_corrects_the_benchmark_faults():
     delays = [f["detection_delay"] for f in rep["faults"]]
     assert all(d is not None and d < 0.025 for d in delays), rep
     assert rep["faults"][2]["diagnosed_as"] == "sensor" and rep["faults"][2]["isolation_delay"] < 1e-3
-    assert all(f["diagnosed_as"] in ("additive", "effectiveness") for f in rep["faults"][:2])
+    # Each actuator fault is named with its type: the additive step, then the loss of effectiveness.
+    assert [f["diagnosed_as"] for f in rep["faults"][:2]] == ["additive", "effectiveness"], rep
+    assert all(f["isolation_delay"] is not None and f["isolation_delay"] < 0.1 for f in rep["faults"]), rep
+    sized = {d["kind"]: d for d in r.diagnoses}
+    assert abs(sized["additive"]["magnitude"] - 20.0) < 4.0 and abs(sized["effectiveness"]["rho"] - 0.4) < 0.08, sized
     assert rep["false_alarms"] == []
     kinds = {(d["joint"], d["kind"]) for d in r.diagnoses}
     assert (3, "sensor") in kinds and (2, "effectiveness") in kinds
@@ -217,6 +221,8 @@ def test_the_monitor_diagnoses_and_corrects_the_benchmark_faults():
         ftarm.simulate(robot, traj, diagnosis={"windw": 3})
     with pytest.raises(ftarm.InputError, match="diagnosis.window"):
         ftarm.simulate(robot, traj, diagnosis={"window": 2})
+    with pytest.raises(ftarm.InputError, match="diagnosis.identify_span"):
+        ftarm.simulate(robot, traj, diagnosis={"identify_span": 3})
     for bad in ({"threshold_floor": float("nan")}, {"threshold_floor": [1.0, 2.0]}, {"noise": float("nan")}):
         with pytest.raises(ftarm.InputError, match="diagnosis"):
             ftarm.simulate(robot, traj, diagnosis=bad)

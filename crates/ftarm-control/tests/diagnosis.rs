@@ -99,6 +99,30 @@ fn actuator_faults_are_detected_on_their_joint_and_sized() {
 }
 
 #[test]
+fn a_loss_of_effectiveness_is_told_from_an_additive_fault_and_sized() {
+    // The same joint, either fault: the type follows the fault, over several noise seeds.
+    for seed in 0..3 {
+        let r = run(
+            &[step(FaultKind::LossOfEffectiveness { rho: 0.4 }, 2, 0.8)],
+            seed,
+        );
+        assert_eq!(r.diagnoses.len(), 1, "seed {seed}: {:?}", r.diagnoses);
+        let Diagnosed::Effectiveness { rho } = r.diagnoses[0].fault else {
+            panic!("seed {seed}: {:?}", r.diagnoses[0]);
+        };
+        assert!((rho - 0.4).abs() < 0.08, "seed {seed}: {rho}");
+        let r = run(
+            &[step(FaultKind::Additive { magnitude: 15.0 }, 2, 0.8)],
+            seed,
+        );
+        let Diagnosed::Additive { magnitude } = r.diagnoses[0].fault else {
+            panic!("seed {seed}: {:?}", r.diagnoses[0]);
+        };
+        assert!((magnitude - 15.0).abs() < 4.0, "seed {seed}: {magnitude}");
+    }
+}
+
+#[test]
 fn a_sensor_fault_is_isolated_at_once_and_corrected() {
     let faults = [step(
         FaultKind::Sensor {

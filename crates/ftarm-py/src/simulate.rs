@@ -242,6 +242,7 @@ fn monitor_of(
             "disturbance_rate" => o.disturbance_rate = num()?,
             "sensor_alpha_std" => o.sensor_alpha_std = num()?,
             "window" => o.window = count()?,
+            "identify_span" => o.identify_span = count()?,
             "step_window" => o.step_window = count()?,
             "step_onset" => o.step_onset = if val.is_none() { None } else { Some(count()?) },
             "threshold_sigma" => o.threshold_sigma = num()?,
@@ -260,7 +261,7 @@ fn monitor_of(
             "jump_sigma" => o.jump_sigma = num()?,
             other => {
                 return Err(input_error(format!(
-                    "diagnosis: unknown option '{other}' (noise, disturbance_rate, sensor_alpha_std, window, step_onset, step_window, threshold_sigma, threshold_floor, inertia_uncertainty, baseline_time, persistence, classify_after, jump_sigma)"
+                    "diagnosis: unknown option '{other}' (noise, disturbance_rate, sensor_alpha_std, window, identify_span, step_onset, step_window, threshold_sigma, threshold_floor, inertia_uncertainty, baseline_time, persistence, classify_after, jump_sigma)"
                 )));
             }
         }

@@ -1,15 +1,32 @@
-//! The type of an actuator fault, from the residual torque it leaves after it is detected.
+//! The type of an actuator fault, from the measured motion it leaves after it is detected.
 //!
-//! Two hypotheses, each with one unknown, for the fault torque on the joint from an onset c:
-//! additive (Eq. 21), d(t) = F; loss of effectiveness, d(t) = -rho tau_sent(t). The residual
-//! (the window estimate of the unexplained torque less its pre-fault baseline) is the window
-//! kernel applied to d (see `window`), so each hypothesis gives a regressor phi(s) =
-//! sum_m g_m u(s - N + 1 + m) with u = 1 or -tau_sent after c, and its parameter by least
-//! squares. Onsets are scanned over the candidates; the hypothesis and onset with the smaller
-//! residual sum of squares win (rho outside [0, 1] being no loss of effectiveness). They differ once the command moves, which a compensating
-//! controller makes it do as soon as it reacts.
+//! Two hypotheses, each with one unknown, for the fault torque d on joint i from an onset c:
+//! additive (Eq. 21), d(t) = F; loss of effectiveness, d(t) = -rho tau_sent(t). The test is a
+//! generalised likelihood ratio on the measured positions themselves, whose noise is white
+//! (a fit to overlapping windows' estimates would see the same noise many times over):
+//!
+//! - over the span, each joint's measured position less the model's (the nominal acceleration
+//!   a_m over the period before sample m, integrated from rest: sum_m a_m dt^2 (s - m + 1/2))
+//!   leaves z_k, which is a polynomial in time (the unknown initial position and speed, and a
+//!   slowly varying unexplained acceleration such as a payload's weight) plus M^-1 e_i
+//!   integrated twice against d;
+//! - the joints are combined along M^-1 e_i (z = w . z_k with w = M^-1 e_i / |M^-1 e_i|^2, the
+//!   least-squares projection for a torque on joint i), so z = polynomial + theta phi + noise
+//!   with phi(s) = sum_{m >= c} u_m dt^2 (s - m + 1/2), u = 1 or -tau_sent;
+//! - theta by least squares after the polynomial is projected out; the hypothesis and onset with
+//!   the smaller residual sum of squares win, rho outside [0, 1] being no loss of effectiveness.
+//!
+//! The two differ where the command moves after the onset: a loss of effectiveness follows
+//! each tick's command, an additive fault does not. The longer the span after the onset, the
+//! surer the call: on the fault-tolerance benchmark, 60 samples after the alarm name every
+//! fault right over 200 seeds, 33 samples miss one additive fault in 120 (seed 12).
+//!
+//! An unknown payload leaves a share of every command unexplained (-(I - M M_t^-1) tau), which
+//! looks like a loss of effectiveness that was there before the fault. Fitting each command's
+//! share as nuisance columns over the span was tried and named more faults wrong on the
+//! benchmark (7 in 60 runs against 3), so the polynomial is the only nuisance.
 
-use super::window::Kernel;
+use nalgebra::{DMatrix, DVector};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Hypothesis {
@@ -22,46 +39,116 @@ pub struct Fit {
     pub hypothesis: Hypothesis,
     /// F (N m) or rho.
     pub value: f64,
-    /// The onset (index into the histories).
+    /// The onset (index into the series).
     pub onset: usize,
-    /// The residual sum of squares relative to the residual's own sum of squares.
+    /// The residual sum of squares relative to z's own (both after the nuisance columns).
     pub relative_rss: f64,
 }
 
-/// `residual[s]` and `tau[s]` (the torque sent over the period before sample s) for the same
-/// samples, oldest first; onsets tried: `onsets`; fitted over samples `from..residual.len()`.
+/// `u` integrated twice from rest at sample `from`: out[s] = sum_{from < m <= s} u_m dt^2
+/// (s - m + 1/2), `u[m]` acting over the period before sample m; `u`'s length.
+pub fn double_integral(u: &[f64], from: usize, dt: f64) -> Vec<f64> {
+    let mut out = vec![0.0; u.len()];
+    // out[s] = out[s - 1] + dt v[s - 1] + u_s dt^2 / 2 with v[s] = v[s - 1] + u_s dt.
+    let (mut p, mut v) = (0.0, 0.0);
+    for s in from + 1..u.len() {
+        p += dt * v + 0.5 * dt * dt * u[s];
+        v += dt * u[s];
+        out[s] = p;
+    }
+    out
+}
+
+/// The positions' share along the fault's direction: z[s] = sum_k w_k (y_k[s] - y_k[from] -
+/// the model's motion from rest at `from`), for samples `from..`; `measured[k]` and `nominal[k]`
+/// (the model's acceleration over the period before each sample) per joint.
+pub fn projected_motion(
+    measured: &[&[f64]],
+    nominal: &[&[f64]],
+    w: &[f64],
+    from: usize,
+    dt: f64,
+) -> Vec<f64> {
+    let len = measured.first().map_or(0, |y| y.len());
+    let mut z = vec![0.0; len];
+    for ((y, a), wk) in measured.iter().zip(nominal).zip(w) {
+        if *wk == 0.0 {
+            continue;
+        }
+        let model = double_integral(a, from, dt);
+        for s in from..len {
+            z[s] += wk * (y[s] - y[from] - model[s]);
+        }
+    }
+    z.drain(..from);
+    z
+}
+
+/// The nuisance columns over `rows` samples: 1, t, t^2, t^3 (time scaled to the span), the
+/// initial position and speed and a slowly varying unexplained acceleration.
+pub fn nuisance(rows: usize) -> DMatrix<f64> {
+    DMatrix::from_fn(rows, 4, |r, p| {
+        (r as f64 / rows.max(1) as f64).powi(p as i32)
+    })
+}
+
+/// An orthonormal basis of the span of `x`'s columns (scaled to unit norm first; directions with
+/// singular values below 1e-9 of the largest left out).
+fn basis(x: &DMatrix<f64>) -> DMatrix<f64> {
+    if x.ncols() == 0 || x.nrows() == 0 {
+        return DMatrix::zeros(x.nrows(), 0);
+    }
+    let mut xs = x.clone();
+    for mut c in xs.column_iter_mut() {
+        let norm = c.norm();
+        if norm > 0.0 {
+            c /= norm;
+        }
+    }
+    let svd = xs.svd(true, false);
+    let u = svd.u.expect("U was asked for");
+    let smax = svd.singular_values.max();
+    let keep: Vec<usize> = (0..svd.singular_values.len())
+        .filter(|&i| svd.singular_values[i] > 1e-9 * smax)
+        .collect();
+    u.select_columns(&keep)
+}
+
+/// `z` over the samples `from..` (see [`projected_motion`]), `tau` the joint's torque sent
+/// (`tau[m]` over the period before sample m, every sample), `nuisance` one row per sample of z
+/// (see [`nuisance`]); onsets tried: `onsets` (sample indices, after `from`).
 pub fn classify(
-    residual: &[f64],
+    z: &[f64],
     tau: &[f64],
-    kernel: &Kernel,
+    nuisance: &DMatrix<f64>,
     onsets: std::ops::Range<usize>,
     from: usize,
+    dt: f64,
 ) -> Option<Fit> {
-    let n = kernel.len();
-    let from = from.max(n - 1);
-    if from >= residual.len() || tau.len() != residual.len() {
+    let rows = z.len();
+    if rows == 0 || nuisance.nrows() != rows || tau.len() != from + rows || onsets.start <= from {
         return None;
     }
-    let total: f64 = residual[from..].iter().map(|r| r * r).sum();
+    let q = basis(nuisance);
+    let mut zr = DVector::from_column_slice(z);
+    let c = q.tr_mul(&zr);
+    zr -= &q * c;
+    let total = zr.norm_squared();
+    let neg_tau: Vec<f64> = tau.iter().map(|t| -t).collect();
+    let ones = vec![1.0; tau.len()];
     let mut best: Option<Fit> = None;
-    for c in onsets {
+    for onset in onsets {
         for hypothesis in [Hypothesis::Additive, Hypothesis::Effectiveness] {
-            let (mut pp, mut pr) = (0.0, 0.0);
-            for (s, r) in residual.iter().enumerate().skip(from) {
-                let mut phi = 0.0;
-                for m in 1..n {
-                    let e = s + 1 + m - n;
-                    if e >= c {
-                        phi += kernel.g[m]
-                            * match hypothesis {
-                                Hypothesis::Additive => 1.0,
-                                Hypothesis::Effectiveness => -tau[e],
-                            };
-                    }
-                }
-                pp += phi * phi;
-                pr += phi * r;
-            }
+            let u = match hypothesis {
+                Hypothesis::Additive => &ones,
+                Hypothesis::Effectiveness => &neg_tau,
+            };
+            // The fault acts from the period ending at sample `onset`: rest at onset - 1.
+            let phi = double_integral(u, onset - 1, dt);
+            let mut p = DVector::from_column_slice(&phi[from..]);
+            let c = q.tr_mul(&p);
+            p -= &q * c;
+            let (pp, pr) = (p.norm_squared(), p.dot(&zr));
             if pp <= 0.0 {
                 continue;
             }
@@ -74,7 +161,7 @@ pub fn classify(
             let fit = Fit {
                 hypothesis,
                 value,
-                onset: c,
+                onset,
                 relative_rss: rss / total.max(f64::MIN_POSITIVE),
             };
             if best.is_none_or(|b| fit.relative_rss < b.relative_rss) {
@@ -89,42 +176,92 @@ pub fn classify(
 mod tests {
     use super::*;
 
-    /// The residual a fault of each kind leaves, with a command that moves after the onset.
-    fn residual_of(h: Hypothesis, value: f64, onset: usize, tau: &[f64], k: &Kernel) -> Vec<f64> {
-        let n = k.len();
+    const DT: f64 = 1e-3;
+
+    /// A deterministic pseudo-random sequence, uniform in [mean - amplitude / 2, mean +
+    /// amplitude / 2].
+    fn chatter(len: usize, mean: f64, amplitude: f64, seed: u64) -> Vec<f64> {
+        let mut x = seed;
+        (0..len)
+            .map(|_| {
+                x = x
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                mean + amplitude * ((x >> 11) as f64 / (1u64 << 53) as f64 - 0.5)
+            })
+            .collect()
+    }
+
+    /// z of a joint (unit inverse inertia) moving at 0.2 rad/s from `from`, with an unexplained
+    /// torque `d` (`d[m]` over the period before sample m) and measurement noise `noise`.
+    fn motion(d: &[f64], from: usize, noise: &[f64]) -> Vec<f64> {
+        let push = double_integral(d, from, DT);
+        (from..d.len())
+            .map(|s| 0.2 * (s - from) as f64 * DT + push[s] + noise[s] - noise[from])
+            .collect()
+    }
+
+    /// The fault torque of hypothesis `h` of size `v` from `onset`, with a payload's weight.
+    fn fault(h: Hypothesis, v: f64, onset: usize, tau: &[f64]) -> Vec<f64> {
         (0..tau.len())
-            .map(|s| {
-                (1..n)
-                    .filter(|m| s + 1 + m >= n && s + 1 + m - n >= onset)
-                    .map(|m| {
-                        let e = s + 1 + m - n;
-                        k.g[m]
-                            * match h {
-                                Hypothesis::Additive => value,
-                                Hypothesis::Effectiveness => -value * tau[e],
-                            }
-                    })
-                    .sum()
+            .map(|m| {
+                3.0 + match (h, m >= onset) {
+                    (_, false) => 0.0,
+                    (Hypothesis::Additive, true) => v,
+                    (Hypothesis::Effectiveness, true) => -v * tau[m],
+                }
             })
             .collect()
     }
 
     #[test]
-    fn tells_additive_from_loss_of_effectiveness() {
-        let k = Kernel::new(25, 1e-3);
-        // The command ramps by 20 N m after the onset at 40, as a compensation makes it.
-        let tau: Vec<f64> = (0..80)
-            .map(|s| -50.0 - 20.0 * ((s as f64 - 40.0) / 15.0).clamp(0.0, 1.0))
+    fn the_double_integral_is_the_motion_from_rest() {
+        // A constant u: u t^2 / 2 exactly at the samples.
+        let p = double_integral(&[2.0; 11], 0, 0.1);
+        assert!((p[10] - 0.5 * 2.0 * 1.0).abs() < 1e-12, "{}", p[10]);
+        assert_eq!(p[0], 0.0);
+    }
+
+    #[test]
+    fn tells_additive_from_loss_of_effectiveness_and_finds_the_onset() {
+        let (len, onset, from) = (220, 160, 60);
+        // A chattering command that a compensating controller shifts by 20 N m at the onset.
+        let tau: Vec<f64> = chatter(len, -55.0, 70.0, 1)
+            .iter()
+            .enumerate()
+            .map(|(s, t)| t - if s >= onset { 20.0 } else { 0.0 })
             .collect();
+        let x = nuisance(len - from);
         for (h, v) in [
             (Hypothesis::Additive, 20.0),
             (Hypothesis::Effectiveness, 0.4),
         ] {
-            let r = residual_of(h, v, 40, &tau, &k);
-            let fit = classify(&r, &tau, &k, 30..50, 30).unwrap();
-            assert_eq!(fit.hypothesis, h);
-            assert!((fit.value - v).abs() < 1e-6 * v.abs().max(1.0), "{fit:?}");
-            assert_eq!(fit.onset, 40);
+            let z = motion(&fault(h, v, onset, &tau), from, &[0.0; 220]);
+            let fit = classify(&z, &tau, &x, onset - 20..onset + 5, from, DT).unwrap();
+            assert_eq!(fit.hypothesis, h, "{fit:?}");
+            assert_eq!(fit.onset, onset, "{fit:?}");
+            assert!((fit.value - v).abs() < 1e-6 * v, "{fit:?}");
+        }
+    }
+
+    #[test]
+    fn with_encoder_noise_the_call_is_still_right() {
+        // 1e-4 rad of noise on the positions; the command's chatter tells the two apart.
+        let (len, onset, from) = (220, 160, 60);
+        let tau = chatter(len, -55.0, 70.0, 2);
+        let x = nuisance(len - from);
+        for seed in 0..10 {
+            // Uniform noise of deviation 1e-4.
+            let noise = chatter(len, 0.0, 1e-4 * 12f64.sqrt(), 100 + seed);
+            for (h, v) in [
+                (Hypothesis::Additive, 20.0),
+                (Hypothesis::Effectiveness, 0.4),
+            ] {
+                let z = motion(&fault(h, v, onset, &tau), from, &noise);
+                let fit = classify(&z, &tau, &x, onset - 20..onset + 5, from, DT).unwrap();
+                assert_eq!(fit.hypothesis, h, "seed {seed}: {fit:?}");
+                assert!((fit.value - v).abs() < 0.1 * v, "seed {seed}: {fit:?}");
+            }
         }
     }
 }

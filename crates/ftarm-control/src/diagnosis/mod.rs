@@ -53,9 +53,13 @@ pub struct MonitorOptions {
     /// The prior standard deviation of a faulty sensor's gain error alpha: how far the filter
     /// may attribute the measured motion to alpha rather than to the joint moving.
     pub sensor_alpha_std: f64,
-    /// Samples of the window whose constant unexplained acceleration the fault's type is
-    /// identified from (and detected from, without a step detector).
+    /// Samples of the window whose constant unexplained acceleration is detected without a
+    /// step detector; with one (and always) the onsets the type is fitted for span the last
+    /// `window + persistence` samples before the alarm.
     pub window: usize,
+    /// Samples before the earliest onset that the fault's type is fitted over (see `classify`),
+    /// from which the fit learns the motion the model misses without the fault.
+    pub identify_span: usize,
     /// Some(k): detect with a test for a fresh step of unexplained acceleration k samples
     /// before the end of a `step_window`-sample window ([`Kernel::step`]), which sees a fault
     /// sooner than the constant fit; None: detect with the constant fit.
@@ -85,6 +89,7 @@ impl Default for MonitorOptions {
             disturbance_rate: 80.0,
             sensor_alpha_std: 0.02,
             window: 25,
+            identify_span: 100,
             step_onset: Some(15),
             step_window: 60,
             threshold_sigma: 5.0,
@@ -92,7 +97,7 @@ impl Default for MonitorOptions {
             inertia_uncertainty: 1.0,
             baseline_time: 0.2,
             persistence: 1,
-            classify_after: 33,
+            classify_after: 60,
             jump_sigma: 8.0,
             learner: None,
         }
@@ -145,13 +150,20 @@ pub struct Diagnosis {
 /// The last few ticks of one joint, for classification.
 #[derive(Default)]
 struct History {
-    residual: VecDeque<f64>,
+    /// The measured position (a sensor fault's correction applied) and the model's
+    /// acceleration over the period before it.
+    measured: VecDeque<f64>,
+    nominal: VecDeque<f64>,
     tau: VecDeque<f64>,
     y: VecDeque<f64>,
     q_ref: VecDeque<f64>,
 }
 
-const HISTORY: usize = 256;
+const HISTORY: usize = 512;
+
+fn slices(v: &[Vec<f64>]) -> Vec<&[f64]> {
+    v.iter().map(Vec::as_slice).collect()
+}
 
 struct Alarm {
     joint: usize,
@@ -168,8 +180,7 @@ pub struct Monitor {
     o: MonitorOptions,
     dt: f64,
     kalman: JointKalman,
-    /// The identification kernel, and the detection kernel.
-    kernel: Kernel,
+    /// The detection kernel.
     detector: Kernel,
     /// Samples every window keeps (the longer kernel's).
     span: usize,
@@ -193,9 +204,8 @@ pub struct Monitor {
     qd: Vec<f64>,
     disturbance: Vec<f64>,
     baseline: Vec<f64>,
-    /// The identification kernel's estimate, and its baseline.
-    c2_fit: Vec<f64>,
-    baseline_fit: Vec<f64>,
+    /// This tick's measured positions, corrected.
+    measured: Vec<f64>,
     baseline_count: Vec<usize>,
     residual: Vec<f64>,
     over: Vec<usize>,
@@ -278,6 +288,16 @@ impl Monitor {
                 ),
             ));
         }
+        if o.identify_span < 8 || o.identify_span > HISTORY / 2 {
+            return Err(input(
+                "diagnosis.identify_span",
+                format!(
+                    "must be 8 to {} samples, got {}",
+                    HISTORY / 2,
+                    o.identify_span
+                ),
+            ));
+        }
         // One value stands for every joint; either way each is checked.
         let floor = match o.threshold_floor.as_slice() {
             [one] => vec![*one; dof],
@@ -288,7 +308,6 @@ impl Monitor {
         Monitor {
             data: ftarm_model::Data::new(&model),
             kalman: JointKalman::new(dof, dt, o.noise, o.disturbance_rate),
-            kernel: Kernel::new(o.window, dt),
             detector: match o.step_onset {
                 None => Kernel::new(o.window, dt),
                 Some(k) => Kernel::step(o.step_window, k, dt),
@@ -311,8 +330,7 @@ impl Monitor {
             qd: vec![0.0; dof],
             disturbance: vec![0.0; dof],
             baseline: vec![0.0; dof],
-            c2_fit: vec![0.0; dof],
-            baseline_fit: vec![0.0; dof],
+            measured: vec![0.0; dof],
             baseline_count: vec![0; dof],
             residual: vec![0.0; dof],
             over: vec![0; dof],
@@ -362,7 +380,6 @@ impl Monitor {
             &mut self.w,
             &mut self.disturbance,
             &mut self.baseline,
-            &mut self.baseline_fit,
             &mut self.residual,
         ] {
             v.iter_mut().for_each(|x| *x = 0.0);
@@ -371,7 +388,8 @@ impl Monitor {
         self.over.iter_mut().for_each(|c| *c = 0);
         self.actuator_done.iter_mut().for_each(|d| *d = false);
         for h in &mut self.history {
-            h.residual.clear();
+            h.measured.clear();
+            h.nominal.clear();
             h.tau.clear();
             h.y.clear();
             h.q_ref.clear();
@@ -491,9 +509,7 @@ impl Monitor {
             self.c2[j] = self.windows[j]
                 .estimate(&self.detector)
                 .unwrap_or(self.c2[j]);
-            self.c2_fit[j] = self.windows[j]
-                .estimate(&self.kernel)
-                .unwrap_or(self.c2_fit[j]);
+            self.measured[j] = yc;
         }
         let q = std::mem::take(&mut self.q);
         self.factor_mass(&q);
@@ -542,7 +558,6 @@ impl Monitor {
         let mut worst: Option<(usize, f64)> = None;
         for i in 0..n {
             let torque: f64 = (0..n).map(|k| self.m[(i, k)] * self.c2[k]).sum();
-            let torque_fit: f64 = (0..n).map(|k| self.m[(i, k)] * self.c2_fit[k]).sum();
             let frozen = self.alarm.as_ref().is_some_and(|a| a.joint == i);
             // The baseline starts once every window holds real samples.
             let filled = self.tick >= self.span;
@@ -554,14 +569,13 @@ impl Monitor {
                 self.reference_baseline[i] += wb * (self.qdd_ref[i] - self.reference_baseline[i]);
                 if !frozen {
                     self.baseline[i] += wb * (torque - self.baseline[i]);
-                    self.baseline_fit[i] += wb * (torque_fit - self.baseline_fit[i]);
                 }
             }
             self.residual[i] = torque - self.baseline[i];
-            let residual_fit = torque_fit - self.baseline_fit[i];
             let h = &mut self.history[i];
             for (v, x) in [
-                (&mut h.residual, residual_fit),
+                (&mut h.measured, self.measured[i]),
+                (&mut h.nominal, self.a[i]),
                 (&mut h.tau, sent[i]),
                 (&mut h.y, self.q[i]),
                 (&mut h.q_ref, q_ref[i]),
@@ -631,11 +645,7 @@ impl Monitor {
     /// The type and size of the actuator fault on `joint`, alarmed at tick `alarm_tick`.
     fn identify(&self, joint: usize, alarm_tick: usize) -> Option<Diagnosed> {
         let h = &self.history[joint];
-        let (residual, tau): (Vec<f64>, Vec<f64>) = (
-            h.residual.iter().copied().collect(),
-            h.tau.iter().copied().collect(),
-        );
-        let len = residual.len();
+        let len = h.tau.len();
         // History index of the alarm's tick.
         let alarm = len.checked_sub(self.tick - alarm_tick + 1)?;
         let span = self.o.window + self.o.persistence;
@@ -649,12 +659,47 @@ impl Monitor {
         if still && moved {
             return Some(Diagnosed::Locked);
         }
+        // The fit's span: `identify_span` samples before the earliest onset, then to now.
+        let from = earliest.saturating_sub(self.o.identify_span);
+        if from + 1 >= earliest {
+            return None;
+        }
+        let series = |f: fn(&History) -> &VecDeque<f64>| -> Vec<Vec<f64>> {
+            self.history
+                .iter()
+                .map(|h| f(h).iter().copied().collect())
+                .collect()
+        };
+        let (measured, nominal, commands) = (
+            series(|h| &h.measured),
+            series(|h| &h.nominal),
+            series(|h| &h.tau),
+        );
+        // A torque on the joint accelerates every joint by M^-1 e_joint; the positions are
+        // combined along it, leaving out joints whose sensor is faulty.
+        let n = self.history.len();
+        let mut w: Vec<f64> = (0..n).map(|k| f64::from(u8::from(k == joint))).collect();
+        ltdl_solve(&self.model, &self.data, &mut w);
+        for (k, wk) in w.iter_mut().enumerate() {
+            if self.kalman.sensor[k].is_some() {
+                *wk = 0.0;
+            }
+        }
+        let norm = w.iter().map(|v| v * v).sum::<f64>();
+        if norm <= 0.0 {
+            return None;
+        }
+        w.iter_mut().for_each(|v| *v /= norm);
+        let z =
+            classify::projected_motion(&slices(&measured), &slices(&nominal), &w, from, self.dt);
+        let nuisance = classify::nuisance(z.len());
         let fit = classify(
-            &residual,
-            &tau,
-            &self.kernel,
+            &z,
+            &commands[joint],
+            &nuisance,
             earliest..alarm + 1,
-            earliest.saturating_sub(5),
+            from,
+            self.dt,
         )?;
         Some(match fit.hypothesis {
             Hypothesis::Additive => Diagnosed::Additive {
