@@ -1,6 +1,7 @@
 //! One run of the full fault-tolerant loop (NTSM on the fault monitor with its online ELM,
 //! encoder noise, a payload, three faults; semi-implicit Euler), for instruction-count profiles:
-//! `valgrind --tool=callgrind target/release/examples/profile_ft_loop`.
+//! `FTARM_PORTABLE=1 valgrind --tool=callgrind target/release/examples/profile_ft_loop` (valgrind
+//! 3.19 does not decode every AVX2 instruction of the vector kernels).
 
 use ftarm_control::{
     Compensation, Fault, FaultKind, Integrator, MonitorOptions, Ntsm, OsElmOptions, Payload, Plant,

@@ -1,4 +1,5 @@
-//! Runs one kernel in a loop for profiling (perf record / valgrind):
+//! Runs one kernel in a loop for profiling (perf record / valgrind; under valgrind 3.19 set
+//! FTARM_PORTABLE=1, which it needs for the AVX2 kernels):
 //!     cargo run --release -p ftarm-model --example profile_kernel -- crba 2000000
 
 use ftarm_model::*;

@@ -2,7 +2,9 @@
 //! algorithm allocates nothing.
 
 use crate::model::Model;
-use crate::spatial::{ArticulatedInertia, Force, Inertia, InertiaSum, Motion, Se3};
+use crate::spatial::{
+    ArticulatedInertia, Force, Inertia, InertiaSum, Motion, PaddedInertia, PaddedSe3, Se3,
+};
 use nalgebra::{DMatrix, Matrix6};
 
 #[derive(Clone, Debug)]
@@ -51,6 +53,11 @@ pub struct Data {
     pub u_tau: Vec<f64>,
     /// Scratch joint-space vector.
     pub tmp: Vec<f64>,
+    /// The AVX2 CRBA's joint placements and composite inertias (about each joint's origin).
+    pub padded_x: Vec<PaddedSe3>,
+    /// The AVX2 forward kinematics' joint poses in the world (entry 0, the base, the identity).
+    pub padded_o: Vec<PaddedSe3>,
+    pub padded_y: Vec<PaddedInertia>,
 }
 
 impl Data {
@@ -82,6 +89,9 @@ impl Data {
             d_inv: vec![0.0; n],
             u_tau: vec![0.0; n],
             tmp: vec![0.0; dof],
+            padded_x: vec![PaddedSe3::default(); n],
+            padded_o: vec![PaddedSe3::identity(); n],
+            padded_y: vec![PaddedInertia::default(); n],
         }
     }
 }

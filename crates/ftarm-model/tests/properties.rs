@@ -40,6 +40,56 @@ fn mass_matrix_is_symmetric_positive_definite() {
 }
 
 #[test]
+fn the_vector_crba_equals_the_portable_one() {
+    // On a CPU with AVX2 and FMA `crba` runs the 4-wide kernel: it must give the portable
+    // recursion's M, on every joint kind (the tree has unaligned and prismatic axes).
+    for (name, model) in models() {
+        let (mut d1, mut d2) = (Data::new(&model), Data::new(&model));
+        let mut r = rng(7);
+        for _ in 0..50 {
+            let (q, _, _) = random_state(&model, &mut r);
+            let fast = crba(&model, &mut d1, &q).clone();
+            let portable = algorithms::crba::crba_scalar(&model, &mut d2, &q);
+            let scale = portable.amax().max(1.0);
+            assert!(
+                (&fast - portable).amax() < 1e-13 * scale,
+                "{name}: {}",
+                (&fast - portable).amax()
+            );
+        }
+    }
+}
+
+#[test]
+fn the_vector_forward_kinematics_equals_the_portable_one() {
+    for (name, model) in models() {
+        let (mut d1, mut d2) = (Data::new(&model), Data::new(&model));
+        let mut r = rng(8);
+        for _ in 0..50 {
+            let (q, _, _) = random_state(&model, &mut r);
+            forward_kinematics(&model, &mut d1, &q);
+            algorithms::kinematics::forward_kinematics_scalar(&model, &mut d2, &q);
+            for i in 0..model.njoints() {
+                let (a, b) = (&d1.o_m_i[i], &d2.o_m_i[i]);
+                let err = (a.rotation - b.rotation)
+                    .amax()
+                    .max((a.translation - b.translation).amax());
+                assert!(err < 1e-14, "{name}, joint {i}: {err}");
+            }
+            // One frame's pose, computed along its supporting joints only.
+            for f in 0..model.frames.len() {
+                let x = frame_forward_kinematics(&model, &mut d1, &q, f);
+                let y = frame_placement(&model, &d2, f);
+                let err = (x.rotation - y.rotation)
+                    .amax()
+                    .max((x.translation - y.translation).amax());
+                assert!(err < 1e-14, "{name}, frame {f}: {err}");
+            }
+        }
+    }
+}
+
+#[test]
 fn rnea_equals_m_qdd_plus_nle_and_aba_inverts_it() {
     for (name, model) in models() {
         let mut data = Data::new(&model);

@@ -56,6 +56,16 @@ fn copy_out(a: &Bound<'_, PyArrayDyn<f64>>) -> SmallVec<[f64; 16]> {
     }
 }
 
+/// A copy of `obj` when it is already a 1-D float64 numpy array of `len` finite values, the
+/// common single-state call; None for anything else (the general readers then convert it or
+/// name what is wrong).
+pub fn finite_vector(obj: &Bound<'_, PyAny>, len: usize) -> Option<SmallVec<[f64; 16]>> {
+    let a = obj.cast::<numpy::PyArray1<f64>>().ok()?;
+    // SAFETY: as in `copy_out`: the values are copied under the GIL before anything else runs.
+    let s = unsafe { a.as_slice() }.ok()?;
+    (s.len() == len && s.iter().all(|v| v.is_finite())).then(|| SmallVec::from_slice(s))
+}
+
 /// Arrays at least this long are read in place and checked on all cores.
 const PARALLEL_COPY: usize = 1 << 16;
 

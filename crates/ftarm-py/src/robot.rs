@@ -1,7 +1,8 @@
 //! `ftarm.Robot`: the model and a workspace behind a thin, validating Python surface.
 
 use crate::arrays::{
-    States, common_rows, first_non_finite, new_array, read_exact, read_states, write_into,
+    States, common_rows, finite_vector, first_non_finite, new_array, read_exact, read_states,
+    write_into,
 };
 use crate::errors::{input_error, numerical_error, to_py};
 use ftarm_model::batch::for_each_row;
@@ -426,6 +427,19 @@ impl Robot {
         out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let fid = self.frame(frame)?;
+        // One state in a float64 array and no `out`: the pose without the general reader's
+        // batch and output handling (FK is called often enough for that to show).
+        if out.is_none()
+            && let Some(qv) = finite_vector(q, self.model.dof())
+        {
+            let x = fm::frame_forward_kinematics(&self.model, &mut self.lock(), &qv, fid);
+            if !(x.rotation.iter().all(|v| v.is_finite())
+                && x.translation.iter().all(|v| v.is_finite()))
+            {
+                return Err(not_finite(None));
+            }
+            return Ok(new_array(py, &[4, 4], |o| copy_pose(&x, o)));
+        }
         let q = self.states(q, "q")?;
         self.eval(py, [("q", &q)], &[4, 4], out, |m, d, [q], out| {
             copy_pose(&fm::frame_forward_kinematics(m, d, q, fid), out)

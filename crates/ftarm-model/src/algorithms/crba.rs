@@ -5,8 +5,21 @@
 use crate::{Data, Model};
 use nalgebra::DMatrix;
 
-/// `M(q)` (full, symmetric) into `data.m` (returned).
+/// `M(q)` (full, symmetric) into `data.m` (returned). On a CPU with AVX2 and FMA the same
+/// recursion runs on 4-wide vectors (`crba_avx2`, see [`vector_kernels`](super::vector_kernels)),
+/// and `data.li_m_i` and `data.ycrb` are left as they were; otherwise [`crba_scalar`].
 pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d DMatrix<f64> {
+    #[cfg(target_arch = "x86_64")]
+    if super::vector_kernels() {
+        // SAFETY: the CPU has the features the function is compiled for.
+        unsafe { super::crba_avx2::crba(model, data, q) };
+        return &data.m;
+    }
+    crba_scalar(model, data, q)
+}
+
+/// The portable CRBA, in joint frames; also fills `data.li_m_i` and `data.ycrb`.
+pub fn crba_scalar<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d DMatrix<f64> {
     let n = model.njoints();
     for i in 1..n {
         data.li_m_i[i] = model.kinds[i].placement(&model.placements[i], q[i - 1]);

@@ -6,6 +6,19 @@ use crate::{Data, Model, spatial::Se3};
 /// Poses of every joint frame in the world (`data.o_m_i`).
 #[inline]
 pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) {
+    #[cfg(target_arch = "x86_64")]
+    if super::vector_kernels() {
+        // SAFETY: the CPU has the features the function is compiled for.
+        unsafe {
+            super::kinematics_avx2::forward_kinematics(model, data, q, model.njoints() - 1, false)
+        };
+        return;
+    }
+    forward_kinematics_scalar(model, data, q);
+}
+
+/// The portable [`forward_kinematics`].
+pub fn forward_kinematics_scalar(model: &Model, data: &mut Data, q: &[f64]) {
     for i in 1..model.njoints() {
         let li = model.kinds[i].placement(&model.placements[i], q[i - 1]);
         data.o_m_i[i] = data.o_m_i[model.parents[i]].compose(&li);
@@ -25,6 +38,12 @@ pub fn frame_placement(model: &Model, data: &Data, frame: usize) -> Se3 {
 /// updated.
 pub fn frame_forward_kinematics(model: &Model, data: &mut Data, q: &[f64], frame: usize) -> Se3 {
     let last = model.frames[frame].parent_joint;
+    #[cfg(target_arch = "x86_64")]
+    if super::vector_kernels() {
+        // SAFETY: as in `forward_kinematics`.
+        unsafe { super::kinematics_avx2::forward_kinematics(model, data, q, last, true) };
+        return frame_placement(model, data, frame);
+    }
     for i in 1..=last {
         if model.supports(i, last) {
             let li = model.kinds[i].placement(&model.placements[i], q[i - 1]);

@@ -65,5 +65,7 @@ pub fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
 
 mod articulated;
 mod inertia_sum;
+mod padded;
 pub use articulated::ArticulatedInertia;
 pub use inertia_sum::InertiaSum;
+pub use padded::{PaddedInertia, PaddedSe3};
