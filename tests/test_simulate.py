@@ -206,7 +206,7 @@ def test_the_monitor_diagnoses_and_corrects_the_benchmark_faults():
     assert [f["diagnosed_as"] for f in rep["faults"][:2]] == ["additive", "effectiveness"], rep
     assert all(f["isolation_delay"] is not None and f["isolation_delay"] < 0.1 for f in rep["faults"]), rep
     sized = {d["kind"]: d for d in r.diagnoses}
-    assert abs(sized["additive"]["magnitude"] - 20.0) < 4.0 and abs(sized["effectiveness"]["rho"] - 0.4) < 0.08, sized
+    assert abs(sized["additive"]["magnitude"] - 20.0) < 1.0 and abs(sized["effectiveness"]["rho"] - 0.4) < 0.02, sized
     assert rep["false_alarms"] == []
     kinds = {(d["joint"], d["kind"]) for d in r.diagnoses}
     assert (3, "sensor") in kinds and (2, "effectiveness") in kinds

@@ -110,7 +110,7 @@ fn a_loss_of_effectiveness_is_told_from_an_additive_fault_and_sized() {
         let Diagnosed::Effectiveness { rho } = r.diagnoses[0].fault else {
             panic!("seed {seed}: {:?}", r.diagnoses[0]);
         };
-        assert!((rho - 0.4).abs() < 0.08, "seed {seed}: {rho}");
+        assert!((rho - 0.4).abs() < 0.02, "seed {seed}: {rho}");
         let r = run(
             &[step(FaultKind::Additive { magnitude: 15.0 }, 2, 0.8)],
             seed,
@@ -118,7 +118,7 @@ fn a_loss_of_effectiveness_is_told_from_an_additive_fault_and_sized() {
         let Diagnosed::Additive { magnitude } = r.diagnoses[0].fault else {
             panic!("seed {seed}: {:?}", r.diagnoses[0]);
         };
-        assert!((magnitude - 15.0).abs() < 4.0, "seed {seed}: {magnitude}");
+        assert!((magnitude - 15.0).abs() < 1.0, "seed {seed}: {magnitude}");
     }
 }
 
