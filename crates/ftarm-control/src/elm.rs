@@ -237,6 +237,18 @@ impl OsElm {
     pub fn input_count(&self) -> usize {
         self.elm.input_count()
     }
+
+    /// Ok when the learner maps (q, qd), 2 dof inputs, to dof outputs, as the observers and the
+    /// monitor use it; an error naming `elm` otherwise.
+    pub fn check_joint_space(&self, dof: usize) -> Result<()> {
+        if self.elm.rho.ncols() != dof || self.input_count() != 2 * dof {
+            return Err(input(
+                "elm",
+                format!("must map {} inputs (q, qd) to {dof} outputs", 2 * dof),
+            ));
+        }
+        Ok(())
+    }
 }
 
 /// How to build an OS-ELM: hidden units, ridge, forgetting factor, and the random layer's seed.
@@ -255,5 +267,33 @@ impl OsElmOptions {
             crate::ControlError::Input { arg, message } => input(&format!("elm_{arg}"), message),
             other => other,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_learner_of_the_wrong_shape_for_the_joints_is_named() {
+        let o = OsElmOptions {
+            hidden: 8,
+            ridge: 1.0,
+            forgetting: 1.0,
+            seed: 0,
+        };
+        assert!(o.build(12, 6).unwrap().check_joint_space(6).is_ok());
+        for (inputs, outputs) in [(12, 5), (10, 6)] {
+            let err = o
+                .build(inputs, outputs)
+                .unwrap()
+                .check_joint_space(6)
+                .unwrap_err();
+            assert!(
+                matches!(&err, crate::ControlError::Input { arg, message }
+                    if arg == "elm" && message.contains("12 inputs (q, qd) to 6 outputs")),
+                "{err:?}"
+            );
+        }
     }
 }

@@ -6,7 +6,7 @@
 
 use super::Tick;
 use crate::elm::OsElm;
-use crate::error::{Result, input};
+use crate::error::Result;
 use crate::observers::MomentumObserver;
 
 pub struct Compensation {
@@ -47,12 +47,7 @@ impl Compensation {
     /// Predict with an OS-ELM (2 dof inputs: q then qd; dof outputs) trained on the observer.
     pub fn with_learner(mut self, learner: OsElm) -> Result<Compensation> {
         let dof = self.effort.len();
-        if learner.elm.rho.ncols() != dof || learner.input_count() != 2 * dof {
-            return Err(input(
-                "elm",
-                format!("must map {} inputs (q, qd) to {dof} outputs", 2 * dof),
-            ));
-        }
+        learner.check_joint_space(dof)?;
         self.learner = Some(learner);
         Ok(self)
     }

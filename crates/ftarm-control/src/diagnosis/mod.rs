@@ -361,12 +361,7 @@ impl Monitor {
     /// Learn the fault torque online with an OS-ELM of 2 dof inputs (q, qd) and dof outputs.
     pub fn with_learner(mut self, learner: OsElm) -> Result<Monitor> {
         let dof = self.w.len();
-        if learner.elm.rho.ncols() != dof || learner.input_count() != 2 * dof {
-            return Err(input(
-                "elm",
-                format!("must map {} inputs (q, qd) to {dof} outputs", 2 * dof),
-            ));
-        }
+        learner.check_joint_space(dof)?;
         self.learner = Some(learner);
         Ok(self)
     }
