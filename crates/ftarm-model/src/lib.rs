@@ -14,6 +14,7 @@ pub mod data;
 pub mod error;
 pub mod geometry;
 pub mod joint;
+pub mod limits;
 pub mod model;
 pub mod reduce;
 pub mod spatial;

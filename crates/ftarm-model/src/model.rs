@@ -48,7 +48,7 @@ pub struct JointDynamics {
 }
 
 /// The robot model. Built once (from a URDF or a built-in), then shared read-only.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Model {
     pub name: String,
     /// Joint names; entry 0 is "universe".
@@ -69,6 +69,9 @@ pub struct Model {
     pub gravity: Vector3<f64>,
     /// For each joint, the last joint of its subtree (inclusive).
     pub subtree_end: Vec<usize>,
+    /// What the loader accepted but a user should know (for example an inertia that breaks
+    /// the triangle inequality), each naming the link.
+    pub warnings: Vec<String>,
 }
 
 impl Model {

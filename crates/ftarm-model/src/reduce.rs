@@ -7,19 +7,47 @@ use crate::model::{Frame, FrameKind, Model};
 use crate::spatial::Se3;
 
 impl Model {
-    /// A copy with the joints `locked` (indices, 1-based) fixed at their values in `q_ref`.
+    /// A copy with the joints `locked` (indices, 1-based, each once) fixed at their values in
+    /// `q_ref`, which must lie within those joints' limits. At least one joint stays moving.
     pub fn reduced(&self, locked: &[usize], q_ref: &[f64]) -> Result<Model> {
         self.check_vector("q_ref", q_ref)?;
         let n = self.njoints();
+        let invalid = |arg: &str, message: String| ModelError::InvalidArgument {
+            arg: arg.into(),
+            message,
+        };
         let mut is_locked = vec![false; n];
-        for &j in locked {
+        for (k, &j) in locked.iter().enumerate() {
             if j == 0 || j >= n {
-                return Err(ModelError::InvalidArgument {
-                    arg: "locked".into(),
-                    message: format!("joint index {j} out of range 1..{}", n - 1),
-                });
+                return Err(invalid(
+                    &format!("locked[{k}]"),
+                    format!("joint index {j} out of range 1..{}", n - 1),
+                ));
+            }
+            if is_locked[j] {
+                return Err(invalid(
+                    &format!("locked[{k}]"),
+                    format!("joint '{}' is named twice", self.joint_names[j]),
+                ));
+            }
+            let (x, l) = (q_ref[j - 1], &self.limits[j]);
+            if x < l.lower || x > l.upper {
+                return Err(invalid(
+                    &format!("q_ref[{}]", j - 1),
+                    format!(
+                        "joint '{}' would be locked at {x}, outside its limits [{}, {}]",
+                        self.joint_names[j], l.lower, l.upper
+                    ),
+                ));
             }
             is_locked[j] = true;
+        }
+        if n > 1 && is_locked[1..].iter().all(|&l| l) {
+            return Err(invalid(
+                "locked",
+                "every joint would be locked: a reduced robot keeps at least one moving joint"
+                    .into(),
+            ));
         }
         // anchor[i]: index in the reduced model of the moving joint joint i is rigid with;
         // pose[i]: pose of joint i's frame in that anchor's frame.
@@ -39,6 +67,7 @@ impl Model {
             collisions: Vec::new(),
             gravity: self.gravity,
             subtree_end: Vec::new(),
+            warnings: self.warnings.clone(),
         };
         for i in 1..n {
             let p = self.parents[i];

@@ -141,6 +141,7 @@ impl<'a> Builder<'a> {
                 collisions: Vec::new(),
                 gravity: Vector3::new(0.0, 0.0, -9.81),
                 subtree_end: Vec::new(),
+                warnings: Vec::new(),
             },
         };
         if robot.links.is_empty() {
@@ -253,6 +254,9 @@ impl<'a> Builder<'a> {
             kind: FrameKind::Body,
         });
         let y = self.link_inertia(link)?;
+        if let Some(w) = triangle_inequality_warning(link) {
+            self.model.warnings.push(w);
+        }
         let y = placement.act_inertia(&y);
         self.model.inertias[joint] = self.model.inertias[joint].add(&y);
         self.add_geometry(link, joint, &placement)
@@ -359,6 +363,23 @@ impl<'a> Builder<'a> {
         let ic = Matrix3::new(
             t.ixx, t.ixy, t.ixz, t.ixy, t.iyy, t.iyz, t.ixz, t.iyz, t.izz,
         );
+        let moments = principal_moments(&ic);
+        // A rounding error's worth below zero is zero; anything more is not a body.
+        let tolerance = 1e-12
+            * moments
+                .iter()
+                .fold(0.0f64, |a, b| a.max(b.abs()))
+                .max(1e-12);
+        if moments.iter().any(|&p| p < -tolerance) {
+            return Err(self.err(
+                el,
+                format!(
+                    "the inertia matrix is not positive semi-definite: principal moments \
+                     {:.6e}, {:.6e}, {:.6e} kg m^2 (a body's are all >= 0)",
+                    moments[0], moments[1], moments[2]
+                ),
+            ));
+        }
         Ok(Inertia::new(
             m,
             frame.translation,
@@ -367,6 +388,30 @@ impl<'a> Builder<'a> {
     }
 
     fn shape(&self, link: &str, g: &urdf_rs::Geometry) -> Result<Shape> {
+        let s = self.shape_unchecked(link, g)?;
+        let el = format!("link '{link}' geometry");
+        let within = |x: f64| crate::limits::length_in_range(x);
+        let ok = match &s {
+            Shape::Box { size } => size.iter().all(|&x| within(x)),
+            Shape::Cylinder { radius, length } | Shape::Capsule { radius, length } => {
+                within(*radius) && within(*length)
+            }
+            Shape::Sphere { radius } => within(*radius),
+            Shape::Mesh { scale, .. } => scale.iter().all(|&x| within(x)),
+        };
+        if !ok {
+            return Err(self.err(
+                el,
+                format!(
+                    "{s:?}: sizes beyond {} m are outside what the collision code handles",
+                    crate::limits::MAX_LENGTH
+                ),
+            ));
+        }
+        Ok(s)
+    }
+
+    fn shape_unchecked(&self, link: &str, g: &urdf_rs::Geometry) -> Result<Shape> {
         let el = format!("link '{link}' geometry");
         let positive = |x: f64| x.is_finite() && x > 0.0;
         let s = match g {
@@ -382,8 +427,11 @@ impl<'a> Builder<'a> {
             urdf_rs::Geometry::Sphere { radius } => Shape::Sphere { radius: *radius },
             urdf_rs::Geometry::Mesh { filename, scale } => {
                 let scale = scale.map(|s| s.0).unwrap_or([1.0; 3]);
-                if !finite3(&scale) {
-                    return Err(self.err(el, "mesh scale is not finite"));
+                if !finite3(&scale) || scale.contains(&0.0) {
+                    return Err(self.err(
+                        el,
+                        format!("mesh scale {scale:?} must be finite and non-zero"),
+                    ));
                 }
                 Shape::Mesh {
                     path: self.resolver.resolve(link, filename)?,
@@ -430,4 +478,32 @@ impl<'a> Builder<'a> {
         }
         Ok(())
     }
+}
+
+/// The principal moments of a symmetric inertia matrix, in increasing order.
+fn principal_moments(ic: &Matrix3<f64>) -> [f64; 3] {
+    let e = ic.symmetric_eigenvalues();
+    let mut m = [e[0], e[1], e[2]];
+    m.sort_by(f64::total_cmp);
+    m
+}
+
+/// A warning naming the link when its principal moments break the triangle inequality
+/// (the largest exceeds the sum of the other two): no rigid body has such an inertia, though
+/// some published URDFs do (example-robot-data's UR5 wrists); their dynamics still run.
+fn triangle_inequality_warning(link: &urdf_rs::Link) -> Option<String> {
+    let t = &link.inertial.inertia;
+    let ic = Matrix3::new(
+        t.ixx, t.ixy, t.ixz, t.ixy, t.iyy, t.iyz, t.ixz, t.iyz, t.izz,
+    );
+    let [a, b, c] = principal_moments(&ic);
+    let excess = c - (a + b);
+    (excess > 1e-9 * (a + b + c).max(1e-300)).then(|| {
+        format!(
+            "link '{}': the principal moments of inertia {a:.6e}, {b:.6e}, {c:.6e} kg m^2 break \
+             the triangle inequality (the largest exceeds the sum of the other two): no rigid \
+             body has this inertia",
+            link.name
+        )
+    })
 }
