@@ -24,13 +24,20 @@ pub struct DoseField {
 }
 
 impl DoseField {
-    /// `attenuation`: the obstacles' linear attenuation coefficient (1/m, >= 0).
+    /// `attenuation`: the obstacles' linear attenuation coefficient (1/m, finite and >= 0; an
+    /// error naming `attenuation` otherwise).
     pub fn new(
         sources: &[Source],
         background: f64,
         obstacles: &[Obstacle],
         attenuation: f64,
-    ) -> DoseField {
+    ) -> crate::Result<DoseField> {
+        if !(attenuation.is_finite() && attenuation >= 0.0) {
+            return Err(crate::error::input(
+                "attenuation",
+                format!("must be >= 0 and finite (1/m), got {attenuation}"),
+            ));
+        }
         let shields = if attenuation > 0.0 {
             obstacles
                 .iter()
@@ -44,12 +51,12 @@ impl DoseField {
         } else {
             Vec::new()
         };
-        DoseField {
+        Ok(DoseField {
             sources: sources.to_vec(),
             background,
             attenuation,
             shields,
-        }
+        })
     }
 
     pub fn is_zero(&self) -> bool {
@@ -110,7 +117,7 @@ mod tests {
 
     #[test]
     fn inverse_square_plus_background() {
-        let f = DoseField::new(&[source(0.0)], 1e-3, &[], 0.0);
+        let f = DoseField::new(&[source(0.0)], 1e-3, &[], 0.0).unwrap();
         assert!((f.rate(&Vector3::new(1.0, 0.0, 0.0)) - 2.001).abs() < 1e-12);
         assert!((f.rate(&Vector3::new(0.0, 2.0, 0.0)) - (0.5 + 1e-3)).abs() < 1e-12);
         assert!(f.rate(&Vector3::zeros()).is_finite());
@@ -126,7 +133,7 @@ mod tests {
             pose: Se3::new(nalgebra::Matrix3::identity(), Vector3::new(0.5, 0.0, 0.0)),
         };
         let mu = 10.0;
-        let f = DoseField::new(&[source(0.0)], 0.0, &[wall], mu);
+        let f = DoseField::new(&[source(0.0)], 0.0, &[wall], mu).unwrap();
         let behind = f.rate(&Vector3::new(1.0, 0.0, 0.0));
         assert!(
             (behind - 2.0 * (-mu * 0.1f64).exp()).abs() < 1e-9,

@@ -41,7 +41,10 @@ impl Trajectory {
 }
 
 pub fn retime(path: &SmoothPath, o: &RetimeOptions) -> Result<Trajectory> {
-    let samples = path.sample(o.ds);
+    if !(o.dt.is_finite() && o.dt > 0.0) {
+        return Err(input("dt", format!("must be positive, got {}", o.dt)));
+    }
+    let samples = path.sample(o.ds, "ds")?;
     let dof = samples.first().map_or(0, |p| p.q.len());
     for (name, lim) in [
         ("velocity_limits", &o.velocity_limits),
@@ -63,12 +66,6 @@ pub fn retime(path: &SmoothPath, o: &RetimeOptions) -> Result<Trajectory> {
                 format!("must be positive and finite, got {v}"),
             ));
         }
-    }
-    if !(o.dt.is_finite() && o.dt > 0.0) {
-        return Err(input("dt", format!("must be positive, got {}", o.dt)));
-    }
-    if !(o.ds.is_finite() && o.ds > 0.0) {
-        return Err(input("ds", format!("must be positive, got {}", o.ds)));
     }
     let n = samples.len();
     if n < 2 {
@@ -132,7 +129,18 @@ pub fn retime(path: &SmoothPath, o: &RetimeOptions) -> Result<Trajectory> {
         times[k + 1] = times[k] + if v > 0.0 { 2.0 * ds / v } else { 0.0 };
     }
     let total = times[n - 1];
-    let steps = (total / o.dt).ceil() as usize;
+    // Each output sample holds t and three joint vectors.
+    let steps =
+        ftarm_model::limits::check_samples(total / o.dt, 8 + 3 * (24 + 8 * dof)).map_err(|e| {
+            input(
+                "dt",
+                format!(
+                    "the trajectory lasts {total:.3e} s at these velocity and acceleration \
+                     limits; sampled every {} s it {e}",
+                    o.dt
+                ),
+            )
+        })?;
     let mut traj = Trajectory::default();
     let mut k = 0;
     for m in 0..=steps {

@@ -82,9 +82,68 @@ fn vector(v: &Value, field: &str) -> Result<Vec<f64>> {
         .collect()
 }
 
+/// An error naming the first key of object `o` not in `allowed`: a typo is never ignored.
+fn check_keys(o: &Value, field: &str, allowed: &[&str]) -> Result<()> {
+    if let Some(map) = o.as_object() {
+        if let Some(k) = map.keys().find(|k| !allowed.contains(&k.as_str())) {
+            let at = if field.is_empty() {
+                k.clone()
+            } else {
+                format!("{field}.{k}")
+            };
+            return Err(err(
+                &at,
+                format!("unknown key (expected one of: {})", allowed.join(", ")),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// An error when two keys that say the same thing are both given (one would be ignored).
+fn one_of(o: &Value, field: &str, a: &str, b: &str) -> Result<()> {
+    if o.get(a).is_some() && o.get(b).is_some() {
+        return Err(err(
+            &format!("{field}.{b}"),
+            format!("give {a} or {b}, not both"),
+        ));
+    }
+    Ok(())
+}
+
+/// A string field when present (another type is an error naming it).
+fn optional_string(o: &Value, key: &str, field: &str) -> Result<Option<String>> {
+    match o.get(key) {
+        None => Ok(None),
+        Some(Value::String(s)) => Ok(Some(s.clone())),
+        Some(other) => {
+            let at = if field.is_empty() {
+                key.to_string()
+            } else {
+                format!("{field}.{key}")
+            };
+            Err(err(&at, format!("expected a string, got {other}")))
+        }
+    }
+}
+
 fn get<'a>(o: &'a Value, key: &str, field: &str) -> Result<&'a Value> {
     o.get(key)
         .ok_or_else(|| err(&format!("{field}.{key}"), "missing"))
+}
+
+/// Positions beyond [`ftarm_model::limits::MAX_LENGTH`] from the base are outside what the
+/// collision queries handle.
+fn within_reach(p: &[f64; 3], field: &str) -> Result<()> {
+    let limit = ftarm_model::limits::MAX_LENGTH;
+    if p.iter().all(|x| x.abs() <= limit) {
+        Ok(())
+    } else {
+        Err(err(
+            field,
+            format!("{p:?} lies beyond {limit} m of the base, outside what ftarm handles"),
+        ))
+    }
 }
 
 /// The pose of an object: `pose` (4x4), or `position`/`center` with an optional `quat_wxyz`.
@@ -108,13 +167,15 @@ fn pose(o: &Value, field: &str) -> Result<Se3> {
         if t[3] != [0.0, 0.0, 0.0, 1.0] {
             return Err(err(&f, "the last row must be [0, 0, 0, 1]"));
         }
+        within_reach(&[t[0][3], t[1][3], t[2][3]], &f)?;
         return Ok(Se3::new(r, Vector3::new(t[0][3], t[1][3], t[2][3])));
     }
-    let p = match (o.get("position"), o.get("center")) {
-        (Some(p), _) => numbers::<3>(p, &format!("{field}.position"))?,
-        (None, Some(c)) => numbers::<3>(c, &format!("{field}.center"))?,
-        (None, None) => [0.0; 3],
+    let (p, key) = match (o.get("position"), o.get("center")) {
+        (Some(p), _) => (numbers::<3>(p, &format!("{field}.position"))?, "position"),
+        (None, Some(c)) => (numbers::<3>(c, &format!("{field}.center"))?, "center"),
+        (None, None) => ([0.0; 3], "position"),
     };
+    within_reach(&p, &format!("{field}.{key}"))?;
     let r = match o.get("quat_wxyz") {
         Some(q) => {
             let f = format!("{field}.quat_wxyz");
@@ -137,6 +198,28 @@ fn shape(o: &Value, field: &str, base: &Path) -> Result<ShapeSpec> {
             .ok_or_else(|| err(&format!("{field}.type"), "expected a string"))?,
         None => "box",
     };
+    let sizes: &[&str] = match kind {
+        "box" => &["half_extents", "size"],
+        "sphere" => &["radius"],
+        "cylinder" | "capsule" => &["radius", "length"],
+        "mesh" | "convex_mesh" => &["file", "scale", "convex"],
+        other => {
+            return Err(err(
+                &format!("{field}.type"),
+                format!(
+                    "unknown shape '{other}' (box, sphere, cylinder, capsule, mesh, convex_mesh)"
+                ),
+            ));
+        }
+    };
+    let mut allowed = vec!["name", "type", "pose", "position", "center", "quat_wxyz"];
+    allowed.extend_from_slice(sizes);
+    check_keys(o, field, &allowed)?;
+    one_of(o, field, "half_extents", "size")?;
+    one_of(o, field, "position", "center")?;
+    for k in ["position", "center", "quat_wxyz"] {
+        one_of(o, field, "pose", k)?;
+    }
     let half_length = |key: &str| -> Result<f64> {
         Ok(number(get(o, key, field)?, &format!("{field}.{key}"))? / 2.0)
     };
@@ -179,8 +262,23 @@ fn shape(o: &Value, field: &str, base: &Path) -> Result<ShapeSpec> {
                 Some(s) => numbers::<3>(s, &format!("{field}.scale"))?,
                 None => [1.0; 3],
             };
-            let convex =
-                kind == "convex_mesh" || o.get("convex").and_then(Value::as_bool).unwrap_or(false);
+            if scale.contains(&0.0) {
+                return Err(err(
+                    &format!("{field}.scale"),
+                    format!("{scale:?}: a zero scale flattens the mesh"),
+                ));
+            }
+            let convex = kind == "convex_mesh"
+                || match o.get("convex") {
+                    None => false,
+                    Some(Value::Bool(b)) => *b,
+                    Some(other) => {
+                        return Err(err(
+                            &format!("{field}.convex"),
+                            format!("expected true or false, got {other}"),
+                        ));
+                    }
+                };
             let (vertices, triangles) =
                 read_mesh(&path, scale).map_err(|e| err(&f, e.to_string()))?;
             if convex {
@@ -231,12 +329,27 @@ impl Scene {
         if !v.is_object() {
             return Err(err("(document)", "expected an object"));
         }
+        // The paper's scene file also documents its robot, frame, joints and floor in words.
+        check_keys(
+            v,
+            "",
+            &[
+                "name",
+                "description",
+                "obstacles",
+                "boxes",
+                "sources",
+                "background_dose_rate",
+                "start",
+                "goal",
+                "robot",
+                "frame",
+                "joint_names",
+                "floor",
+            ],
+        )?;
         let mut scene = Scene {
-            name: v
-                .get("name")
-                .and_then(Value::as_str)
-                .unwrap_or("scene")
-                .to_string(),
+            name: optional_string(v, "name", "")?.unwrap_or_else(|| "scene".into()),
             ..Scene::default()
         };
         let mut names = std::collections::HashSet::new();
@@ -277,6 +390,10 @@ impl Scene {
                 .ok_or_else(|| err("sources", "expected a list"))?;
             for (i, s) in list.iter().enumerate() {
                 let field = format!("sources[{i}]");
+                if !s.is_object() {
+                    return Err(err(&field, "expected an object"));
+                }
+                check_keys(s, &field, &["name", "position", "dose_rate_at_1m"])?;
                 let rate = number(
                     get(s, "dose_rate_at_1m", &field)?,
                     &format!("{field}.dose_rate_at_1m"),
@@ -285,10 +402,8 @@ impl Scene {
                     return Err(err(&format!("{field}.dose_rate_at_1m"), "must be >= 0"));
                 }
                 scene.sources.push(Source {
-                    name: s
-                        .get("name")
-                        .and_then(Value::as_str)
-                        .map_or(format!("source_{i}"), str::to_string),
+                    name: optional_string(s, "name", &field)?
+                        .unwrap_or_else(|| format!("source_{i}")),
                     position: Vector3::from(numbers::<3>(
                         get(s, "position", &field)?,
                         &format!("{field}.position"),

@@ -302,8 +302,8 @@ fn disabled_pairs_and_padding() {
     let full = CollisionWorld::new(model.clone(), &[], &keep_all).unwrap();
     let opts = WorldOptions {
         disabled_pairs: vec![("wrist_3_link".into(), "upper_arm_link".into())],
-        padding: 0.0,
         never_collide_budget: 0,
+        ..WorldOptions::default()
     };
     let fewer = CollisionWorld::new(model.clone(), &[], &opts).unwrap();
     assert_eq!(fewer.pairs.len(), full.pairs.len() - 2); // two upper-arm shapes
@@ -312,8 +312,8 @@ fn disabled_pairs_and_padding() {
         &[],
         &WorldOptions {
             disabled_pairs: vec![("wrist_3_link".into(), "no_such_link".into())],
-            padding: 0.0,
             never_collide_budget: 0,
+            ..WorldOptions::default()
         },
     )
     .err()
@@ -326,19 +326,39 @@ fn disabled_pairs_and_padding() {
     let boxes = three_boxes();
     let w = ur5_world(&boxes);
     let mut cd = CollisionData::new(&w);
-    let c = cd.clearance(&w, &START);
-    assert!(c.distance > 0.0);
-    let padded = CollisionWorld::new(
-        model,
-        &boxes,
+    let d = cd.clearance_capped(&w, &START, f64::INFINITY, true);
+    assert!(d > 0.0);
+    let padded = |padding: f64| {
+        CollisionWorld::new(
+            model.clone(),
+            &boxes,
+            &WorldOptions {
+                padding,
+                ..WorldOptions::default()
+            },
+        )
+        .unwrap()
+    };
+    let (near, far) = (padded(d * 1.01), padded(d * 0.99));
+    assert!(CollisionData::new(&near).in_collision(&near, &START));
+    assert!(!CollisionData::new(&far).in_collision(&far, &START));
+    // Robot-robot pairs take their own padding: the base and the upper arm lie 2.9 mm apart at
+    // every configuration, so 3 mm of self padding is refused, naming them.
+    let e = CollisionWorld::new(
+        model.clone(),
+        &[],
         &WorldOptions {
-            padding: c.distance * 1.01,
+            self_padding: 0.003,
             ..WorldOptions::default()
         },
     )
-    .unwrap();
-    let mut cdp = CollisionData::new(&padded);
-    assert!(cdp.in_collision(&padded, &START));
+    .err()
+    .unwrap()
+    .to_string();
+    assert!(
+        e.starts_with("self_padding: links 'base_link' and 'upper_arm_link'"),
+        "{e}"
+    );
 }
 
 #[test]

@@ -114,10 +114,10 @@ fn metrics_of_the_planned_paths() {
         &AStarOptions::default(),
     )
     .unwrap();
-    let dense = densify(&r.path, 0.01);
+    let dense = densify(&r.path, 0.01, "step").unwrap();
     assert_eq!(dense.first().unwrap(), &START.to_vec());
     assert_eq!(dense.last().unwrap(), &GOAL.to_vec());
-    let m = path_metrics(&w, &scene, &dense, 0.0);
+    let m = path_metrics(&w, &scene, &dense, 0.0).unwrap();
     assert_eq!(m.samples, dense.len());
     assert!(
         m.min_clearance > 0.0 && m.min_clearance < 0.5,
@@ -134,8 +134,10 @@ fn metrics_of_the_planned_paths() {
             vec![-2.0, -1.2, 1.5, -1.87, -1.57, 0.0],
         ],
         0.01,
-    );
-    let mf = path_metrics(&w, &scene, &far, 0.0);
+        "step",
+    )
+    .unwrap();
+    let mf = path_metrics(&w, &scene, &far, 0.0).unwrap();
     assert!(
         mf.min_clearance >= 0.05 && mf.motion_performance == 1.0,
         "{mf:?}"

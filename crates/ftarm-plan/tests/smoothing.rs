@@ -29,7 +29,7 @@ fn smoothed_paths_stay_collision_free_and_get_shorter() {
             .count();
         assert!(blends > 0, "{variant:?}: no corner was blended");
         assert!(blends + smoothed.corners_kept <= corners);
-        let samples = smoothed.sample(0.005);
+        let samples = smoothed.sample(0.005, "step").unwrap();
         for p in &samples {
             assert!(
                 !cd.in_collision(&w, &p.q),
@@ -152,7 +152,7 @@ fn a_path_that_does_not_move_samples_and_retimes_without_nan() {
     let mut cd = CollisionData::new(&w);
     let still = vec![START.to_vec(), START.to_vec()];
     let smoothed = smooth(&w, &mut cd, &still, &SmoothOptions::default());
-    let samples = smoothed.sample(0.01);
+    let samples = smoothed.sample(0.01, "step").unwrap();
     assert_eq!(samples.len(), 1);
     assert_eq!(samples[0].q, START.to_vec());
     let o = RetimeOptions {
@@ -185,7 +185,7 @@ fn workspace_smoothing_blends_the_tool_path_and_stays_certified() {
     assert!(r.success);
     let mut cd = CollisionData::new(&w);
     let o = ToolSmoothOptions::default();
-    let sm = smooth_tool_path(&w, &mut cd, &r.path, &o);
+    let sm = smooth_tool_path(&w, &mut cd, &r.path, &o).unwrap();
     assert!(sm.success, "{}", sm.reason);
     assert!(sm.blends > 0);
     assert_eq!(sm.q.first().unwrap(), &START.to_vec());
@@ -210,7 +210,7 @@ fn workspace_smoothing_blends_the_tool_path_and_stays_certified() {
             .fold(0.0, f64::max)
     };
     let grid_tool: Vec<nalgebra::Vector3<f64>> = {
-        let dense = ftarm_plan::planners::metrics::densify(&r.path, 0.002);
+        let dense = ftarm_plan::planners::metrics::densify(&r.path, 0.002, "step").unwrap();
         dense
             .iter()
             .map(|q| {

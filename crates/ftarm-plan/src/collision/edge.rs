@@ -15,11 +15,34 @@ use std::collections::VecDeque;
 /// How an edge is checked.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub enum EdgeMode {
-    /// Configurations at most `resolution` apart in every joint (rad or m).
+    /// Configurations at most `resolution` apart in every joint (rad or m), at least
+    /// [`ftarm_model::limits::MIN_RESOLUTION`].
     Sampled { resolution: f64 },
     /// Proven free between the samples as well (the default).
     #[default]
     Certified,
+}
+
+impl EdgeMode {
+    /// Check a sampled mode's resolution: finite and no finer than
+    /// [`ftarm_model::limits::MIN_RESOLUTION`]; `arg` names it in the error.
+    pub fn validate(&self, arg: &str) -> crate::Result<()> {
+        use ftarm_model::limits::MIN_RESOLUTION;
+        match *self {
+            EdgeMode::Sampled { resolution }
+                if !(resolution.is_finite() && resolution >= MIN_RESOLUTION) =>
+            {
+                Err(crate::error::input(
+                    arg,
+                    format!(
+                        "a sampled edge check needs a finite resolution of at least \
+                         {MIN_RESOLUTION:e} rad, got {resolution}"
+                    ),
+                ))
+            }
+            _ => Ok(()),
+        }
+    }
 }
 
 /// The outcome of an edge check.
@@ -89,14 +112,13 @@ impl CollisionData {
             .fold(0.0, f64::max);
         let n = ((span / resolution).ceil() as usize).max(1);
         let mut evaluations = 0;
-        // Endpoints first, then halving strides, so a collision is found early.
-        let mut stride = n.next_power_of_two();
-        let mut order = vec![0, n];
-        while stride > 1 {
-            stride /= 2;
-            order.extend((stride..n).step_by(2 * stride).filter(|k| k % stride == 0));
-        }
-        for k in order {
+        // Endpoints first, then halving strides, so a collision is found early; generated as
+        // they are checked (an edge may take millions of samples).
+        let top = n.next_power_of_two();
+        let strides = std::iter::successors(Some(top / 2), |s| (*s > 1).then_some(*s / 2))
+            .filter(|s| *s >= 1)
+            .flat_map(|stride| (stride..n).step_by(2 * stride));
+        for k in [0, n].into_iter().chain(strides) {
             let s = k as f64 / n as f64;
             self.set_q(qa, qb, s);
             let q = std::mem::take(&mut self.q);
@@ -175,7 +197,8 @@ impl CollisionData {
         let margin: Vec<f64> = (0..world.pairs.len())
             .map(|p| {
                 let r = world.reach_of_pair(p);
-                tube.iter().zip(r).map(|(t, r)| t * r).sum::<f64>() + world.padding
+                tube.iter().zip(r).map(|(t, r)| t * r).sum::<f64>()
+                    + world.pair_padding(world.pairs[p].1)
             })
             .collect();
         let max_rate = pair_rate.iter().copied().fold(0.0, f64::max);

@@ -14,7 +14,7 @@ use std::f64::consts::PI;
 /// Most joints a pair may depend on for a proof to be tried.
 const MAX_JOINTS: usize = 3;
 
-/// Whether pair `p` of the world is proven never to come within the world's padding.
+/// Whether robot pair `p` of the world is proven never to come within its padding.
 pub fn never_collides(
     world: &CollisionWorld,
     cd: &mut CollisionData,
@@ -69,7 +69,7 @@ pub fn never_collides(
         }
         cd.update(world, &q);
         let d = cd.exact_distance(world, i, j);
-        let slack = d - world.padding;
+        let slack = d - world.pair_padding(j);
         if slack <= 0.0 {
             return false;
         }

@@ -15,7 +15,7 @@ pub struct Clearance {
 }
 
 impl CollisionData {
-    /// The first colliding pair at q (distance <= the world's padding), if any.
+    /// The first colliding pair at q (distance <= the pair's padding), if any.
     pub fn first_collision(&mut self, world: &CollisionWorld, q: &[f64]) -> Option<(usize, usize)> {
         if let Some(&p) = world.static_collisions.first() {
             return Some(p);
@@ -55,28 +55,25 @@ impl CollisionData {
 
     #[inline]
     pub(crate) fn pair_collides(&mut self, world: &CollisionWorld, i: usize, j: usize) -> bool {
-        if self.box_gap_squared(i, j) > world.padding * world.padding {
+        let padding = world.pair_padding(j);
+        if self.box_gap_squared(i, j) > padding * padding {
             return false;
         }
         if let Some(d) = narrow::closed_form(self, world, i, j) {
-            return d <= world.padding;
+            return d <= padding;
         }
-        if narrow::cylinder_lower_bound(self, world, i, j, world.padding)
-            .is_some_and(|lb| lb > world.padding)
-        {
+        if narrow::cylinder_lower_bound(self, world, i, j, padding).is_some_and(|lb| lb > padding) {
             return false;
         }
         let costly = world.objects[i].costly || world.objects[j].costly;
-        if costly && !self.obbs_overlap(world, i, j, world.padding) {
+        if costly && !self.obbs_overlap(world, i, j, padding) {
             return false;
         }
         let (pa, pb) = (self.parry_pose(world, i), self.parry_pose(world, j));
         let (oi, oj) = (&world.objects[i], &world.objects[j]);
         match (oi.support_map(), oj.support_map()) {
-            (Some(ga), Some(gb)) => {
-                narrow::support_maps_within(&pa.inv_mul(&pb), ga, gb, world.padding)
-            }
-            _ => narrow::within(&pa, &*oi.shape, &pb, &*oj.shape, world.padding),
+            (Some(ga), Some(gb)) => narrow::support_maps_within(&pa.inv_mul(&pb), ga, gb, padding),
+            _ => narrow::within(&pa, &*oi.shape, &pb, &*oj.shape, padding),
         }
     }
 

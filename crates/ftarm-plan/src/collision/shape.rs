@@ -2,6 +2,7 @@
 //! into parry shapes.
 
 use crate::error::{PlanError, Result};
+use ftarm_model::limits::{MAX_LENGTH, length_in_range};
 use ftarm_model::spatial::Se3;
 use nalgebra::{Matrix3, Vector3};
 use parry3d_f64::math::Vector;
@@ -60,10 +61,13 @@ impl ShapeSpec {
             message,
         };
         let positive = |name: &str, v: f64| {
-            if v.is_finite() && v > 0.0 {
+            if v.is_finite() && v > 0.0 && v <= MAX_LENGTH {
                 Ok(v)
             } else {
-                Err(bad(format!("{name} must be positive and finite, got {v}")))
+                Err(bad(format!(
+                    "{name} must be positive and at most {MAX_LENGTH} m (what the collision \
+                     queries handle), got {v}"
+                )))
             }
         };
         let identity = Se3::identity();
@@ -101,9 +105,9 @@ impl ShapeSpec {
                 half_length,
             } => {
                 let r = positive("radius", *radius)?;
-                if !(half_length.is_finite() && *half_length >= 0.0) {
+                if !(half_length.is_finite() && (0.0..=MAX_LENGTH).contains(half_length)) {
                     return Err(bad(format!(
-                        "length must be >= 0 and finite, got {half_length}"
+                        "length must be >= 0 and at most {MAX_LENGTH} m, got {half_length}"
                     )));
                 }
                 (SharedShape::new(Capsule::new_z(*half_length, r)), identity)
@@ -153,12 +157,14 @@ fn finite_points(points: &[[f64; 3]], what: &str) -> Result<Vec<Vector>> {
         .iter()
         .enumerate()
         .map(|(i, p)| {
-            if p.iter().all(|v| v.is_finite()) {
+            if p.iter().all(|v| length_in_range(*v)) {
                 Ok(Vector::new(p[0], p[1], p[2]))
             } else {
                 Err(PlanError::Scene {
                     field: what.to_string(),
-                    message: format!("point {i} is not finite: {p:?}"),
+                    message: format!(
+                        "point {i} is not finite or lies beyond {MAX_LENGTH} m: {p:?}"
+                    ),
                 })
             }
         })

@@ -84,8 +84,17 @@ pub(crate) enum Prim {
 pub struct WorldOptions {
     /// Robot pairs not to check, by link names (either order), on top of adjacent links.
     pub disabled_pairs: Vec<(String, String)>,
-    /// Distance below which two shapes count as colliding (m, >= 0).
+    /// Distance below which a robot shape and an obstacle count as colliding (m, >= 0).
     pub padding: f64,
+    /// Distance below which two robot shapes count as colliding (m, >= 0). Kept apart from
+    /// `padding` (as Drake's collision checker keeps robot-robot and robot-environment
+    /// padding), because a robot's own collision geometry often lies within millimetres of
+    /// itself at every configuration (the built-in UR5's base and upper arm: 2.9 mm).
+    pub self_padding: f64,
+    /// Configurations sampled (seeded, deterministic) to find robot pairs that collide at
+    /// every one of them, which make the world unusable and are refused with their names;
+    /// 0 skips the search.
+    pub always_colliding_samples: usize,
     /// Measurements allowed per robot pair to prove it can never collide (then it is not
     /// checked); 0 keeps every pair.
     pub never_collide_budget: usize,
@@ -96,6 +105,8 @@ impl Default for WorldOptions {
         WorldOptions {
             disabled_pairs: Vec::new(),
             padding: 0.0,
+            self_padding: 0.0,
+            always_colliding_samples: 64,
             never_collide_budget: 4096,
         }
     }
@@ -120,6 +131,11 @@ pub struct CollisionWorld {
     /// that carry both objects move them rigidly together and count 0.
     pub(crate) pair_reach: Vec<f64>,
     pub padding: f64,
+    /// Robot-robot padding (m), see [`WorldOptions::self_padding`].
+    pub self_padding: f64,
+    /// The obstacles the world was built from, as given: a scene used with this world must
+    /// have the same (see [`CollisionWorld::check_scene`]).
+    pub obstacles: Vec<Obstacle>,
     /// The arm's largest manipulability per tool frame, estimated once (see
     /// `planners::cost`): (frame, value).
     pub(crate) manipulability_max: Arc<std::sync::Mutex<Vec<(usize, f64)>>>,
@@ -130,11 +146,16 @@ impl CollisionWorld {
     /// convex hull.
     pub fn new(model: Arc<Model>, obstacles: &[Obstacle], options: &WorldOptions) -> Result<Self> {
         let padding = options.padding;
-        if !(padding.is_finite() && padding >= 0.0) {
-            return Err(crate::error::input(
-                "padding",
-                format!("must be >= 0 and finite, got {padding}"),
-            ));
+        for (name, v) in [("padding", padding), ("self_padding", options.self_padding)] {
+            if !(v.is_finite() && (0.0..=ftarm_model::limits::MAX_LENGTH).contains(&v)) {
+                return Err(crate::error::input(
+                    name,
+                    format!(
+                        "must be >= 0, finite and at most {} m, got {v}",
+                        ftarm_model::limits::MAX_LENGTH
+                    ),
+                ));
+            }
         }
         let mut objects = Vec::new();
         for g in &model.collisions {
@@ -240,6 +261,8 @@ impl CollisionWorld {
             reach,
             pair_reach,
             padding,
+            self_padding: options.self_padding,
+            obstacles: obstacles.to_vec(),
             manipulability_max: Default::default(),
         };
         let mut cd = CollisionData::new(&world);
@@ -275,11 +298,142 @@ impl CollisionWorld {
             world.pairs = kept;
             world.pair_reach = kept_reach;
         }
+        world.refuse_always_colliding(&mut cd, options.always_colliding_samples)?;
         Ok(world)
+    }
+
+    /// The padding of a pair of objects (i < j; robot objects come first, so j is a robot
+    /// shape only when both are).
+    #[inline(always)]
+    pub(crate) fn pair_padding(&self, j: usize) -> f64 {
+        if self.objects[j].is_robot {
+            self.self_padding
+        } else {
+            self.padding
+        }
+    }
+
+    /// An error naming the first robot pair that collides at each of `samples` configurations
+    /// drawn uniformly within the joint limits (one turn for unbounded joints): every
+    /// configuration would then be reported in collision, most likely because the pair's
+    /// shapes overlap or touch by design.
+    fn refuse_always_colliding(&self, cd: &mut CollisionData, samples: usize) -> Result<()> {
+        use rand::{Rng, SeedableRng};
+        let robot_pairs: Vec<(usize, usize)> = self
+            .pairs
+            .iter()
+            .copied()
+            .filter(|&(_, j)| self.objects[j].is_robot)
+            .collect();
+        if samples == 0 || robot_pairs.is_empty() {
+            return Ok(());
+        }
+        let model = &self.model;
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0);
+        let mut always = robot_pairs.clone();
+        let mut closest = vec![f64::INFINITY; always.len()];
+        let mut q = vec![0.0; self.dof()];
+        for _ in 0..samples {
+            for (j, x) in q.iter_mut().enumerate() {
+                let l = &model.limits[j + 1];
+                let (lo, hi) = (
+                    l.lower.max(-std::f64::consts::PI),
+                    l.upper.min(std::f64::consts::PI),
+                );
+                *x = if lo < hi {
+                    rng.random_range(lo..hi)
+                } else {
+                    lo
+                };
+            }
+            cd.update(self, &q);
+            let mut k = 0;
+            while k < always.len() {
+                let (i, j) = always[k];
+                if cd.pair_collides(self, i, j) {
+                    closest[k] = closest[k].min(cd.exact_distance(self, i, j));
+                    k += 1;
+                } else {
+                    always.swap_remove(k);
+                    closest.swap_remove(k);
+                }
+            }
+            if always.is_empty() {
+                return Ok(());
+            }
+        }
+        let (i, j) = always[0];
+        let (a, b) = (&self.objects[i], &self.objects[j]);
+        Err(crate::error::input(
+            "self_padding",
+            format!(
+                "links '{}' and '{}' (geometries '{}' and '{}') are within {} m of each other \
+                 at each of {samples} configurations sampled within the joint limits (closest \
+                 {:.4} m), so every configuration would collide: their shapes overlap or touch \
+                 by design; give a smaller self_padding or disable the pair (disabled_pairs)",
+                a.owner, b.owner, a.name, b.name, self.self_padding, closest[0]
+            ),
+        ))
     }
 
     pub fn dof(&self) -> usize {
         self.model.dof()
+    }
+
+    /// Check that `obstacles` (a scene's, used with this world) are the ones the world was
+    /// built from: a world of another scene would answer for the wrong obstacles. `arg` names
+    /// the world in the error.
+    pub fn check_scene(&self, obstacles: &[Obstacle], arg: &str) -> Result<()> {
+        if obstacles == self.obstacles.as_slice() {
+            return Ok(());
+        }
+        let names = |o: &[Obstacle]| {
+            let n: Vec<&str> = o.iter().map(|x| x.name.as_str()).collect();
+            format!("[{}]", n.join(", "))
+        };
+        let first = obstacles
+            .iter()
+            .zip(&self.obstacles)
+            .find(|(a, b)| a != b)
+            .map(|(a, _)| format!(" (first difference: obstacle '{}')", a.name))
+            .unwrap_or_default();
+        Err(crate::error::input(
+            arg,
+            format!(
+                "the world was built for the obstacles {}, but the scene has {}{first}; use \
+                 one scene for both",
+                names(&self.obstacles),
+                names(obstacles)
+            ),
+        ))
+    }
+
+    /// Check that `model` has the kinematics and collision geometry of the world's robot (the
+    /// same model, or one equal in every part a collision query uses).
+    pub fn check_model(&self, model: &Model, arg: &str) -> Result<()> {
+        let w = &*self.model;
+        let same = std::ptr::eq(w, model)
+            || (w.joint_names == model.joint_names
+                && w.parents == model.parents
+                && w.kinds == model.kinds
+                && w.placements == model.placements
+                && w.limits == model.limits
+                && w.collisions == model.collisions);
+        if same {
+            Ok(())
+        } else {
+            Err(crate::error::input(
+                arg,
+                format!(
+                    "built for robot '{}' ({} joints), not for this robot '{}' ({} joints) or \
+                     not with its kinematics and collision geometry",
+                    w.name,
+                    w.dof(),
+                    model.name,
+                    model.dof()
+                ),
+            ))
+        }
     }
 
     /// The names a report gives for a pair: link or obstacle names.

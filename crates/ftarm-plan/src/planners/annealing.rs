@@ -107,6 +107,13 @@ pub fn plan(
             "step and resolution must be positive, collision_weight >= 0",
         ));
     }
+    o.edge_mode.validate("edge_mode")?;
+    if !(o.time_limit.is_finite() && o.time_limit > 0.0) {
+        return Err(input(
+            "time_limit",
+            format!("must be positive, got {}", o.time_limit),
+        ));
+    }
     let mut cd = CollisionData::new(world);
     check_endpoint(world, &mut cd, start, "start")?;
     check_endpoint(world, &mut cd, goal, "goal")?;

@@ -319,6 +319,7 @@ pub fn plan(
         Variant::Improved => Weights::new(options.weights)?,
         Variant::Plain => Weights([1.0, 0.0, 0.0]),
     };
+    options.edge_mode.validate("edge_mode")?;
     let mut cd = CollisionData::new(world);
     check_endpoint(world, &mut cd, start, "start")?;
     check_endpoint(world, &mut cd, goal, "goal")?;
@@ -328,7 +329,7 @@ pub fn plan(
         scene.background_dose_rate,
         &scene.obstacles,
         options.attenuation,
-    );
+    )?;
     let tool = model.default_frame();
     let mut costs = CostModel::new(world, weights, dose, tool, start, goal);
     let uses_terms = weights.0[1] > 0.0 || weights.0[2] > 0.0;

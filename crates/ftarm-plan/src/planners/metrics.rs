@@ -55,7 +55,7 @@ pub fn trajectory_dose(
     t: &[f64],
     q: &[Vec<f64>],
     attenuation: f64,
-) -> f64 {
+) -> crate::Result<f64> {
     let model = &*world.model;
     let tool = model.default_frame();
     let dose = DoseField::new(
@@ -63,9 +63,9 @@ pub fn trajectory_dose(
         scene.background_dose_rate,
         &scene.obstacles,
         attenuation,
-    );
+    )?;
     if dose.is_zero() {
-        return 0.0;
+        return Ok(0.0);
     }
     let mut data = Data::new(model);
     let rates: Vec<f64> = q
@@ -76,7 +76,7 @@ pub fn trajectory_dose(
     for k in 1..t.len().min(rates.len()) {
         sv_h += 0.5 * (rates[k] + rates[k - 1]) * (t[k] - t[k - 1]);
     }
-    sv_h / 3600.0
+    Ok(sv_h / 3600.0)
 }
 
 /// The metrics of a sampled path (configurations in order, dense enough to stand for it).
@@ -85,18 +85,18 @@ pub fn path_metrics(
     scene: &Scene,
     samples: &[Vec<f64>],
     attenuation: f64,
-) -> PathMetrics {
-    if samples.is_empty() {
-        return PathMetrics::default();
-    }
-    let model = &*world.model;
-    let tool = model.default_frame();
+) -> crate::Result<PathMetrics> {
     let dose = DoseField::new(
         &scene.sources,
         scene.background_dose_rate,
         &scene.obstacles,
         attenuation,
-    );
+    )?;
+    if samples.is_empty() {
+        return Ok(PathMetrics::default());
+    }
+    let model = &*world.model;
+    let tool = model.default_frame();
     let (first, last) = (&samples[0], &samples[samples.len() - 1]);
     // Weights with l2 > 0, so that the manipulability reference is measured.
     let weights = Weights([0.0, 1.0, 0.0]);
@@ -140,18 +140,33 @@ pub fn path_metrics(
         }
     }
     m.motion_performance = met as f64 / samples.len() as f64;
-    m
+    Ok(m)
 }
 
-/// Waypoints joined by straight edges, sampled at most `step` apart in every joint.
-pub fn densify(path: &[Vec<f64>], step: f64) -> Vec<Vec<f64>> {
+/// Waypoints joined by straight edges, sampled at most `step` apart in every joint; `step`
+/// must be positive and the count within [`ftarm_model::limits`] (`arg` names it on error).
+pub fn densify(path: &[Vec<f64>], step: f64, arg: &str) -> crate::Result<Vec<Vec<f64>>> {
+    if !(step.is_finite() && step > 0.0) {
+        return Err(crate::error::input(
+            arg,
+            format!("must be positive and finite, got {step}"),
+        ));
+    }
+    let spans: Vec<f64> = path
+        .windows(2)
+        .map(|w| {
+            w[0].iter()
+                .zip(&w[1])
+                .map(|(a, b)| (b - a).abs())
+                .fold(0.0, f64::max)
+        })
+        .collect();
+    let count: f64 = spans.iter().map(|s| (s / step).ceil() + 1.0).sum();
+    let dof = path.first().map_or(0, Vec::len);
+    ftarm_model::limits::check_samples(count, 24 + 8 * dof)
+        .map_err(|e| crate::error::input(arg, format!("{step} {e}")))?;
     let mut out = Vec::new();
-    for (k, w) in path.windows(2).enumerate() {
-        let span = w[0]
-            .iter()
-            .zip(&w[1])
-            .map(|(a, b)| (b - a).abs())
-            .fold(0.0, f64::max);
+    for (k, (w, span)) in path.windows(2).zip(&spans).enumerate() {
         let n = ((span / step).ceil() as usize).max(1);
         for i in usize::from(k > 0)..=n {
             let s = i as f64 / n as f64;
@@ -166,5 +181,5 @@ pub fn densify(path: &[Vec<f64>], step: f64) -> Vec<Vec<f64>> {
     if path.len() == 1 {
         out.push(path[0].clone());
     }
-    out
+    Ok(out)
 }

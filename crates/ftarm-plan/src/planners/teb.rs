@@ -395,6 +395,7 @@ pub fn plan(
             format!("must be positive, got {}", o.time_limit),
         ));
     }
+    o.edge_mode.validate("edge_mode")?;
     let mut cd = CollisionData::new(world);
     check_endpoint(world, &mut cd, start, "start")?;
     check_endpoint(world, &mut cd, goal, "goal")?;

@@ -105,13 +105,20 @@ pub fn smooth(
 ) -> SmoothPath {
     let n = path.len();
     if n < 3 {
-        let pieces = path
+        let mut pieces: Vec<Piece> = path
             .windows(2)
             .map(|w| Piece::Line {
                 a: w[0].clone(),
                 b: w[1].clone(),
             })
             .collect();
+        // A one-configuration path (start = goal) stays that configuration, at rest.
+        if let ([q], true) = (path, pieces.is_empty()) {
+            pieces.push(Piece::Line {
+                a: q.clone(),
+                b: q.clone(),
+            });
+        }
         return SmoothPath {
             pieces,
             corners_kept: 0,
@@ -179,16 +186,73 @@ pub fn smooth(
             pieces.push(Piece::Blend(b));
         }
     }
+    // Waypoints that never move (all equal): one configuration, at rest.
+    if pieces.is_empty() {
+        pieces.push(Piece::Line {
+            a: path[0].clone(),
+            b: path[0].clone(),
+        });
+    }
     SmoothPath {
         pieces,
         corners_kept: kept,
     }
 }
 
+/// Arc length of a blend at `fine` + 1 evenly spaced parameters, by the midpoint rule on |O'(t)|.
+fn blend_arc(b: &Bezier, fine: usize) -> Vec<f64> {
+    let d1 = b.derivative();
+    let mut v = vec![0.0; b.dim()];
+    let mut arc = vec![0.0; fine + 1];
+    for m in 1..=fine {
+        let tm = (m as f64 - 0.5) / fine as f64;
+        d1.eval(tm, &mut v);
+        arc[m] = arc[m - 1] + norm(&v) / fine as f64;
+    }
+    arc
+}
+
+/// Quadrature points of a blend's arc length.
+const ARC_FINE: usize = 256;
+
 impl SmoothPath {
     /// Samples about `ds` apart in joint-space arc length (each piece's ends included), with
-    /// the path's derivatives with respect to arc length.
-    pub fn sample(&self, ds: f64) -> Vec<PathSample> {
+    /// the path's derivatives with respect to arc length. `ds` must be positive, and the count
+    /// within [`ftarm_model::limits`]; `arg` names it in the error.
+    pub fn sample(&self, ds: f64, arg: &str) -> crate::Result<Vec<PathSample>> {
+        if !(ds.is_finite() && ds > 0.0) {
+            return Err(crate::error::input(
+                arg,
+                format!("must be positive and finite, got {ds}"),
+            ));
+        }
+        let count: f64 = self
+            .pieces
+            .iter()
+            .map(|p| {
+                let len = match p {
+                    Piece::Line { a, b } => norm(&sub(b, a)),
+                    Piece::Blend(b) => blend_arc(b, ARC_FINE)[ARC_FINE],
+                };
+                (len / ds).ceil() + 1.0
+            })
+            .sum();
+        let dim = self.dim();
+        ftarm_model::limits::check_samples(count, 8 + 3 * (24 + 8 * dim))
+            .map_err(|e| crate::error::input(arg, format!("{ds} {e}")))?;
+        Ok(self.sample_unchecked(ds))
+    }
+
+    /// The configurations' length (0 for a path with no pieces).
+    fn dim(&self) -> usize {
+        match self.pieces.first() {
+            Some(Piece::Line { a, .. }) => a.len(),
+            Some(Piece::Blend(b)) => b.dim(),
+            None => 0,
+        }
+    }
+
+    fn sample_unchecked(&self, ds: f64) -> Vec<PathSample> {
         let mut out: Vec<PathSample> = Vec::new();
         let mut s0 = 0.0;
         for piece in &self.pieces {
@@ -227,14 +291,9 @@ impl SmoothPath {
                     let (d1, d2) = (b.derivative(), b.derivative().derivative());
                     let dim = b.dim();
                     // Arc length by fine quadrature of |O'(t)|.
-                    let fine = 256;
+                    let fine = ARC_FINE;
                     let (mut v, mut a, mut q) = (vec![0.0; dim], vec![0.0; dim], vec![0.0; dim]);
-                    let mut arc = vec![0.0; fine + 1];
-                    for m in 1..=fine {
-                        let tm = (m as f64 - 0.5) / fine as f64;
-                        d1.eval(tm, &mut v);
-                        arc[m] = arc[m - 1] + norm(&v) / fine as f64;
-                    }
+                    let arc = blend_arc(b, fine);
                     let len = arc[fine];
                     let k = ((len / ds).ceil() as usize).max(1);
                     let start = if out.is_empty() { 0 } else { 1 };
@@ -277,7 +336,7 @@ impl SmoothPath {
 
     /// Joint-space length.
     pub fn length(&self) -> f64 {
-        self.sample(0.01).last().map_or(0.0, |p| p.s)
+        self.sample_unchecked(0.01).last().map_or(0.0, |p| p.s)
     }
 
     /// The largest joint-space curvature (Eq. 4 in n dimensions) over the blends (lines have

@@ -15,6 +15,7 @@
 
 use super::bezier::Bezier;
 use crate::collision::{CollisionData, CollisionWorld, EdgeMode};
+use crate::error::input;
 use ftarm_model::spatial::Se3;
 use ftarm_model::{Data, IkOptions, frame_forward_kinematics, ik};
 use nalgebra::{Matrix3, Vector3};
@@ -121,13 +122,47 @@ fn curve(x: &[Vector3<f64>], d: &[f64], spacing: f64) -> Vec<Stretch> {
     out
 }
 
-/// Smooth the waypoint path `path` in the workspace (see the module docs).
+/// Smooth the waypoint path `path` in the workspace (see the module docs). Options out of
+/// their range, or a spacing that would take more samples than [`ftarm_model::limits`]
+/// allows, are errors; a path that cannot be smoothed is a `ToolPath` without success.
 pub fn smooth_tool_path(
     world: &CollisionWorld,
     cd: &mut CollisionData,
     path: &[Vec<f64>],
     o: &ToolSmoothOptions,
-) -> ToolPath {
+) -> crate::Result<ToolPath> {
+    o.validate()?;
+    follow(world, cd, path, o)
+}
+
+impl ToolSmoothOptions {
+    /// Check every option's range; the error names the option.
+    pub fn validate(&self) -> crate::Result<()> {
+        if !(0.0..=0.5).contains(&self.blend) {
+            return Err(input(
+                "blend",
+                format!("must be in [0, 0.5], got {}", self.blend),
+            ));
+        }
+        for (name, v) in [
+            ("max_blend", self.max_blend),
+            ("spacing", self.spacing),
+            ("max_joint_step", self.max_joint_step),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(input(name, format!("must be positive and finite, got {v}")));
+            }
+        }
+        Ok(())
+    }
+}
+
+fn follow(
+    world: &CollisionWorld,
+    cd: &mut CollisionData,
+    path: &[Vec<f64>],
+    o: &ToolSmoothOptions,
+) -> crate::Result<ToolPath> {
     let model = &*world.model;
     let tool = model.default_frame();
     let mut data = Data::new(model);
@@ -136,7 +171,7 @@ pub fn smooth_tool_path(
         ..ToolPath::default()
     };
     if path.len() < 2 {
-        return fail("a path of at least two waypoints is needed".into());
+        return Ok(fail("a path of at least two waypoints is needed".into()));
     }
     // Tool points, consecutive repeats dropped (they make no corner).
     let mut x: Vec<Vector3<f64>> = Vec::new();
@@ -159,6 +194,11 @@ pub fn smooth_tool_path(
             corners += 1;
         }
     }
+    // The curve's samples: the polyline's length over the spacing, plus a few per corner.
+    let travel: f64 = x.windows(2).map(|w| (w[1] - w[0]).norm()).sum();
+    let samples = travel / o.spacing + 3.0 * n as f64;
+    ftarm_model::limits::check_samples(samples, 24 + 24 + 8 * model.dof())
+        .map_err(|e| input("spacing", format!("{} m {e}", o.spacing)))?;
     let ik_options = IkOptions {
         position_only: true,
         max_iterations: 100,
@@ -227,15 +267,21 @@ pub fn smooth_tool_path(
                     qs.push(goal.clone());
                     xs.push(frame_forward_kinematics(model, &mut data, goal, tool).translation);
                 }
-                let blends = d[1..n - 1].iter().filter(|v| **v > 0.0).count();
-                return ToolPath {
+                // Interior corners only: a tool that never moves (n = 1) has none.
+                let blends = d
+                    .iter()
+                    .take(n.saturating_sub(1))
+                    .skip(1)
+                    .filter(|v| **v > 0.0)
+                    .count();
+                return Ok(ToolPath {
                     success: true,
                     reason: String::new(),
                     q: qs,
                     x: xs,
                     blends,
                     corners_kept: corners - blends,
-                };
+                });
             }
         }
         // Less blending around the failure; with no blend left there, nothing more to try.
@@ -251,5 +297,5 @@ pub fn smooth_tool_path(
             break;
         }
     }
-    fail(reason)
+    Ok(fail(reason))
 }
