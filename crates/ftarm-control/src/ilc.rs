@@ -90,7 +90,7 @@ pub fn ilc(
             tick: 0,
         };
         let r = simulate(model, plant, &mut c, reference, faults, tool, o)?;
-        rms_error.push(r.rms_error());
+        rms_error.push(r.rms_error(0.0));
         // Eq. 6: the update from this trial's measured error and its rate.
         let n = r.t.len();
         if u.len() != n {

@@ -23,9 +23,6 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 
-/// The most control ticks one run may take (every tick is kept in the result).
-pub const MAX_TICKS: usize = 20_000_000;
-
 #[derive(Clone, Debug)]
 pub struct SimOptions {
     /// Control period (s).
@@ -158,22 +155,37 @@ impl SimResult {
         m
     }
 
-    /// Per joint, the RMS of q - q_ref over every tick.
-    pub fn rms_error(&self) -> Vec<f64> {
+    /// Per joint, the RMS of q - q_ref over the ticks at or after `from` (s); zeros when no
+    /// tick is that late.
+    pub fn rms_error(&self, from: f64) -> Vec<f64> {
         let dof = self.q.width();
-        let n = self.t.len().max(1) as f64;
+        let first = self.t.partition_point(|t| *t < from);
+        let n = (self.t.len() - first).max(1) as f64;
         (0..dof)
             .map(|j| {
                 (self
                     .q
                     .iter()
                     .zip(self.q_ref.iter())
+                    .skip(first)
                     .map(|(a, b)| (a[j] - b[j]).powi(2))
                     .sum::<f64>()
                     / n)
                     .sqrt()
             })
             .collect()
+    }
+
+    /// Check a metrics window's start (s): finite and within the run.
+    pub fn check_start(&self, start: f64) -> Result<()> {
+        let end = self.t.last().copied().unwrap_or(0.0);
+        if !(start.is_finite() && start <= end) {
+            return Err(input(
+                "start",
+                format!("must be a time within the run (0 to {end} s), got {start}"),
+            ));
+        }
+        Ok(())
     }
 
     /// The tool point (m, base frame) at every tick's positions in `rows` (q or q_ref).
@@ -257,15 +269,19 @@ pub fn simulate(
     let ticks = ((reference.duration() + o.settle) / o.dt - 1e-9)
         .ceil()
         .max(0.0);
-    if ticks > MAX_TICKS as f64 {
-        return Err(input(
-            "dt",
-            format!(
-                "the run would take {ticks:.0} ticks (duration + settle over dt); at most {MAX_TICKS}"
-            ),
-        ));
-    }
-    let steps = ticks as usize;
+    // Every tick is kept: its time and seven joint series (two more with a monitor).
+    let series = 7 + if o.monitor.is_some() { 2 } else { 0 };
+    let steps =
+        ftarm_model::limits::check_samples(ticks + 1.0, 8 + 8 * series * dof).map_err(|e| {
+            input(
+                "dt",
+                format!(
+                    "a run of {:.3e} s (the reference plus settle) at dt = {} s {e}",
+                    reference.duration() + o.settle,
+                    o.dt
+                ),
+            )
+        })? - 1;
     let noise = Normal::new(0.0, o.encoder_noise.max(1e-300)).expect("a valid deviation");
     let mut rng = ChaCha8Rng::seed_from_u64(o.seed);
     let vmax: Vec<f64> = (0..dof).map(|j| model.limits[j + 1].velocity).collect();

@@ -308,7 +308,7 @@ fn pid_tracks_worse_than_computed_torque_and_bad_gains_diverge() {
         &o,
     )
     .unwrap();
-    let (ep, ec) = (p.rms_error(), c.rms_error());
+    let (ep, ec) = (p.rms_error(0.0), c.rms_error(0.0));
     assert!(
         ep.iter().sum::<f64>() > 3.0 * ec.iter().sum::<f64>(),
         "{ep:?} vs {ec:?}"
@@ -705,7 +705,7 @@ fn iterative_learning_lowers_the_error_from_trial_to_trial() {
     assert!(total[7] < 0.2 * total[0], "{total:?}");
     assert!(total.windows(2).all(|w| w[1] < w[0] * 1.05), "{total:?}");
     assert_eq!(r.feed_forward.len(), r.last.t.len());
-    assert_eq!(r.last.rms_error(), r.rms_error[7]);
+    assert_eq!(r.last.rms_error(0.0), r.rms_error[7]);
     let e = ilc(
         &model,
         &mut plant,

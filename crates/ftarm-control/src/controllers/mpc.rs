@@ -53,7 +53,8 @@ pub struct Mpc {
     /// The condensed cost's Hessian (one joint's H x H block) in CSC, upper triangle, for all
     /// joints (block diagonal), and the map from a joint's e0 to its linear term (H x 2).
     hessian: CscMatrix<f64>,
-    hessian_block: DMatrix<f64>,
+    /// One joint's Hessian block, factored once for the unconstrained fallback.
+    hessian_block: nalgebra::Cholesky<f64, nalgebra::Dyn>,
     linear: DMatrix<f64>,
     settings: DefaultSettings<f64>,
     /// How many ticks fell back to the unconstrained optimum.
@@ -86,6 +87,19 @@ impl Mpc {
                 "the effort weight must be positive",
             ));
         }
+        if let Some(k) = w
+            .iter()
+            .position(|&x| x != 0.0 && !(MIN_WEIGHT..=MAX_WEIGHT).contains(&x))
+        {
+            return Err(input(
+                &format!("mpc_weights[{k}]"),
+                format!(
+                    "{} is outside the range the QP solver handles: each weight is 0 or within \
+                     [{MIN_WEIGHT:e}, {MAX_WEIGHT:e}] (only their ratios matter)",
+                    w[k]
+                ),
+            ));
+        }
         let (h, t) = (o.horizon, o.step);
         // gamma: rows 2k, 2k+1 are e_{k+1} in the corrections; phi: e_{k+1} in e0.
         let mut gamma = DMatrix::zeros(2 * h, h);
@@ -106,6 +120,7 @@ impl Mpc {
             if r % 2 == 0 { w[0] } else { w[1] }
         }));
         let block = gamma.transpose() * &wd * &gamma + DMatrix::identity(h, h) * w[2];
+        let factor = well_conditioned(&block)?;
         let linear = gamma.transpose() * &wd * &phi;
         let hessian = block_diagonal_upper(&block, dof);
         let settings = DefaultSettings {
@@ -117,13 +132,30 @@ impl Mpc {
             effort: (0..dof).map(|j| model.limits[j + 1].effort).collect(),
             o: o.clone(),
             hessian,
-            hessian_block: block,
+            hessian_block: factor,
             linear,
             settings,
             fallbacks: 0,
             model,
         })
     }
+}
+
+/// The range of a non-zero MPC weight: beyond it the QP's entries dwarf (or vanish beside)
+/// its constraints' and the solver loses its accuracy and takes seconds a tick.
+pub const MIN_WEIGHT: f64 = 1e-12;
+/// See [`MIN_WEIGHT`].
+pub const MAX_WEIGHT: f64 = 1e12;
+
+/// The Cholesky factor of the condensed Hessian, or an error naming `mpc_weights` when the
+/// weights make it singular (it is positive definite for an effort weight > 0).
+fn well_conditioned(block: &DMatrix<f64>) -> Result<nalgebra::Cholesky<f64, nalgebra::Dyn>> {
+    block.clone().cholesky().ok_or_else(|| {
+        input(
+            "mpc_weights",
+            "these weights give the QP a Hessian that is not positive definite",
+        )
+    })
 }
 
 /// The upper triangle of `dof` copies of `block` on the diagonal, in CSC.
@@ -236,13 +268,8 @@ impl Mpc {
     /// The first step of each joint's unconstrained optimum, -P^-1 q.
     fn unconstrained(&self, lin: &[f64]) -> Vec<f64> {
         let h = self.o.horizon;
-        let chol = self
-            .hessian_block
-            .clone()
-            .cholesky()
-            .expect("the MPC Hessian is positive definite (effort weight > 0)");
         lin.chunks(h)
-            .map(|l| -chol.solve(&DVector::from_column_slice(l))[0])
+            .map(|l| -self.hessian_block.solve(&DVector::from_column_slice(l))[0])
             .collect()
     }
 }
