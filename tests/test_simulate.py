@@ -81,7 +81,7 @@ def test_noise_is_seeded_and_bad_requests_are_named(setup):
         ftarm.simulate(robot, traj, kp=[1.0, 2.0])
     with pytest.raises(ftarm.InputError, match="payload.mass"):
         ftarm.simulate(robot, traj, payload=-1.0)
-    with pytest.raises(ftarm.InputError, match="ticks"):
+    with pytest.raises(ftarm.InputError, match=r"^dt: .*samples"):
         ftarm.simulate(robot, traj, settle=1e9)
     with pytest.raises(ftarm.InputError, match="dt"):
         ftarm.simulate(robot, traj, dt=float("nan"))

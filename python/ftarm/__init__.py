@@ -32,6 +32,7 @@ from .errors import (
     SimulationError,
     UrdfError,
     UrdfFileError,
+    UrdfWarning,
 )
 
 __all__ = [
@@ -53,6 +54,7 @@ __all__ = [
     "Trajectory",
     "UrdfError",
     "UrdfFileError",
+    "UrdfWarning",
     "__version__",
     "builtin_urdf",
     "ilc",

@@ -41,6 +41,11 @@ class SimulationError(Error, RuntimeError):
     (the message gives the time and the joint)."""
 
 
+class UrdfWarning(UserWarning):
+    """A URDF that loads but holds something a user should know of, such as an inertia that no
+    rigid body has (principal moments that break the triangle inequality); names the link."""
+
+
 __all__ = [
     "Error",
     "InputError",
@@ -51,4 +56,5 @@ __all__ = [
     "SimulationError",
     "UrdfError",
     "UrdfFileError",
+    "UrdfWarning",
 ]

@@ -1,7 +1,10 @@
 //! numpy in, numpy out: shape and value checks that name the argument at fault.
 
 use crate::errors::input_error;
-use numpy::{PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
+use numpy::{
+    PyArrayDescrMethods, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArray,
+    PyUntypedArrayMethods,
+};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rayon::prelude::*;
@@ -26,33 +29,57 @@ impl States<'_> {
     }
 }
 
-/// `obj` as a float64 numpy array (converting lists and other dtypes).
+/// `obj` as a float64 numpy array (converting lists and integer or float arrays). Arrays of
+/// other kinds (complex, strings, booleans, objects) are refused rather than cast: numpy would
+/// drop an imaginary part or parse a string without a word.
 fn as_f64_array<'py>(obj: &Bound<'py, PyAny>, arg: &str) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
     if let Ok(a) = obj.cast::<PyArrayDyn<f64>>() {
         return Ok(a.clone());
     }
     let py = obj.py();
+    let np = py.import("numpy")?;
+    let array = match obj.cast::<PyUntypedArray>() {
+        Ok(a) => a.clone(),
+        Err(_) => np
+            .call_method1("asarray", (obj,))
+            .map_err(|e| {
+                input_error(format!(
+                    "{arg}: cannot be read as an array of numbers ({e})"
+                ))
+            })?
+            .cast_into::<PyUntypedArray>()
+            .map_err(|_| input_error(format!("{arg}: cannot be read as an array of numbers")))?,
+    };
+    let dtype = array.dtype();
+    if !matches!(dtype.kind(), b'i' | b'u' | b'f') {
+        return Err(input_error(format!(
+            "{arg}: expected real numbers, got an array of dtype {}",
+            dtype.as_any().str()?
+        )));
+    }
     let kwargs = PyDict::new(py);
     kwargs.set_item("dtype", "float64")?;
-    let converted = py
-        .import("numpy")?
-        .call_method("asarray", (obj,), Some(&kwargs))
-        .map_err(|e| input_error(format!("{arg}: cannot be read as a float64 array ({e})")))?;
-    converted
+    np.call_method("asarray", (array,), Some(&kwargs))
+        .map_err(|e| input_error(format!("{arg}: cannot be read as a float64 array ({e})")))?
         .cast_into::<PyArrayDyn<f64>>()
         .map_err(|_| input_error(format!("{arg}: cannot be read as a float64 array")))
 }
 
+/// The values of `a` in logical (row-major) order, whatever its memory layout: a C-ordered
+/// array is copied as one block; any other (Fortran order, transposed or strided views,
+/// negative strides) element by element through its strides.
 fn copy_out(a: &Bound<'_, PyArrayDyn<f64>>) -> SmallVec<[f64; 16]> {
     // SAFETY: the GIL is held for the whole copy and no Rust code in ftarm holds a mutable view
     // of a caller's array, so nothing writes to it meanwhile; the values are copied out before
     // any computation or release of the GIL. This skips numpy's borrow tracker, which costs
     // more than the copy itself for a 6-vector.
     unsafe {
-        match a.as_slice() {
-            Ok(s) => SmallVec::from_slice(s),
-            Err(_) => a.as_array().iter().copied().collect(),
+        if a.is_c_contiguous() {
+            if let Ok(s) = a.as_slice() {
+                return SmallVec::from_slice(s);
+            }
         }
+        a.as_array().iter().copied().collect()
     }
 }
 
@@ -61,6 +88,9 @@ fn copy_out(a: &Bound<'_, PyArrayDyn<f64>>) -> SmallVec<[f64; 16]> {
 /// name what is wrong).
 pub fn finite_vector(obj: &Bound<'_, PyAny>, len: usize) -> Option<SmallVec<[f64; 16]>> {
     let a = obj.cast::<numpy::PyArray1<f64>>().ok()?;
+    if !a.is_c_contiguous() {
+        return None;
+    }
     // SAFETY: as in `copy_out`: the values are copied under the GIL before anything else runs.
     let s = unsafe { a.as_slice() }.ok()?;
     (s.len() == len && s.iter().all(|v| v.is_finite())).then(|| SmallVec::from_slice(s))
@@ -144,6 +174,23 @@ pub fn read_exact(obj: &Bound<'_, PyAny>, arg: &str, shape: &[usize]) -> PyResul
     let data = copy_out(&a);
     check_finite(arg, &data, shape.last().copied().unwrap_or(1).max(1), false)?;
     Ok(data.into_vec())
+}
+
+/// `read_exact(obj, arg, &[len])` when the argument was given.
+pub fn read_optional(
+    obj: Option<&Bound<'_, PyAny>>,
+    arg: &str,
+    len: usize,
+) -> PyResult<Option<Vec<f64>>> {
+    obj.map(|o| read_exact(o, arg, &[len])).transpose()
+}
+
+/// A fixed number of finite values (a tuple such as Eq. 1's weights), each named on error.
+pub fn read_tuple<const N: usize>(obj: &Bound<'_, PyAny>, arg: &str) -> PyResult<[f64; N]> {
+    let v = read_exact(obj, arg, &[N])?;
+    let mut out = [0.0; N];
+    out.copy_from_slice(&v);
+    Ok(out)
 }
 
 /// The common batch size of several inputs: all single, or all with the same N.

@@ -1,6 +1,6 @@
 //! `ftarm.CollisionWorld`: a robot in a scene, with configuration and edge queries.
 
-use crate::arrays::read_states;
+use crate::arrays::{read_exact, read_states};
 use crate::errors::{input_error, plan_to_py};
 use crate::robot::Robot;
 use crate::scene::Scene;
@@ -12,8 +12,11 @@ use std::sync::{Arc, Mutex};
 
 /// The robot's collision geometry (URDF collision elements; meshes as convex hulls) in a
 /// scene. Robot pairs on the same or adjacent links, pairs in `disabled_pairs` (link names)
-/// and pairs proven never to collide are not checked. Two shapes closer than `padding` (m)
-/// count as colliding.
+/// and pairs proven never to collide are not checked. A robot shape and an obstacle closer
+/// than `padding` (m) count as colliding; two robot shapes closer than `self_padding` (m,
+/// default 0). A robot pair that collides at every sampled configuration is refused with its
+/// names. The world keeps the scene's obstacles: calls that take a world and a scene check
+/// that they match.
 #[pyclass(module = "ftarm._core", frozen)]
 pub struct CollisionWorld {
     pub world: Arc<RsWorld>,
@@ -84,18 +87,20 @@ impl CollisionWorld {
 #[pymethods]
 impl CollisionWorld {
     #[new]
-    #[pyo3(signature = (robot, scene = None, disabled_pairs = Vec::new(), padding = 0.0))]
+    #[pyo3(signature = (robot, scene = None, disabled_pairs = Vec::new(), padding = 0.0, self_padding = 0.0))]
     fn new(
         py: Python<'_>,
         robot: &Robot,
         scene: Option<&Scene>,
         disabled_pairs: Vec<(String, String)>,
         padding: f64,
+        self_padding: f64,
     ) -> PyResult<Self> {
         let obstacles = scene.map(|s| s.inner.obstacles.clone()).unwrap_or_default();
         let options = WorldOptions {
             disabled_pairs,
             padding,
+            self_padding,
             ..WorldOptions::default()
         };
         let model = robot.model.clone();
@@ -121,11 +126,8 @@ impl CollisionWorld {
     }
 
     /// The colliding pair at q (link or obstacle names), or None when free.
-    fn colliding_pair(&self, q: Vec<f64>) -> PyResult<Option<(String, String)>> {
-        self.world
-            .model
-            .check_vector("q", &q)
-            .map_err(crate::errors::to_py)?;
+    fn colliding_pair(&self, q: &Bound<'_, PyAny>) -> PyResult<Option<(String, String)>> {
+        let q = read_exact(q, "q", &[self.world.dof()])?;
         let hit = self.lock().first_collision(&self.world, &q);
         Ok(hit.map(|p| self.names(p)))
     }
@@ -159,23 +161,19 @@ impl CollisionWorld {
     fn check_edge(
         &self,
         py: Python<'_>,
-        qa: Vec<f64>,
-        qb: Vec<f64>,
+        qa: &Bound<'_, PyAny>,
+        qb: &Bound<'_, PyAny>,
         mode: &str,
         resolution: f64,
     ) -> PyResult<EdgeCheck> {
-        let m = &self.world.model;
-        m.check_vector("qa", &qa).map_err(crate::errors::to_py)?;
-        m.check_vector("qb", &qb).map_err(crate::errors::to_py)?;
+        let dof = self.world.dof();
+        let (qa, qb) = (read_exact(qa, "qa", &[dof])?, read_exact(qb, "qb", &[dof])?);
         let mode = match mode {
             "certified" => EdgeMode::Certified,
             "sampled" => {
-                if !(resolution.is_finite() && resolution > 0.0) {
-                    return Err(input_error(format!(
-                        "resolution: must be positive and finite, got {resolution}"
-                    )));
-                }
-                EdgeMode::Sampled { resolution }
+                let m = EdgeMode::Sampled { resolution };
+                m.validate("resolution").map_err(plan_to_py)?;
+                m
             }
             other => {
                 return Err(input_error(format!(
@@ -214,9 +212,16 @@ impl CollisionWorld {
             .collect()
     }
 
+    /// Robot-obstacle padding (m).
     #[getter]
     fn padding(&self) -> f64 {
         self.world.padding
+    }
+
+    /// Robot-robot padding (m).
+    #[getter]
+    fn self_padding(&self) -> f64 {
+        self.world.self_padding
     }
 
     fn __repr__(&self) -> String {

@@ -104,14 +104,22 @@ impl PlanResult {
         step: f64,
         attenuation: f64,
     ) -> PyResult<Bound<'py, PyDict>> {
-        if !(step.is_finite() && step > 0.0) {
-            return Err(input_error(format!("step: must be positive, got {step}")));
-        }
-        let dense = ftarm_plan::planners::metrics::densify(&self.path, step);
+        self.world
+            .check_scene(&scene.inner.obstacles, "scene")
+            .map_err(plan_to_py)?;
+        let dense =
+            ftarm_plan::planners::metrics::densify(&self.path, step, "step").map_err(plan_to_py)?;
         let world = self.world.clone();
-        let m = py.detach(|| {
-            ftarm_plan::planners::metrics::path_metrics(&world, &scene.inner, &dense, attenuation)
-        });
+        let m = py
+            .detach(|| {
+                ftarm_plan::planners::metrics::path_metrics(
+                    &world,
+                    &scene.inner,
+                    &dense,
+                    attenuation,
+                )
+            })
+            .map_err(plan_to_py)?;
         metrics_dict(py, &m)
     }
 
@@ -175,20 +183,6 @@ impl PlanResult {
                 message: format!("there is no path to smooth ({})", self.reason),
             }));
         }
-        if !(0.0..=0.5).contains(&blend) {
-            return Err(input_error(format!(
-                "blend: must be in [0, 0.5], got {blend}"
-            )));
-        }
-        for (name, v) in [
-            ("max_blend", max_blend),
-            ("spacing", spacing),
-            ("max_joint_step", max_joint_step),
-        ] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(input_error(format!("{name}: must be positive, got {v}")));
-            }
-        }
         let o = ftarm_plan::ToolSmoothOptions {
             blend,
             max_blend,
@@ -197,19 +191,21 @@ impl PlanResult {
             ..ftarm_plan::ToolSmoothOptions::default()
         };
         let world = self.world.clone();
-        let (tool, path) = py.detach(|| {
-            let mut cd = ftarm_plan::CollisionData::new(&world);
-            let tool = ftarm_plan::smooth_tool_path(&world, &mut cd, &self.path, &o);
-            let path = tool.success.then(|| {
-                ftarm_plan::smooth(
-                    &world,
-                    &mut cd,
-                    &tool.q,
-                    &ftarm_plan::SmoothOptions::default(),
-                )
-            });
-            (tool, path)
-        });
+        let (tool, path) = py
+            .detach(|| {
+                let mut cd = ftarm_plan::CollisionData::new(&world);
+                let tool = ftarm_plan::smooth_tool_path(&world, &mut cd, &self.path, &o)?;
+                let path = tool.success.then(|| {
+                    ftarm_plan::smooth(
+                        &world,
+                        &mut cd,
+                        &tool.q,
+                        &ftarm_plan::SmoothOptions::default(),
+                    )
+                });
+                Ok((tool, path))
+            })
+            .map_err(plan_to_py)?;
         let Some(path) = path else {
             return Err(plan_to_py(ftarm_plan::PlanError::Planning {
                 what: "smooth_tool".into(),
@@ -229,8 +225,8 @@ impl PlanResult {
     fn retime(
         &self,
         py: Python<'_>,
-        velocity_limits: Option<Vec<f64>>,
-        acceleration_limits: Option<Vec<f64>>,
+        velocity_limits: Option<&Bound<'_, PyAny>>,
+        acceleration_limits: Option<&Bound<'_, PyAny>>,
         velocity_scale: f64,
         dt: f64,
     ) -> PyResult<Trajectory> {
@@ -298,6 +294,10 @@ pub fn path_metrics<'py>(
     q: &Bound<'py, PyAny>,
     attenuation: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
+    world
+        .world
+        .check_scene(&scene.inner.obstacles, "scene")
+        .map_err(plan_to_py)?;
     let dof = world.world.dof();
     let states = crate::arrays::read_states(q, "q", dof)?;
     let rows: Vec<Vec<f64>> = states
@@ -309,9 +309,11 @@ pub fn path_metrics<'py>(
         return Err(input_error("q: needs at least one configuration"));
     }
     let w = world.world.clone();
-    let m = py.detach(|| {
-        ftarm_plan::planners::metrics::path_metrics(&w, &scene.inner, &rows, attenuation)
-    });
+    let m = py
+        .detach(|| {
+            ftarm_plan::planners::metrics::path_metrics(&w, &scene.inner, &rows, attenuation)
+        })
+        .map_err(plan_to_py)?;
     metrics_dict(py, &m)
 }
 
@@ -352,9 +354,11 @@ fn joint_vector(
 /// deterministic and ignore `seed`. `space`: the A* planners search the joint-space lattice
 /// (step `resolution` rad, "joint") or the tool point's 3-D grid ("workspace": step
 /// `workspace_resolution` m, each node an IK solution moving no joint more than
-/// `max_joint_step` from its parent; the whole arm checked).
+/// `max_joint_step` from its parent; the whole arm checked). `world`: a `CollisionWorld` built
+/// once for this robot and scene (its obstacles must be the scene's, and `padding`, when
+/// given, its padding); without it a world is built with `padding` (m, default 0).
 #[pyfunction]
-#[pyo3(signature = (robot, scene, start = None, goal = None, planner = "iastar", weights = (0.6, 0.3, 0.1), resolution = 0.1, inflation = 1.5, time_limit = 5.0, max_expansions = 200_000, edge_check = "certified", attenuation = 0.0, padding = 0.0, seed = 0, world = None, range = 0.5, goal_bias = 0.05, max_samples = 100_000, space = "joint", workspace_resolution = 0.05, max_joint_step = 0.5))]
+#[pyo3(signature = (robot, scene, start = None, goal = None, planner = "iastar", weights = None, resolution = 0.1, inflation = 1.5, time_limit = 5.0, max_expansions = 200_000, edge_check = "certified", attenuation = 0.0, padding = None, seed = 0, world = None, range = 0.5, goal_bias = 0.05, max_samples = 100_000, space = "joint", workspace_resolution = 0.05, max_joint_step = 0.5))]
 #[allow(clippy::too_many_arguments)]
 pub fn plan(
     py: Python<'_>,
@@ -363,14 +367,14 @@ pub fn plan(
     start: Option<&Bound<'_, PyAny>>,
     goal: Option<&Bound<'_, PyAny>>,
     planner: &str,
-    weights: (f64, f64, f64),
+    weights: Option<&Bound<'_, PyAny>>,
     resolution: f64,
     inflation: f64,
     time_limit: f64,
     max_expansions: usize,
     edge_check: &str,
     attenuation: f64,
-    padding: f64,
+    padding: Option<f64>,
     seed: u64,
     world: Option<&CollisionWorld>,
     range: f64,
@@ -382,6 +386,22 @@ pub fn plan(
 ) -> PyResult<PlanResult> {
     let model = robot.model.clone();
     let dof = model.dof();
+    if dof == 0 {
+        return Err(input_error(
+            "robot: has no moving joints: there is nothing to plan",
+        ));
+    }
+    let weights = match weights {
+        Some(w) => crate::arrays::read_tuple::<3>(w, "weights")?,
+        None => AStarOptions::default().weights,
+    };
+    // The lattice step, and a quarter of it for sampled edges: no finer than the bound.
+    if !(resolution.is_finite() && resolution >= 4.0 * ftarm_model::limits::MIN_RESOLUTION) {
+        return Err(input_error(format!(
+            "resolution: must be finite and at least {:e} rad, got {resolution}",
+            4.0 * ftarm_model::limits::MIN_RESOLUTION
+        )));
+    }
     let start = joint_vector(start, scene.inner.start.clone(), "start", dof)?;
     let goal = joint_vector(goal, scene.inner.goal.clone(), "goal", dof)?;
     use ftarm_plan::planners::rrt::Sampler;
@@ -435,7 +455,7 @@ pub fn plan(
         )));
     }
     let options = AStarOptions {
-        weights: [weights.0, weights.1, weights.2],
+        weights,
         resolution,
         inflation,
         time_limit,
@@ -447,16 +467,23 @@ pub fn plan(
     let s = &scene.inner;
     let world: Arc<ftarm_plan::CollisionWorld> = match world {
         Some(w) => {
-            if !Arc::ptr_eq(&w.world.model, &model)
-                && w.world.model.joint_names != model.joint_names
-            {
-                return Err(input_error("world: built for another robot"));
+            let w = &w.world;
+            w.check_model(&model, "world").map_err(plan_to_py)?;
+            w.check_scene(&s.obstacles, "world").map_err(plan_to_py)?;
+            if let Some(p) = padding {
+                if p != w.padding {
+                    return Err(input_error(format!(
+                        "padding: {p} m was given, but the world was built with padding {} m; \
+                         build the world with this padding, or leave padding out",
+                        w.padding
+                    )));
+                }
             }
-            w.world.clone()
+            w.clone()
         }
         None => {
             let opts = WorldOptions {
-                padding,
+                padding: padding.unwrap_or(0.0),
                 ..WorldOptions::default()
             };
             Arc::new(

@@ -211,6 +211,19 @@ impl Robot {
     }
 }
 
+/// The loader's warnings as `ftarm.UrdfWarning`s.
+fn warn_all(py: Python<'_>, model: &Model) -> PyResult<()> {
+    if model.warnings.is_empty() {
+        return Ok(());
+    }
+    let category = py.import("ftarm.errors")?.getattr("UrdfWarning")?;
+    for w in &model.warnings {
+        let text = std::ffi::CString::new(w.as_str()).unwrap_or_default();
+        PyErr::warn(py, &category, &text, 1)?;
+    }
+    Ok(())
+}
+
 fn not_finite(row: Option<usize>) -> PyErr {
     let at = row.map_or(String::new(), |r| format!(" at row {r}"));
     numerical_error(format!(
@@ -276,6 +289,7 @@ impl Robot {
         let model = py
             .detach(|| fm::model_from_urdf_file(&path, &dirs))
             .map_err(to_py)?;
+        warn_all(py, &model)?;
         Ok(Self::new(model))
     }
 
@@ -283,6 +297,7 @@ impl Robot {
     #[staticmethod]
     #[pyo3(signature = (xml, package_dirs = None, base_dir = None))]
     fn from_urdf_string(
+        py: Python<'_>,
         xml: &str,
         package_dirs: Option<Vec<PathBuf>>,
         base_dir: Option<PathBuf>,
@@ -291,9 +306,9 @@ impl Robot {
             package_dirs: package_dirs.unwrap_or_default(),
             base_dir,
         };
-        fm::model_from_urdf_str(xml, "<string>", &resolver)
-            .map(Self::new)
-            .map_err(to_py)
+        let model = fm::model_from_urdf_str(xml, "<string>", &resolver).map_err(to_py)?;
+        warn_all(py, &model)?;
+        Ok(Self::new(model))
     }
 
     /// A robot shipped with ftarm: `"ur5"` (UR5 kinematics and inertias, capsule geometry).

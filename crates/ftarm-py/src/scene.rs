@@ -4,6 +4,7 @@ use crate::errors::plan_to_py;
 use ftarm_plan::Scene as RsScene;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
+use serde_json::Value;
 use std::path::{Path, PathBuf};
 
 /// Obstacles (box, sphere, cylinder, capsule, mesh; each named, with a pose in the robot's
@@ -15,11 +16,86 @@ pub struct Scene {
     pub inner: RsScene,
 }
 
-fn json_text(obj: &Bound<'_, PyAny>) -> PyResult<String> {
-    let json = obj.py().import("json")?;
-    json.call_method1("dumps", (obj,))
-        .map_err(|e| crate::errors::input_error(format!("scene: cannot be written as JSON ({e})")))?
-        .extract()
+/// A Python scene description (dicts, lists, numbers, strings; numpy arrays and scalars too)
+/// as JSON, walked here rather than through `json.dumps` so that a NaN or an unsupported value
+/// is reported at its field (`obstacles[1].radius`).
+fn to_json(obj: &Bound<'_, PyAny>, field: &str) -> PyResult<Value> {
+    use pyo3::types::{PyBool, PyComplex, PyFloat, PyInt, PyString, PyTuple};
+    let bad = |message: String| {
+        plan_to_py(ftarm_plan::PlanError::Scene {
+            field: if field.is_empty() {
+                "(document)".into()
+            } else {
+                field.to_string()
+            },
+            message,
+        })
+    };
+    let at = |key: &str| {
+        if field.is_empty() {
+            key.to_string()
+        } else {
+            format!("{field}.{key}")
+        }
+    };
+    if obj.is_none() {
+        return Ok(Value::Null);
+    }
+    if let Ok(b) = obj.cast::<PyBool>() {
+        return Ok(Value::Bool(b.is_true()));
+    }
+    if obj.is_instance_of::<PyInt>() {
+        if let Ok(i) = obj.extract::<i64>() {
+            return Ok(Value::from(i));
+        }
+        return Err(bad(format!("the integer {obj} is out of range")));
+    }
+    if obj.is_instance_of::<PyFloat>() {
+        let x: f64 = obj.extract()?;
+        return serde_json::Number::from_f64(x)
+            .map(Value::Number)
+            .ok_or_else(|| bad(format!("expected a finite number, got {x}")));
+    }
+    if let Ok(text) = obj.cast::<PyString>() {
+        return Ok(Value::String(text.to_str()?.to_string()));
+    }
+    if let Ok(d) = obj.cast::<PyDict>() {
+        let mut map = serde_json::Map::new();
+        for (k, v) in d.iter() {
+            let key: String = k
+                .extract()
+                .map_err(|_| bad(format!("keys must be strings, got {k}")))?;
+            let value = to_json(&v, &at(&key))?;
+            map.insert(key, value);
+        }
+        return Ok(Value::Object(map));
+    }
+    if obj.is_instance_of::<PyList>() || obj.is_instance_of::<PyTuple>() {
+        let items: PyResult<Vec<Value>> = obj
+            .try_iter()?
+            .enumerate()
+            .map(|(i, v)| to_json(&v?, &format!("{field}[{i}]")))
+            .collect();
+        return items.map(Value::Array);
+    }
+    if obj.is_instance_of::<PyComplex>() {
+        return Err(bad(format!("expected a real number, got {obj}")));
+    }
+    // numpy arrays and scalars: as the Python values they stand for.
+    if obj.hasattr("tolist")? {
+        let plain = obj.call_method0("tolist")?;
+        if !plain.is(obj) {
+            return to_json(&plain, field);
+        }
+    }
+    Err(bad(format!(
+        "cannot be read: a value of type {}",
+        obj.get_type().name()?
+    )))
+}
+
+fn from_json(v: &Value, base: &Path) -> PyResult<RsScene> {
+    RsScene::from_value(v, base).map_err(plan_to_py)
 }
 
 #[pymethods]
@@ -48,10 +124,10 @@ impl Scene {
     #[staticmethod]
     #[pyo3(signature = (scene, base_dir = None))]
     fn from_dict(scene: &Bound<'_, PyDict>, base_dir: Option<PathBuf>) -> PyResult<Self> {
-        let text = json_text(scene.as_any())?;
+        let value = to_json(scene.as_any(), "")?;
         let base = base_dir.unwrap_or_else(|| PathBuf::from("."));
         Ok(Scene {
-            inner: RsScene::from_json_str(&text, &base).map_err(plan_to_py)?,
+            inner: from_json(&value, &base)?,
         })
     }
 
@@ -85,7 +161,7 @@ impl Scene {
         let doc = PyDict::new(py);
         doc.set_item("obstacles", PyList::new(py, [entry])?)?;
         let base = base_dir.unwrap_or_else(|| PathBuf::from("."));
-        let one = RsScene::from_json_str(&json_text(doc.as_any())?, &base).map_err(plan_to_py)?;
+        let one = from_json(&to_json(doc.as_any(), "")?, &base)?;
         let o = one
             .obstacles
             .into_iter()
@@ -106,10 +182,11 @@ impl Scene {
     fn add_source(
         &mut self,
         py: Python<'_>,
-        position: Vec<f64>,
+        position: &Bound<'_, PyAny>,
         dose_rate_at_1m: f64,
         name: Option<String>,
     ) -> PyResult<()> {
+        let position = crate::arrays::read_tuple::<3>(position, "position")?;
         let entry = PyDict::new(py);
         entry.set_item("position", position)?;
         entry.set_item("dose_rate_at_1m", dose_rate_at_1m)?;
@@ -119,8 +196,7 @@ impl Scene {
         )?;
         let doc = PyDict::new(py);
         doc.set_item("sources", PyList::new(py, [entry])?)?;
-        let one = RsScene::from_json_str(&json_text(doc.as_any())?, Path::new("."))
-            .map_err(plan_to_py)?;
+        let one = from_json(&to_json(doc.as_any(), "")?, Path::new("."))?;
         self.inner.sources.extend(one.sources);
         Ok(())
     }

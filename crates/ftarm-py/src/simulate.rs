@@ -1,5 +1,6 @@
 //! `ftarm.simulate`: the closed loop (reference, controller, faults, plant) in one call.
 
+use crate::arrays::{read_optional, read_tuple};
 use crate::errors::{ftarm_error, input_error, to_py};
 use crate::robot::Robot;
 use crate::trajectory::{Trajectory, rows};
@@ -85,14 +86,16 @@ impl SimResult {
         points(py, &self.inner.tool_ref())
     }
 
-    /// Tracking metrics over the ticks from `start` s: max_error (per joint, rad: the largest
-    /// |q - q_ref|, Fig. 9), rms_error (per joint, over the whole run), tool_max_deviation
-    /// (x, y, z, mm: the largest |tool - tool_ref| per axis, Fig. 10).
+    /// Tracking metrics over the ticks from `start` s (a time within the run): max_error (per
+    /// joint, rad: the largest |q - q_ref|, Fig. 9), rms_error (per joint, rad, the RMS of
+    /// q - q_ref), tool_max_deviation (x, y, z, mm: the largest |tool - tool_ref| per axis,
+    /// Fig. 10).
     #[pyo3(signature = (start = 0.0))]
     fn metrics<'py>(&self, py: Python<'py>, start: f64) -> PyResult<Bound<'py, PyDict>> {
+        self.inner.check_start(start).map_err(control_to_py)?;
         let d = PyDict::new(py);
         d.set_item("max_error", self.inner.max_error(start))?;
-        d.set_item("rms_error", self.inner.rms_error())?;
+        d.set_item("rms_error", self.inner.rms_error(start))?;
         let dev = self.inner.max_tool_deviation(start);
         d.set_item("tool_max_deviation", dev.map(|v| 1e3 * v).to_vec())?;
         Ok(d)
@@ -206,6 +209,9 @@ fn diagnosis_dict<'py>(
     Ok(e)
 }
 
+/// The most hidden units of an OS-ELM: its P matrix holds hidden^2 values (128 MB here).
+const MAX_ELM_HIDDEN: usize = 4096;
+
 /// The monitor's options: None or False (no monitor), True (the defaults, noise from the
 /// encoder's), or a dict overriding some of them.
 fn monitor_of(
@@ -229,10 +235,7 @@ fn monitor_of(
         let key: String = key
             .extract()
             .map_err(|_| input_error("diagnosis: option names are strings"))?;
-        let num = || {
-            val.extract::<f64>()
-                .map_err(|_| input_error(format!("diagnosis.{key}: expected a number")))
-        };
+        let num = || real_number(&val, &format!("diagnosis.{key}"));
         let count = || {
             val.extract::<usize>()
                 .map_err(|_| input_error(format!("diagnosis.{key}: expected a whole number")))
@@ -269,16 +272,43 @@ fn monitor_of(
     Ok(Some(o))
 }
 
+/// A real number (a complex or boolean value is refused rather than converted).
+pub fn real_number(v: &Bound<'_, PyAny>, field: &str) -> PyResult<f64> {
+    if v.is_instance_of::<pyo3::types::PyComplex>() || v.is_instance_of::<pyo3::types::PyBool>() {
+        return Err(input_error(format!(
+            "{field}: expected a real number, got {v}"
+        )));
+    }
+    v.extract::<f64>()
+        .map_err(|_| input_error(format!("{field}: expected a number, got {v}")))
+}
+
 fn number(d: &Bound<'_, PyDict>, key: &str, field: &str, default: Option<f64>) -> PyResult<f64> {
     match d.get_item(key)? {
-        Some(v) => v
-            .extract::<f64>()
-            .map_err(|_| input_error(format!("{field}.{key}: expected a number"))),
+        Some(v) => real_number(&v, &format!("{field}.{key}")),
         None => default.ok_or_else(|| input_error(format!("{field}.{key}: missing"))),
     }
 }
 
+/// The keys a fault dict may hold: the common ones, its profile's and its kind's.
+fn fault_keys(kind: &str, profile: &str) -> Vec<&'static str> {
+    let mut keys = vec!["kind", "joint", "onset", "profile"];
+    keys.extend_from_slice(match profile {
+        "ramp" => &["duration"][..],
+        "intermittent" => &["period", "duty"],
+        _ => &[],
+    });
+    keys.extend_from_slice(match kind {
+        "additive" => &["magnitude"][..],
+        "effectiveness" => &["rho"],
+        "sensor" => &["alpha", "beta"],
+        _ => &[],
+    });
+    keys
+}
+
 /// One fault from its dict: kind, joint (index or name), onset, profile and the kind's values.
+/// A key the kind and profile do not use (a typo such as `onest`) is an error.
 fn fault_from_dict(robot: &Robot, d: &Bound<'_, PyAny>, field: &str) -> PyResult<Fault> {
     let d = d
         .cast::<PyDict>()
@@ -288,6 +318,24 @@ fn fault_from_dict(robot: &Robot, d: &Bound<'_, PyAny>, field: &str) -> PyResult
         .ok_or_else(|| input_error(format!("{field}.kind: missing")))?
         .extract()
         .map_err(|_| input_error(format!("{field}.kind: expected a string")))?;
+    let profile_name: String = match d.get_item("profile")? {
+        None => "step".into(),
+        Some(p) => p
+            .extract()
+            .map_err(|_| input_error(format!("{field}.profile: expected a string")))?,
+    };
+    let allowed = fault_keys(&kind, &profile_name);
+    for key in d.keys() {
+        let key: String = key
+            .extract()
+            .map_err(|_| input_error(format!("{field}: keys are strings, got {key}")))?;
+        if !allowed.contains(&key.as_str()) {
+            return Err(input_error(format!(
+                "{field}.{key}: unknown key for a '{kind}' fault with a '{profile_name}' profile (keys: {})",
+                allowed.join(", ")
+            )));
+        }
+    }
     let joint_item = d
         .get_item("joint")?
         .ok_or_else(|| input_error(format!("{field}.joint: missing")))?;
@@ -305,23 +353,20 @@ fn fault_from_dict(robot: &Robot, d: &Bound<'_, PyAny>, field: &str) -> PyResult
             .map_err(|_| input_error(format!("{field}.joint: expected an index or a joint name")))?
     };
     let onset = number(d, "onset", field, Some(0.0))?;
-    let profile = match d.get_item("profile")? {
-        None => Profile::Step,
-        Some(p) => match p.extract::<String>()?.as_str() {
-            "step" => Profile::Step,
-            "ramp" => Profile::Ramp {
-                duration: number(d, "duration", field, None)?,
-            },
-            "intermittent" => Profile::Intermittent {
-                period: number(d, "period", field, None)?,
-                duty: number(d, "duty", field, Some(0.5))?,
-            },
-            other => {
-                return Err(input_error(format!(
-                    "{field}.profile: unknown '{other}' (step, ramp, intermittent)"
-                )));
-            }
+    let profile = match profile_name.as_str() {
+        "step" => Profile::Step,
+        "ramp" => Profile::Ramp {
+            duration: number(d, "duration", field, None)?,
         },
+        "intermittent" => Profile::Intermittent {
+            period: number(d, "period", field, None)?,
+            duty: number(d, "duty", field, Some(0.5))?,
+        },
+        other => {
+            return Err(input_error(format!(
+                "{field}.profile: unknown '{other}' (step, ramp, intermittent)"
+            )));
+        }
     };
     let kind = match kind.as_str() {
         "additive" => FaultKind::Additive {
@@ -405,7 +450,7 @@ fn faults_of(robot: &Robot, faults: Option<&Bound<'_, PyList>>) -> PyResult<Vec<
 /// difference (`velocity_cutoff` Hz). The run lasts the trajectory plus `settle` s at `dt`.
 /// Raises SimulationError (with the time) if the state turns non-finite or runs away.
 #[pyfunction]
-#[pyo3(signature = (robot, trajectory, controller = "ct", faults = None, kp = None, ki = None, kd = None, gravity_compensation = true, lambda_ = None, k = None, phi = 0.05, eta1 = None, eta2 = None, p = 2.0, l = 1.0, observer_gain = None, elm_hidden = 0, elm_ridge = 1e-2, elm_forgetting = 0.995, dt = 1e-3, settle = 0.0, integrator = "rk4", viscous = None, coulomb = None, payload = 0.0, payload_offset = (0.0, 0.0, 0.0), encoder_noise = 0.0, velocity_cutoff = 200.0, diagnosis = None, mpc_horizon = 10, mpc_step = 0.01, mpc_weights = (1.0, 0.0, 6.25e-6), switching = "boundary", st_k1 = None, st_k2 = None, seed = 0))]
+#[pyo3(signature = (robot, trajectory, controller = "ct", faults = None, kp = None, ki = None, kd = None, gravity_compensation = true, lambda_ = None, k = None, phi = 0.05, eta1 = None, eta2 = None, p = 2.0, l = 1.0, observer_gain = None, elm_hidden = 0, elm_ridge = 1e-2, elm_forgetting = 0.995, dt = 1e-3, settle = 0.0, integrator = "rk4", viscous = None, coulomb = None, payload = 0.0, payload_offset = None, encoder_noise = 0.0, velocity_cutoff = 200.0, diagnosis = None, mpc_horizon = 10, mpc_step = 0.01, mpc_weights = None, switching = "boundary", st_k1 = None, st_k2 = None, seed = 0))]
 #[allow(clippy::too_many_arguments)]
 pub fn simulate(
     py: Python<'_>,
@@ -413,37 +458,37 @@ pub fn simulate(
     trajectory: &Trajectory,
     controller: &str,
     faults: Option<&Bound<'_, PyList>>,
-    kp: Option<Vec<f64>>,
-    ki: Option<Vec<f64>>,
-    kd: Option<Vec<f64>>,
+    kp: Option<&Bound<'_, PyAny>>,
+    ki: Option<&Bound<'_, PyAny>>,
+    kd: Option<&Bound<'_, PyAny>>,
     gravity_compensation: bool,
-    lambda_: Option<Vec<f64>>,
-    k: Option<Vec<f64>>,
+    lambda_: Option<&Bound<'_, PyAny>>,
+    k: Option<&Bound<'_, PyAny>>,
     phi: f64,
-    eta1: Option<Vec<f64>>,
-    eta2: Option<Vec<f64>>,
+    eta1: Option<&Bound<'_, PyAny>>,
+    eta2: Option<&Bound<'_, PyAny>>,
     p: f64,
     l: f64,
-    observer_gain: Option<Vec<f64>>,
+    observer_gain: Option<&Bound<'_, PyAny>>,
     elm_hidden: usize,
     elm_ridge: f64,
     elm_forgetting: f64,
     dt: f64,
     settle: f64,
     integrator: &str,
-    viscous: Option<Vec<f64>>,
-    coulomb: Option<Vec<f64>>,
+    viscous: Option<&Bound<'_, PyAny>>,
+    coulomb: Option<&Bound<'_, PyAny>>,
     payload: f64,
-    payload_offset: (f64, f64, f64),
+    payload_offset: Option<&Bound<'_, PyAny>>,
     encoder_noise: f64,
     velocity_cutoff: f64,
     diagnosis: Option<&Bound<'_, PyAny>>,
     mpc_horizon: usize,
     mpc_step: f64,
-    mpc_weights: (f64, f64, f64),
+    mpc_weights: Option<&Bound<'_, PyAny>>,
     switching: &str,
-    st_k1: Option<Vec<f64>>,
-    st_k2: Option<Vec<f64>>,
+    st_k1: Option<&Bound<'_, PyAny>>,
+    st_k2: Option<&Bound<'_, PyAny>>,
     seed: u64,
 ) -> PyResult<SimResult> {
     let super_twisting = match switching {
@@ -463,6 +508,43 @@ pub fn simulate(
     let monitor = monitor_of(diagnosis, encoder_noise)?;
     let model = robot.model.clone();
     let dof = model.dof();
+    if dof == 0 {
+        return Err(input_error(
+            "robot: has no moving joints: there is nothing to simulate",
+        ));
+    }
+    let gain = |g, name| read_optional(g, name, dof);
+    let (kp, ki, kd) = (gain(kp, "kp")?, gain(ki, "ki")?, gain(kd, "kd")?);
+    let (lambda_, k) = (gain(lambda_, "lambda_")?, gain(k, "k")?);
+    let (eta1, eta2) = (gain(eta1, "eta1")?, gain(eta2, "eta2")?);
+    let observer_gain = gain(observer_gain, "observer_gain")?;
+    let (viscous, coulomb) = (gain(viscous, "viscous")?, gain(coulomb, "coulomb")?);
+    let (st_k1, st_k2) = (gain(st_k1, "st_k1")?, gain(st_k2, "st_k2")?);
+    let payload_offset = match payload_offset {
+        Some(o) => read_tuple::<3>(o, "payload_offset")?,
+        None => [0.0; 3],
+    };
+    let mpc_defaults = MpcOptions::default();
+    let mpc_weights = match mpc_weights {
+        Some(w) => read_tuple::<3>(w, "mpc_weights")?,
+        None => [
+            mpc_defaults.position_weight,
+            mpc_defaults.velocity_weight,
+            mpc_defaults.effort_weight,
+        ],
+    };
+    if elm_hidden > MAX_ELM_HIDDEN {
+        return Err(input_error(format!(
+            "elm_hidden: at most {MAX_ELM_HIDDEN} hidden units (its recursive least squares keeps \
+             a matrix of elm_hidden^2 values), got {elm_hidden}"
+        )));
+    }
+    if elm_hidden > 0 && !matches!(controller, "smc" | "ntsm") {
+        return Err(input_error(format!(
+            "elm_hidden: the OS-ELM's fault estimate is compensated by the sliding-mode \
+             controllers (smc, ntsm), not by '{controller}'"
+        )));
+    }
     let reference = reference_of(trajectory, dof)?;
     let faults = faults_of(robot, faults)?;
     let integrator = match integrator {
@@ -480,7 +562,7 @@ pub fn simulate(
         coulomb: coulomb.unwrap_or_default(),
         payload: (payload != 0.0).then_some(Payload {
             mass: payload,
-            offset: Vector3::new(payload_offset.0, payload_offset.1, payload_offset.2),
+            offset: Vector3::from(payload_offset),
         }),
         integrator,
     };
@@ -575,9 +657,9 @@ pub fn simulate(
                 &MpcOptions {
                     horizon: mpc_horizon,
                     step: mpc_step,
-                    position_weight: mpc_weights.0,
-                    velocity_weight: mpc_weights.1,
-                    effort_weight: mpc_weights.2,
+                    position_weight: mpc_weights[0],
+                    velocity_weight: mpc_weights[1],
+                    effort_weight: mpc_weights[2],
                 },
             )
             .map_err(control_to_py)?,
@@ -635,10 +717,10 @@ pub fn ilc<'py>(
     robot: &Robot,
     trajectory: &Trajectory,
     trials: usize,
-    kp: Option<Vec<f64>>,
-    kd: Option<Vec<f64>>,
-    gamma_p: Option<Vec<f64>>,
-    gamma_d: Option<Vec<f64>>,
+    kp: Option<&Bound<'py, PyAny>>,
+    kd: Option<&Bound<'py, PyAny>>,
+    gamma_p: Option<&Bound<'py, PyAny>>,
+    gamma_d: Option<&Bound<'py, PyAny>>,
     faults: Option<&Bound<'py, PyList>>,
     payload: f64,
     encoder_noise: f64,
@@ -647,6 +729,14 @@ pub fn ilc<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let model = robot.model.clone();
     let dof = model.dof();
+    if dof == 0 {
+        return Err(input_error(
+            "robot: has no moving joints: there is nothing to simulate",
+        ));
+    }
+    let gain = |g, name| read_optional(g, name, dof);
+    let (kp, kd) = (gain(kp, "kp")?, gain(kd, "kd")?);
+    let (gamma_p, gamma_d) = (gain(gamma_p, "gamma_p")?, gain(gamma_d, "gamma_d")?);
     let reference = reference_of(trajectory, dof)?;
     let faults = faults_of(robot, faults)?;
     let tool = model.default_frame();

@@ -1,5 +1,6 @@
 //! `SmoothedPath` and `Trajectory`: what `PlanResult.smooth()` and `.retime()` return.
 
+use crate::arrays::read_optional;
 use crate::errors::{input_error, plan_to_py};
 use ftarm_model::{Data, Model, frame_forward_kinematics};
 use ftarm_plan::{RetimeOptions, SmoothPath};
@@ -24,11 +25,14 @@ pub fn rows<'py>(
 /// acceleration limits as given, or twice the velocity limits per second.
 pub fn retime_options(
     model: &Model,
-    velocity_limits: Option<Vec<f64>>,
-    acceleration_limits: Option<Vec<f64>>,
+    velocity_limits: Option<&Bound<'_, PyAny>>,
+    acceleration_limits: Option<&Bound<'_, PyAny>>,
     velocity_scale: f64,
     dt: f64,
 ) -> PyResult<RetimeOptions> {
+    let dof = model.dof();
+    let velocity_limits = read_optional(velocity_limits, "velocity_limits", dof)?;
+    let acceleration_limits = read_optional(acceleration_limits, "acceleration_limits", dof)?;
     if !(velocity_scale.is_finite() && velocity_scale > 0.0 && velocity_scale <= 1.0) {
         return Err(input_error(format!(
             "velocity_scale: must be in (0, 1], got {velocity_scale}"
@@ -54,15 +58,20 @@ pub struct SmoothedPath {
     pub tool_corners: Option<(usize, usize)>,
 }
 
+impl SmoothedPath {
+    /// The configurations of `sample(step)` (the error names `step`).
+    fn configurations(&self, step: f64) -> PyResult<Vec<Vec<f64>>> {
+        let samples = self.path.sample(step, "step").map_err(plan_to_py)?;
+        Ok(samples.into_iter().map(|p| p.q).collect())
+    }
+}
+
 #[pymethods]
 impl SmoothedPath {
     /// Samples at most `step` rad apart in joint-space arc length: (N, dof).
     #[pyo3(signature = (step = 0.01))]
     fn sample<'py>(&self, py: Python<'py>, step: f64) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        if !(step.is_finite() && step > 0.0) {
-            return Err(input_error(format!("step: must be positive, got {step}")));
-        }
-        let q: Vec<Vec<f64>> = self.path.sample(step).into_iter().map(|p| p.q).collect();
+        let q = self.configurations(step)?;
         rows(py, &q, self.model.dof())
     }
 
@@ -72,11 +81,10 @@ impl SmoothedPath {
         let mut data = Data::new(&self.model);
         let tool = self.model.default_frame();
         let pts: Vec<Vec<f64>> = self
-            .path
-            .sample(step.max(1e-4))
+            .configurations(step)?
             .iter()
-            .map(|p| {
-                frame_forward_kinematics(&self.model, &mut data, &p.q, tool)
+            .map(|q| {
+                frame_forward_kinematics(&self.model, &mut data, q, tool)
                     .translation
                     .iter()
                     .copied()
@@ -120,14 +128,16 @@ impl SmoothedPath {
         step: f64,
         attenuation: f64,
     ) -> PyResult<Bound<'py, PyDict>> {
-        if !(step.is_finite() && step > 0.0) {
-            return Err(input_error(format!("step: must be positive, got {step}")));
-        }
-        let dense: Vec<Vec<f64>> = self.path.sample(step).into_iter().map(|p| p.q).collect();
         let w = world.world.clone();
-        let m = py.detach(|| {
-            ftarm_plan::planners::metrics::path_metrics(&w, &scene.inner, &dense, attenuation)
-        });
+        w.check_model(&self.model, "world").map_err(plan_to_py)?;
+        w.check_scene(&scene.inner.obstacles, "scene")
+            .map_err(plan_to_py)?;
+        let dense = self.configurations(step)?;
+        let m = py
+            .detach(|| {
+                ftarm_plan::planners::metrics::path_metrics(&w, &scene.inner, &dense, attenuation)
+            })
+            .map_err(plan_to_py)?;
         crate::plan::metrics_dict(py, &m)
     }
 
@@ -136,8 +146,8 @@ impl SmoothedPath {
     fn retime(
         &self,
         py: Python<'_>,
-        velocity_limits: Option<Vec<f64>>,
-        acceleration_limits: Option<Vec<f64>>,
+        velocity_limits: Option<&Bound<'_, PyAny>>,
+        acceleration_limits: Option<&Bound<'_, PyAny>>,
         velocity_scale: f64,
         dt: f64,
     ) -> PyResult<Trajectory> {
@@ -217,13 +227,12 @@ impl Trajectory {
                 self.dof
             )));
         }
-        if !(attenuation.is_finite() && attenuation >= 0.0) {
-            return Err(input_error(format!(
-                "attenuation: must be >= 0, got {attenuation}"
-            )));
-        }
+        world
+            .world
+            .check_scene(&scene.inner.obstacles, "scene")
+            .map_err(plan_to_py)?;
         let w = world.world.clone();
-        Ok(py.detach(|| {
+        py.detach(|| {
             ftarm_plan::planners::metrics::trajectory_dose(
                 &w,
                 &scene.inner,
@@ -231,7 +240,8 @@ impl Trajectory {
                 &self.inner.q,
                 attenuation,
             )
-        }))
+        })
+        .map_err(plan_to_py)
     }
     fn __len__(&self) -> usize {
         self.inner.t.len()
