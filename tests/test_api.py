@@ -299,5 +299,5 @@ def test_remaining_entry_points_reject_bad_values(ur5):
         ur5.ik(pose, restarts=10**7)
     with pytest.raises(ftarm.InputError, match="damping"):
         ur5.ik(pose, damping=np.nan)
-    with pytest.raises(OverflowError):
+    with pytest.raises(ftarm.InputError, match=r"^restarts: must be a whole number"):
         ur5.ik(pose, restarts=-1)

@@ -517,3 +517,173 @@ def test_planner_resolution_and_time_limit_are_checked_for_every_planner(paper):
         for bad in [0.0, -1.0, float("inf"), float("nan")]:
             with pytest.raises(ftarm.InputError, match=r"^time_limit: "):
                 ftarm.plan(robot, scene, world=world, planner=planner, time_limit=bad)
+
+
+# ---------------------------------------------------------------------------------------------
+# The same kinds of fault, found elsewhere in the API.
+
+
+@pytest.mark.parametrize("weights", [(0, 0, 1), (0, 1, 0), (0, 0.5, 0.5), (0.05, 0.95, 0)])
+def test_the_workspace_search_without_much_length_term_answers_without_a_panic(paper, weights):
+    """The grid cells of nodes pushed after a goal node were once read one off (a panic when
+    the search went on past it): every weight triple now gives a valid path or a reason."""
+    robot, scene, world, _ = paper
+    res = ftarm.plan(robot, scene, world=world, space="workspace", weights=weights, time_limit=20.0)
+    if not res.success:
+        assert res.reason and res.path.shape == (0, 6)
+        return
+    path = res.path
+    np.testing.assert_array_equal(path[0], scene.start)
+    np.testing.assert_array_equal(path[-1], scene.goal)
+    assert all(world.check_edge(a, b).free for a, b in zip(path[:-1], path[1:]))
+
+
+def test_scene_dicts_that_contain_themselves_are_refused():
+    d = {"obstacles": []}
+    d["obstacles"].append(d)
+    with pytest.raises(ftarm.SceneError, match=r"nested more than"):
+        ftarm.Scene.from_dict(d)
+    x: dict = {}
+    x["x"] = x
+    with pytest.raises(ftarm.SceneError, match=r"nested more than"):
+        ftarm.Scene().add_obstacle(type="sphere", radius=0.1, position=x)
+    deep: list = []
+    for _ in range(20000):
+        deep = [deep]
+    with pytest.raises(ftarm.SceneError, match=r"nested more than"):
+        ftarm.Scene.from_dict({"obstacles": deep})
+
+
+def test_rrt_connect_stops_at_its_time_limit_however_short_its_steps(paper):
+    robot, scene, world, _ = paper
+    res = ftarm.plan(robot, scene, world=world, planner="rrtconnect", range=1e-4, time_limit=0.2)
+    assert res.stats["planning_time"] < 0.2 + 1.0
+    with pytest.raises(ftarm.InputError, match=r"^range: must be finite and at least 0.0001"):
+        ftarm.plan(robot, scene, world=world, planner="rrtconnect", range=1e-12)
+
+
+def test_ik_bounds_its_work_and_reports_the_errors_of_what_it_returns(paper):
+    robot = paper[0]
+    target = robot.fk(Q0)
+    with pytest.raises(ftarm.InputError, match=r"^max_iterations: \(restarts \+ 1\) x max_iterations"):
+        robot.ik(target, restarts=10000, max_iterations=100000)
+    flipped = target.copy()
+    flipped[:3, :3] = flipped[:3, :3] @ np.diag([1.0, -1.0, -1.0])
+    for position_only in [False, True]:
+        pose = flipped[:3, 3] if position_only else flipped
+        r = robot.ik(pose, max_iterations=1, restarts=0, position_only=position_only)
+        assert not r.success
+        reached = robot.fk(r.q)
+        assert r.position_error == pytest.approx(np.linalg.norm(reached[:3, 3] - flipped[:3, 3]), abs=1e-12)
+
+
+def test_monitor_options_cannot_wrap_around(paper):
+    robot, _, _, plan = paper
+    traj = plan.smooth().retime()
+    for key in ["persistence", "classify_after"]:
+        with pytest.raises(ftarm.InputError, match=rf"^diagnosis\.{key}: window \+ persistence"):
+            ftarm.simulate(robot, traj, controller="ntsm", diagnosis={key: 2**64 - 1})
+
+
+def test_robots_without_moving_joints_answer_every_row_of_a_batch(paper):
+    scene = paper[1]
+    fixed = ftarm.Robot.from_urdf_string(
+        '<robot name="r"><link name="a"><collision><geometry><sphere radius="0.1"/></geometry></collision></link></robot>'
+    )
+    w = ftarm.CollisionWorld(fixed, scene)
+    q = np.zeros((3, 0))
+    assert w.in_collision(q).shape == (3,) and not w.in_collision(q).any()
+    assert w.clearance(q).shape == (3,)
+    assert ftarm.path_metrics(w, scene, q)["samples"] == 3
+
+
+def test_a_failed_plan_has_no_metrics(paper):
+    robot, scene, world, _ = paper
+    res = ftarm.plan(robot, scene, world=world, max_expansions=0)
+    assert not res.success
+    with pytest.raises(ftarm.PlanningError, match=r"^metrics: there is no path"):
+        res.metrics(scene)
+
+
+def test_dose_rates_are_bounded_so_doses_stay_finite():
+    with pytest.raises(ftarm.SceneError, match=r"^scene: sources\[0\]\.dose_rate_at_1m: must be 0 to 1e6"):
+        ftarm.Scene().add_source([0.5, 0, 0.3], 1e308)
+    with pytest.raises(ftarm.SceneError, match=r"^scene: background_dose_rate: must be 0 to 1e6"):
+        ftarm.Scene.from_dict({"background_dose_rate": 1e308})
+
+
+def ur5_urdf_with(old: str, new: str) -> str:
+    text = ftarm.builtin_urdf("ur5")
+    assert old in text
+    return text.replace(old, new, 1)
+
+
+def test_urdf_values_that_would_be_used_silently_are_refused_or_warned_of(paper):
+    scene = paper[1]
+    lift = '<limit effort="150.0" lower="-6.28318530718" upper="6.28318530718" velocity="3.15"/><dynamics damping="0.0" friction="0.0"/>'
+    for dyn, msg in [('damping="-5" friction="0.0"', "damping=-5"), ('damping="nan" friction="0.0"', "damping=NaN"), ('damping="0.0" friction="-5"', "friction=-5")]:
+        with pytest.raises(ftarm.UrdfError, match=rf"joint 'shoulder_pan_joint': dynamics {msg}"):
+            ftarm.Robot.from_urdf_string(ur5_urdf_with(lift, lift.replace('damping="0.0" friction="0.0"', dyn)))
+    with pytest.raises(ftarm.UrdfError, match=r"origin xyz .* lies beyond 1000 m"):
+        ftarm.Robot.from_urdf_string(ur5_urdf_with('xyz="0.0 0.0 0.089159"', 'xyz="0.0 1e20 0.089159"'))
+    with pytest.warns(ftarm.UrdfWarning, match=r"joint 'shoulder_pan_joint': <mimic"):
+        ftarm.Robot.from_urdf_string(ur5_urdf_with(lift, lift + '<mimic joint="elbow_joint"/>'))
+    # No velocity limit in the URDF: retiming says which joint, instead of naming an argument
+    # the user never gave.
+    free = ftarm.Robot.from_urdf_string(ur5_urdf_with(lift, lift.replace('velocity="3.15"', 'velocity="0"')))
+    res = ftarm.plan(free, scene)
+    with pytest.raises(ftarm.InputError, match=r"^velocity_limits: joint 'shoulder_pan_joint' has no velocity limit"):
+        res.smooth().retime()
+    assert res.smooth().retime(velocity_limits=[3.0] * 6).duration > 0
+
+
+@pytest.mark.parametrize("planner", ["iastar", "astar", "rrt", "rrtconnect", "sa", "teb"])
+def test_every_planner_returns_the_one_configuration_path_when_start_is_goal(paper, planner):
+    robot, scene, world, _ = paper
+    res = ftarm.plan(robot, scene, start=scene.start, goal=scene.start, world=world, planner=planner)
+    assert res.success and res.path.shape == (1, 6)
+    assert res.stats["joint_length"] == 0.0
+    smoothed = res.smooth()
+    assert smoothed.stats["length"] == 0.0 and smoothed.stats["max_curvature"] == 0.0
+    np.testing.assert_array_equal(res.retime().q[-1], scene.start)
+    if planner == "teb":
+        np.testing.assert_array_equal(res.times, [0.0])
+
+
+def test_negative_whole_numbers_are_ftarm_errors_naming_the_argument(paper):
+    robot, scene, world, plan = paper
+    traj = plan.smooth().retime()
+    calls = {
+        "seed": [lambda: ftarm.plan(robot, scene, world=world, seed=-1), lambda: ftarm.simulate(robot, traj, seed=-1),
+                 lambda: ftarm.ilc(robot, traj, seed=-1), lambda: robot.ik(robot.fk(Q0), seed=-1)],
+        "max_expansions": [lambda: ftarm.plan(robot, scene, world=world, max_expansions=-1)],
+        "max_samples": [lambda: ftarm.plan(robot, scene, world=world, planner="rrt", max_samples=-1)],
+        "trials": [lambda: ftarm.ilc(robot, traj, trials=-1)],
+        "max_iterations": [lambda: robot.ik(robot.fk(Q0), max_iterations=-1)],
+        "elm_hidden": [lambda: ftarm.simulate(robot, traj, controller="smc", observer_gain=[50.0] * 6, elm_hidden=-1)],
+        "mpc_horizon": [lambda: ftarm.simulate(robot, traj, controller="mpc", mpc_horizon=-1)],
+    }
+    for arg, fs in calls.items():
+        for f in fs:
+            with pytest.raises(ftarm.InputError, match=rf"^{arg}: must be a whole number"):
+                f()
+    # A float or a bool is the wrong type: a TypeError that names the argument.
+    with pytest.raises(TypeError, match=r"argument 'seed'"):
+        ftarm.plan(robot, scene, world=world, seed=1.5)
+    with pytest.raises(TypeError, match=r"argument 'seed'"):
+        ftarm.plan(robot, scene, world=world, seed=True)
+
+
+def test_other_malformed_arguments_name_themselves(paper):
+    robot, scene, world, plan = paper
+    with pytest.raises(ftarm.InputError, match=r"^disabled_pairs\[0\]: expected a pair of link names"):
+        ftarm.CollisionWorld(robot, scene, disabled_pairs=[("a", "b", "c")])
+    with pytest.raises(ftarm.InputError, match=r"^workspace_resolution: "):
+        ftarm.plan(robot, scene, world=world, space="workspace", workspace_resolution=0.0)
+    traj = plan.smooth().retime()
+    with pytest.raises(ftarm.InputError, match=r"^ki: not a gain of the 'ct' controller"):
+        ftarm.simulate(robot, traj, ki=[1.0] * 6)
+    with pytest.raises(ftarm.InputError, match=r"^st_k1: not a gain of the 'smc' controller without switching='super_twisting'"):
+        ftarm.simulate(robot, traj, controller="smc", st_k1=[1.0] * 6)
+    with pytest.raises(ftarm.InputError, match=r"^payload_offset: given without a payload"):
+        ftarm.simulate(robot, traj, payload_offset=[0.0, 0.0, 0.1])

@@ -123,8 +123,9 @@ class CollisionWorld:
         self,
         robot: Robot,
         scene: Scene | None = None,
-        disabled_pairs: Sequence[tuple[str, str]] = (),
+        disabled_pairs: Sequence[tuple[str, str]] | None = None,
         padding: float = 0.0,
+        self_padding: float = 0.0,
     ) -> None: ...
     def in_collision(self, q: ArrayLike) -> bool | npt.NDArray[np.bool_]: ...
     def colliding_pair(self, q: Sequence[float] | ArrayLike) -> tuple[str, str] | None: ...
@@ -144,6 +145,8 @@ class CollisionWorld:
     def never_colliding_pairs(self) -> list[tuple[str, str]]: ...
     @property
     def padding(self) -> float: ...
+    @property
+    def self_padding(self) -> float: ...
 
 class PlanResult:
     success: bool
@@ -212,14 +215,14 @@ def plan(
     start: ArrayLike | None = None,
     goal: ArrayLike | None = None,
     planner: Literal["iastar", "astar", "rrt", "rrtconnect", "sa", "teb"] = "iastar",
-    weights: tuple[float, float, float] = (0.6, 0.3, 0.1),
+    weights: Sequence[float] | None = None,
     resolution: float = 0.1,
     inflation: float = 1.5,
     time_limit: float = 5.0,
     max_expansions: int = 200000,
     edge_check: Literal["certified", "sampled"] = "certified",
     attenuation: float = 0.0,
-    padding: float = 0.0,
+    padding: float | None = None,
     seed: int = 0,
     world: CollisionWorld | None = None,
     range: float = 0.5,
@@ -291,13 +294,13 @@ def simulate(
     viscous: Sequence[float] | None = None,
     coulomb: Sequence[float] | None = None,
     payload: float = 0.0,
-    payload_offset: tuple[float, float, float] = (0.0, 0.0, 0.0),
+    payload_offset: Sequence[float] | None = None,
     encoder_noise: float = 0.0,
     velocity_cutoff: float = 200.0,
     diagnosis: bool | dict[str, Any] | None = None,
     mpc_horizon: int = 10,
     mpc_step: float = 0.01,
-    mpc_weights: tuple[float, float, float] = (1.0, 0.0, 6.25e-6),
+    mpc_weights: Sequence[float] | None = None,
     switching: Literal["boundary", "super_twisting"] = "boundary",
     st_k1: Sequence[float] | None = None,
     st_k2: Sequence[float] | None = None,

@@ -176,13 +176,14 @@ impl SimResult {
             .collect()
     }
 
-    /// Check a metrics window's start (s): finite and within the run.
+    /// Check a metrics window's start (s): finite and no later than the run's last tick (an
+    /// earlier start than the first tick takes the whole run).
     pub fn check_start(&self, start: f64) -> Result<()> {
         let end = self.t.last().copied().unwrap_or(0.0);
         if !(start.is_finite() && start <= end) {
             return Err(input(
                 "start",
-                format!("must be a time within the run (0 to {end} s), got {start}"),
+                format!("must be finite and no later than the run's end ({end} s), got {start}"),
             ));
         }
         Ok(())

@@ -242,6 +242,16 @@ impl<'a> Builder<'a> {
         if !finite3(&p.xyz) || !finite3(&p.rpy) {
             return Err(self.err(el.to_string(), "origin has a non-finite value"));
         }
+        if !p.xyz.iter().all(|&x| crate::limits::length_in_range(x)) {
+            return Err(self.err(
+                el.to_string(),
+                format!(
+                    "origin xyz {:?} lies beyond {} m, outside what ftarm handles",
+                    p.xyz.0,
+                    crate::limits::MAX_LENGTH
+                ),
+            ));
+        }
         Ok(Se3::from_rpy_xyz(p.rpy.0, p.xyz.0))
     }
 
@@ -299,6 +309,37 @@ impl<'a> Builder<'a> {
                         friction: d.friction,
                     })
                     .unwrap_or_default();
+                for (name, v) in [
+                    ("damping", dynamics.damping),
+                    ("friction", dynamics.friction),
+                ] {
+                    if !(v.is_finite() && v >= 0.0) {
+                        return Err(
+                            self.err(el, format!("dynamics {name}={v} must be finite and >= 0"))
+                        );
+                    }
+                }
+                if let Some(m) = &uj.mimic {
+                    self.model.warnings.push(format!(
+                        "joint '{}': <mimic joint=\"{}\"> is not supported; the joint moves on its \
+                         own, as a degree of freedom of its own",
+                        uj.name, m.joint
+                    ));
+                }
+                if matches!(uj.joint_type, T::Prismatic)
+                    && !(limits.lower.abs() <= crate::limits::MAX_LENGTH
+                        && limits.upper.abs() <= crate::limits::MAX_LENGTH)
+                {
+                    return Err(self.err(
+                        el,
+                        format!(
+                            "prismatic limits [{}, {}] reach beyond {} m, outside what ftarm handles",
+                            limits.lower,
+                            limits.upper,
+                            crate::limits::MAX_LENGTH
+                        ),
+                    ));
+                }
                 let id = self.model.parents.len();
                 self.model.joint_names.push(uj.name.clone());
                 self.model.parents.push(joint);

@@ -133,3 +133,69 @@ fn links_cut_off_from_the_root_are_an_error() {
     let e = load(xml).unwrap_err().to_string();
     assert!(e.contains("not connected to the root"), "{e}");
 }
+
+fn one_link(ixx: f64, iyy: f64, izz: f64, ixy: f64) -> String {
+    format!(
+        r#"<robot name="x"><link name="a"/><link name="arm"><inertial><mass value="1"/>
+        <inertia ixx="{ixx}" ixy="{ixy}" ixz="0" iyy="{iyy}" iyz="0" izz="{izz}"/></inertial></link>
+        <joint name="j" type="revolute"><parent link="a"/><child link="arm"/><axis xyz="0 0 1"/>
+        <limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>"#
+    )
+}
+
+#[test]
+fn inertias_no_body_has_are_refused_or_warned_of() {
+    // A negative principal moment, and a positive diagonal that is still not semi-definite.
+    for xml in [one_link(-0.1, 0.1, 0.1, 0.0), one_link(0.1, 0.1, 0.1, 0.2)] {
+        let e = load(&xml).unwrap_err().to_string();
+        assert!(
+            e.contains("link 'arm' inertial") && e.contains("not positive semi-definite"),
+            "{e}"
+        );
+    }
+    let odd = load(&one_link(0.01, 0.01, 0.05, 0.0)).unwrap();
+    assert_eq!(odd.warnings.len(), 1);
+    assert!(
+        odd.warnings[0].starts_with("link 'arm'"),
+        "{:?}",
+        odd.warnings
+    );
+    assert!(
+        load(&one_link(0.01, 0.01, 0.019, 0.0))
+            .unwrap()
+            .warnings
+            .is_empty()
+    );
+    assert!(builtin("ur5").unwrap().warnings.is_empty());
+}
+
+#[test]
+fn geometry_beyond_the_length_bound_is_refused() {
+    let xml = r#"<robot name="x"><link name="a"><collision><geometry><box size="1 1e200 1"/></geometry></collision></link></robot>"#;
+    let e = load(xml).unwrap_err().to_string();
+    assert!(
+        e.contains("link 'a' geometry") && e.contains("1000 m"),
+        "{e}"
+    );
+}
+
+#[test]
+fn reduced_refuses_repeats_positions_outside_the_limits_and_locking_everything() {
+    let m = builtin("ur5").unwrap();
+    let q = [0.3, -1.2, 1.5, -1.9, -1.57, 0.4];
+    let e = m.reduced(&[3, 3], &q).unwrap_err().to_string();
+    assert!(
+        e.starts_with("locked[1]: joint 'elbow_joint' is named twice"),
+        "{e}"
+    );
+    let mut far = q;
+    far[2] = 4.0;
+    let e = m.reduced(&[3], &far).unwrap_err().to_string();
+    assert!(
+        e.starts_with("q_ref[2]: joint 'elbow_joint' would be locked at 4"),
+        "{e}"
+    );
+    let e = m.reduced(&[1, 2, 3, 4, 5, 6], &q).unwrap_err().to_string();
+    assert!(e.starts_with("locked: every joint would be locked"), "{e}");
+    assert_eq!(m.reduced(&[3], &q).unwrap().dof(), 5);
+}

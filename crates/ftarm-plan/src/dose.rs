@@ -14,6 +14,11 @@ use parry3d_f64::shape::SharedShape;
 
 const MIN_RANGE: f64 = 0.01;
 
+/// The largest dose rate (Sv/h) a source may have at 1 m, or a background everywhere: far
+/// above any real source (a spent fuel assembly gives about 1e4 Sv/h at 1 m), and small enough
+/// that rates and doses stay finite.
+pub const MAX_DOSE_RATE: f64 = 1e6;
+
 /// The dose-rate field of a scene.
 #[derive(Clone)]
 pub struct DoseField {

@@ -19,6 +19,7 @@
 use crate::collision::convert::quat_wxyz_to_matrix;
 use crate::collision::mesh_io::read_mesh;
 use crate::collision::{Obstacle, ShapeSpec};
+use crate::dose::MAX_DOSE_RATE;
 use crate::error::{PlanError, Result};
 use ftarm_model::spatial::Se3;
 use nalgebra::{Matrix3, Vector3};
@@ -398,8 +399,11 @@ impl Scene {
                     get(s, "dose_rate_at_1m", &field)?,
                     &format!("{field}.dose_rate_at_1m"),
                 )?;
-                if rate < 0.0 {
-                    return Err(err(&format!("{field}.dose_rate_at_1m"), "must be >= 0"));
+                if !(0.0..=MAX_DOSE_RATE).contains(&rate) {
+                    return Err(err(
+                        &format!("{field}.dose_rate_at_1m"),
+                        format!("must be 0 to {MAX_DOSE_RATE:e} Sv/h, got {rate}"),
+                    ));
                 }
                 scene.sources.push(Source {
                     name: optional_string(s, "name", &field)?
@@ -414,8 +418,14 @@ impl Scene {
         }
         if let Some(b) = v.get("background_dose_rate") {
             scene.background_dose_rate = number(b, "background_dose_rate")?;
-            if scene.background_dose_rate < 0.0 {
-                return Err(err("background_dose_rate", "must be >= 0"));
+            if !(0.0..=MAX_DOSE_RATE).contains(&scene.background_dose_rate) {
+                return Err(err(
+                    "background_dose_rate",
+                    format!(
+                        "must be 0 to {MAX_DOSE_RATE:e} Sv/h, got {}",
+                        scene.background_dose_rate
+                    ),
+                ));
             }
         }
         for (key, slot) in [("start", &mut scene.start), ("goal", &mut scene.goal)] {

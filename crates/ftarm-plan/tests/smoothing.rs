@@ -230,3 +230,55 @@ fn workspace_smoothing_blends_the_tool_path_and_stays_certified() {
         .all(|p| (p[1] - p[0]).norm() <= o.spacing + 1e-9);
     assert!(spacing_ok);
 }
+
+#[test]
+fn steps_too_fine_for_the_limits_are_errors_before_any_allocation() {
+    let (w, path) = planned(Variant::Improved);
+    let mut cd = CollisionData::new(&w);
+    let smoothed = smooth(&w, &mut cd, &path, &SmoothOptions::default());
+    let e = smoothed.sample(1e-12, "step").unwrap_err().to_string();
+    assert!(
+        e.starts_with("step: 1e-12 would need") && e.contains("samples"),
+        "{e}"
+    );
+    assert!(smoothed.sample(0.0, "step").is_err());
+    let e = ftarm_plan::planners::metrics::densify(&path, 1e-12, "step")
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with("step: "), "{e}");
+    let options = |dt: f64, scale: f64| RetimeOptions {
+        velocity_limits: vec![3.0 * scale; 6],
+        acceleration_limits: vec![6.0 * scale; 6],
+        dt,
+        ds: 0.002,
+    };
+    for (dt, scale) in [(1e-9, 1.0), (1e-3, 1e-9)] {
+        let e = retime(&smoothed, &options(dt, scale))
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("dt: the trajectory lasts"), "{e}");
+    }
+    assert!(retime(&smoothed, &options(1e-3, 1.0)).is_ok());
+    // A sampled edge finer than the finest resolution is refused by its planner.
+    let o = AStarOptions {
+        edge_mode: ftarm_plan::EdgeMode::Sampled { resolution: 1e-9 },
+        ..AStarOptions::default()
+    };
+    let scene = Scene::builtin("seed3boxes").unwrap();
+    let e = plan(&w, &scene, &START, &GOAL, Variant::Improved, &o)
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with("edge_mode: a sampled edge check"), "{e}");
+}
+
+#[test]
+fn a_path_that_never_moves_keeps_its_configuration() {
+    let (w, _) = planned(Variant::Improved);
+    let mut cd = CollisionData::new(&w);
+    for path in [vec![START.to_vec()], vec![START.to_vec(); 3]] {
+        let smoothed = smooth(&w, &mut cd, &path, &SmoothOptions::default());
+        let samples = smoothed.sample(0.01, "step").unwrap();
+        assert_eq!(samples.len(), 1);
+        assert_eq!(samples[0].q, START.to_vec());
+    }
+}

@@ -72,10 +72,15 @@ impl CollisionWorld {
             Some(n) => {
                 let data = states.data();
                 let world: &RsWorld = &self.world;
+                // Rows by index, so that a robot without moving joints (rows of zero values)
+                // still gets one answer per row.
                 let out: Vec<T> = py.detach(|| {
-                    data.par_chunks(dof.max(1))
-                        .take(n)
-                        .map_init(|| CollisionData::new(world), |cd, row| f(world, cd, row))
+                    (0..n)
+                        .into_par_iter()
+                        .map_init(
+                            || CollisionData::new(world),
+                            |cd, k| f(world, cd, &data[k * dof..(k + 1) * dof]),
+                        )
                         .collect()
                 });
                 Ok(Err(PyArray1::from_vec(py, out)))
@@ -87,15 +92,30 @@ impl CollisionWorld {
 #[pymethods]
 impl CollisionWorld {
     #[new]
-    #[pyo3(signature = (robot, scene = None, disabled_pairs = Vec::new(), padding = 0.0, self_padding = 0.0))]
+    #[pyo3(signature = (robot, scene = None, disabled_pairs = None, padding = 0.0, self_padding = 0.0))]
     fn new(
         py: Python<'_>,
         robot: &Robot,
         scene: Option<&Scene>,
-        disabled_pairs: Vec<(String, String)>,
+        disabled_pairs: Option<&Bound<'_, PyAny>>,
         padding: f64,
         self_padding: f64,
     ) -> PyResult<Self> {
+        let disabled_pairs = match disabled_pairs {
+            None => Vec::new(),
+            Some(list) => list
+                .try_iter()
+                .map_err(|_| input_error("disabled_pairs: expected a list of (link, link) pairs"))?
+                .enumerate()
+                .map(|(k, item)| {
+                    item?.extract::<(String, String)>().map_err(|_| {
+                        input_error(format!(
+                            "disabled_pairs[{k}]: expected a pair of link names"
+                        ))
+                    })
+                })
+                .collect::<PyResult<Vec<_>>>()?,
+        };
         let obstacles = scene.map(|s| s.inner.obstacles.clone()).unwrap_or_default();
         let options = WorldOptions {
             disabled_pairs,

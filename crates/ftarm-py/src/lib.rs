@@ -10,6 +10,7 @@ mod robot;
 mod scene;
 mod simulate;
 mod trajectory;
+mod whole;
 
 use pyo3::prelude::*;
 

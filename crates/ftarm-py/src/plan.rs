@@ -5,6 +5,7 @@ use crate::errors::{input_error, plan_to_py};
 use crate::robot::Robot;
 use crate::scene::Scene;
 use crate::trajectory::{SmoothedPath, Trajectory, retime_options};
+use crate::whole::Whole;
 use ftarm_model::frame_forward_kinematics;
 use ftarm_plan::planners::joint_length;
 use ftarm_plan::{AStarOptions, EdgeMode, Variant, WorldOptions};
@@ -104,6 +105,12 @@ impl PlanResult {
         step: f64,
         attenuation: f64,
     ) -> PyResult<Bound<'py, PyDict>> {
+        if !self.success {
+            return Err(plan_to_py(ftarm_plan::PlanError::Planning {
+                what: "metrics".into(),
+                message: format!("there is no path to measure ({})", self.reason),
+            }));
+        }
         self.world
             .check_scene(&scene.inner.obstacles, "scene")
             .map_err(plan_to_py)?;
@@ -244,18 +251,7 @@ impl PlanResult {
             velocity_scale,
             dt,
         )?;
-        let pieces = self
-            .path
-            .windows(2)
-            .map(|w| ftarm_plan::smoothing::Piece::Line {
-                a: w[0].clone(),
-                b: w[1].clone(),
-            })
-            .collect();
-        let path = ftarm_plan::SmoothPath {
-            pieces,
-            corners_kept: self.path.len().saturating_sub(2),
-        };
+        let path = ftarm_plan::SmoothPath::polyline(&self.path);
         let t = py
             .detach(|| ftarm_plan::retime(&path, &o))
             .map_err(plan_to_py)?;
@@ -300,10 +296,9 @@ pub fn path_metrics<'py>(
         .map_err(plan_to_py)?;
     let dof = world.world.dof();
     let states = crate::arrays::read_states(q, "q", dof)?;
-    let rows: Vec<Vec<f64>> = states
-        .data()
-        .chunks(dof.max(1))
-        .map(|r| r.to_vec())
+    let data = states.data();
+    let rows: Vec<Vec<f64>> = (0..states.rows.unwrap_or(1))
+        .map(|k| data[k * dof..(k + 1) * dof].to_vec())
         .collect();
     if rows.is_empty() {
         return Err(input_error("q: needs at least one configuration"));
@@ -346,7 +341,7 @@ fn joint_vector(
 
 /// Plan a collision-free path for `robot` in `scene` from `start` to `goal` (defaults: the
 /// scene's own). planner: "iastar" (the paper's improved A*, cost of Eq. 1 with `weights`
-/// (l1, l2, l3)), "astar" (plain A*: uniform cost, no shortcuts), "rrt" or "rrtconnect"
+/// (l1, l2, l3), default (0.6, 0.3, 0.1)), "astar" (plain A*: uniform cost, no shortcuts), "rrt" or "rrtconnect"
 /// (sampling, seeded by `seed`, edges at most `range` rad; RRT's `goal_bias`) or "sa"
 /// (simulated annealing over 4 waypoints, seeded) or "teb" (a timed elastic band of 12 poses
 /// and their time intervals, optimised together; later bands through seeded random
@@ -358,7 +353,7 @@ fn joint_vector(
 /// once for this robot and scene (its obstacles must be the scene's, and `padding`, when
 /// given, its padding); without it a world is built with `padding` (m, default 0).
 #[pyfunction]
-#[pyo3(signature = (robot, scene, start = None, goal = None, planner = "iastar", weights = None, resolution = 0.1, inflation = 1.5, time_limit = 5.0, max_expansions = 200_000, edge_check = "certified", attenuation = 0.0, padding = None, seed = 0, world = None, range = 0.5, goal_bias = 0.05, max_samples = 100_000, space = "joint", workspace_resolution = 0.05, max_joint_step = 0.5))]
+#[pyo3(signature = (robot, scene, start = None, goal = None, planner = "iastar", weights = None, resolution = 0.1, inflation = 1.5, time_limit = 5.0, max_expansions = Whole(200_000), edge_check = "certified", attenuation = 0.0, padding = None, seed = Whole(0), world = None, range = 0.5, goal_bias = 0.05, max_samples = Whole(100_000), space = "joint", workspace_resolution = 0.05, max_joint_step = 0.5))]
 #[allow(clippy::too_many_arguments)]
 pub fn plan(
     py: Python<'_>,
@@ -371,19 +366,21 @@ pub fn plan(
     resolution: f64,
     inflation: f64,
     time_limit: f64,
-    max_expansions: usize,
+    max_expansions: Whole,
     edge_check: &str,
     attenuation: f64,
     padding: Option<f64>,
-    seed: u64,
+    seed: Whole,
     world: Option<&CollisionWorld>,
     range: f64,
     goal_bias: f64,
-    max_samples: usize,
+    max_samples: Whole,
     space: &str,
     workspace_resolution: f64,
     max_joint_step: f64,
 ) -> PyResult<PlanResult> {
+    let (seed, max_expansions) = (seed.seed("seed")?, max_expansions.count("max_expansions")?);
+    let max_samples = max_samples.count("max_samples")?;
     let model = robot.model.clone();
     let dof = model.dof();
     if dof == 0 {
@@ -438,6 +435,11 @@ pub fn plan(
             )));
         }
     };
+    if workspace && !(workspace_resolution.is_finite() && workspace_resolution >= 1e-4) {
+        return Err(input_error(format!(
+            "workspace_resolution: must be finite and at least 1e-4 m, got {workspace_resolution}"
+        )));
+    }
     let edge_mode = match edge_check {
         "certified" => EdgeMode::Certified,
         "sampled" => EdgeMode::Sampled {

@@ -5,6 +5,7 @@ use crate::arrays::{
     write_into,
 };
 use crate::errors::{input_error, numerical_error, to_py};
+use crate::whole::Whole;
 use ftarm_model::batch::for_each_row;
 use ftarm_model::geometry::{GeometryObject, Shape};
 use ftarm_model::spatial::Se3;
@@ -64,6 +65,9 @@ fn parse_reference(reference: &str) -> PyResult<ReferenceFrame> {
         ))),
     }
 }
+
+/// The most damped least-squares iterations one `ik` call may take, over all its attempts.
+const MAX_IK_ITERATIONS: f64 = 2e6;
 
 /// A pose as a rigid transform: (4, 4) homogeneous, rotation orthonormal to 1e-6.
 pub fn read_pose(obj: &Bound<'_, PyAny>, arg: &str) -> PyResult<Se3> {
@@ -537,8 +541,8 @@ impl Robot {
     /// Inverse kinematics by damped least squares within the joint limits: `pose` is a (4, 4)
     /// target for `frame`, or a (3,) position with `position_only=True`. Starts from `q0`
     /// (default: mid-range), then up to `restarts` seeded random starts. Returns an IkResult.
-    #[pyo3(signature = (pose, q0 = None, frame = None, seed = 0, position_only = false, restarts = 20,
-                        max_iterations = 200, tolerance = 1e-6, damping = 1e-6))]
+    #[pyo3(signature = (pose, q0 = None, frame = None, seed = Whole(0), position_only = false, restarts = Whole(20),
+                        max_iterations = Whole(200), tolerance = 1e-6, damping = 1e-6))]
     #[allow(clippy::too_many_arguments)]
     fn ik(
         &self,
@@ -546,13 +550,16 @@ impl Robot {
         pose: &Bound<'_, PyAny>,
         q0: Option<&Bound<'_, PyAny>>,
         frame: Option<&str>,
-        seed: u64,
+        seed: Whole,
         position_only: bool,
-        restarts: usize,
-        max_iterations: usize,
+        restarts: Whole,
+        max_iterations: Whole,
         tolerance: f64,
         damping: f64,
     ) -> PyResult<crate::ik::IkResult> {
+        let seed = seed.seed("seed")?;
+        let restarts = restarts.count("restarts")?;
+        let max_iterations = max_iterations.count("max_iterations")?;
         let fid = self.frame(frame)?;
         let dof = self.model.dof();
         let target = if position_only && read_exact(pose, "pose", &[3]).is_ok() {
@@ -581,6 +588,13 @@ impl Robot {
         if restarts > 10_000 {
             return Err(input_error(format!(
                 "restarts: must be at most 10000, got {restarts}"
+            )));
+        }
+        let total = (restarts as f64 + 1.0) * max_iterations as f64;
+        if total > MAX_IK_ITERATIONS {
+            return Err(input_error(format!(
+                "max_iterations: (restarts + 1) x max_iterations = {total:.0} iterations, more \
+                 than the {MAX_IK_ITERATIONS:.0} one call may take (about a second)"
             )));
         }
         let q0 = match q0 {

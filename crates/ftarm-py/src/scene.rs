@@ -18,8 +18,16 @@ pub struct Scene {
 
 /// A Python scene description (dicts, lists, numbers, strings; numpy arrays and scalars too)
 /// as JSON, walked here rather than through `json.dumps` so that a NaN or an unsupported value
-/// is reported at its field (`obstacles[1].radius`).
+/// is reported at its field (`obstacles[1].radius`). Nesting deeper than [`MAX_DEPTH`] (as a
+/// dict that contains itself) is an error, not a stack overflow.
 fn to_json(obj: &Bound<'_, PyAny>, field: &str) -> PyResult<Value> {
+    to_json_at(obj, field, 0)
+}
+
+/// The deepest nesting a scene description may have (a scene file's is 4 or 5).
+const MAX_DEPTH: usize = 32;
+
+fn to_json_at(obj: &Bound<'_, PyAny>, field: &str, depth: usize) -> PyResult<Value> {
     use pyo3::types::{PyBool, PyComplex, PyFloat, PyInt, PyString, PyTuple};
     let bad = |message: String| {
         plan_to_py(ftarm_plan::PlanError::Scene {
@@ -38,6 +46,11 @@ fn to_json(obj: &Bound<'_, PyAny>, field: &str) -> PyResult<Value> {
             format!("{field}.{key}")
         }
     };
+    if depth > MAX_DEPTH {
+        return Err(bad(format!(
+            "nested more than {MAX_DEPTH} levels deep (a dict or list that contains itself?)"
+        )));
+    }
     if obj.is_none() {
         return Ok(Value::Null);
     }
@@ -65,7 +78,7 @@ fn to_json(obj: &Bound<'_, PyAny>, field: &str) -> PyResult<Value> {
             let key: String = k
                 .extract()
                 .map_err(|_| bad(format!("keys must be strings, got {k}")))?;
-            let value = to_json(&v, &at(&key))?;
+            let value = to_json_at(&v, &at(&key), depth + 1)?;
             map.insert(key, value);
         }
         return Ok(Value::Object(map));
@@ -74,7 +87,7 @@ fn to_json(obj: &Bound<'_, PyAny>, field: &str) -> PyResult<Value> {
         let items: PyResult<Vec<Value>> = obj
             .try_iter()?
             .enumerate()
-            .map(|(i, v)| to_json(&v?, &format!("{field}[{i}]")))
+            .map(|(i, v)| to_json_at(&v?, &format!("{field}[{i}]"), depth + 1))
             .collect();
         return items.map(Value::Array);
     }
@@ -85,7 +98,7 @@ fn to_json(obj: &Bound<'_, PyAny>, field: &str) -> PyResult<Value> {
     if obj.hasattr("tolist")? {
         let plain = obj.call_method0("tolist")?;
         if !plain.is(obj) {
-            return to_json(&plain, field);
+            return to_json_at(&plain, field, depth + 1);
         }
     }
     Err(bad(format!(

@@ -4,6 +4,7 @@ use crate::arrays::{read_optional, read_tuple};
 use crate::errors::{ftarm_error, input_error, to_py};
 use crate::robot::Robot;
 use crate::trajectory::{Trajectory, rows};
+use crate::whole::Whole;
 use ftarm_control::{
     Compensation, ComputedTorque, ControlError, Controller, Elm, Fault, FaultKind, Integrator,
     MomentumObserver, MonitorOptions, Mpc, MpcOptions, Ntsm, OsElm, OsElmOptions, Payload, Pid,
@@ -435,7 +436,8 @@ fn faults_of(robot: &Robot, faults: Option<&Bound<'_, PyList>>) -> PyResult<Vec<
 /// `eta2`, terminal exponents `p` > 1 and `l` > 0, reaching gain `k` with boundary layer
 /// `phi`); "mpc" (linear MPC on the feedback-linearised dynamics with the torque limits as
 /// constraints, a QP solved by Clarabel every tick: `mpc_horizon` steps of `mpc_step` s,
-/// `mpc_weights` (position, speed, correction)); for smc and ntsm, with `observer_gain` (1/s per joint) a generalised-momentum observer's fault
+/// `mpc_weights` (position, speed, correction; default (1, 0, 6.25e-6), each 0 or within
+/// [1e-12, 1e12])); for smc and ntsm, with `observer_gain` (1/s per joint) a generalised-momentum observer's fault
 /// estimate is compensated, Eq. 20, and returned as `fault_estimate`; with `elm_hidden` > 0
 /// an OS-ELM of that many sigmoid units (Eqs. 7-10; ridge `elm_ridge`, forgetting factor
 /// `elm_forgetting`, random layer seeded by `seed`) learns the fault torque as a function of
@@ -445,12 +447,12 @@ fn faults_of(robot: &Robot, faults: Option<&Bound<'_, PyList>>) -> PyResult<Vec<
 /// name), `onset` (s) and `profile` ("step", "ramp" with `duration`, "intermittent" with
 /// `period` and `duty`). The plant: `integrator` "rk4" or "euler" (semi-implicit), friction
 /// `viscous` and `coulomb` per joint (default: the URDF's), an unknown `payload` (kg) at the
-/// tool with `payload_offset` (m, tool frame), torque saturation at the effort limits, hard
+/// tool with `payload_offset` (m, tool frame, default 0), torque saturation at the effort limits, hard
 /// stops. Sensing: `encoder_noise` (rad, std, seeded by `seed`), speed by a filtered
 /// difference (`velocity_cutoff` Hz). The run lasts the trajectory plus `settle` s at `dt`.
 /// Raises SimulationError (with the time) if the state turns non-finite or runs away.
 #[pyfunction]
-#[pyo3(signature = (robot, trajectory, controller = "ct", faults = None, kp = None, ki = None, kd = None, gravity_compensation = true, lambda_ = None, k = None, phi = 0.05, eta1 = None, eta2 = None, p = 2.0, l = 1.0, observer_gain = None, elm_hidden = 0, elm_ridge = 1e-2, elm_forgetting = 0.995, dt = 1e-3, settle = 0.0, integrator = "rk4", viscous = None, coulomb = None, payload = 0.0, payload_offset = None, encoder_noise = 0.0, velocity_cutoff = 200.0, diagnosis = None, mpc_horizon = 10, mpc_step = 0.01, mpc_weights = None, switching = "boundary", st_k1 = None, st_k2 = None, seed = 0))]
+#[pyo3(signature = (robot, trajectory, controller = "ct", faults = None, kp = None, ki = None, kd = None, gravity_compensation = true, lambda_ = None, k = None, phi = 0.05, eta1 = None, eta2 = None, p = 2.0, l = 1.0, observer_gain = None, elm_hidden = Whole(0), elm_ridge = 1e-2, elm_forgetting = 0.995, dt = 1e-3, settle = 0.0, integrator = "rk4", viscous = None, coulomb = None, payload = 0.0, payload_offset = None, encoder_noise = 0.0, velocity_cutoff = 200.0, diagnosis = None, mpc_horizon = Whole(10), mpc_step = 0.01, mpc_weights = None, switching = "boundary", st_k1 = None, st_k2 = None, seed = Whole(0)))]
 #[allow(clippy::too_many_arguments)]
 pub fn simulate(
     py: Python<'_>,
@@ -470,7 +472,7 @@ pub fn simulate(
     p: f64,
     l: f64,
     observer_gain: Option<&Bound<'_, PyAny>>,
-    elm_hidden: usize,
+    elm_hidden: Whole,
     elm_ridge: f64,
     elm_forgetting: f64,
     dt: f64,
@@ -483,13 +485,13 @@ pub fn simulate(
     encoder_noise: f64,
     velocity_cutoff: f64,
     diagnosis: Option<&Bound<'_, PyAny>>,
-    mpc_horizon: usize,
+    mpc_horizon: Whole,
     mpc_step: f64,
     mpc_weights: Option<&Bound<'_, PyAny>>,
     switching: &str,
     st_k1: Option<&Bound<'_, PyAny>>,
     st_k2: Option<&Bound<'_, PyAny>>,
-    seed: u64,
+    seed: Whole,
 ) -> PyResult<SimResult> {
     let super_twisting = match switching {
         "boundary" => false,
@@ -504,6 +506,55 @@ pub fn simulate(
         return Err(input_error(format!(
             "switching: super-twisting is an option of the 'smc' controller, not of '{controller}'"
         )));
+    }
+    let (seed, elm_hidden) = (seed.seed("seed")?, elm_hidden.count("elm_hidden")?);
+    let mpc_horizon = mpc_horizon.count("mpc_horizon")?;
+    // A gain the chosen controller does not use would be ignored without a word.
+    let used: &[&str] = match controller {
+        "ct" => &["kp", "kd"],
+        "pid" => &["kp", "ki", "kd"],
+        "smc" if super_twisting => &["lambda_", "k", "observer_gain", "st_k1", "st_k2"],
+        "smc" => &["lambda_", "k", "observer_gain"],
+        "ntsm" => &["eta1", "eta2", "k", "observer_gain"],
+        "mpc" => &[],
+        other => {
+            return Err(input_error(format!(
+                "controller: unknown '{other}' (ct, pid, smc, ntsm, mpc)"
+            )));
+        }
+    };
+    for (name, given) in [
+        ("kp", kp.is_some()),
+        ("ki", ki.is_some()),
+        ("kd", kd.is_some()),
+        ("lambda_", lambda_.is_some()),
+        ("k", k.is_some()),
+        ("eta1", eta1.is_some()),
+        ("eta2", eta2.is_some()),
+        ("observer_gain", observer_gain.is_some()),
+        ("st_k1", st_k1.is_some()),
+        ("st_k2", st_k2.is_some()),
+    ] {
+        if given && !used.contains(&name) {
+            let hint = if name.starts_with("st_") {
+                " without switching='super_twisting'"
+            } else {
+                ""
+            };
+            return Err(input_error(format!(
+                "{name}: not a gain of the '{controller}' controller{hint} (its gains: {})",
+                if used.is_empty() {
+                    "none of these".to_string()
+                } else {
+                    used.join(", ")
+                }
+            )));
+        }
+    }
+    if payload_offset.is_some() && payload == 0.0 {
+        return Err(input_error(
+            "payload_offset: given without a payload (payload = 0 kg)",
+        ));
     }
     let monitor = monitor_of(diagnosis, encoder_noise)?;
     let model = robot.model.clone();
@@ -710,13 +761,13 @@ pub fn simulate(
 /// (trials, dof) per trial and joint, first and last (the first and last trials' SimResult),
 /// feed_forward (N, dof) learnt.
 #[pyfunction]
-#[pyo3(signature = (robot, trajectory, trials = 10, kp = None, kd = None, gamma_p = None, gamma_d = None, faults = None, payload = 0.0, encoder_noise = 0.0, dt = 1e-3, seed = 0))]
+#[pyo3(signature = (robot, trajectory, trials = Whole(10), kp = None, kd = None, gamma_p = None, gamma_d = None, faults = None, payload = 0.0, encoder_noise = 0.0, dt = 1e-3, seed = Whole(0)))]
 #[allow(clippy::too_many_arguments)]
 pub fn ilc<'py>(
     py: Python<'py>,
     robot: &Robot,
     trajectory: &Trajectory,
-    trials: usize,
+    trials: Whole,
     kp: Option<&Bound<'py, PyAny>>,
     kd: Option<&Bound<'py, PyAny>>,
     gamma_p: Option<&Bound<'py, PyAny>>,
@@ -725,8 +776,9 @@ pub fn ilc<'py>(
     payload: f64,
     encoder_noise: f64,
     dt: f64,
-    seed: u64,
+    seed: Whole,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let (seed, trials) = (seed.seed("seed")?, trials.count("trials")?);
     let model = robot.model.clone();
     let dof = model.dof();
     if dof == 0 {

@@ -39,6 +39,15 @@ pub fn retime_options(
         )));
     }
     let urdf: Vec<f64> = model.limits.iter().skip(1).map(|l| l.velocity).collect();
+    if velocity_limits.is_none() {
+        if let Some(j) = urdf.iter().position(|v| !v.is_finite()) {
+            return Err(input_error(format!(
+                "velocity_limits: joint '{}' has no velocity limit in its URDF (velocity 0 or no \
+                 <limit>); give velocity_limits",
+                model.joint_names[j + 1]
+            )));
+        }
+    }
     let v = velocity_limits.unwrap_or(urdf);
     let a = acceleration_limits.unwrap_or_else(|| v.iter().map(|x| 2.0 * x).collect());
     Ok(RetimeOptions {

@@ -279,12 +279,28 @@ impl Monitor {
                 "persistence and classify_after must be at least 1 tick",
             ));
         }
-        if o.window.max(o.step_window) + o.persistence + o.classify_after + 8 > HISTORY / 2 {
+        // Added in u128 so that no value (2^64 - 1 included) can wrap the sum.
+        let needed = o.window.max(o.step_window) as u128
+            + o.persistence as u128
+            + o.classify_after as u128
+            + 8;
+        if needed > (HISTORY / 2) as u128 {
+            let largest = [
+                ("window", o.window.max(o.step_window)),
+                ("persistence", o.persistence),
+                ("classify_after", o.classify_after),
+            ]
+            .into_iter()
+            .max_by_key(|(_, v)| *v)
+            .map_or("window", |(name, _)| name);
             return Err(input(
-                "diagnosis.window",
+                &format!("diagnosis.{largest}"),
                 format!(
-                    "window + persistence + classify_after must stay under {}",
-                    HISTORY / 2 - 8
+                    "window + persistence + classify_after must stay under {} ticks, got {} + {} + {}",
+                    HISTORY / 2 - 8,
+                    o.window.max(o.step_window),
+                    o.persistence,
+                    o.classify_after
                 ),
             ));
         }

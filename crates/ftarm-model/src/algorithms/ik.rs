@@ -178,6 +178,14 @@ pub fn ik(
             }
             clamp_to_limits(model, &mut q);
         }
+        if !converged {
+            // The errors of the configuration returned, not of the one before the last step.
+            let x = super::kinematics::frame_forward_kinematics(model, data, &q, frame);
+            let (ep, er) = pose_error(target, &x);
+            pe = ep.norm();
+            re = if opts.position_only { 0.0 } else { er.norm() };
+            converged = pe <= opts.position_tolerance && re <= opts.rotation_tolerance;
+        }
         let res = IkResult {
             q: q.clone(),
             success: converged,

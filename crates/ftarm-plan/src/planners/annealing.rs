@@ -117,6 +117,9 @@ pub fn plan(
     let mut cd = CollisionData::new(world);
     check_endpoint(world, &mut cd, start, "start")?;
     check_endpoint(world, &mut cd, goal, "goal")?;
+    if let Some(r) = super::already_there(start, goal, t_start) {
+        return Ok(r);
+    }
     let model = &*world.model;
     let (lo, hi) = (model.lower_limits(), model.upper_limits());
     let dof = model.dof();

@@ -323,6 +323,9 @@ pub fn plan(
     let mut cd = CollisionData::new(world);
     check_endpoint(world, &mut cd, start, "start")?;
     check_endpoint(world, &mut cd, goal, "goal")?;
+    if let Some(r) = super::already_there(start, goal, t0) {
+        return Ok(r);
+    }
     let model = &*world.model;
     let dose = DoseField::new(
         &scene.sources,

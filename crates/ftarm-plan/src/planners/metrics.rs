@@ -164,7 +164,7 @@ pub fn densify(path: &[Vec<f64>], step: f64, arg: &str) -> crate::Result<Vec<Vec
     let count: f64 = spans.iter().map(|s| (s / step).ceil() + 1.0).sum();
     let dof = path.first().map_or(0, Vec::len);
     ftarm_model::limits::check_samples(count, 24 + 8 * dof)
-        .map_err(|e| crate::error::input(arg, format!("{step} {e}")))?;
+        .map_err(|e| crate::error::input(arg, format!("{step:e} {e}")))?;
     let mut out = Vec::new();
     for (k, (w, span)) in path.windows(2).zip(&spans).enumerate() {
         let n = ((span / step).ceil() as usize).max(1);

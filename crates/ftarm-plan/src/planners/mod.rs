@@ -66,6 +66,21 @@ pub fn check_endpoint(
     Ok(())
 }
 
+/// The one-configuration path when the start is the goal (after both were checked): there is
+/// nothing to search for, and a sampling planner would return a detour.
+pub(crate) fn already_there(
+    start: &[f64],
+    goal: &[f64],
+    t0: std::time::Instant,
+) -> Option<PlanResult> {
+    (start == goal).then(|| PlanResult {
+        success: true,
+        path: vec![start.to_vec()],
+        planning_time: t0.elapsed().as_secs_f64(),
+        ..PlanResult::default()
+    })
+}
+
 /// Joint-space (Euclidean) length of a path.
 pub fn joint_length(path: &[Vec<f64>]) -> f64 {
     path.windows(2)

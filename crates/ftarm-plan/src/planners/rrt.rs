@@ -119,6 +119,9 @@ fn extend(
     }
 }
 
+/// The shortest edge a tree grows by (rad or m).
+pub const MIN_RANGE: f64 = 1e-4;
+
 pub fn plan(
     world: &CollisionWorld,
     start: &[f64],
@@ -127,8 +130,15 @@ pub fn plan(
     o: &RrtOptions,
 ) -> Result<PlanResult> {
     let t0 = Instant::now();
-    if !(o.range.is_finite() && o.range > 0.0) {
-        return Err(input("range", format!("must be positive, got {}", o.range)));
+    if !(o.range.is_finite() && o.range >= MIN_RANGE) {
+        return Err(input(
+            "range",
+            format!(
+                "must be finite and at least {MIN_RANGE} rad (shorter steps add nodes, not \
+                 precision: edges are checked whole), got {}",
+                o.range
+            ),
+        ));
     }
     if !(0.0..=1.0).contains(&o.goal_bias) {
         return Err(input(
@@ -146,6 +156,9 @@ pub fn plan(
     let mut cd = CollisionData::new(world);
     check_endpoint(world, &mut cd, start, "start")?;
     check_endpoint(world, &mut cd, goal, "goal")?;
+    if let Some(r) = super::already_there(start, goal, t0) {
+        return Ok(r);
+    }
     let model = &*world.model;
     let (lo, hi) = (model.lower_limits(), model.upper_limits());
     let mut rng = ChaCha8Rng::seed_from_u64(o.seed);
@@ -208,8 +221,14 @@ pub fn plan(
                 };
                 if let Some(id) = new {
                     let target = a.q[id].clone();
-                    // Connect: grow the other tree towards the new node until it gets there.
+                    // Connect: grow the other tree towards the new node until it gets there
+                    // (or the time runs out: a long way in short steps takes many).
+                    let mut steps = 0usize;
                     loop {
+                        steps += 1;
+                        if steps % 256 == 0 && t0.elapsed().as_secs_f64() > o.time_limit {
+                            break;
+                        }
                         match extend(world, &mut cd, &mut b, &target, o) {
                             Grow::Advanced(_) => continue,
                             Grow::Trapped => break,

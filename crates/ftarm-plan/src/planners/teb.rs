@@ -399,6 +399,10 @@ pub fn plan(
     let mut cd = CollisionData::new(world);
     check_endpoint(world, &mut cd, start, "start")?;
     check_endpoint(world, &mut cd, goal, "goal")?;
+    if let Some(mut r) = super::already_there(start, goal, t0) {
+        r.times = vec![0.0];
+        return Ok(r);
+    }
     let model = &*world.model;
     let dof = model.dof();
     let limits = |given: &[f64], name: &str, default: &dyn Fn(usize) -> f64| -> Result<Vec<f64>> {

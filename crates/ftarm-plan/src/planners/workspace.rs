@@ -76,6 +76,8 @@ struct Node {
     edge_ok: bool,
     is_goal: bool,
     cost: PointCost,
+    /// The grid cell (the goal node: its parent's; it is never expanded).
+    key: [i32; 3],
 }
 
 fn max_abs_diff(a: &[f64], b: &[f64]) -> f64 {
@@ -118,6 +120,9 @@ pub fn plan(
     let mut cd = CollisionData::new(world);
     check_endpoint(world, &mut cd, start, "start")?;
     check_endpoint(world, &mut cd, goal, "goal")?;
+    if let Some(r) = super::already_there(start, goal, t0) {
+        return Ok(r);
+    }
     let model = &*world.model;
     let tool = model.default_frame();
     let dose = DoseField::new(
@@ -153,6 +158,7 @@ pub fn plan(
         edge_ok: true,
         is_goal: false,
         cost: PointCost::default(),
+        key: [0; 3],
     }];
     let mut index: HashMap<[i32; 3], usize> = HashMap::from([([0; 3], 0)]);
     let mut open = BinaryHeap::from([Open {
@@ -165,7 +171,6 @@ pub fn plan(
     } else {
         PointCost::default()
     };
-    let mut keys: Vec<[i32; 3]> = vec![[0; 3]];
     let mut expansions = 0;
     let mut result = PlanResult::default();
     let mut found = None;
@@ -213,6 +218,7 @@ pub fn plan(
                 edge_ok: false,
                 is_goal: true,
                 cost: goal_cost,
+                key: nodes[node].key,
             });
             open.push(Open {
                 f: g2,
@@ -220,7 +226,7 @@ pub fn plan(
                 node: nodes.len() - 1,
             });
         }
-        let key = keys[node];
+        let key = nodes[node].key;
         for d in 0..27 {
             let off = [d % 3 - 1, (d / 3) % 3 - 1, d / 9 - 1];
             if off == [0, 0, 0] {
@@ -270,8 +276,8 @@ pub fn plan(
                 edge_ok: false,
                 is_goal: false,
                 cost: pc,
+                key: k2,
             });
-            keys.push(k2);
             let id = nodes.len() - 1;
             index.insert(k2, id);
             open.push(Open {

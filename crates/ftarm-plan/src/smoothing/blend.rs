@@ -105,24 +105,8 @@ pub fn smooth(
 ) -> SmoothPath {
     let n = path.len();
     if n < 3 {
-        let mut pieces: Vec<Piece> = path
-            .windows(2)
-            .map(|w| Piece::Line {
-                a: w[0].clone(),
-                b: w[1].clone(),
-            })
-            .collect();
-        // A one-configuration path (start = goal) stays that configuration, at rest.
-        if let ([q], true) = (path, pieces.is_empty()) {
-            pieces.push(Piece::Line {
-                a: q.clone(),
-                b: q.clone(),
-            });
-        }
-        return SmoothPath {
-            pieces,
-            corners_kept: 0,
-        };
+        // No corner to blend; a one-configuration path (start = goal) stays there, at rest.
+        return SmoothPath::polyline(path);
     }
     let share = options.blend.clamp(0.0, 0.5);
     // For each interior corner: the proven blend length (0: kept as a corner).
@@ -216,6 +200,28 @@ fn blend_arc(b: &Bezier, fine: usize) -> Vec<f64> {
 const ARC_FINE: usize = 256;
 
 impl SmoothPath {
+    /// The waypoints joined by straight lines, stopping at every corner (a single waypoint:
+    /// a path at rest there).
+    pub fn polyline(path: &[Vec<f64>]) -> SmoothPath {
+        let mut pieces: Vec<Piece> = path
+            .windows(2)
+            .map(|w| Piece::Line {
+                a: w[0].clone(),
+                b: w[1].clone(),
+            })
+            .collect();
+        if let [q] = path {
+            pieces.push(Piece::Line {
+                a: q.clone(),
+                b: q.clone(),
+            });
+        }
+        SmoothPath {
+            pieces,
+            corners_kept: path.len().saturating_sub(2),
+        }
+    }
+
     /// Samples about `ds` apart in joint-space arc length (each piece's ends included), with
     /// the path's derivatives with respect to arc length. `ds` must be positive, and the count
     /// within [`ftarm_model::limits`]; `arg` names it in the error.
@@ -239,7 +245,7 @@ impl SmoothPath {
             .sum();
         let dim = self.dim();
         ftarm_model::limits::check_samples(count, 8 + 3 * (24 + 8 * dim))
-            .map_err(|e| crate::error::input(arg, format!("{ds} {e}")))?;
+            .map_err(|e| crate::error::input(arg, format!("{ds:e} {e}")))?;
         Ok(self.sample_unchecked(ds))
     }
 

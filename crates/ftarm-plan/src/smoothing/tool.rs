@@ -170,8 +170,20 @@ fn follow(
         reason,
         ..ToolPath::default()
     };
-    if path.len() < 2 {
-        return Ok(fail("a path of at least two waypoints is needed".into()));
+    match path {
+        [] => return Ok(fail("there is no path to smooth".into())),
+        // A path at rest: nothing to blend.
+        [q] => {
+            return Ok(ToolPath {
+                success: true,
+                reason: String::new(),
+                q: vec![q.clone()],
+                x: vec![frame_forward_kinematics(model, &mut data, q, tool).translation],
+                blends: 0,
+                corners_kept: 0,
+            });
+        }
+        _ => {}
     }
     // Tool points, consecutive repeats dropped (they make no corner).
     let mut x: Vec<Vector3<f64>> = Vec::new();
@@ -198,7 +210,7 @@ fn follow(
     let travel: f64 = x.windows(2).map(|w| (w[1] - w[0]).norm()).sum();
     let samples = travel / o.spacing + 3.0 * n as f64;
     ftarm_model::limits::check_samples(samples, 24 + 24 + 8 * model.dof())
-        .map_err(|e| input("spacing", format!("{} m {e}", o.spacing)))?;
+        .map_err(|e| input("spacing", format!("{:e} m {e}", o.spacing)))?;
     let ik_options = IkOptions {
         position_only: true,
         max_iterations: 100,
