@@ -687,3 +687,32 @@ def test_other_malformed_arguments_name_themselves(paper):
         ftarm.simulate(robot, traj, controller="smc", st_k1=[1.0] * 6)
     with pytest.raises(ftarm.InputError, match=r"^payload_offset: given without a payload"):
         ftarm.simulate(robot, traj, payload_offset=[0.0, 0.0, 0.1])
+
+
+def test_no_panic_crosses_the_ffi_on_the_inputs_that_used_to_panic(paper):
+    """Each call either answers or raises an ftarm.Error; a PanicException (a BaseException
+    subclass, so not caught by `except Exception`) is a failure."""
+    robot, scene, world, plan = paper
+    traj = plan.smooth().retime()
+    looped: dict = {"obstacles": []}
+    looped["obstacles"].append(looped)
+    calls = [
+        lambda: ftarm.Scene.from_dict({"obstacles": [{"type": "box", "half_extents": [1e200] * 3}]}),
+        lambda: ftarm.Scene.from_dict({"obstacles": [{"type": "cylinder", "radius": 1e200, "length": 1.0}]}),
+        lambda: ftarm.Scene.from_dict({"obstacles": [{"type": "capsule", "radius": 1e100, "length": 1e100}]}),
+        lambda: ftarm.plan(robot, scene, start=scene.start, goal=scene.start, world=world).smooth_tool(),
+        lambda: ftarm.plan(robot, scene, start=scene.start, goal=scene.start, world=world, planner="sa").smooth_tool(),
+        lambda: ftarm.plan(robot, scene, start=scene.start, goal=scene.start, world=world, space="workspace").smooth_tool(),
+        lambda: robot.reduced(robot.joint_names, Q0),
+        lambda: ftarm.plan(robot, scene, world=world, space="workspace", weights=(0, 0, 1), time_limit=20.0),
+        lambda: ftarm.simulate(robot, traj, controller="mpc", mpc_weights=(1e300, 0, 1e-300)),
+        lambda: ftarm.Scene.from_dict(looped),
+        lambda: ftarm.simulate(robot, traj, controller="ntsm", diagnosis={"persistence": 2**64 - 1}),
+    ]
+    for k, call in enumerate(calls):
+        try:
+            call()
+        except ftarm.Error:
+            pass
+        except BaseException as e:  # noqa: BLE001 - a panic is what this test is about
+            pytest.fail(f"call {k} raised {type(e).__module__}.{type(e).__name__}: {e}")
