@@ -244,7 +244,7 @@ def test_a_typo_in_a_fault_is_an_error(paper):
         ({"obstacles": [{"type": "sphere", "radius": float("nan")}]}, r"obstacles\[0\]\.radius"),
         ({"sources": [{"position": [0, float("inf"), 1], "dose_rate_at_1m": 1.0}]}, r"sources\[0\]\.position\[1\]"),
         ({"obstacles": [{"type": "mesh", "file": "x.stl", "scale": [1, 0, 1]}]}, r"obstacles\[0\]\.scale"),
-        ({"obstacles": [{"type": "mesh", "file": "x.stl", "convex": "yes"}]}, r"obstacles\[0\]"),
+        ({"obstacles": [{"type": "mesh", "file": "x.stl", "convex": "yes"}]}, r"obstacles\[0\]\.convex"),
     ],
 )
 def test_scene_dicts_name_the_field_at_fault(doc, field):
