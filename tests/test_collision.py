@@ -75,8 +75,9 @@ def test_scene_building_and_errors(tmp_path):
         ftarm.Scene.builtin("nowhere")
     path = tmp_path / "s.json"
     path.write_text(json.dumps({"obstacles": [{"type": "mesh", "file": "missing.stl"}]}))
-    with pytest.raises(ftarm.SceneError, match=r"s\.json.*obstacles\[0\]\.file"):
+    with pytest.raises(ftarm.MeshError, match=r"missing\.stl.*scene .*s\.json, field obstacles\[0\]\.file") as e:
         ftarm.Scene.from_file(path)
+    assert isinstance(e.value, OSError)
     robot = ftarm.Robot.builtin("ur5")
     with pytest.raises(ftarm.InputError, match=r"disabled_pairs\[0\]"):
         ftarm.CollisionWorld(robot, scene, disabled_pairs=[("base_link", "nope")])

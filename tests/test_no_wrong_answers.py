@@ -716,3 +716,117 @@ def test_no_panic_crosses_the_ffi_on_the_inputs_that_used_to_panic(paper):
             pass
         except BaseException as e:  # noqa: BLE001 - a panic is what this test is about
             pytest.fail(f"call {k} raised {type(e).__module__}.{type(e).__name__}: {e}")
+
+
+# ---------------------------------------------------------------------------------------------
+# Found in a second sweep: files, batch sizes, worlds of many shapes, the CLI, the helpers.
+
+
+def test_deeply_nested_urdfs_are_refused_quickly():
+    deep = '<robot name="r"><link name="a"/>' + "<a>" * 50000 + "</a>" * 50000 + "</robot>"
+    with pytest.raises(ftarm.UrdfError, match=r"nested more than 256 deep"):
+        ftarm.Robot.from_urdf_string(deep)
+
+
+def test_files_too_large_to_read_are_refused_before_reading(tmp_path):
+    big = tmp_path / "big.urdf"
+    with open(big, "wb") as f:  # sparse: 300 MiB on paper, nothing on disk
+        f.truncate(300 * 1024 * 1024)
+    with pytest.raises(ftarm.UrdfFileError, match=r"beyond the 256 MiB"):
+        ftarm.Robot.from_urdf(big)
+    scene = tmp_path / "big.json"
+    scene.symlink_to(big)
+    with pytest.raises(ftarm.SceneError, match=r"beyond the 256 MiB"):
+        ftarm.Scene.from_file(scene)
+    stl = tmp_path / "big.stl"
+    stl.symlink_to(big)
+    with pytest.raises(ftarm.MeshError, match=r"beyond the 256 MiB"):
+        ftarm.Scene.from_dict({"obstacles": [{"type": "mesh", "file": str(stl)}]})
+
+
+def test_batches_too_large_for_memory_are_refused_before_allocating(paper):
+    robot, _, world, _ = paper
+    huge = np.broadcast_to(np.zeros(6), (2 * 10**8, 6))
+    with pytest.raises(ftarm.InputError, match=r"^q: a batch of 200000000 rows would need"):
+        robot.gravity(huge)
+    with pytest.raises(ftarm.InputError, match=r"^q: a batch of 200000000 rows"):
+        world.in_collision(huge)
+    # Inputs that fit, results that would not: a Jacobian is 36 values a row.
+    with pytest.raises(ftarm.InputError, match=r"^q: the results of 10000000 rows would need"):
+        robot.jacobian(np.broadcast_to(np.zeros(6), (10**7, 6)))
+
+
+def test_a_world_of_many_obstacles_stays_small(paper):
+    robot = paper[0]
+    spheres = [{"name": f"s{i}", "type": "sphere", "radius": 0.01, "position": [2 + 0.03 * (i % 100), 0.03 * (i // 100), 0.5]} for i in range(20000)]
+    world = ftarm.CollisionWorld(robot, ftarm.Scene.from_dict({"obstacles": spheres}))
+    assert not world.in_collision(np.zeros(6))
+    assert len(world.checked_pairs) > 20000 * 8
+
+
+def test_the_cli_stops_quietly_when_its_reader_goes_away():
+    out = subprocess.run(f"{sys.executable} -m ftarm | head -1", shell=True, capture_output=True, text=True, timeout=120)
+    assert out.stdout.startswith("robot ur5") and "Traceback" not in out.stderr, out.stderr
+
+
+def test_the_benchmark_helpers_refuse_bad_arguments():
+    from ftarm import plots, scenarios
+
+    for seeds in [0, -3, 2.5, True]:
+        with pytest.raises(ftarm.InputError, match=r"^seeds: "):
+            scenarios.fault_tolerance(seeds=seeds)
+    with pytest.raises(ftarm.InputError, match=r"^controllers: "):
+        scenarios.fault_tolerance(seeds=1, controllers={})
+    with pytest.raises(ftarm.InputError, match=r"^controllers\['x'\]\.seed: set by the benchmark"):
+        scenarios.fault_tolerance(seeds=1, controllers={"x": {"seed": 3}})
+    with pytest.raises(ftarm.InputError, match=r"^controller: unknown 'nope'"):
+        scenarios.false_alarms(seeds=1, controller="nope")
+    for draw in [plots.tracking_error_figure, plots.tool_deviation_figure]:
+        with pytest.raises(ftarm.InputError, match=r"^runs: "):
+            draw({})
+
+
+def test_more_values_out_of_their_domain(paper, tmp_path):
+    robot, scene, world, plan = paper
+    traj = plan.smooth().retime()
+    with pytest.raises(ftarm.InputError, match=r"^elm_hidden: at most 2048"):
+        ftarm.simulate(robot, traj, controller="smc", observer_gain=[50.0] * 6, elm_hidden=2049)
+    with pytest.raises(ftarm.InputError, match=r"^pose\[0\] is not finite"):
+        robot.ik([float("nan"), 0.0, 0.0], position_only=True)
+    for dt in [0.2, 1e300]:
+        with pytest.raises(ftarm.InputError, match=r"^dt: must be positive and at most 0.1 s"):
+            ftarm.simulate(robot, traj, dt=dt)
+        with pytest.raises(ftarm.InputError, match=r"^dt: "):
+            ftarm.ilc(robot, traj, trials=2, dt=dt)
+    with pytest.raises(ftarm.InputError, match=r"^weights: Eq. 1's weights are the improved A\*'s"):
+        ftarm.plan(robot, scene, world=world, planner="rrt", weights=(1, 0, 0))
+    with pytest.raises(ftarm.InputError, match=r"^mpc_weights: an option of the 'mpc' controller"):
+        ftarm.simulate(robot, traj, mpc_weights=(1, 0, 1e-5))
+    with pytest.raises(ftarm.SceneError, match=r"sources\[0\]\.position: .* beyond 1000 m"):
+        ftarm.Scene.from_dict({"sources": [{"position": [1e12, 0, 0], "dose_rate_at_1m": 1.0}]})
+    with pytest.raises(ftarm.InputError, match=r"^payload\.offset: must be finite and within 1000 m"):
+        ftarm.simulate(robot, traj, payload=1.0, payload_offset=[1e6, 0, 0])
+    with pytest.raises(ftarm.SceneError, match=r"sources\[1\]\.name: 'a' is used twice"):
+        ftarm.Scene.from_dict({"sources": [{"name": "a", "position": [0, 0, 1], "dose_rate_at_1m": 1.0}] * 2})
+    s = ftarm.Scene()
+    s.add_source([0, 0, 1], 1.0, name="a")
+    with pytest.raises(ftarm.SceneError, match=r"a source named 'a' is already in the scene"):
+        s.add_source([0, 0, 2], 1.0, name="a")
+    with pytest.raises(ftarm.InputError, match=r"^faults\[0\]\.joint: expected an index or a joint name, got True"):
+        ftarm.simulate(robot, traj, faults=[{"kind": "locked", "joint": True}])
+    # A robot's own degenerate mesh is a fault of the robot, not of a scene.
+    flat = tmp_path / "flat.stl"
+    flat.write_text("solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid t\n")
+    r = ftarm.Robot.from_urdf_string(f'<robot name="m"><link name="a"><collision><geometry><mesh filename="{flat}"/></geometry></collision></link></robot>')
+    with pytest.raises(ftarm.InputError, match=r"^robot: link 'a' collision geometry 'a_0': the convex hull"):
+        ftarm.CollisionWorld(r)
+
+
+def test_a_failed_single_state_call_leaves_out_as_it_was():
+    massless = ftarm.Robot.from_urdf_string(urdf_with_inertia(0.0, 0.0, 0.0).replace('<mass value="1"/>', '<mass value="0"/>'))
+    out = np.full(1, 7.0)
+    with pytest.raises(ftarm.NumericalError):
+        massless.aba(np.zeros(1), np.zeros(1), np.ones(1), out=out)
+    np.testing.assert_array_equal(out, [7.0])
+    fixed = ftarm.Robot.from_urdf_string('<robot name="r"><link name="a"/></robot>')
+    assert str(fixed.mass) == "0.0"

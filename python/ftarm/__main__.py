@@ -6,7 +6,9 @@ Table 1 figures."""
 from __future__ import annotations
 
 import argparse
+import os
 import sys
+import warnings
 
 import numpy as np
 
@@ -66,6 +68,10 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--q", type=float, nargs="+", help="joint positions (rad); default a fixed pose")
     p.add_argument("--frame", help="frame to report (default: tool0 or the last frame)")
     args = p.parse_args(argv)
+    # Warnings (an odd URDF inertia) as one line each, like the errors.
+    warnings.showwarning = lambda message, category, *_: print(
+        f"ftarm: warning: {message}", file=sys.stderr
+    )
     try:
         robot = Robot.from_urdf(args.urdf, args.package_dir) if args.urdf else Robot.builtin("ur5")
         if args.q is not None:
@@ -77,9 +83,17 @@ def main(argv: list[str] | None = None) -> int:
         print(describe(robot, q, qd, args.frame))
         if not args.urdf and robot.dof == 6:
             print(plan_three_boxes(robot))
+        sys.stdout.flush()  # here, so that a closed pipe is caught below, not at exit
     except Error as e:
         print(f"ftarm: {e}", file=sys.stderr)
         return 2
+    except BrokenPipeError:
+        # The reader went away (`ftarm | head`): stop quietly, as Unix tools do.
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
+    except OSError as e:
+        print(f"ftarm: {e}", file=sys.stderr)
+        return 1
     return 0
 
 

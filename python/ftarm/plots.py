@@ -14,6 +14,8 @@ from typing import Any
 
 import numpy as np
 
+from .errors import InputError
+
 
 def _pyplot():
     try:
@@ -26,13 +28,22 @@ def _pyplot():
     return plt
 
 
+def _check_runs(runs: dict[str, Any]) -> None:
+    if not isinstance(runs, dict) or not runs:
+        raise InputError(f"runs: expected a non-empty dict of name -> SimResult, got {runs!r}")
+
+
 def _mark_faults(ax, faults: list[dict[str, Any]]) -> None:
-    for f in faults:
-        ax.axvline(f.get("onset", 0.0), color="0.6", lw=0.8, ls="--")
+    for k, f in enumerate(faults):
+        onset = f.get("onset", 0.0)  # simulate's default onset
+        if not np.isfinite(onset):
+            raise InputError(f"faults[{k}].onset: expected a finite time, got {onset!r}")
+        ax.axvline(onset, color="0.6", lw=0.8, ls="--")
 
 
 def tracking_error_figure(runs: dict[str, Any], faults: list[dict[str, Any]] | None = None):
     """Fig. 9 from SimResults by controller name; returns the matplotlib Figure."""
+    _check_runs(runs)
     plt = _pyplot()
     first = next(iter(runs.values()))
     dof = first.q.shape[1]
@@ -51,6 +62,7 @@ def tracking_error_figure(runs: dict[str, Any], faults: list[dict[str, Any]] | N
 
 def tool_deviation_figure(runs: dict[str, Any], faults: list[dict[str, Any]] | None = None):
     """Fig. 10 from SimResults by controller name; returns the matplotlib Figure."""
+    _check_runs(runs)
     plt = _pyplot()
     fig, axes = plt.subplots(3, 1, figsize=(8, 6), sharex=True)
     for a, ax in enumerate(axes):
@@ -67,6 +79,7 @@ def tool_deviation_figure(runs: dict[str, Any], faults: list[dict[str, Any]] | N
 
 def save_fault_tolerance_figures(runs: dict[str, Any], directory: str | Path, faults=None) -> list[Path]:
     """Both figures as PNG files in `directory`; returns their paths."""
+    _check_runs(runs)
     plt = _pyplot()
     out = Path(directory)
     out.mkdir(parents=True, exist_ok=True)

@@ -34,6 +34,7 @@ from typing import Any
 import numpy as np
 
 from . import Robot, Scene, plan, simulate
+from .errors import InputError, PlanningError
 
 #: The benchmark's faults, 0-based joint indices.
 FAULTS: list[dict[str, Any]] = [
@@ -89,7 +90,7 @@ def fault_tolerance_trajectory(robot: Robot | None = None):
     robot = robot or Robot.builtin("ur5")
     res = plan(robot, Scene.builtin("seed3boxes"))
     if not res.success:
-        raise RuntimeError(f"the benchmark's plan failed: {res.reason}")
+        raise PlanningError(f"the benchmark's plan failed: {res.reason}")
     return res.smooth().retime(velocity_scale=0.25, dt=1e-3)
 
 
@@ -123,12 +124,38 @@ def run_metrics(r) -> dict[str, Any]:
     return out
 
 
+def _seeds(seeds: Any, arg: str = "seeds") -> int:
+    """A count of seeds: a whole number >= 1 (a bool is no count)."""
+    if isinstance(seeds, bool) or not isinstance(seeds, (int, np.integer)) or seeds < 1:
+        raise InputError(f"{arg}: expected a whole number >= 1, got {seeds!r}")
+    return int(seeds)
+
+
+def _controllers(controllers: dict[str, dict[str, Any]] | None) -> dict[str, dict[str, Any]]:
+    """The benchmark's controllers (None: all of them); each a dict of simulate's arguments
+    other than those the benchmark sets."""
+    if controllers is None:
+        return CONTROLLERS
+    if not isinstance(controllers, dict) or not controllers:
+        raise InputError(f"controllers: expected a non-empty dict of name -> simulate options, got {controllers!r}")
+    fixed = {"faults", "payload", "encoder_noise", "settle", "seed"}
+    for name, kw in controllers.items():
+        if not isinstance(kw, dict):
+            raise InputError(f"controllers[{name!r}]: expected a dict of simulate options, got {kw!r}")
+        taken = fixed & set(kw)
+        if taken:
+            raise InputError(f"controllers[{name!r}].{sorted(taken)[0]}: set by the benchmark, not per controller")
+    return controllers
+
+
 def fault_tolerance(seeds: int = 30, controllers: dict[str, dict[str, Any]] | None = None) -> dict[str, dict]:
     """Run the benchmark; for each controller the medians over `seeds` seeds of the metrics."""
+    seeds = _seeds(seeds)
+    controllers = _controllers(controllers)
     robot = Robot.builtin("ur5")
     traj = fault_tolerance_trajectory(robot)
     out = {}
-    for name, kw in (controllers or CONTROLLERS).items():
+    for name, kw in controllers.items():
         runs = [
             run_metrics(
                 simulate(
@@ -156,16 +183,20 @@ def fault_tolerance(seeds: int = 30, controllers: dict[str, dict[str, Any]] | No
 
 def fault_tolerance_runs(seed: int = 0, controllers: dict[str, dict[str, Any]] | None = None) -> dict[str, Any]:
     """One seed of the benchmark: each controller's SimResult (for the figures of ftarm.plots)."""
+    controllers = _controllers(controllers)
     robot = Robot.builtin("ur5")
     traj = fault_tolerance_trajectory(robot)
     return {
         name: simulate(robot, traj, faults=FAULTS, payload=1.0, encoder_noise=1e-4, settle=0.5, seed=seed, **kw)
-        for name, kw in (controllers or CONTROLLERS).items()
+        for name, kw in controllers.items()
     }
 
 
 def false_alarms(seeds: int = 30, controller: str = "ntsm + monitor") -> int:
     """Diagnoses raised over `seeds` fault-free runs of the benchmark (seeds 1000 on)."""
+    seeds = _seeds(seeds)
+    if controller not in CONTROLLERS:
+        raise InputError(f"controller: unknown {controller!r} (the benchmark's: {', '.join(CONTROLLERS)})")
     robot = Robot.builtin("ur5")
     traj = fault_tolerance_trajectory(robot)
     kw = CONTROLLERS[controller]

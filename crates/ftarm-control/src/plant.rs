@@ -109,8 +109,19 @@ impl Plant {
                     format!("must be >= 0, got {}", p.mass),
                 ));
             }
-            if !p.offset.iter().all(|v| v.is_finite()) {
-                return Err(input("payload.offset", "must be finite"));
+            if !p
+                .offset
+                .iter()
+                .all(|v| ftarm_model::limits::length_in_range(*v))
+            {
+                return Err(input(
+                    "payload.offset",
+                    format!(
+                        "must be finite and within {} m of the tool, got {:?}",
+                        ftarm_model::limits::MAX_LENGTH,
+                        p.offset.as_slice()
+                    ),
+                ));
             }
             let f = &model.frames[frame];
             let at = f.placement.act_point(&p.offset);

@@ -23,9 +23,13 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 
+/// The longest control period (s): a longer one is no closed loop for an arm (and a period
+/// longer than the run would give a run of one tick with perfect "tracking").
+pub const MAX_DT: f64 = 0.1;
+
 #[derive(Clone, Debug)]
 pub struct SimOptions {
-    /// Control period (s).
+    /// Control period (s), at most [`MAX_DT`].
     pub dt: f64,
     /// Simulated time after the reference ends (s).
     pub settle: f64,
@@ -244,8 +248,11 @@ pub fn simulate(
     if plant.dof() != dof {
         return Err(input("plant", "built for another robot"));
     }
-    if !(o.dt.is_finite() && o.dt > 0.0) {
-        return Err(input("dt", format!("must be positive, got {}", o.dt)));
+    if !(o.dt.is_finite() && o.dt > 0.0 && o.dt <= MAX_DT) {
+        return Err(input(
+            "dt",
+            format!("must be positive and at most {MAX_DT} s, got {}", o.dt),
+        ));
     }
     if !(o.settle.is_finite() && o.settle >= 0.0) {
         return Err(input("settle", format!("must be >= 0, got {}", o.settle)));

@@ -20,6 +20,78 @@ pub const MAX_LENGTH: f64 = 1e3;
 /// finer steps make a single edge take millions of checks.
 pub const MIN_RESOLUTION: f64 = 1e-6;
 
+/// The largest file ftarm reads whole (a URDF, a scene, a mesh): 256 MiB.
+pub const MAX_FILE_BYTES: u64 = 256 * 1024 * 1024;
+
+/// The deepest element nesting of an XML document ftarm parses (a URDF's is 4 or 5): the
+/// parser recurses, so a deeper one would overflow the stack.
+pub const MAX_XML_DEPTH: usize = 256;
+
+/// A file's bytes, refusing one over [`MAX_FILE_BYTES`] before reading it (and a stream such
+/// as /dev/zero after that many bytes).
+pub fn read_bounded(path: &std::path::Path) -> std::io::Result<Vec<u8>> {
+    use std::io::Read;
+    let too_big = |n: u64| {
+        std::io::Error::other(format!(
+            "{n} bytes or more, beyond the {} MiB ftarm reads",
+            MAX_FILE_BYTES / (1024 * 1024)
+        ))
+    };
+    let file = std::fs::File::open(path)?;
+    let len = file.metadata()?.len();
+    if len > MAX_FILE_BYTES {
+        return Err(too_big(len));
+    }
+    let mut bytes = Vec::with_capacity(len as usize);
+    file.take(MAX_FILE_BYTES + 1).read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > MAX_FILE_BYTES {
+        return Err(too_big(bytes.len() as u64));
+    }
+    Ok(bytes)
+}
+
+/// The deepest element nesting of an XML text, by a scan of its tags (comments, processing
+/// instructions, declarations and CDATA sections skipped); stops counting past `limit`.
+pub fn xml_depth(xml: &str, limit: usize) -> usize {
+    let b = xml.as_bytes();
+    let (mut depth, mut deepest, mut i) = (0usize, 0usize, 0usize);
+    let skip_to = |from: usize, end: &[u8]| {
+        b[from..]
+            .windows(end.len())
+            .position(|w| w == end)
+            .map_or(b.len(), |p| from + p + end.len())
+    };
+    while i < b.len() {
+        if b[i] != b'<' {
+            i += 1;
+            continue;
+        }
+        let rest = &b[i..];
+        if rest.starts_with(b"<!--") {
+            i = skip_to(i + 4, b"-->");
+        } else if rest.starts_with(b"<![CDATA[") {
+            i = skip_to(i + 9, b"]]>");
+        } else if rest.starts_with(b"<?") || rest.starts_with(b"<!") {
+            i = skip_to(i + 2, b">");
+        } else if rest.starts_with(b"</") {
+            depth = depth.saturating_sub(1);
+            i = skip_to(i + 2, b">");
+        } else {
+            let end = skip_to(i + 1, b">");
+            let self_closing = end >= 2 && b[end - 2] == b'/';
+            if !self_closing {
+                depth += 1;
+                deepest = deepest.max(depth);
+                if deepest > limit {
+                    return deepest;
+                }
+            }
+            i = end;
+        }
+    }
+    deepest
+}
+
 /// What a call would need beyond the bounds: `count` items of `bytes_each` bytes.
 #[derive(Clone, Debug, PartialEq)]
 pub struct TooLarge {
@@ -60,6 +132,15 @@ pub fn length_in_range(x: f64) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn xml_depth_counts_elements_not_comments_or_self_closing_tags() {
+        let xml = r#"<?xml version="1.0"?><!-- <a><b> --><robot name="x"><link name="a"/>
+            <joint><origin xyz="0 0 0"/><![CDATA[<c><d><e>]]></joint></robot>"#;
+        assert_eq!(xml_depth(xml, 100), 2);
+        let deep = "<a>".repeat(1000) + &"</a>".repeat(1000);
+        assert_eq!(xml_depth(&deep, 300), 301);
+    }
 
     #[test]
     fn counts_beyond_either_bound_are_refused() {

@@ -71,10 +71,12 @@ impl MeshResolver {
 
 /// Load a URDF file; package_dirs resolve `package://` mesh paths.
 pub fn model_from_urdf_file(path: &Path, package_dirs: &[PathBuf]) -> Result<Model> {
-    let xml = std::fs::read_to_string(path).map_err(|e| ModelError::UrdfRead {
+    let read_error = |message: String| ModelError::UrdfRead {
         path: path.to_path_buf(),
-        message: e.to_string(),
-    })?;
+        message,
+    };
+    let bytes = crate::limits::read_bounded(path).map_err(|e| read_error(e.to_string()))?;
+    let xml = String::from_utf8(bytes).map_err(|e| read_error(format!("not UTF-8 text: {e}")))?;
     let resolver = MeshResolver {
         package_dirs: package_dirs.to_vec(),
         base_dir: path.parent().map(Path::to_path_buf),
@@ -84,6 +86,13 @@ pub fn model_from_urdf_file(path: &Path, package_dirs: &[PathBuf]) -> Result<Mod
 
 /// Load a URDF from a string; `source_name` names it in errors.
 pub fn model_from_urdf_str(xml: &str, source_name: &str, resolver: &MeshResolver) -> Result<Model> {
+    let limit = crate::limits::MAX_XML_DEPTH;
+    if crate::limits::xml_depth(xml, limit) > limit {
+        return Err(ModelError::UrdfParse {
+            source_name: source_name.into(),
+            message: format!("elements nested more than {limit} deep"),
+        });
+    }
     let robot = urdf_rs::read_from_string(xml).map_err(|e| ModelError::UrdfParse {
         source_name: source_name.into(),
         message: e.to_string(),

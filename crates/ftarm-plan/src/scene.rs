@@ -280,8 +280,15 @@ fn shape(o: &Value, field: &str, base: &Path) -> Result<ShapeSpec> {
                         ));
                     }
                 };
-            let (vertices, triangles) =
-                read_mesh(&path, scale).map_err(|e| err(&f, e.to_string()))?;
+            // A file that cannot be read stays a mesh error (an OSError in Python), with the
+            // field that named it.
+            let (vertices, triangles) = read_mesh(&path, scale).map_err(|e| match e {
+                PlanError::Mesh { path, message } => PlanError::Mesh {
+                    path,
+                    message: format!("{message} (scene field {f})"),
+                },
+                other => other,
+            })?;
             if convex {
                 ShapeSpec::ConvexMesh { points: vertices }
             } else {
@@ -312,15 +319,27 @@ impl Scene {
 
     /// A scene from a JSON file.
     pub fn from_file(path: &Path) -> Result<Scene> {
-        let text = std::fs::read_to_string(path).map_err(|e| PlanError::Scene {
+        let cannot = |message: String| PlanError::Scene {
             field: path.display().to_string(),
-            message: format!("cannot read: {e}"),
-        })?;
+            message: format!("cannot read: {message}"),
+        };
+        let bytes = ftarm_model::limits::read_bounded(path).map_err(|e| cannot(e.to_string()))?;
+        let text = String::from_utf8(bytes).map_err(|e| cannot(format!("not UTF-8 text: {e}")))?;
         let base = path.parent().unwrap_or(Path::new("."));
         Scene::from_json_str(&text, base).map_err(|e| match e {
             PlanError::Scene { field, message } => PlanError::Scene {
                 field: format!("{}: {field}", path.display()),
                 message,
+            },
+            PlanError::Mesh {
+                path: mesh,
+                message,
+            } => PlanError::Mesh {
+                path: mesh,
+                message: message.replace(
+                    "(scene field ",
+                    &format!("(scene {}, field ", path.display()),
+                ),
             },
             other => other,
         })
@@ -389,6 +408,7 @@ impl Scene {
             let list = list
                 .as_array()
                 .ok_or_else(|| err("sources", "expected a list"))?;
+            let mut source_names = std::collections::HashSet::new();
             for (i, s) in list.iter().enumerate() {
                 let field = format!("sources[{i}]");
                 if !s.is_object() {
@@ -406,12 +426,23 @@ impl Scene {
                     ));
                 }
                 scene.sources.push(Source {
-                    name: optional_string(s, "name", &field)?
-                        .unwrap_or_else(|| format!("source_{i}")),
-                    position: Vector3::from(numbers::<3>(
-                        get(s, "position", &field)?,
-                        &format!("{field}.position"),
-                    )?),
+                    name: {
+                        let name = optional_string(s, "name", &field)?
+                            .unwrap_or_else(|| format!("source_{i}"));
+                        if !source_names.insert(name.clone()) {
+                            return Err(err(
+                                &format!("{field}.name"),
+                                format!("'{name}' is used twice"),
+                            ));
+                        }
+                        name
+                    },
+                    position: {
+                        let f = format!("{field}.position");
+                        let p = numbers::<3>(get(s, "position", &field)?, &f)?;
+                        within_reach(&p, &f)?;
+                        Vector3::from(p)
+                    },
                     dose_rate_at_1m: rate,
                 });
             }

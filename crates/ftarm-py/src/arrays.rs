@@ -156,6 +156,11 @@ pub fn read_states<'py>(obj: &Bound<'py, PyAny>, arg: &str, width: usize) -> PyR
             )));
         }
     };
+    // A batch is copied (or its rows read) in full: bounded before anything is allocated.
+    if let Some(n) = rows {
+        ftarm_model::limits::check_samples(n as f64, 8 * width.max(1))
+            .map_err(|e| input_error(format!("{arg}: a batch of {n} rows {e}")))?;
+    }
     let mut states = read_values(a)?;
     states.rows = rows;
     check_finite(arg, states.data(), width, rows.is_some())?;
@@ -174,6 +179,11 @@ pub fn read_exact(obj: &Bound<'_, PyAny>, arg: &str, shape: &[usize]) -> PyResul
     let data = copy_out(&a);
     check_finite(arg, &data, shape.last().copied().unwrap_or(1).max(1), false)?;
     Ok(data.into_vec())
+}
+
+/// The shape `obj` has as an array of numbers (to choose between accepted shapes).
+pub fn shape_of(obj: &Bound<'_, PyAny>, arg: &str) -> PyResult<Vec<usize>> {
+    Ok(as_f64_array(obj, arg)?.shape().to_vec())
 }
 
 /// `read_exact(obj, arg, &[len])` when the argument was given.

@@ -389,6 +389,12 @@ pub fn plan(
         ));
     }
     let weights = match weights {
+        Some(_) if planner != "iastar" => {
+            return Err(input_error(format!(
+                "weights: Eq. 1's weights are the improved A*'s (planner='iastar'); '{planner}' \
+                 does not use them"
+            )));
+        }
         Some(w) => crate::arrays::read_tuple::<3>(w, "weights")?,
         None => AStarOptions::default().weights,
     };

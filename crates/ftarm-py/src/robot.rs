@@ -2,7 +2,7 @@
 
 use crate::arrays::{
     States, common_rows, finite_vector, first_non_finite, new_array, read_exact, read_states,
-    write_into,
+    shape_of, write_into,
 };
 use crate::errors::{input_error, numerical_error, to_py};
 use crate::whole::Whole;
@@ -167,8 +167,16 @@ impl Robot {
                     finite = o.iter().all(|x| x.is_finite());
                 };
                 let result = match out {
+                    // Into a scratch buffer first: a caller's `out` is left as it was when the
+                    // result is not finite.
                     Some(o) => {
-                        write_into(o, shape, &mut run)?;
+                        let mut scratch: smallvec::SmallVec<[f64; 64]> =
+                            smallvec::smallvec![0.0; shape.iter().product()];
+                        run(&mut scratch);
+                        if !finite {
+                            return Err(not_finite(None));
+                        }
+                        write_into(o, shape, |dst| dst.copy_from_slice(&scratch))?;
                         o.clone()
                     }
                     None => new_array(py, shape, run),
@@ -180,6 +188,9 @@ impl Robot {
             }
             Some(n) => {
                 let stride: usize = shape.iter().product();
+                ftarm_model::limits::check_samples(n as f64, 8 * stride.max(1)).map_err(|e| {
+                    input_error(format!("{}: the results of {n} rows {e}", inputs[0].0))
+                })?;
                 let mut full = vec![n];
                 full.extend_from_slice(shape);
                 // A fresh array that no Python code can see yet: filled without the GIL.
@@ -415,7 +426,8 @@ impl Robot {
     /// Total mass of the moving bodies (kg).
     #[getter]
     fn mass(&self) -> f64 {
-        self.model.inertias[1..].iter().map(|y| y.mass).sum()
+        // + 0.0: the empty sum (a robot without moving joints) is -0.0
+        self.model.inertias[1..].iter().map(|y| y.mass).sum::<f64>() + 0.0
     }
 
     /// Collision (`kind="collision"`) or visual (`kind="visual"`) geometry: a list of dicts
@@ -562,7 +574,7 @@ impl Robot {
         let max_iterations = max_iterations.count("max_iterations")?;
         let fid = self.frame(frame)?;
         let dof = self.model.dof();
-        let target = if position_only && read_exact(pose, "pose", &[3]).is_ok() {
+        let target = if position_only && shape_of(pose, "pose")? == [3] {
             let p = read_exact(pose, "pose", &[3])?;
             Se3::new(
                 Matrix3::identity(),

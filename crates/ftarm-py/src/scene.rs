@@ -210,6 +210,14 @@ impl Scene {
         let doc = PyDict::new(py);
         doc.set_item("sources", PyList::new(py, [entry])?)?;
         let one = from_json(&to_json(doc.as_any(), "")?, Path::new("."))?;
+        for src in &one.sources {
+            if self.inner.sources.iter().any(|x| x.name == src.name) {
+                return Err(plan_to_py(ftarm_plan::PlanError::Scene {
+                    field: "name".into(),
+                    message: format!("a source named '{}' is already in the scene", src.name),
+                }));
+            }
+        }
         self.inner.sources.extend(one.sources);
         Ok(())
     }

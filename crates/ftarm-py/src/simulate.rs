@@ -210,9 +210,6 @@ fn diagnosis_dict<'py>(
     Ok(e)
 }
 
-/// The most hidden units of an OS-ELM: its P matrix holds hidden^2 values (128 MB here).
-const MAX_ELM_HIDDEN: usize = 4096;
-
 /// The monitor's options: None or False (no monitor), True (the defaults, noise from the
 /// encoder's), or a dict overriding some of them.
 fn monitor_of(
@@ -251,7 +248,7 @@ fn monitor_of(
             "step_onset" => o.step_onset = if val.is_none() { None } else { Some(count()?) },
             "threshold_sigma" => o.threshold_sigma = num()?,
             "threshold_floor" => {
-                o.threshold_floor = match val.extract::<f64>() {
+                o.threshold_floor = match real_number(&val, "diagnosis.threshold_floor") {
                     Ok(x) => vec![x],
                     Err(_) => val.extract::<Vec<f64>>().map_err(|_| {
                         input_error("diagnosis.threshold_floor: expected a number or a list")
@@ -348,6 +345,10 @@ fn fault_from_dict(robot: &Robot, d: &Bound<'_, PyAny>, field: &str) -> PyResult
                 names.join(", ")
             ))
         })?
+    } else if joint_item.is_instance_of::<pyo3::types::PyBool>() {
+        return Err(input_error(format!(
+            "{field}.joint: expected an index or a joint name, got {joint_item}"
+        )));
     } else {
         joint_item
             .extract::<usize>()
@@ -551,6 +552,11 @@ pub fn simulate(
             )));
         }
     }
+    if mpc_weights.is_some() && controller != "mpc" {
+        return Err(input_error(format!(
+            "mpc_weights: an option of the 'mpc' controller, not of '{controller}'"
+        )));
+    }
     if payload_offset.is_some() && payload == 0.0 {
         return Err(input_error(
             "payload_offset: given without a payload (payload = 0 kg)",
@@ -584,10 +590,11 @@ pub fn simulate(
             mpc_defaults.effort_weight,
         ],
     };
-    if elm_hidden > MAX_ELM_HIDDEN {
+    if elm_hidden > ftarm_control::elm::MAX_HIDDEN {
         return Err(input_error(format!(
-            "elm_hidden: at most {MAX_ELM_HIDDEN} hidden units (its recursive least squares keeps \
-             a matrix of elm_hidden^2 values), got {elm_hidden}"
+            "elm_hidden: at most {} hidden units (its recursive least squares keeps a matrix \
+             of elm_hidden^2 values), got {elm_hidden}",
+            ftarm_control::elm::MAX_HIDDEN
         )));
     }
     if elm_hidden > 0 && !matches!(controller, "smc" | "ntsm") {

@@ -32,8 +32,7 @@ impl Whole {
     pub fn count(self, arg: &str) -> PyResult<usize> {
         usize::try_from(self.0).map_err(|_| {
             input_error(format!(
-                "{arg}: must be a whole number from 0 to {}, got {}",
-                usize::MAX,
+                "{arg}: must be a whole number >= 0, got {}",
                 self.0
             ))
         })

@@ -19,9 +19,9 @@ pub fn read_mesh(path: &Path, scale: [f64; 3]) -> Result<MeshData> {
         .unwrap_or_default();
     let (vertices, triangles) = match ext.as_str() {
         "stl" => {
-            let mut file = std::fs::File::open(path).map_err(|e| err(e.to_string()))?;
-            let mesh =
-                stl_io::read_stl(&mut file).map_err(|e| err(format!("not a valid STL: {e}")))?;
+            let bytes = ftarm_model::limits::read_bounded(path).map_err(|e| err(e.to_string()))?;
+            let mesh = stl_io::read_stl(&mut std::io::Cursor::new(bytes))
+                .map_err(|e| err(format!("not a valid STL: {e}")))?;
             let vertices: Vec<[f64; 3]> = mesh
                 .vertices
                 .iter()
@@ -41,6 +41,15 @@ pub fn read_mesh(path: &Path, scale: [f64; 3]) -> Result<MeshData> {
             (vertices, triangles)
         }
         "obj" => {
+            let len = std::fs::metadata(path)
+                .map_err(|e| err(e.to_string()))?
+                .len();
+            if len > ftarm_model::limits::MAX_FILE_BYTES {
+                return Err(err(format!(
+                    "{len} bytes, beyond the {} MiB ftarm reads",
+                    ftarm_model::limits::MAX_FILE_BYTES / (1024 * 1024)
+                )));
+            }
             let (models, _) = tobj::load_obj(
                 path,
                 &tobj::LoadOptions {

@@ -177,7 +177,13 @@ impl CollisionWorld {
                 },
             };
             let what = format!("link '{}' collision geometry '{}'", g.link, g.name);
-            let (shape, offset) = spec.build(&what)?;
+            // The robot's geometry is no scene's: its faults are the robot argument's.
+            let (shape, offset) = spec.build(&what).map_err(|e| match e {
+                PlanError::Scene { field, message } => {
+                    crate::error::input("robot", format!("{field}: {message}"))
+                }
+                other => other,
+            })?;
             objects.push(Object::new(
                 g.name.clone(),
                 g.link.clone(),
@@ -250,6 +256,23 @@ impl CollisionWorld {
                 }
             }
         }
+        // The rate tables hold a value per pair (and per object) and joint, and every
+        // workspace a warm start per robot object and object: bounded before they are made.
+        let dof = model.dof().max(1) as f64;
+        let n_robot = objects.iter().filter(|o| o.is_robot).count() as f64;
+        let entries = (pairs.len() as f64 + objects.len() as f64) * dof
+            + n_robot * objects.len() as f64 * 3.0;
+        ftarm_model::limits::check_samples(entries, 8).map_err(|e| {
+            crate::error::input(
+                "scene",
+                format!(
+                    "a world of {} shapes ({} robot shapes, {} pairs to check) {e}",
+                    objects.len(),
+                    n_robot,
+                    pairs.len()
+                ),
+            )
+        })?;
         let reach = reach_table(&model, &objects);
         let pair_reach = pair_reach_table(&model, &objects, &pairs, &reach);
         let mut world = CollisionWorld {
@@ -564,6 +587,11 @@ fn pair_reach_table(
     out
 }
 
+/// How many of the world's objects are the robot's (they come first).
+fn robot_objects(world: &CollisionWorld) -> usize {
+    world.objects.iter().take_while(|o| o.is_robot).count()
+}
+
 /// The reusable workspace of collision queries: joint poses, the objects' world poses and
 /// boxes at the last configuration.
 #[derive(Clone)]
@@ -605,7 +633,8 @@ impl CollisionData {
             seg: vec![[Vector3::zeros(); 2]; n],
             rate: vec![0.0; n],
             q: vec![0.0; world.dof()],
-            gjk_dir: vec![parry3d_f64::math::Vector::ZERO; n * n],
+            // Indexed by i * n + j with i a robot object (pairs list robot objects first).
+            gjk_dir: vec![parry3d_f64::math::Vector::ZERO; robot_objects(world) * n],
             gjk_warm: false,
             last_hit: usize::MAX,
         };
