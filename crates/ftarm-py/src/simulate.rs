@@ -443,7 +443,7 @@ fn faults_of(robot: &Robot, faults: Option<&Bound<'_, PyList>>) -> PyResult<Vec<
 /// an OS-ELM of that many sigmoid units (Eqs. 7-10; ridge `elm_ridge`, forgetting factor
 /// `elm_forgetting`, random layer seeded by `seed`) learns the fault torque as a function of
 /// (q, qd) from the observer online and its prediction is compensated instead);
-/// `faults`: dicts with kind ("additive" with `magnitude` N m, Eq. 21; "effectiveness" with
+/// `faults` (a locked joint stays locked, whatever other faults its joint has): dicts with kind ("additive" with `magnitude` N m, Eq. 21; "effectiveness" with
 /// `rho`; "locked"; "free"; "sensor" with `alpha`, `beta`, Eq. 22), `joint` (0-based index or
 /// name), `onset` (s) and `profile` ("step", "ramp" with `duration`, "intermittent" with
 /// `period` and `duty`). The plant: `integrator` "rk4" or "euler" (semi-implicit), friction
