@@ -18,11 +18,13 @@ use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 const COULOMB_SPEED: f64 = 1e-3;
 
 /// How the plant's state is advanced over one control period (the torque held constant).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Integrator {
     /// Semi-implicit (symplectic) Euler: qd += dt qdd, then q += dt qd.
+    #[serde(rename = "euler")]
     SemiImplicitEuler,
     /// Classical fourth-order Runge-Kutta.
+    #[serde(rename = "rk4")]
     Rk4,
 }
 

@@ -13,7 +13,8 @@ use super::world::{CollisionData, CollisionWorld};
 use std::collections::VecDeque;
 
 /// How an edge is checked.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum EdgeMode {
     /// Configurations at most `resolution` apart in every joint (rad or m), at least
     /// [`ftarm_model::limits::MIN_RESOLUTION`].

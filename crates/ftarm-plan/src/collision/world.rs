@@ -80,7 +80,8 @@ pub(crate) enum Prim {
 }
 
 /// Options of a collision world.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct WorldOptions {
     /// Robot pairs not to check, by link names (either order), on top of adjacent links.
     pub disabled_pairs: Vec<(String, String)>,

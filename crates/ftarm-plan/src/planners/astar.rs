@@ -25,7 +25,8 @@ use std::collections::{BinaryHeap, HashMap, HashSet};
 use std::time::Instant;
 
 /// Options of the lattice A* planners.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct AStarOptions {
     /// (l1, l2, l3) of Eq. 1. Plain A* ignores them (uniform cost).
     pub weights: [f64; 3],

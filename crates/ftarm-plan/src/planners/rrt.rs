@@ -12,7 +12,8 @@ use rand_chacha::ChaCha8Rng;
 use std::time::Instant;
 
 /// Options of the sampling planners.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct RrtOptions {
     pub seed: u64,
     /// Longest edge added in one step (joint-space distance, rad).

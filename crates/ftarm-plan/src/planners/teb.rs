@@ -34,7 +34,8 @@ use std::cell::RefCell;
 use std::time::Instant;
 
 /// Options of the TEB planner.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct TebOptions {
     pub seed: u64,
     /// Intermediate poses of the band.

@@ -30,7 +30,8 @@ use std::collections::{BinaryHeap, HashMap};
 use std::time::Instant;
 
 /// Options of the workspace-grid A*.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct WorkspaceOptions {
     /// (l1, l2, l3) of Eq. 1. Plain A* ignores them (uniform cost).
     pub weights: [f64; 3],

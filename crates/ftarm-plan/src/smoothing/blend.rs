@@ -13,7 +13,8 @@ use super::bezier::{Bezier, curvature};
 use crate::collision::{CollisionData, CollisionWorld};
 
 /// Options of the smoother.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct SmoothOptions {
     /// Largest share of the shorter adjacent segment a blend may take (<= 0.5).
     pub blend: f64,

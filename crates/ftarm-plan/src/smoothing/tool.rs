@@ -21,7 +21,8 @@ use ftarm_model::{Data, IkOptions, frame_forward_kinematics, ik};
 use nalgebra::{Matrix3, Vector3};
 
 /// Options of the workspace smoother.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct ToolSmoothOptions {
     /// Largest share of the shorter adjacent segment a blend takes (<= 0.5).
     pub blend: f64,

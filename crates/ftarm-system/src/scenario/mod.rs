@@ -1,0 +1,158 @@
+//! The scenario: everything one run needs, in one schema. Each section is a serde struct with
+//! its defaults (and units) written once; unknown keys are errors; TOML is read and written.
+//!
+//! ```toml
+//! name = "three boxes"
+//! [robot]
+//! builtin = "ur5"                 # or urdf = "arm.urdf", package_dirs = ["..."]
+//! [scene]
+//! builtin = "seed3boxes"          # or file = "cell.json"; plus obstacles/sources inline
+//! [task]                          # start, goal: joint values (default: the scene's)
+//! [planner.iastar]                # one of iastar, astar, iastar_workspace, astar_workspace,
+//! weights = [0.6, 0.3, 0.1]       #   rrt, rrtconnect, sa, teb; its own options
+//! [smoothing.joint]               # joint, tool or "none"
+//! [retiming]
+//! velocity_scale = 0.5
+//! [simulation]
+//! dt = 0.001
+//! [[faults]]
+//! kind = "additive"
+//! joint = "shoulder_lift_joint"
+//! onset = 1.0
+//! magnitude = 20.0
+//! ```
+
+mod fault;
+mod planner;
+mod robot;
+mod scene;
+mod simulation;
+mod task;
+
+pub use fault::{FaultKindName, FaultSpec, JointRef, ProfileName};
+pub use planner::{PlannerSpec, SmoothingSpec};
+pub use robot::RobotSpec;
+pub use scene::SceneSpec;
+pub use simulation::{RetimingSpec, SimulationSpec};
+pub use task::TaskSpec;
+
+use crate::error::{Result, SystemError, field};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// One run: the robot, its scene and task, how to plan, smooth and retime, and how to
+/// simulate it under which faults.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Scenario {
+    /// A name for reports.
+    pub name: String,
+    /// What the scenario is for.
+    #[serde(skip_serializing_if = "String::is_empty")]
+    pub description: String,
+    /// The arm.
+    pub robot: RobotSpec,
+    /// Its surroundings: obstacles and radiation sources.
+    pub scene: SceneSpec,
+    /// Where it starts and where it goes.
+    pub task: TaskSpec,
+    /// The planner, with its own options.
+    pub planner: PlannerSpec,
+    /// How the planned path is smoothed.
+    pub smoothing: SmoothingSpec,
+    /// How the smoothed path is timed.
+    pub retiming: RetimingSpec,
+    /// The closed loop's period, plant and sensing.
+    pub simulation: SimulationSpec,
+    /// The faults injected in the run.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub faults: Vec<FaultSpec>,
+    /// Folder against which the scenario's relative paths resolve (the file's); not part of
+    /// the schema.
+    #[serde(skip)]
+    pub base_dir: PathBuf,
+}
+
+impl Default for Scenario {
+    fn default() -> Self {
+        Scenario {
+            name: "scenario".into(),
+            description: String::new(),
+            robot: RobotSpec::default(),
+            scene: SceneSpec::default(),
+            task: TaskSpec::default(),
+            planner: PlannerSpec::default(),
+            smoothing: SmoothingSpec::default(),
+            retiming: RetimingSpec::default(),
+            simulation: SimulationSpec::default(),
+            faults: Vec::new(),
+            base_dir: PathBuf::from("."),
+        }
+    }
+}
+
+impl Scenario {
+    /// A scenario from TOML text; `source_name` names it in errors, relative paths resolve
+    /// against `base_dir`.
+    pub fn from_toml_str(text: &str, source_name: &str, base_dir: &Path) -> Result<Scenario> {
+        let table: toml::Table = text.parse().map_err(|e: toml::de::Error| {
+            let at = e
+                .span()
+                .map(|s| {
+                    let line = text[..s.start.min(text.len())].matches('\n').count() + 1;
+                    format!("line {line}")
+                })
+                .unwrap_or_else(|| "(document)".into());
+            field(source_name, &at, format!("not valid TOML: {}", e.message()))
+        })?;
+        Scenario::from_deserializer(toml::Value::Table(table), source_name, base_dir)
+    }
+
+    /// A scenario from a TOML file.
+    pub fn from_file(path: &Path) -> Result<Scenario> {
+        let read = |message: String| SystemError::Read {
+            path: path.display().to_string(),
+            message,
+        };
+        let bytes = ftarm_model::limits::read_bounded(path).map_err(|e| read(e.to_string()))?;
+        let text = String::from_utf8(bytes).map_err(|e| read(format!("not UTF-8 text: {e}")))?;
+        let base = path.parent().unwrap_or(Path::new("."));
+        Scenario::from_toml_str(&text, &path.display().to_string(), base)
+    }
+
+    /// A scenario from any serde representation with the same keys (a JSON value, the
+    /// bindings' dicts); errors name the field's path.
+    pub fn from_deserializer<'de, D>(
+        value: D,
+        source_name: &str,
+        base_dir: &Path,
+    ) -> Result<Scenario>
+    where
+        D: serde::Deserializer<'de>,
+        D::Error: std::fmt::Display,
+    {
+        let mut s: Scenario = serde_path_to_error::deserialize(value).map_err(|e| {
+            let path = e.path().to_string();
+            let path = if path == "." { String::new() } else { path };
+            field(source_name, &path, e.inner().to_string())
+        })?;
+        s.base_dir = base_dir.to_path_buf();
+        s.validate(source_name)?;
+        Ok(s)
+    }
+
+    /// The scenario as TOML; it reads back equal.
+    pub fn to_toml_string(&self) -> String {
+        toml::to_string_pretty(self).expect("every field of a scenario has a TOML form")
+    }
+
+    /// The checks that span fields (each section checks its own values where it is used).
+    fn validate(&self, source_name: &str) -> Result<()> {
+        self.robot.validate(source_name)?;
+        self.scene.validate(source_name)?;
+        for (k, f) in self.faults.iter().enumerate() {
+            f.validate(source_name, &format!("faults[{k}]"))?;
+        }
+        Ok(())
+    }
+}

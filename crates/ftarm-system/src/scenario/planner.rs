@@ -1,0 +1,71 @@
+//! `[planner.NAME]` and `[smoothing.KIND]`: which planner and smoother, each with its own
+//! options (the planning crate's option structs, defaults and all).
+
+use ftarm_plan::planners::annealing::AnnealingOptions;
+use ftarm_plan::planners::rrt::RrtOptions;
+use ftarm_plan::planners::teb::TebOptions;
+use ftarm_plan::planners::workspace::WorkspaceOptions;
+use ftarm_plan::{AStarOptions, SmoothOptions, ToolSmoothOptions};
+use serde::{Deserialize, Serialize};
+
+/// The planner, named by its table: `[planner.iastar]`, `[planner.rrtconnect]`, ...
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum PlannerSpec {
+    /// The paper's improved A* on the joint lattice (Eq. 1's cost, shortcuts).
+    Iastar(AStarOptions),
+    /// Plain A* on the joint lattice (length cost; `weights` are not used).
+    Astar(AStarOptions),
+    /// The improved A* on the tool point's 3-D grid.
+    IastarWorkspace(WorkspaceOptions),
+    /// Plain A* on the tool point's 3-D grid.
+    AstarWorkspace(WorkspaceOptions),
+    /// RRT (seeded).
+    Rrt(RrtOptions),
+    /// RRT-Connect (seeded; `goal_bias` is not used).
+    Rrtconnect(RrtOptions),
+    /// Simulated annealing over a few waypoints (seeded).
+    Sa(AnnealingOptions),
+    /// A timed elastic band (seeded).
+    Teb(TebOptions),
+}
+
+impl Default for PlannerSpec {
+    fn default() -> Self {
+        PlannerSpec::Iastar(AStarOptions::default())
+    }
+}
+
+impl PlannerSpec {
+    /// The planner's name, as in `ftarm.plan(planner=...)`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            PlannerSpec::Iastar(_) | PlannerSpec::IastarWorkspace(_) => "iastar",
+            PlannerSpec::Astar(_) | PlannerSpec::AstarWorkspace(_) => "astar",
+            PlannerSpec::Rrt(_) => "rrt",
+            PlannerSpec::Rrtconnect(_) => "rrtconnect",
+            PlannerSpec::Sa(_) => "sa",
+            PlannerSpec::Teb(_) => "teb",
+        }
+    }
+}
+
+/// How the planned path is smoothed: `[smoothing.joint]` (Bezier corner blends in joint
+/// space, the default), `[smoothing.tool]` (blends of the tool point's path), or
+/// `smoothing = "none"` (the waypoints, stopping at each).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum SmoothingSpec {
+    /// Joint-space blends (Eqs. 2-4).
+    Joint(SmoothOptions),
+    /// Tool-path blends, followed by IK.
+    Tool(ToolSmoothOptions),
+    /// No smoothing.
+    None,
+}
+
+impl Default for SmoothingSpec {
+    fn default() -> Self {
+        SmoothingSpec::Joint(SmoothOptions::default())
+    }
+}
