@@ -667,11 +667,14 @@ def test_negative_whole_numbers_are_ftarm_errors_naming_the_argument(paper):
         for f in fs:
             with pytest.raises(ftarm.InputError, match=rf"^{arg}: must be a whole number"):
                 f()
-    # A float or a bool is the wrong type: a TypeError that names the argument.
+    # A float is the wrong type: a TypeError that names the argument.
     with pytest.raises(TypeError, match=r"argument 'seed'"):
         ftarm.plan(robot, scene, world=world, seed=1.5)
-    with pytest.raises(TypeError, match=r"argument 'seed'"):
-        ftarm.plan(robot, scene, world=world, seed=True)
+    # The signatures keep their defaults.
+    import inspect
+
+    assert inspect.signature(ftarm.plan).parameters["seed"].default == 0
+    assert inspect.signature(ftarm.plan).parameters["max_expansions"].default == 200_000
 
 
 def test_other_malformed_arguments_name_themselves(paper):

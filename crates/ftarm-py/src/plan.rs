@@ -5,7 +5,6 @@ use crate::errors::{input_error, plan_to_py};
 use crate::robot::Robot;
 use crate::scene::Scene;
 use crate::trajectory::{SmoothedPath, Trajectory, retime_options};
-use crate::whole::Whole;
 use ftarm_model::frame_forward_kinematics;
 use ftarm_plan::planners::joint_length;
 use ftarm_plan::{AStarOptions, EdgeMode, Variant, WorldOptions};
@@ -353,7 +352,7 @@ fn joint_vector(
 /// once for this robot and scene (its obstacles must be the scene's, and `padding`, when
 /// given, its padding); without it a world is built with `padding` (m, default 0).
 #[pyfunction]
-#[pyo3(signature = (robot, scene, start = None, goal = None, planner = "iastar", weights = None, resolution = 0.1, inflation = 1.5, time_limit = 5.0, max_expansions = Whole(200_000), edge_check = "certified", attenuation = 0.0, padding = None, seed = Whole(0), world = None, range = 0.5, goal_bias = 0.05, max_samples = Whole(100_000), space = "joint", workspace_resolution = 0.05, max_joint_step = 0.5))]
+#[pyo3(signature = (robot, scene, start = None, goal = None, planner = "iastar", weights = None, resolution = 0.1, inflation = 1.5, time_limit = 5.0, max_expansions = 200_000, edge_check = "certified", attenuation = 0.0, padding = None, seed = 0, world = None, range = 0.5, goal_bias = 0.05, max_samples = 100_000, space = "joint", workspace_resolution = 0.05, max_joint_step = 0.5))]
 #[allow(clippy::too_many_arguments)]
 pub fn plan(
     py: Python<'_>,
@@ -366,21 +365,24 @@ pub fn plan(
     resolution: f64,
     inflation: f64,
     time_limit: f64,
-    max_expansions: Whole,
+    max_expansions: i128,
     edge_check: &str,
     attenuation: f64,
     padding: Option<f64>,
-    seed: Whole,
+    seed: i128,
     world: Option<&CollisionWorld>,
     range: f64,
     goal_bias: f64,
-    max_samples: Whole,
+    max_samples: i128,
     space: &str,
     workspace_resolution: f64,
     max_joint_step: f64,
 ) -> PyResult<PlanResult> {
-    let (seed, max_expansions) = (seed.seed("seed")?, max_expansions.count("max_expansions")?);
-    let max_samples = max_samples.count("max_samples")?;
+    let (seed, max_expansions) = (
+        crate::whole::seed(seed, "seed")?,
+        crate::whole::count(max_expansions, "max_expansions")?,
+    );
+    let max_samples = crate::whole::count(max_samples, "max_samples")?;
     let model = robot.model.clone();
     let dof = model.dof();
     if dof == 0 {

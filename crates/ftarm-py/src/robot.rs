@@ -5,7 +5,6 @@ use crate::arrays::{
     shape_of, write_into,
 };
 use crate::errors::{input_error, numerical_error, to_py};
-use crate::whole::Whole;
 use ftarm_model::batch::for_each_row;
 use ftarm_model::geometry::{GeometryObject, Shape};
 use ftarm_model::spatial::Se3;
@@ -553,8 +552,8 @@ impl Robot {
     /// Inverse kinematics by damped least squares within the joint limits: `pose` is a (4, 4)
     /// target for `frame`, or a (3,) position with `position_only=True`. Starts from `q0`
     /// (default: mid-range), then up to `restarts` seeded random starts. Returns an IkResult.
-    #[pyo3(signature = (pose, q0 = None, frame = None, seed = Whole(0), position_only = false, restarts = Whole(20),
-                        max_iterations = Whole(200), tolerance = 1e-6, damping = 1e-6))]
+    #[pyo3(signature = (pose, q0 = None, frame = None, seed = 0, position_only = false, restarts = 20,
+                        max_iterations = 200, tolerance = 1e-6, damping = 1e-6))]
     #[allow(clippy::too_many_arguments)]
     fn ik(
         &self,
@@ -562,16 +561,16 @@ impl Robot {
         pose: &Bound<'_, PyAny>,
         q0: Option<&Bound<'_, PyAny>>,
         frame: Option<&str>,
-        seed: Whole,
+        seed: i128,
         position_only: bool,
-        restarts: Whole,
-        max_iterations: Whole,
+        restarts: i128,
+        max_iterations: i128,
         tolerance: f64,
         damping: f64,
     ) -> PyResult<crate::ik::IkResult> {
-        let seed = seed.seed("seed")?;
-        let restarts = restarts.count("restarts")?;
-        let max_iterations = max_iterations.count("max_iterations")?;
+        let seed = crate::whole::seed(seed, "seed")?;
+        let restarts = crate::whole::count(restarts, "restarts")?;
+        let max_iterations = crate::whole::count(max_iterations, "max_iterations")?;
         let fid = self.frame(frame)?;
         let dof = self.model.dof();
         let target = if position_only && shape_of(pose, "pose")? == [3] {

@@ -4,7 +4,6 @@ use crate::arrays::{read_optional, read_tuple};
 use crate::errors::{ftarm_error, input_error, to_py};
 use crate::robot::Robot;
 use crate::trajectory::{Trajectory, rows};
-use crate::whole::Whole;
 use ftarm_control::{
     Compensation, ComputedTorque, ControlError, Controller, Elm, Fault, FaultKind, Integrator,
     MomentumObserver, MonitorOptions, Mpc, MpcOptions, Ntsm, OsElm, OsElmOptions, Payload, Pid,
@@ -453,7 +452,7 @@ fn faults_of(robot: &Robot, faults: Option<&Bound<'_, PyList>>) -> PyResult<Vec<
 /// difference (`velocity_cutoff` Hz). The run lasts the trajectory plus `settle` s at `dt`.
 /// Raises SimulationError (with the time) if the state turns non-finite or runs away.
 #[pyfunction]
-#[pyo3(signature = (robot, trajectory, controller = "ct", faults = None, kp = None, ki = None, kd = None, gravity_compensation = true, lambda_ = None, k = None, phi = 0.05, eta1 = None, eta2 = None, p = 2.0, l = 1.0, observer_gain = None, elm_hidden = Whole(0), elm_ridge = 1e-2, elm_forgetting = 0.995, dt = 1e-3, settle = 0.0, integrator = "rk4", viscous = None, coulomb = None, payload = 0.0, payload_offset = None, encoder_noise = 0.0, velocity_cutoff = 200.0, diagnosis = None, mpc_horizon = Whole(10), mpc_step = 0.01, mpc_weights = None, switching = "boundary", st_k1 = None, st_k2 = None, seed = Whole(0)))]
+#[pyo3(signature = (robot, trajectory, controller = "ct", faults = None, kp = None, ki = None, kd = None, gravity_compensation = true, lambda_ = None, k = None, phi = 0.05, eta1 = None, eta2 = None, p = 2.0, l = 1.0, observer_gain = None, elm_hidden = 0, elm_ridge = 1e-2, elm_forgetting = 0.995, dt = 1e-3, settle = 0.0, integrator = "rk4", viscous = None, coulomb = None, payload = 0.0, payload_offset = None, encoder_noise = 0.0, velocity_cutoff = 200.0, diagnosis = None, mpc_horizon = 10, mpc_step = 0.01, mpc_weights = None, switching = "boundary", st_k1 = None, st_k2 = None, seed = 0))]
 #[allow(clippy::too_many_arguments)]
 pub fn simulate(
     py: Python<'_>,
@@ -473,7 +472,7 @@ pub fn simulate(
     p: f64,
     l: f64,
     observer_gain: Option<&Bound<'_, PyAny>>,
-    elm_hidden: Whole,
+    elm_hidden: i128,
     elm_ridge: f64,
     elm_forgetting: f64,
     dt: f64,
@@ -486,13 +485,13 @@ pub fn simulate(
     encoder_noise: f64,
     velocity_cutoff: f64,
     diagnosis: Option<&Bound<'_, PyAny>>,
-    mpc_horizon: Whole,
+    mpc_horizon: i128,
     mpc_step: f64,
     mpc_weights: Option<&Bound<'_, PyAny>>,
     switching: &str,
     st_k1: Option<&Bound<'_, PyAny>>,
     st_k2: Option<&Bound<'_, PyAny>>,
-    seed: Whole,
+    seed: i128,
 ) -> PyResult<SimResult> {
     let super_twisting = match switching {
         "boundary" => false,
@@ -508,8 +507,11 @@ pub fn simulate(
             "switching: super-twisting is an option of the 'smc' controller, not of '{controller}'"
         )));
     }
-    let (seed, elm_hidden) = (seed.seed("seed")?, elm_hidden.count("elm_hidden")?);
-    let mpc_horizon = mpc_horizon.count("mpc_horizon")?;
+    let (seed, elm_hidden) = (
+        crate::whole::seed(seed, "seed")?,
+        crate::whole::count(elm_hidden, "elm_hidden")?,
+    );
+    let mpc_horizon = crate::whole::count(mpc_horizon, "mpc_horizon")?;
     // A gain the chosen controller does not use would be ignored without a word.
     let used: &[&str] = match controller {
         "ct" => &["kp", "kd"],
@@ -768,13 +770,13 @@ pub fn simulate(
 /// (trials, dof) per trial and joint, first and last (the first and last trials' SimResult),
 /// feed_forward (N, dof) learnt.
 #[pyfunction]
-#[pyo3(signature = (robot, trajectory, trials = Whole(10), kp = None, kd = None, gamma_p = None, gamma_d = None, faults = None, payload = 0.0, encoder_noise = 0.0, dt = 1e-3, seed = Whole(0)))]
+#[pyo3(signature = (robot, trajectory, trials = 10, kp = None, kd = None, gamma_p = None, gamma_d = None, faults = None, payload = 0.0, encoder_noise = 0.0, dt = 1e-3, seed = 0))]
 #[allow(clippy::too_many_arguments)]
 pub fn ilc<'py>(
     py: Python<'py>,
     robot: &Robot,
     trajectory: &Trajectory,
-    trials: Whole,
+    trials: i128,
     kp: Option<&Bound<'py, PyAny>>,
     kd: Option<&Bound<'py, PyAny>>,
     gamma_p: Option<&Bound<'py, PyAny>>,
@@ -783,9 +785,12 @@ pub fn ilc<'py>(
     payload: f64,
     encoder_noise: f64,
     dt: f64,
-    seed: Whole,
+    seed: i128,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let (seed, trials) = (seed.seed("seed")?, trials.count("trials")?);
+    let (seed, trials) = (
+        crate::whole::seed(seed, "seed")?,
+        crate::whole::count(trials, "trials")?,
+    );
     let model = robot.model.clone();
     let dof = model.dof();
     if dof == 0 {
