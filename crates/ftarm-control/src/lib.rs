@@ -14,7 +14,10 @@ pub mod reference;
 pub mod rows;
 pub mod simulate;
 
-pub use controllers::{Compensation, ComputedTorque, Controller, Mpc, MpcOptions, Ntsm, Pid, Smc};
+pub use controllers::{
+    Compensation, ComputedTorque, ComputedTorqueOptions, Controller, Gains, Mpc, MpcOptions, Ntsm,
+    NtsmOptions, Pid, PidOptions, Smc, SmcOptions, SwitchingOptions,
+};
 pub use diagnosis::{Diagnosed, Diagnosis, Monitor, MonitorOptions};
 pub use elm::{Elm, OsElm, OsElmOptions};
 pub use error::{ControlError, Result};

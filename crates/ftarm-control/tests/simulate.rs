@@ -724,3 +724,61 @@ fn iterative_learning_lowers_the_error_from_trial_to_trial() {
     .to_string();
     assert!(e.contains("trials"), "{e}");
 }
+
+#[test]
+fn controllers_from_their_options_are_the_controllers_from_their_gains() {
+    use ftarm_control::{Gains, Ntsm, NtsmOptions, PidOptions, Smc, SmcOptions};
+    let model = ur5();
+    let reference = sine(0.5, 1e-3);
+    let run = |c: &mut dyn ftarm_control::Controller| {
+        let mut plant =
+            Plant::new(&model, model.default_frame(), &PlantOptions::default()).unwrap();
+        simulate(
+            &model,
+            &mut plant,
+            c,
+            &reference,
+            &[],
+            model.default_frame(),
+            &SimOptions::default(),
+        )
+        .unwrap()
+        .q
+    };
+    let mut a = Ntsm::from_options(model.clone(), &NtsmOptions::default(), None).unwrap();
+    let mut b = Ntsm::new(
+        model.clone(),
+        &[20.0; 6],
+        &[10.0; 6],
+        &[5.0; 6],
+        2.0,
+        1.0,
+        0.05,
+        None,
+    )
+    .unwrap();
+    assert_eq!(run(&mut a), run(&mut b));
+    let o = SmcOptions {
+        switching: SmcOptions::super_twisting(),
+        ..SmcOptions::default()
+    };
+    let mut a = Smc::from_options(model.clone(), &o, None).unwrap();
+    let mut b = Smc::new(model.clone(), &[20.0; 6], &[5.0; 6], 0.05, None)
+        .unwrap()
+        .with_super_twisting(&[20.0; 6], &[400.0; 6])
+        .unwrap();
+    assert_eq!(run(&mut a), run(&mut b));
+    let mut a = Pid::from_options(model.clone(), &PidOptions::default()).unwrap();
+    let mut b = Pid::new(model.clone(), &[400.0; 6], &[50.0; 6], &[30.0; 6], true).unwrap();
+    assert_eq!(run(&mut a), run(&mut b));
+    // A per-joint list of the wrong length names the gain.
+    let bad = PidOptions {
+        kd: Gains::PerJoint(vec![1.0; 5]),
+        ..PidOptions::default()
+    };
+    let e = Pid::from_options(model.clone(), &bad)
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(e.starts_with("kd: expected 6 gains"), "{e}");
+}

@@ -5,9 +5,10 @@ use crate::errors::{ftarm_error, input_error, to_py};
 use crate::robot::Robot;
 use crate::trajectory::{Trajectory, rows};
 use ftarm_control::{
-    Compensation, ComputedTorque, ControlError, Controller, Elm, Fault, FaultKind, Integrator,
-    MomentumObserver, MonitorOptions, Mpc, MpcOptions, Ntsm, OsElm, OsElmOptions, Payload, Pid,
-    Plant, PlantOptions, Profile, Reference, SimOptions, Smc,
+    Compensation, ComputedTorque, ComputedTorqueOptions, ControlError, Controller, Elm, Fault,
+    FaultKind, Gains, Integrator, MomentumObserver, MonitorOptions, Mpc, MpcOptions, Ntsm,
+    NtsmOptions, OsElm, OsElmOptions, Payload, Pid, PidOptions, Plant, PlantOptions, Profile,
+    Reference, SimOptions, Smc, SmcOptions, SwitchingOptions,
 };
 use nalgebra::Vector3;
 use numpy::{PyArray1, PyArray2, PyArrayMethods};
@@ -660,57 +661,58 @@ pub fn simulate(
             "observer_gain: fault compensation is part of the sliding-mode controllers (smc, ntsm), not of '{controller}'"
         )));
     }
+    // Gains not given are the controllers' own defaults (`ftarm_control`'s option structs).
+    let given = |g: Option<Vec<f64>>, default: Gains| g.map_or(default, Gains::PerJoint);
     let mut ctl: Box<dyn Controller + Send> = match controller {
-        "ct" => Box::new(
-            ComputedTorque::new(
-                model.clone(),
-                &kp.unwrap_or_else(|| vec![400.0; dof]),
-                &kd.unwrap_or_else(|| vec![40.0; dof]),
-            )
-            .map_err(control_to_py)?,
-        ),
-        "pid" => Box::new(
-            Pid::new(
-                model.clone(),
-                &kp.unwrap_or_else(|| vec![400.0; dof]),
-                &ki.unwrap_or_else(|| vec![50.0; dof]),
-                &kd.unwrap_or_else(|| vec![30.0; dof]),
-                gravity_compensation,
-            )
-            .map_err(control_to_py)?,
-        ),
-        "smc" => {
-            let smc = Smc::new(
-                model.clone(),
-                &lambda_.unwrap_or_else(|| vec![20.0; dof]),
-                &k.unwrap_or_else(|| vec![5.0; dof]),
-                phi,
-                compensation,
-            )
-            .map_err(control_to_py)?;
-            Box::new(if super_twisting {
-                smc.with_super_twisting(
-                    &st_k1.unwrap_or_else(|| vec![20.0; dof]),
-                    &st_k2.unwrap_or_else(|| vec![400.0; dof]),
-                )
-                .map_err(control_to_py)?
-            } else {
-                smc
-            })
+        "ct" => {
+            let d = ComputedTorqueOptions::default();
+            let o = ComputedTorqueOptions {
+                kp: given(kp, d.kp),
+                kd: given(kd, d.kd),
+            };
+            Box::new(ComputedTorque::from_options(model.clone(), &o).map_err(control_to_py)?)
         }
-        "ntsm" => Box::new(
-            Ntsm::new(
-                model.clone(),
-                &eta1.unwrap_or_else(|| vec![20.0; dof]),
-                &eta2.unwrap_or_else(|| vec![10.0; dof]),
-                &k.unwrap_or_else(|| vec![5.0; dof]),
+        "pid" => {
+            let d = PidOptions::default();
+            let o = PidOptions {
+                kp: given(kp, d.kp),
+                ki: given(ki, d.ki),
+                kd: given(kd, d.kd),
+                gravity_compensation,
+            };
+            Box::new(Pid::from_options(model.clone(), &o).map_err(control_to_py)?)
+        }
+        "smc" => {
+            let d = SmcOptions::default();
+            let switching = match (super_twisting, SmcOptions::super_twisting()) {
+                (true, SwitchingOptions::SuperTwisting { k1, k2 }) => {
+                    SwitchingOptions::SuperTwisting {
+                        k1: given(st_k1, k1),
+                        k2: given(st_k2, k2),
+                    }
+                }
+                _ => SwitchingOptions::Boundary,
+            };
+            let o = SmcOptions {
+                lambda: given(lambda_, d.lambda),
+                k: given(k, d.k),
+                phi,
+                switching,
+            };
+            Box::new(Smc::from_options(model.clone(), &o, compensation).map_err(control_to_py)?)
+        }
+        "ntsm" => {
+            let d = NtsmOptions::default();
+            let o = NtsmOptions {
+                eta1: given(eta1, d.eta1),
+                eta2: given(eta2, d.eta2),
+                k: given(k, d.k),
                 p,
                 l,
                 phi,
-                compensation,
-            )
-            .map_err(control_to_py)?,
-        ),
+            };
+            Box::new(Ntsm::from_options(model.clone(), &o, compensation).map_err(control_to_py)?)
+        }
         "mpc" => Box::new(
             Mpc::new(
                 model.clone(),

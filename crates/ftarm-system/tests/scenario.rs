@@ -1,7 +1,8 @@
 //! The scenario schema: TOML in and out, defaults, and errors that name the field's path.
 
+use ftarm_control::SwitchingOptions;
 use ftarm_system::Scenario;
-use ftarm_system::scenario::{FaultKindName, JointRef, PlannerSpec, SmoothingSpec};
+use ftarm_system::scenario::{ControllerSpec, FaultKindName, JointRef, PlannerSpec, SmoothingSpec};
 use std::path::Path;
 
 const FULL: &str = r#"
@@ -30,6 +31,11 @@ spacing = 0.01
 
 [retiming]
 velocity_scale = 0.5
+
+[controller.smc]
+lambda = [20.0, 20.0, 20.0, 10.0, 10.0, 10.0]
+k = 8.0
+switching = { super_twisting = { k1 = 15.0, k2 = 300.0 } }
 
 [simulation]
 dt = 0.002
@@ -75,6 +81,19 @@ fn a_full_scenario_reads_and_writes_itself_back_equal() {
         other => panic!("{other:?}"),
     }
     assert!(matches!(&s.smoothing, SmoothingSpec::Tool(o) if o.spacing == 0.01));
+    match &s.controller {
+        ControllerSpec::Smc(o) => {
+            assert_eq!(o.lambda.for_joints("lambda", 6).unwrap()[3], 10.0);
+            assert_eq!(o.k.for_joints("k", 6).unwrap(), vec![8.0; 6]);
+            assert!(matches!(
+                o.switching,
+                SwitchingOptions::SuperTwisting { .. }
+            ));
+            // Not given: the controller's own default.
+            assert_eq!(o.phi, ftarm_control::SmcOptions::default().phi);
+        }
+        other => panic!("{other:?}"),
+    }
     assert_eq!(
         s.simulation.integrator,
         ftarm_control::Integrator::SemiImplicitEuler
@@ -161,6 +180,11 @@ fn unknown_keys_and_wrong_types_name_the_path() {
             "robot.urdf: give builtin or urdf, not both",
         ),
         ("name = \"a\"\nname = \"b\"", "line 2"),
+        (
+            "[controller.ntsm]\neta1 = \"high\"",
+            "controller.ntsm.eta1: data did not match any variant",
+        ),
+        ("[controller.fuzzy]", "controller: unknown variant `fuzzy`"),
     ];
     let wrong: Vec<String> = cases
         .iter()

@@ -5,6 +5,7 @@ pub mod compensation;
 pub mod computed_torque;
 pub mod mpc;
 pub mod ntsm;
+pub mod options;
 pub mod pid;
 pub mod smc;
 
@@ -12,6 +13,9 @@ pub use compensation::Compensation;
 pub use computed_torque::ComputedTorque;
 pub use mpc::{Mpc, MpcOptions};
 pub use ntsm::Ntsm;
+pub use options::{
+    ComputedTorqueOptions, Gains, NtsmOptions, PidOptions, SmcOptions, SwitchingOptions,
+};
 pub use pid::Pid;
 pub use smc::{Smc, Switching};
 

@@ -19,7 +19,8 @@ use ftarm_model::{Data, Model, crba, nonlinear_effects};
 use nalgebra::{DMatrix, DVector};
 use std::sync::Arc;
 
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct MpcOptions {
     /// Prediction steps.
     pub horizon: usize,

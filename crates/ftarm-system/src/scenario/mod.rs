@@ -13,6 +13,8 @@
 //! [smoothing.joint]               # joint, tool or "none"
 //! [retiming]
 //! velocity_scale = 0.5
+//! [controller.ntsm]               # ct, pid, smc, ntsm or mpc; gains once or per joint
+//! eta1 = 60.0
 //! [simulation]
 //! dt = 0.001
 //! [[faults]]
@@ -22,6 +24,7 @@
 //! magnitude = 20.0
 //! ```
 
+mod controller;
 mod fault;
 mod planner;
 mod robot;
@@ -29,6 +32,7 @@ mod scene;
 mod simulation;
 mod task;
 
+pub use controller::ControllerSpec;
 pub use fault::{FaultKindName, FaultSpec, JointRef, ProfileName};
 pub use planner::{PlannerSpec, SmoothingSpec};
 pub use robot::RobotSpec;
@@ -62,6 +66,8 @@ pub struct Scenario {
     pub smoothing: SmoothingSpec,
     /// How the smoothed path is timed.
     pub retiming: RetimingSpec,
+    /// The controller, with its own options.
+    pub controller: ControllerSpec,
     /// The closed loop's period, plant and sensing.
     pub simulation: SimulationSpec,
     /// The faults injected in the run.
@@ -84,6 +90,7 @@ impl Default for Scenario {
             planner: PlannerSpec::default(),
             smoothing: SmoothingSpec::default(),
             retiming: RetimingSpec::default(),
+            controller: ControllerSpec::default(),
             simulation: SimulationSpec::default(),
             faults: Vec::new(),
             base_dir: PathBuf::from("."),
