@@ -243,3 +243,25 @@ fn a_fault_on_a_joint_the_robot_lacks_is_named() {
         "{e}"
     );
 }
+
+#[test]
+fn scenario_files_that_cannot_be_read_are_named() {
+    let dir = std::env::temp_dir().join(format!("ftarm-scenario-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let missing = dir.join("missing.toml");
+    let e = Scenario::from_file(&missing).unwrap_err().to_string();
+    assert!(
+        e.starts_with("cannot read") && e.contains("missing.toml"),
+        "{e}"
+    );
+    let binary = dir.join("binary.toml");
+    std::fs::write(&binary, [0xff, 0xfe, 0x00, 0x41]).unwrap();
+    let e = Scenario::from_file(&binary).unwrap_err().to_string();
+    assert!(e.contains("not UTF-8"), "{e}");
+    let good = dir.join("good.toml");
+    std::fs::write(&good, "[planner.rrt]\nseed = 3\n").unwrap();
+    let s = Scenario::from_file(&good).unwrap();
+    assert_eq!(s.base_dir, dir);
+    assert_eq!(s.planner.name(), "rrt");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -121,7 +121,7 @@ impl Mpc {
             if r % 2 == 0 { w[0] } else { w[1] }
         }));
         let block = gamma.transpose() * &wd * &gamma + DMatrix::identity(h, h) * w[2];
-        let factor = well_conditioned(&block)?;
+        let factor = factor_hessian(&block)?;
         let linear = gamma.transpose() * &wd * &phi;
         let hessian = block_diagonal_upper(&block, dof);
         let settings = DefaultSettings {
@@ -150,7 +150,7 @@ pub const MAX_WEIGHT: f64 = 1e12;
 
 /// The Cholesky factor of the condensed Hessian, or an error naming `mpc_weights` when the
 /// weights make it singular (it is positive definite for an effort weight > 0).
-fn well_conditioned(block: &DMatrix<f64>) -> Result<nalgebra::Cholesky<f64, nalgebra::Dyn>> {
+fn factor_hessian(block: &DMatrix<f64>) -> Result<nalgebra::Cholesky<f64, nalgebra::Dyn>> {
     block.clone().cholesky().ok_or_else(|| {
         input(
             "mpc_weights",

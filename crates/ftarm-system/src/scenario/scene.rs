@@ -63,29 +63,45 @@ impl SceneSpec {
                     other => other.into(),
                 },
             )?;
-        for (k, o) in more.obstacles.into_iter().enumerate() {
-            if scene.obstacles.iter().any(|x| x.name == o.name) {
-                return Err(field(
-                    source_name,
-                    &format!("scene.obstacles[{k}].name"),
-                    format!("'{}' is already an obstacle of the scene", o.name),
-                ));
-            }
-            scene.obstacles.push(o);
-        }
-        for (k, s) in more.sources.into_iter().enumerate() {
-            if scene.sources.iter().any(|x| x.name == s.name) {
-                return Err(field(
-                    source_name,
-                    &format!("scene.sources[{k}].name"),
-                    format!("'{}' is already a source of the scene", s.name),
-                ));
-            }
-            scene.sources.push(s);
-        }
+        append_unique(
+            &mut scene.obstacles,
+            more.obstacles,
+            |o| &o.name,
+            ("obstacles", "an obstacle"),
+            source_name,
+        )?;
+        append_unique(
+            &mut scene.sources,
+            more.sources,
+            |s| &s.name,
+            ("sources", "a source"),
+            source_name,
+        )?;
         if self.background_dose_rate.is_some() {
             scene.background_dose_rate = more.background_dose_rate;
         }
         Ok(scene)
     }
+}
+
+/// Append `more` to `list` (the scene's obstacles or sources), refusing a name it already has;
+/// `key` is the field (`obstacles`), `noun` what one entry is (`an obstacle`).
+fn append_unique<T>(
+    list: &mut Vec<T>,
+    more: Vec<T>,
+    name: impl Fn(&T) -> &String,
+    (key, noun): (&str, &str),
+    source_name: &str,
+) -> Result<()> {
+    for (k, item) in more.into_iter().enumerate() {
+        if list.iter().any(|x| name(x) == name(&item)) {
+            return Err(field(
+                source_name,
+                &format!("scene.{key}[{k}].name"),
+                format!("'{}' is already {noun} of the scene", name(&item)),
+            ));
+        }
+        list.push(item);
+    }
+    Ok(())
 }
