@@ -41,6 +41,15 @@ class SimulationError(Error, RuntimeError):
     (the message gives the time and the joint)."""
 
 
+class ScenarioError(InputError):
+    """A scenario that cannot be used: an unknown key, a wrong type or a value out of range,
+    named by its path (`planner.iastar.weights[2]`) in its file."""
+
+
+class ScenarioFileError(Error, OSError):
+    """A scenario file that cannot be found or read."""
+
+
 class UrdfWarning(UserWarning):
     """A URDF that loads but holds something a user should know of, such as an inertia that no
     rigid body has (principal moments that break the triangle inequality); names the link."""
@@ -52,6 +61,8 @@ __all__ = [
     "MeshError",
     "NumericalError",
     "PlanningError",
+    "ScenarioError",
+    "ScenarioFileError",
     "SceneError",
     "SimulationError",
     "UrdfError",

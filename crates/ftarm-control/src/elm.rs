@@ -252,7 +252,8 @@ impl OsElm {
 }
 
 /// How to build an OS-ELM: hidden units, ridge, forgetting factor, and the random layer's seed.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct OsElmOptions {
     pub hidden: usize,
     pub ridge: f64,

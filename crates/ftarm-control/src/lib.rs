@@ -2,6 +2,7 @@
 //! saturation, hard stops), the faults of Eqs. 21-22 and joint failures, controllers, and the
 //! closed loop that runs them all in Rust behind one call.
 
+pub mod closed_loop;
 pub mod controllers;
 pub mod diagnosis;
 pub mod elm;
@@ -14,6 +15,7 @@ pub mod reference;
 pub mod rows;
 pub mod simulate;
 
+pub use closed_loop::ClosedLoop;
 pub use controllers::{
     Compensation, ComputedTorque, ComputedTorqueOptions, Controller, Gains, Mpc, MpcOptions, Ntsm,
     NtsmOptions, Pid, PidOptions, Smc, SmcOptions, SwitchingOptions,

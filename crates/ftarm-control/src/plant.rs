@@ -157,6 +157,11 @@ impl Plant {
         self.effort.len()
     }
 
+    /// The effort limits commands are saturated at (N m or N; infinite or 0: none).
+    pub fn effort_limits(&self) -> &[f64] {
+        &self.effort
+    }
+
     /// The command clamped to the effort limits.
     pub fn saturate(&self, tau: &mut [f64]) {
         for (t, e) in tau.iter_mut().zip(&self.effort) {

@@ -11,17 +11,15 @@
 //! A run whose state turns non-finite, or whose speed exceeds ten times a joint's velocity
 //! limit, stops with [`ControlError::Diverged`] and the time it happened.
 
-use crate::controllers::{Controller, Tick};
-use crate::diagnosis::{Diagnosis, Monitor, MonitorOptions};
-use crate::error::{ControlError, Result, input};
-use crate::fault::{Fault, FaultKind, actuate, measure};
+use crate::closed_loop::{ClosedLoop, validate_options};
+use crate::controllers::Controller;
+use crate::diagnosis::{Diagnosis, MonitorOptions};
+use crate::error::{Result, input};
+use crate::fault::{Fault, FaultKind};
 use crate::plant::Plant;
 use crate::reference::Reference;
 use crate::rows::Rows;
 use ftarm_model::{Data, Model, frame_forward_kinematics};
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
-use rand_distr::{Distribution, Normal};
 
 /// The longest control period (s): a longer one is no closed loop for an arm (and a period
 /// longer than the run would give a run of one tick with perfect "tracking").
@@ -234,7 +232,7 @@ impl SimResult {
 
 /// Run `controller` on `plant` along `reference` with `faults`; `model` is the nominal model
 /// (for the tool positions), `tool` the tool frame. The run starts at the reference's first
-/// configuration, at rest.
+/// configuration, at rest (see [`ClosedLoop`] for what happens at each tick).
 pub fn simulate(
     model: &Model,
     plant: &mut Plant,
@@ -245,34 +243,7 @@ pub fn simulate(
     o: &SimOptions,
 ) -> Result<SimResult> {
     let dof = model.dof();
-    if plant.dof() != dof {
-        return Err(input("plant", "built for another robot"));
-    }
-    if !(o.dt.is_finite() && o.dt > 0.0 && o.dt <= MAX_DT) {
-        return Err(input(
-            "dt",
-            format!("must be positive and at most {MAX_DT} s, got {}", o.dt),
-        ));
-    }
-    if !(o.settle.is_finite() && o.settle >= 0.0) {
-        return Err(input("settle", format!("must be >= 0, got {}", o.settle)));
-    }
-    if !(o.encoder_noise.is_finite() && o.encoder_noise >= 0.0) {
-        return Err(input(
-            "encoder_noise",
-            format!("must be >= 0, got {}", o.encoder_noise),
-        ));
-    }
-    if o.velocity_cutoff.is_nan() || o.velocity_cutoff <= 0.0 {
-        return Err(input(
-            "velocity_cutoff",
-            format!("must be positive, got {}", o.velocity_cutoff),
-        ));
-    }
-    for (k, f) in faults.iter().enumerate() {
-        f.validate(dof, &format!("faults[{k}]"))?;
-    }
-    controller.reset();
+    validate_options(o)?;
     // Enough ticks to cover the whole reference and the settling time.
     let ticks = ((reference.duration() + o.settle) / o.dt - 1e-9)
         .ceil()
@@ -290,148 +261,24 @@ pub fn simulate(
                 ),
             )
         })? - 1;
-    let noise = Normal::new(0.0, o.encoder_noise.max(1e-300)).expect("a valid deviation");
-    let mut rng = ChaCha8Rng::seed_from_u64(o.seed);
-    let vmax: Vec<f64> = (0..dof).map(|j| model.limits[j + 1].velocity).collect();
-    // The filter's weight on the new difference.
-    let w = if o.velocity_cutoff.is_finite() {
-        let rc = 1.0 / (2.0 * std::f64::consts::PI * o.velocity_cutoff);
-        o.dt / (rc + o.dt)
-    } else {
-        1.0
-    };
-    let mut q = reference.q[0].clone();
-    let mut qd = vec![0.0; dof];
+    let mut run = ClosedLoop::new(
+        std::sync::Arc::new(model.clone()),
+        plant,
+        controller,
+        &reference.q[0],
+        faults,
+        tool,
+        o,
+        steps + 1,
+    )?;
     let (mut q_ref, mut qd_ref, mut qdd_ref) = (vec![0.0; dof], vec![0.0; dof], vec![0.0; dof]);
-    let mut y = vec![0.0; dof];
-    let mut y_prev = vec![0.0; dof];
-    let mut v_est = vec![0.0; dof];
-    let mut tau = vec![0.0; dof];
-    let rows = || Rows::with_capacity(dof, steps + 1);
-    let shared = std::sync::Arc::new(model.clone());
-    let mut r = SimResult {
-        t: Vec::with_capacity(steps + 1),
-        q: rows(),
-        qd: rows(),
-        q_measured: rows(),
-        q_ref: rows(),
-        tau_command: rows(),
-        tau_actual: rows(),
-        fault_estimate: Rows::with_capacity(dof, 0),
-        model: Some(shared.clone()),
-        tool_frame: tool,
-        diagnoses: Vec::new(),
-        q_estimate: Rows::with_capacity(dof, if o.monitor.is_some() { steps + 1 } else { 0 }),
-        residual: Rows::with_capacity(dof, if o.monitor.is_some() { steps + 1 } else { 0 }),
-        faults: Vec::new(),
-    };
-    let mut monitor = match &o.monitor {
-        Some(m) => Some(Monitor::new(shared.clone(), o.dt, m)?),
-        None => None,
-    };
-    // The saturated command sent over the last period.
-    let mut sent = vec![0.0; dof];
     for k in 0..=steps {
-        let t = k as f64 * o.dt;
-        reference.at(t, &mut q_ref, &mut qd_ref, &mut qdd_ref);
-        // Joints that lock now stay where they are.
-        for f in faults {
-            if f.kind == FaultKind::Locked {
-                let on = f.level(t) > 0.0;
-                if on != plant.is_locked(f.joint) {
-                    plant.set_locked(f.joint, on.then_some(q[f.joint]));
-                }
-            }
-        }
-        y.copy_from_slice(&q);
-        measure(faults, t, &mut y);
-        if o.encoder_noise > 0.0 {
-            for v in y.iter_mut() {
-                *v += noise.sample(&mut rng);
-            }
-        }
-        if k > 0 {
-            for j in 0..dof {
-                v_est[j] += w * ((y[j] - y_prev[j]) / o.dt - v_est[j]);
-            }
-        }
-        y_prev.copy_from_slice(&y);
-        if let Some(m) = &mut monitor {
-            m.update(t, &y, &sent, &q_ref, &qdd_ref);
-            r.q_estimate.push(m.q());
-            r.residual.push(m.residual());
-        }
-        let tick = match &monitor {
-            Some(m) => Tick {
-                t,
-                dt: o.dt,
-                q: m.q(),
-                qd: m.qd(),
-                q_ref: &q_ref,
-                qd_ref: &qd_ref,
-                qdd_ref: &qdd_ref,
-                disturbance: Some(m.disturbance()),
-                mass: Some(m.mass()),
-                bias: Some(m.bias()),
-            },
-            None => Tick {
-                t,
-                dt: o.dt,
-                q: &y,
-                qd: &v_est,
-                q_ref: &q_ref,
-                qd_ref: &qd_ref,
-                qdd_ref: &qdd_ref,
-                disturbance: None,
-                mass: None,
-                bias: None,
-            },
-        };
-        controller.torque(&tick, &mut tau);
-        if let Some(j) = tau.iter().position(|v| !v.is_finite()) {
-            return Err(ControlError::Diverged {
-                t,
-                message: format!("the controller commanded a non-finite torque on joint {j}"),
-            });
-        }
-        r.tau_command.push(&tau);
-        if let Some(e) = controller.estimate() {
-            r.fault_estimate.push(e);
-        }
-        plant.saturate(&mut tau);
-        sent.copy_from_slice(&tau);
-        actuate(faults, t, &mut tau);
-        r.t.push(t);
-        r.q.push(&q);
-        r.qd.push(&qd);
-        r.q_measured.push(&y);
-        r.q_ref.push(&q_ref);
-        r.tau_actual.push(&tau);
+        reference.at(k as f64 * o.dt, &mut q_ref, &mut qd_ref, &mut qdd_ref);
         if k == steps {
-            break;
-        }
-        plant.step(&mut q, &mut qd, &tau, o.dt);
-        for j in 0..dof {
-            if !(q[j].is_finite() && qd[j].is_finite()) {
-                return Err(ControlError::Diverged {
-                    t: t + o.dt,
-                    message: format!("joint {j}'s state is not finite"),
-                });
-            }
-            if vmax[j].is_finite() && qd[j].abs() > 10.0 * vmax[j] {
-                return Err(ControlError::Diverged {
-                    t: t + o.dt,
-                    message: format!(
-                        "joint {j} runs at {:.1} rad/s, ten times its velocity limit",
-                        qd[j]
-                    ),
-                });
-            }
+            run.tick(&q_ref, &qd_ref, &qdd_ref)?;
+        } else {
+            run.step(&q_ref, &qd_ref, &qdd_ref)?;
         }
     }
-    if let Some(m) = monitor {
-        r.diagnoses = m.diagnoses().to_vec();
-    }
-    r.faults = faults.to_vec();
-    Ok(r)
+    Ok(run.finish())
 }

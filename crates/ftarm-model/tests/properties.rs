@@ -419,3 +419,54 @@ fn manipulability_vanishes_at_a_singularity() {
     assert!(w_sing < 1e-6 * w_ok, "{w_sing} vs {w_ok}");
     assert!(w_ok > 1e-3, "{w_ok}");
 }
+
+/// With a free axis, IK points the tool's z axis along the target's and reaches the position,
+/// while the rotation about that axis stays free: a five-joint arm (the UR5 with its last
+/// joint locked) reaches five-dimensional goals that a six-dimensional pose would refuse.
+#[test]
+fn ik_with_a_free_axis_reaches_position_and_direction_on_five_joints() {
+    let full = ftarm_model::builtin::builtin("ur5").unwrap();
+    let q = [0.3, -1.2, 1.3, -1.6, -1.4, 0.0];
+    let arm = full.reduced(&[6], &q).unwrap();
+    let tool = arm.default_frame();
+    let mut data = ftarm_model::Data::new(&arm);
+    let mut full_data = ftarm_model::Data::new(&full);
+    let mut checked = 0;
+    for k in 0..10 {
+        // A goal the full arm reaches with its last joint elsewhere.
+        let mut g = [
+            0.1 * k as f64 - 0.5,
+            -1.0,
+            1.1,
+            -1.3,
+            -1.2 + 0.05 * k as f64,
+            1.0,
+        ];
+        g[5] = 1.0 + 0.1 * k as f64;
+        let target =
+            ftarm_model::frame_forward_kinematics(&full, &mut full_data, &g, full.default_frame());
+        let axis = IkOptions {
+            free_axis: Some([0.0, 0.0, 1.0]),
+            seed: k,
+            restarts: 50,
+            ..IkOptions::default()
+        };
+        let r = ftarm_model::ik(&arm, &mut data, &target, tool, &q[..5], &axis);
+        assert!(r.success, "goal {k}: {r:?}");
+        let x = ftarm_model::frame_forward_kinematics(&arm, &mut data, &r.q, tool);
+        assert!((x.translation - target.translation).norm() < 1e-5);
+        let z =
+            (x.rotation * nalgebra::Vector3::z()).dot(&(target.rotation * nalgebra::Vector3::z()));
+        assert!(z > 1.0 - 1e-9, "goal {k}: axes at {z}");
+        // The whole pose is out of reach: the tool's x axis differs.
+        let full_pose = IkOptions {
+            seed: k,
+            restarts: 5,
+            ..IkOptions::default()
+        };
+        let r6 = ftarm_model::ik(&arm, &mut data, &target, tool, &q[..5], &full_pose);
+        assert!(!r6.success, "goal {k}: a 6-D pose reached with 5 joints");
+        checked += 1;
+    }
+    assert_eq!(checked, 10);
+}

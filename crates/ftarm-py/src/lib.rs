@@ -9,6 +9,7 @@ mod plan;
 mod robot;
 mod scene;
 mod simulate;
+mod system;
 mod trajectory;
 mod whole;
 
@@ -33,6 +34,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<trajectory::SmoothedPath>()?;
     m.add_class::<trajectory::Trajectory>()?;
     m.add_class::<simulate::SimResult>()?;
+    m.add_class::<system::Scenario>()?;
+    m.add_class::<system::RunResult>()?;
     m.add_function(wrap_pyfunction!(plan::plan, m)?)?;
     m.add_function(wrap_pyfunction!(plan::path_metrics, m)?)?;
     m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;

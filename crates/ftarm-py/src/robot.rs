@@ -550,10 +550,13 @@ impl Robot {
     }
 
     /// Inverse kinematics by damped least squares within the joint limits: `pose` is a (4, 4)
-    /// target for `frame`, or a (3,) position with `position_only=True`. Starts from `q0`
-    /// (default: mid-range), then up to `restarts` seeded random starts. Returns an IkResult.
+    /// target for `frame`, or a (3,) position with `position_only=True`. `free_axis`: a (3,)
+    /// axis of the frame about which rotation is left free (the orientation task is to point
+    /// that axis where the target's points, as for an axially symmetric tool; the rotation
+    /// error is then the angle between the axes). Starts from `q0` (default: mid-range),
+    /// then up to `restarts` seeded random starts. Returns an IkResult.
     #[pyo3(signature = (pose, q0 = None, frame = None, seed = 0, position_only = false, restarts = 20,
-                        max_iterations = 200, tolerance = 1e-6, damping = 1e-6))]
+                        max_iterations = 200, tolerance = 1e-6, damping = 1e-6, free_axis = None))]
     #[allow(clippy::too_many_arguments)]
     fn ik(
         &self,
@@ -567,7 +570,24 @@ impl Robot {
         max_iterations: i128,
         tolerance: f64,
         damping: f64,
+        free_axis: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<crate::ik::IkResult> {
+        let free_axis = match free_axis {
+            Some(a) => {
+                let a = crate::arrays::read_tuple::<3>(a, "free_axis")?;
+                let n = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+                if !(n.is_finite() && n > 1e-9) {
+                    return Err(input_error("free_axis: must be a non-zero finite axis"));
+                }
+                if position_only {
+                    return Err(input_error(
+                        "free_axis: position_only leaves all rotation free already",
+                    ));
+                }
+                Some([a[0] / n, a[1] / n, a[2] / n])
+            }
+            None => None,
+        };
         let seed = crate::whole::seed(seed, "seed")?;
         let restarts = crate::whole::count(restarts, "restarts")?;
         let max_iterations = crate::whole::count(max_iterations, "max_iterations")?;
@@ -623,6 +643,7 @@ impl Robot {
         };
         let opts = fm::IkOptions {
             position_only,
+            free_axis,
             max_iterations,
             position_tolerance: tolerance,
             rotation_tolerance: tolerance,

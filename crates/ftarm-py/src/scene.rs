@@ -21,23 +21,44 @@ pub struct Scene {
 /// is reported at its field (`obstacles[1].radius`). Nesting deeper than [`MAX_DEPTH`] (as a
 /// dict that contains itself) is an error, not a stack overflow.
 fn to_json(obj: &Bound<'_, PyAny>, field: &str) -> PyResult<Value> {
-    to_json_at(obj, field, 0)
+    to_json_at(obj, field, 0, &scene_error)
+}
+
+/// A scene field's error.
+fn scene_error(field: &str, message: String) -> PyErr {
+    plan_to_py(ftarm_plan::PlanError::Scene {
+        field: field.to_string(),
+        message,
+    })
+}
+
+/// [`to_json`] for other descriptions (a scenario), with their own error at a field.
+pub(crate) fn to_json_as(
+    obj: &Bound<'_, PyAny>,
+    err: &dyn Fn(&str, String) -> PyErr,
+) -> PyResult<Value> {
+    to_json_at(obj, "", 0, err)
 }
 
 /// The deepest nesting a scene description may have (a scene file's is 4 or 5).
 const MAX_DEPTH: usize = 32;
 
-fn to_json_at(obj: &Bound<'_, PyAny>, field: &str, depth: usize) -> PyResult<Value> {
+fn to_json_at(
+    obj: &Bound<'_, PyAny>,
+    field: &str,
+    depth: usize,
+    err: &dyn Fn(&str, String) -> PyErr,
+) -> PyResult<Value> {
     use pyo3::types::{PyBool, PyComplex, PyFloat, PyInt, PyString, PyTuple};
     let bad = |message: String| {
-        plan_to_py(ftarm_plan::PlanError::Scene {
-            field: if field.is_empty() {
-                "(document)".into()
+        err(
+            if field.is_empty() {
+                "(document)"
             } else {
-                field.to_string()
+                field
             },
             message,
-        })
+        )
     };
     let at = |key: &str| {
         if field.is_empty() {
@@ -78,7 +99,7 @@ fn to_json_at(obj: &Bound<'_, PyAny>, field: &str, depth: usize) -> PyResult<Val
             let key: String = k
                 .extract()
                 .map_err(|_| bad(format!("keys must be strings, got {k}")))?;
-            let value = to_json_at(&v, &at(&key), depth + 1)?;
+            let value = to_json_at(&v, &at(&key), depth + 1, err)?;
             map.insert(key, value);
         }
         return Ok(Value::Object(map));
@@ -87,7 +108,7 @@ fn to_json_at(obj: &Bound<'_, PyAny>, field: &str, depth: usize) -> PyResult<Val
         let items: PyResult<Vec<Value>> = obj
             .try_iter()?
             .enumerate()
-            .map(|(i, v)| to_json_at(&v?, &format!("{field}[{i}]"), depth + 1))
+            .map(|(i, v)| to_json_at(&v?, &format!("{field}[{i}]"), depth + 1, err))
             .collect();
         return items.map(Value::Array);
     }
@@ -98,7 +119,7 @@ fn to_json_at(obj: &Bound<'_, PyAny>, field: &str, depth: usize) -> PyResult<Val
     if obj.hasattr("tolist")? {
         let plain = obj.call_method0("tolist")?;
         if !plain.is(obj) {
-            return to_json_at(&plain, field, depth + 1);
+            return to_json_at(&plain, field, depth + 1, err);
         }
     }
     Err(bad(format!(

@@ -15,7 +15,7 @@ use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
-fn control_to_py(e: ControlError) -> PyErr {
+pub fn control_to_py(e: ControlError) -> PyErr {
     match e {
         ControlError::Model(m) => to_py(m),
         ControlError::Input { .. } => input_error(e.to_string()),
@@ -29,6 +29,12 @@ fn control_to_py(e: ControlError) -> PyErr {
 #[pyclass(module = "ftarm._core", frozen)]
 pub struct SimResult {
     inner: ftarm_control::SimResult,
+}
+
+impl From<ftarm_control::SimResult> for SimResult {
+    fn from(inner: ftarm_control::SimResult) -> SimResult {
+        SimResult { inner }
+    }
 }
 
 #[pymethods]

@@ -27,6 +27,9 @@ pub enum SystemError {
     /// From the robot model (a URDF).
     #[error(transparent)]
     Model(#[from] ftarm_model::ModelError),
+    /// From the control crate (a controller's option, or a run that diverged).
+    #[error(transparent)]
+    Control(#[from] ftarm_control::ControlError),
 }
 
 /// Results of the system layer.

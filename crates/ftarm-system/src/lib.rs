@@ -8,7 +8,9 @@
 #![warn(missing_docs)]
 
 pub mod error;
+pub mod run;
 pub mod scenario;
 
 pub use error::{Result, SystemError};
+pub use run::{RunResult, RunStatus, run};
 pub use scenario::Scenario;

@@ -44,7 +44,8 @@ use std::collections::VecDeque;
 use std::sync::Arc;
 use window::{Kernel, Window};
 
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct MonitorOptions {
     /// The encoder noise the filters assume (rad or m, standard deviation).
     pub noise: f64,
@@ -62,7 +63,9 @@ pub struct MonitorOptions {
     pub identify_span: usize,
     /// Some(k): detect with a test for a fresh step of unexplained acceleration k samples
     /// before the end of a `step_window`-sample window ([`Kernel::step`]), which sees a fault
-    /// sooner than the constant fit; None: detect with the constant fit.
+    /// sooner than the constant fit; None: detect with the constant fit (written 0 in a
+    /// scenario file, which has no null).
+    #[serde(with = "zero_is_none")]
     pub step_onset: Option<usize>,
     pub step_window: usize,
     pub threshold_sigma: f64,
@@ -79,6 +82,7 @@ pub struct MonitorOptions {
     pub classify_after: usize,
     pub jump_sigma: f64,
     /// An OS-ELM learning the fault torque from (q, qd) (see the module's docs).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub learner: Option<OsElmOptions>,
 }
 
@@ -101,6 +105,18 @@ impl Default for MonitorOptions {
             jump_sigma: 8.0,
             learner: None,
         }
+    }
+}
+
+/// `Option<usize>` as a whole number with 0 for None (TOML has no null; 0 is no valid onset).
+mod zero_is_none {
+    use serde::{Deserialize, Deserializer, Serializer};
+    pub fn serialize<S: Serializer>(v: &Option<usize>, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_u64(v.unwrap_or(0) as u64)
+    }
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<usize>, D::Error> {
+        let k = usize::deserialize(d)?;
+        Ok((k > 0).then_some(k))
     }
 }
 
@@ -661,12 +677,15 @@ impl Monitor {
         let alarm = len.checked_sub(self.tick - alarm_tick + 1)?;
         let span = self.o.window + self.o.persistence;
         let earliest = alarm.saturating_sub(span);
-        // Locked: the joint held still from before the alarm while its reference moved.
+        // Locked: the joint held still over the later half of the samples since the alarm
+        // while its reference moved. (Not from before the alarm: an alarm soon after the lock
+        // has the joint still moving before it, and the filter's estimate settles after it.)
         let band = 6.0 * self.o.noise.max(ENCODER_RESOLUTION) + 1e-5;
+        let settled = alarm + (len - alarm) / 2;
         let still =
-            h.y.range(earliest..)
-                .all(|y| (y - h.y[alarm]).abs() <= band);
-        let moved = (h.q_ref[len - 1] - h.q_ref[earliest]).abs() > 3.0 * band;
+            h.y.range(settled..)
+                .all(|y| (y - h.y[len - 1]).abs() <= band);
+        let moved = (h.q_ref[len - 1] - h.q_ref[settled]).abs() > 3.0 * band;
         if still && moved {
             return Some(Diagnosed::Locked);
         }

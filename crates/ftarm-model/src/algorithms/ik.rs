@@ -14,6 +14,11 @@ use rand_chacha::ChaCha8Rng;
 pub struct IkOptions {
     /// Match the frame origin only, not its orientation.
     pub position_only: bool,
+    /// A unit axis of the frame (its own coordinates) about which rotation is left free: the
+    /// orientation task is then to point this axis where the target's points (two rotation
+    /// rows instead of three), as for an axially symmetric tool. The rotation error is the
+    /// angle between the two axes.
+    pub free_axis: Option<[f64; 3]>,
     pub max_iterations: usize,
     /// Convergence tolerance on the position error (m).
     pub position_tolerance: f64,
@@ -32,6 +37,7 @@ impl Default for IkOptions {
     fn default() -> Self {
         Self {
             position_only: false,
+            free_axis: None,
             max_iterations: 200,
             position_tolerance: 1e-6,
             rotation_tolerance: 1e-6,
@@ -60,6 +66,37 @@ fn pose_error(target: &Se3, current: &Se3) -> (Vector3<f64>, Vector3<f64>) {
     let rerr = target.rotation * current.rotation.transpose();
     let er = Rotation3::from_matrix_unchecked(rerr).scaled_axis();
     (ep, er)
+}
+
+/// The rotation error that points `axis` (frame coordinates, unit) of `current` along the
+/// target's: the rotation vector from one axis to the other (perpendicular to both).
+fn axis_error(target: &Se3, current: &Se3, axis: &Vector3<f64>) -> Vector3<f64> {
+    let (a, b) = (current.rotation * axis, target.rotation * axis);
+    let c = a.cross(&b);
+    let s = c.norm();
+    let angle = s.atan2(a.dot(&b));
+    if s > 1e-12 {
+        c * (angle / s)
+    } else if angle > 1.0 {
+        // Opposite axes: any perpendicular turns one onto the other.
+        a.cross(&Vector3::x())
+            .try_normalize(1e-6)
+            .unwrap_or_else(|| a.cross(&Vector3::y()).normalize())
+            * angle
+    } else {
+        Vector3::zeros()
+    }
+}
+
+/// Two unit vectors perpendicular to unit `a` and to each other.
+fn perpendiculars(a: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+    let seed = if a.x.abs() < 0.9 {
+        Vector3::x()
+    } else {
+        Vector3::y()
+    };
+    let b1 = a.cross(&seed).normalize();
+    (b1, a.cross(&b1))
 }
 
 fn sample_in_limits(model: &Model, rng: &mut ChaCha8Rng, q: &mut [f64]) {
@@ -122,6 +159,11 @@ pub fn ik(
     let mut best: Option<IkResult> = None;
     let mut free = vec![true; dof];
     let mut iterations = 0;
+    let free_axis = opts.free_axis.map(|a| {
+        Vector3::from(a)
+            .try_normalize(1e-12)
+            .unwrap_or_else(Vector3::z)
+    });
     for attempt in 0..=opts.restarts {
         if attempt > 0 {
             sample_in_limits(model, &mut rng, &mut q);
@@ -139,7 +181,11 @@ pub fn ik(
                 ReferenceFrame::LocalWorldAligned,
                 &mut jac,
             );
-            let (ep, er) = pose_error(target, &frame_placement(model, data, frame));
+            let current = frame_placement(model, data, frame);
+            let (ep, mut er) = pose_error(target, &current);
+            if let Some(axis) = &free_axis {
+                er = axis_error(target, &current, axis);
+            }
             pe = ep.norm();
             re = if opts.position_only { 0.0 } else { er.norm() };
             if pe <= opts.position_tolerance && re <= opts.rotation_tolerance {
@@ -147,8 +193,20 @@ pub fn ik(
                 break;
             }
             iterations += 1;
-            let rows = if opts.position_only { 3 } else { 6 };
-            let e = Vector6::new(ep.x, ep.y, ep.z, er.x, er.y, er.z);
+            let mut rows = if opts.position_only { 3 } else { 6 };
+            let mut e = Vector6::new(ep.x, ep.y, ep.z, er.x, er.y, er.z);
+            if let (Some(axis), false) = (&free_axis, opts.position_only) {
+                // The two rotation rows perpendicular to the free axis, as it points now.
+                let (b1, b2) = perpendiculars(&(current.rotation * axis));
+                for c in 0..dof {
+                    let w = Vector3::new(jac[6 * c + 3], jac[6 * c + 4], jac[6 * c + 5]);
+                    jac[6 * c + 3] = b1.dot(&w);
+                    jac[6 * c + 4] = b2.dot(&w);
+                    jac[6 * c + 5] = 0.0;
+                }
+                e = Vector6::new(ep.x, ep.y, ep.z, b1.dot(&er), b2.dot(&er), 0.0);
+                rows = 5;
+            }
             // Joints at a limit that the step would push further are taken out of the
             // least-squares problem (an active set), so the others carry the motion.
             free.iter_mut().for_each(|f| *f = true);
@@ -181,7 +239,10 @@ pub fn ik(
         if !converged {
             // The errors of the configuration returned, not of the one before the last step.
             let x = super::kinematics::frame_forward_kinematics(model, data, &q, frame);
-            let (ep, er) = pose_error(target, &x);
+            let (ep, mut er) = pose_error(target, &x);
+            if let Some(axis) = &free_axis {
+                er = axis_error(target, &x, axis);
+            }
             pe = ep.norm();
             re = if opts.position_only { 0.0 } else { er.norm() };
             converged = pe <= opts.position_tolerance && re <= opts.rotation_tolerance;

@@ -30,19 +30,29 @@ mod planner;
 mod robot;
 mod scene;
 mod simulation;
+mod supervisor;
 mod task;
 
 pub use controller::ControllerSpec;
 pub use fault::{FaultKindName, FaultSpec, JointRef, ProfileName};
+pub use ftarm_control::MonitorOptions;
+pub use ftarm_plan::WorldOptions;
 pub use planner::{PlannerSpec, SmoothingSpec};
 pub use robot::RobotSpec;
 pub use scene::SceneSpec;
 pub use simulation::{RetimingSpec, SimulationSpec};
-pub use task::TaskSpec;
+pub use supervisor::{ReplanGoal, SupervisorOptions};
+pub use task::{PoseSpec, TaskSpec};
 
 use crate::error::{Result, SystemError, field};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
+
+/// The scenarios shipped with ftarm: name and TOML text.
+const BUILTIN: &[(&str, &str)] = &[(
+    "hotcell",
+    include_str!("../../assets/scenarios/hotcell.toml"),
+)];
 
 /// One run: the robot, its scene and task, how to plan, smooth and retime, and how to
 /// simulate it under which faults.
@@ -58,6 +68,8 @@ pub struct Scenario {
     pub robot: RobotSpec,
     /// Its surroundings: obstacles and radiation sources.
     pub scene: SceneSpec,
+    /// How collisions are checked (padding, pairs left out).
+    pub collision: WorldOptions,
     /// Where it starts and where it goes.
     pub task: TaskSpec,
     /// The planner, with its own options.
@@ -70,6 +82,10 @@ pub struct Scenario {
     pub controller: ControllerSpec,
     /// The closed loop's period, plant and sensing.
     pub simulation: SimulationSpec,
+    /// The fault monitor: detection, isolation and the estimates the controller sees.
+    pub monitor: MonitorOptions,
+    /// How the diagnoses are acted on (Fig. 5).
+    pub supervisor: SupervisorOptions,
     /// The faults injected in the run.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub faults: Vec<FaultSpec>,
@@ -86,12 +102,15 @@ impl Default for Scenario {
             description: String::new(),
             robot: RobotSpec::default(),
             scene: SceneSpec::default(),
+            collision: WorldOptions::default(),
             task: TaskSpec::default(),
             planner: PlannerSpec::default(),
             smoothing: SmoothingSpec::default(),
             retiming: RetimingSpec::default(),
             controller: ControllerSpec::default(),
             simulation: SimulationSpec::default(),
+            monitor: MonitorOptions::default(),
+            supervisor: SupervisorOptions::default(),
             faults: Vec::new(),
             base_dir: PathBuf::from("."),
         }
@@ -148,6 +167,26 @@ impl Scenario {
         Ok(s)
     }
 
+    /// The names of the scenarios shipped with ftarm.
+    pub fn builtin_names() -> Vec<&'static str> {
+        BUILTIN.iter().map(|(n, _)| *n).collect()
+    }
+
+    /// A scenario shipped with ftarm (see [`Scenario::builtin_names`]).
+    pub fn builtin(name: &str) -> Result<Scenario> {
+        let (_, text) = BUILTIN.iter().find(|(n, _)| *n == name).ok_or_else(|| {
+            field(
+                "scenario",
+                "(name)",
+                format!(
+                    "no built-in scenario '{name}' (available: {})",
+                    Scenario::builtin_names().join(", ")
+                ),
+            )
+        })?;
+        Scenario::from_toml_str(text, &format!("builtin:{name}"), Path::new("."))
+    }
+
     /// The scenario as TOML; it reads back equal.
     pub fn to_toml_string(&self) -> String {
         toml::to_string_pretty(self).expect("every field of a scenario has a TOML form")
@@ -157,6 +196,16 @@ impl Scenario {
     fn validate(&self, source_name: &str) -> Result<()> {
         self.robot.validate(source_name)?;
         self.scene.validate(source_name)?;
+        if self.task.goal.is_some() && self.task.goal_pose.is_some() {
+            return Err(field(
+                source_name,
+                "task.goal_pose",
+                "give goal (joint values) or goal_pose, not both",
+            ));
+        }
+        self.supervisor
+            .validate()
+            .map_err(|(f, m)| field(source_name, &format!("supervisor.{f}"), m))?;
         for (k, f) in self.faults.iter().enumerate() {
             f.validate(source_name, &format!("faults[{k}]"))?;
         }

@@ -2,8 +2,8 @@
 
 use serde::{Deserialize, Serialize};
 
-/// Start and goal configurations (rad or m, in the robot's joint order); either left out is
-/// the scene's own.
+/// Start and goal: joint values (rad or m, in the robot's joint order), or a goal pose of the
+/// tool, solved by IK; what is left out is the scene's own.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct TaskSpec {
@@ -13,4 +13,24 @@ pub struct TaskSpec {
     /// The goal configuration.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub goal: Option<Vec<f64>>,
+    /// The goal as a tool pose instead (`goal` and `goal_pose` exclude each other).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub goal_pose: Option<PoseSpec>,
+}
+
+/// A pose of the tool frame in the base frame, as a URDF origin writes one.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct PoseSpec {
+    /// Position (m).
+    pub xyz: [f64; 3],
+    /// Roll, pitch, yaw (rad): fixed axes x, then y, then z.
+    pub rpy: [f64; 3],
+}
+
+impl PoseSpec {
+    /// The pose as a rigid transform.
+    pub fn to_se3(&self) -> ftarm_model::spatial::Se3 {
+        ftarm_model::spatial::Se3::from_rpy_xyz(self.rpy, self.xyz)
+    }
 }

@@ -1,0 +1,279 @@
+//! `ftarm.Scenario` and `ftarm.RunResult`: the system layer's scenario schema and the
+//! supervised run, converted.
+
+use crate::errors::{ftarm_error, plan_to_py, to_py};
+use crate::simulate::{SimResult, control_to_py};
+use numpy::{PyArray1, PyArray2, PyArrayMethods};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+use std::path::PathBuf;
+
+/// A system error as the Python exception of its kind.
+pub fn system_to_py(e: ftarm_system::SystemError) -> PyErr {
+    use ftarm_system::SystemError;
+    match e {
+        SystemError::Scenario { .. } => {
+            Python::attach(|py| ftarm_error(py, "ScenarioError", e.to_string()))
+        }
+        SystemError::Read { .. } => {
+            Python::attach(|py| ftarm_error(py, "ScenarioFileError", e.to_string()))
+        }
+        SystemError::Plan(p) => plan_to_py(p),
+        SystemError::Model(m) => to_py(m),
+        SystemError::Control(c) => control_to_py(c),
+    }
+}
+
+/// JSON text to Python values (dicts, lists, numbers, strings).
+fn from_json<'py>(py: Python<'py>, v: &serde_json::Value) -> PyResult<Bound<'py, PyAny>> {
+    py.import("json")?.call_method1("loads", (v.to_string(),))
+}
+
+/// A run's description: robot, scene, task, planner, smoothing, retiming, controller,
+/// simulation, monitor, supervisor and faults, each with its defaults (see the README's
+/// scenario schema). Read from TOML files or text, or from dicts with the same keys.
+#[pyclass(module = "ftarm._core", frozen)]
+pub struct Scenario {
+    pub inner: ftarm_system::Scenario,
+    /// Where it came from, for errors.
+    pub source: String,
+}
+
+#[pymethods]
+impl Scenario {
+    /// A scenario from a TOML file (relative paths in it resolve against its folder).
+    #[staticmethod]
+    fn from_file(path: PathBuf) -> PyResult<Scenario> {
+        let inner = ftarm_system::Scenario::from_file(&path).map_err(system_to_py)?;
+        Ok(Scenario {
+            inner,
+            source: path.display().to_string(),
+        })
+    }
+
+    /// A scenario from TOML text; relative paths resolve against `base_dir` (default: the
+    /// working directory).
+    #[staticmethod]
+    #[pyo3(signature = (text, base_dir = None))]
+    fn from_toml(text: &str, base_dir: Option<PathBuf>) -> PyResult<Scenario> {
+        let base = base_dir.unwrap_or_else(|| PathBuf::from("."));
+        let inner =
+            ftarm_system::Scenario::from_toml_str(text, "<string>", &base).map_err(system_to_py)?;
+        Ok(Scenario {
+            inner,
+            source: "<string>".into(),
+        })
+    }
+
+    /// A scenario from a dict with a scenario file's keys (`{"planner": {"iastar": {...}}}`).
+    #[staticmethod]
+    #[pyo3(signature = (scenario, base_dir = None))]
+    fn from_dict(scenario: &Bound<'_, PyDict>, base_dir: Option<PathBuf>) -> PyResult<Scenario> {
+        let err = |field: &str, message: String| {
+            Python::attach(|py| {
+                ftarm_error(py, "ScenarioError", format!("<dict>: {field}: {message}"))
+            })
+        };
+        let value = crate::scene::to_json_as(scenario.as_any(), &err)?;
+        let base = base_dir.unwrap_or_else(|| PathBuf::from("."));
+        let inner = ftarm_system::Scenario::from_deserializer(value, "<dict>", &base)
+            .map_err(system_to_py)?;
+        Ok(Scenario {
+            inner,
+            source: "<dict>".into(),
+        })
+    }
+
+    /// A scenario shipped with ftarm (see `builtin_names`).
+    #[staticmethod]
+    fn builtin(name: &str) -> PyResult<Scenario> {
+        let inner = ftarm_system::Scenario::builtin(name).map_err(system_to_py)?;
+        Ok(Scenario {
+            inner,
+            source: format!("builtin:{name}"),
+        })
+    }
+
+    /// The names of the scenarios shipped with ftarm.
+    #[staticmethod]
+    fn builtin_names() -> Vec<&'static str> {
+        ftarm_system::Scenario::builtin_names()
+    }
+
+    /// The scenario's name.
+    #[getter]
+    fn name(&self) -> &str {
+        &self.inner.name
+    }
+
+    /// What it is for.
+    #[getter]
+    fn description(&self) -> &str {
+        &self.inner.description
+    }
+
+    /// The scenario as TOML text (it reads back equal).
+    fn to_toml(&self) -> String {
+        self.inner.to_toml_string()
+    }
+
+    /// The scenario as a dict with the file's keys (every default filled in).
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let v = serde_json::to_value(&self.inner)
+            .map_err(|e| crate::errors::input_error(format!("scenario: {e}")))?;
+        from_json(py, &v)
+    }
+
+    /// A copy with the simulation's seed (the noise's, the IK restarts') set to `seed`.
+    fn with_seed(&self, seed: i128) -> PyResult<Scenario> {
+        let mut inner = self.inner.clone();
+        inner.simulation.seed = crate::whole::seed(seed, "seed")?;
+        Ok(Scenario {
+            inner,
+            source: self.source.clone(),
+        })
+    }
+
+    /// Plan, then execute under the fault-tolerant supervisor (Fig. 5): faults detected,
+    /// isolated and accommodated, a replan when a joint is lost. Returns a RunResult.
+    fn run(&self, py: Python<'_>) -> PyResult<RunResult> {
+        let r = py
+            .detach(|| ftarm_system::run(&self.inner, &self.source))
+            .map_err(system_to_py)?;
+        Ok(RunResult {
+            summary: r.summary(&self.inner),
+            inner: r,
+        })
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Scenario('{}', robot={}, planner={}, controller={}, {} faults)",
+            self.inner.name,
+            self.inner
+                .robot
+                .builtin
+                .clone()
+                .or_else(|| self
+                    .inner
+                    .robot
+                    .urdf
+                    .as_ref()
+                    .map(|p| p.display().to_string()))
+                .unwrap_or_else(|| "ur5".into()),
+            self.inner.planner.name(),
+            self.inner.controller.name(),
+            self.inner.faults.len()
+        )
+    }
+}
+
+/// What a supervised run did: its status, events, metrics, the closed loop's record and the
+/// motions planned (the first and each replan).
+#[pyclass(module = "ftarm._core", frozen)]
+pub struct RunResult {
+    inner: ftarm_system::RunResult,
+    summary: serde_json::Value,
+}
+
+#[pymethods]
+impl RunResult {
+    /// "goal_reached", "goal_missed", "infeasible" or "time_limit".
+    #[getter]
+    fn status(&self) -> String {
+        self.summary["metrics"]["status"]
+            .as_str()
+            .unwrap_or_default()
+            .to_string()
+    }
+
+    /// Why it ended so (empty when the goal was reached).
+    #[getter]
+    fn reason(&self) -> &str {
+        &self.inner.reason
+    }
+
+    /// The events in time order: dicts with t (s), kind, joint (or absent), detail.
+    #[getter]
+    fn events<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        from_json(py, &self.summary["events"])
+    }
+
+    /// The metrics (see the README): status, errors to the goal (m, rad), detection and
+    /// isolation delays (s), replan compute times (s), peak torques as shares of the limits.
+    #[getter]
+    fn metrics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        from_json(py, &self.summary["metrics"])
+    }
+
+    /// results.json's content: the scenario as run (TOML), the events and the metrics.
+    fn summary_json(&self) -> String {
+        serde_json::to_string_pretty(&self.summary).unwrap_or_default()
+    }
+
+    /// The closed loop's record (a SimResult: t, q, q_ref, torques, diagnoses...).
+    #[getter]
+    fn sim(&self) -> SimResult {
+        SimResult::from(self.inner.sim.clone())
+    }
+
+    /// The motions planned: dicts with planned_at (s), held ({joint: position}), waypoints
+    /// (K, dof), t (N,) and q (N, dof) of the timed motion (full-arm configurations),
+    /// compute_time (s, wall clock), planning_time (s), nodes_expanded.
+    #[getter]
+    fn motions<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
+        let model = self
+            .inner
+            .sim
+            .model
+            .as_ref()
+            .expect("a run keeps its model");
+        let list = PyList::empty(py);
+        for m in &self.inner.motions {
+            let d = PyDict::new(py);
+            d.set_item("planned_at", m.planned_at)?;
+            let held = PyDict::new(py);
+            for (j, v) in &m.held {
+                held.set_item(&model.joint_names[j + 1], v)?;
+            }
+            d.set_item("held", held)?;
+            d.set_item("waypoints", rows(py, &m.waypoints, model.dof())?)?;
+            let r = &m.reference;
+            let t0 = r.t[0];
+            let t: Vec<f64> = r.t.iter().map(|x| x - t0).collect();
+            d.set_item("t", PyArray1::from_vec(py, t))?;
+            d.set_item("q", rows(py, &r.q, model.dof())?)?;
+            d.set_item("compute_time", m.compute_time)?;
+            d.set_item("planning_time", m.planning_time)?;
+            d.set_item("nodes_expanded", m.nodes_expanded)?;
+            list.append(d)?;
+        }
+        Ok(list)
+    }
+
+    /// The goal's tool pose (4, 4).
+    #[getter]
+    fn goal_pose<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let m = self.inner.goal_pose.to_homogeneous();
+        let flat: Vec<f64> = (0..4)
+            .flat_map(|i| (0..4).map(move |j| m[(i, j)]))
+            .collect();
+        PyArray1::from_vec(py, flat).reshape([4, 4])
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "RunResult({}, {} events, {} motions, tool {:.3} mm / {:.4} rad from the goal)",
+            self.status(),
+            self.inner.events.len(),
+            self.inner.motions.len(),
+            1e3 * self.inner.position_error,
+            self.inner.rotation_error
+        )
+    }
+}
+
+fn rows<'py>(py: Python<'py>, r: &[Vec<f64>], dof: usize) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let flat: Vec<f64> = r.iter().flatten().copied().collect();
+    PyArray1::from_vec(py, flat).reshape([r.len(), dof])
+}

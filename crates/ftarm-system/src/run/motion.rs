@@ -1,0 +1,165 @@
+//! One motion: plan with the scenario's planner, smooth, retime; on the full arm or on the arm
+//! that remains after a joint is lost (whose retiming limits are the kept joints').
+
+use crate::error::Result;
+use crate::scenario::{PlannerSpec, RetimingSpec, SmoothingSpec};
+use ftarm_plan::planners::rrt::Sampler;
+use ftarm_plan::planners::{annealing, astar, rrt, teb, workspace};
+use ftarm_plan::{
+    CollisionData, CollisionWorld, PlanResult, RetimeOptions, Scene, SmoothOptions, SmoothPath,
+    Trajectory, Variant,
+};
+
+/// A planned, smoothed and timed motion.
+pub struct Motion {
+    /// The planner's result (its waypoints).
+    pub plan: PlanResult,
+    /// The smoothed path.
+    pub path: SmoothPath,
+    /// The path in time, sampled at the retiming period.
+    pub trajectory: Trajectory,
+}
+
+/// Plan from `start` to `goal` in `world` with `planner`; `Ok(Err(reason))` when the planner
+/// finds no path (an error is a bad option or input).
+pub fn plan(
+    world: &CollisionWorld,
+    scene: &Scene,
+    start: &[f64],
+    goal: &[f64],
+    planner: &PlannerSpec,
+) -> Result<PlanResult> {
+    Ok(match planner {
+        PlannerSpec::Iastar(o) => astar::plan(world, scene, start, goal, Variant::Improved, o)?,
+        PlannerSpec::Astar(o) => astar::plan(world, scene, start, goal, Variant::Plain, o)?,
+        PlannerSpec::IastarWorkspace(o) => {
+            workspace::plan(world, scene, start, goal, Variant::Improved, o)?
+        }
+        PlannerSpec::AstarWorkspace(o) => {
+            workspace::plan(world, scene, start, goal, Variant::Plain, o)?
+        }
+        PlannerSpec::Rrt(o) => rrt::plan(world, start, goal, Sampler::Rrt, o)?,
+        PlannerSpec::Rrtconnect(o) => rrt::plan(world, start, goal, Sampler::RrtConnect, o)?,
+        PlannerSpec::Sa(o) => annealing::plan(world, start, goal, o)?,
+        PlannerSpec::Teb(o) => teb::plan(world, start, goal, o)?,
+    })
+}
+
+/// Smooth a planner's waypoints as `smoothing` says; `Ok(Err(reason))` when the tool-path
+/// smoother can follow no blend.
+pub fn smooth(
+    world: &CollisionWorld,
+    waypoints: &[Vec<f64>],
+    smoothing: &SmoothingSpec,
+) -> Result<std::result::Result<SmoothPath, String>> {
+    let mut cd = CollisionData::new(world);
+    Ok(match smoothing {
+        SmoothingSpec::Joint(o) => Ok(ftarm_plan::smooth(world, &mut cd, waypoints, o)),
+        SmoothingSpec::Tool(o) => {
+            let tool = ftarm_plan::smooth_tool_path(world, &mut cd, waypoints, o)?;
+            if tool.success {
+                Ok(ftarm_plan::smooth(
+                    world,
+                    &mut cd,
+                    &tool.q,
+                    &SmoothOptions::default(),
+                ))
+            } else {
+                Err(tool.reason)
+            }
+        }
+        SmoothingSpec::None => Ok(SmoothPath::polyline(waypoints)),
+    })
+}
+
+/// The retiming options for the joints `kept` (indices into the full arm's joints) of a model
+/// whose joints are those: limits from `retiming` where given, else the URDF's velocity
+/// limits and twice them per second for acceleration.
+pub fn retime_options(
+    world: &CollisionWorld,
+    kept: &[usize],
+    full_dof: usize,
+    retiming: &RetimingSpec,
+) -> Result<RetimeOptions> {
+    let model = &world.model;
+    let bad = |f: &str, m: String| crate::error::field("scenario", &format!("retiming.{f}"), m);
+    for (name, given) in [
+        ("velocity_limits", &retiming.velocity_limits),
+        ("acceleration_limits", &retiming.acceleration_limits),
+    ] {
+        if let Some(v) = given {
+            if v.len() != full_dof {
+                return Err(bad(
+                    name,
+                    format!("{} values for a robot of {full_dof} joints", v.len()),
+                ));
+            }
+            if let Some(x) = v.iter().find(|x| !(x.is_finite() && **x > 0.0)) {
+                return Err(bad(
+                    name,
+                    format!("each must be finite and positive, got {x}"),
+                ));
+            }
+        }
+    }
+    let scale = retiming.velocity_scale;
+    if !(scale.is_finite() && scale > 0.0 && scale <= 1.0) {
+        return Err(bad(
+            "velocity_scale",
+            format!("must be in (0, 1], got {scale}"),
+        ));
+    }
+    let pick = |v: &Option<Vec<f64>>| {
+        v.as_ref()
+            .map(|v| kept.iter().map(|&j| v[j]).collect::<Vec<f64>>())
+    };
+    let urdf: Vec<f64> = model.limits.iter().skip(1).map(|l| l.velocity).collect();
+    let v = pick(&retiming.velocity_limits).unwrap_or(urdf);
+    if let Some(j) = v.iter().position(|x| !(x.is_finite() && *x > 0.0)) {
+        return Err(bad(
+            "velocity_limits",
+            format!(
+                "joint '{}' has no finite positive velocity limit; give retiming.velocity_limits",
+                model.joint_names[j + 1]
+            ),
+        ));
+    }
+    let a =
+        pick(&retiming.acceleration_limits).unwrap_or_else(|| v.iter().map(|x| 2.0 * x).collect());
+    Ok(RetimeOptions {
+        velocity_limits: v.iter().map(|x| x * retiming.velocity_scale).collect(),
+        acceleration_limits: a,
+        dt: retiming.dt,
+        ds: 0.002,
+    })
+}
+
+/// Plan, smooth and retime; `Ok(Err(reason))` when there is no motion to make.
+#[allow(clippy::too_many_arguments)]
+pub fn make_motion(
+    world: &CollisionWorld,
+    scene: &Scene,
+    start: &[f64],
+    goal: &[f64],
+    kept: &[usize],
+    full_dof: usize,
+    planner: &PlannerSpec,
+    smoothing: &SmoothingSpec,
+    retiming: &RetimingSpec,
+) -> Result<std::result::Result<Motion, String>> {
+    let retime = retime_options(world, kept, full_dof, retiming)?;
+    let p = plan(world, scene, start, goal, planner)?;
+    if !p.success {
+        return Ok(Err(format!("{}: {}", planner.name(), p.reason)));
+    }
+    let path = match smooth(world, &p.path, smoothing)? {
+        Ok(path) => path,
+        Err(reason) => return Ok(Err(format!("tool-path smoothing: {reason}"))),
+    };
+    let trajectory = ftarm_plan::retime(&path, &retime)?;
+    Ok(Ok(Motion {
+        plan: p,
+        path,
+        trajectory,
+    }))
+}
