@@ -190,14 +190,16 @@ def test_batches_do_not_depend_on_thread_count(tmp_path):
     assert outs[0] == outs[1]
 
 
-def test_cli_main_job_runs():
-    out = subprocess.run([sys.executable, "-m", "ftarm"], capture_output=True, text=True, check=True).stdout
+def test_cli_describe_runs():
+    out = subprocess.run([sys.executable, "-m", "ftarm", "describe"], capture_output=True, text=True, check=True).stdout
     assert "robot ur5: 6 joints" in out and "IK back to that pose: IkResult(success=True" in out
     assert "planning seed3boxes" in out and "iastar: 4 waypoints" in out and "no path" not in out
 
 
 def test_cli_reports_bad_urdf_cleanly(tmp_path):
-    p = subprocess.run([sys.executable, "-m", "ftarm", "--urdf", str(tmp_path / "x.urdf")], capture_output=True, text=True)
+    p = subprocess.run(
+        [sys.executable, "-m", "ftarm", "describe", "--urdf", str(tmp_path / "x.urdf")], capture_output=True, text=True
+    )
     assert p.returncode == 2 and "x.urdf" in p.stderr and "Traceback" not in p.stderr
 
 
@@ -301,3 +303,15 @@ def test_remaining_entry_points_reject_bad_values(ur5):
         ur5.ik(pose, damping=np.nan)
     with pytest.raises(ftarm.InputError, match=r"^restarts: must be a whole number"):
         ur5.ik(pose, restarts=-1)
+
+
+def test_the_stub_matches_the_extension():
+    """`_core.pyi` against the compiled module (mypy's stubtest): every name, signature and
+    default as the extension has it."""
+    root = Path(__file__).resolve().parent
+    p = subprocess.run(
+        [sys.executable, "-m", "mypy.stubtest", "ftarm._core", "--ignore-disjoint-bases",
+         "--allowlist", str(root / "stubtest_allowlist.txt")],
+        capture_output=True, text=True, timeout=600,
+    )
+    assert p.returncode == 0, p.stdout[-4000:] + p.stderr[-2000:]

@@ -768,8 +768,10 @@ def test_a_world_of_many_obstacles_stays_small(paper):
 
 
 def test_the_cli_stops_quietly_when_its_reader_goes_away():
-    out = subprocess.run(f"{sys.executable} -m ftarm | head -1", shell=True, capture_output=True, text=True, timeout=120)
-    assert out.stdout.startswith("robot ur5") and "Traceback" not in out.stderr, out.stderr
+    for args in ["describe", "run"]:
+        out = subprocess.run(f"{sys.executable} -m ftarm {args} | head -1", shell=True, capture_output=True, text=True, timeout=120)
+        first = "robot ur5" if args == "describe" else "hotcell"
+        assert out.stdout.startswith(first) and "Traceback" not in out.stderr, out.stderr
 
 
 def test_the_benchmark_helpers_refuse_bad_arguments():

@@ -1,16 +1,36 @@
 from os import PathLike
-from typing import Any, Literal, Sequence
+from typing import Any, Literal, Sequence, final
 
 import numpy as np
 import numpy.typing as npt
 
 __version__: str
+__all__ = [
+    "CollisionWorld",
+    "EdgeCheck",
+    "IkResult",
+    "PlanResult",
+    "Robot",
+    "RunResult",
+    "Scenario",
+    "Scene",
+    "SimResult",
+    "SmoothedPath",
+    "Trajectory",
+    "__version__",
+    "builtin_urdf",
+    "ilc",
+    "path_metrics",
+    "plan",
+    "simulate",
+]
 
 ArrayLike = npt.ArrayLike
 FloatArray = npt.NDArray[np.float64]
 
 def builtin_urdf(name: str = "ur5") -> str: ...
 
+@final
 class IkResult:
     q: FloatArray
     success: bool
@@ -19,6 +39,7 @@ class IkResult:
     iterations: int
     attempts: int
 
+@final
 class Robot:
     @staticmethod
     def from_urdf(path: str | PathLike[str], package_dirs: Sequence[str | PathLike[str]] | None = None) -> Robot: ...
@@ -81,10 +102,11 @@ class Robot:
     def aba(self, q: ArrayLike, qd: ArrayLike, tau: ArrayLike, out: FloatArray | None = None) -> FloatArray: ...
     def energy(self, q: ArrayLike, qd: ArrayLike) -> Any: ...
 
+@final
 class Scene:
     """Obstacles and point radiation sources in the robot's base frame."""
 
-    def __init__(self, name: str = "scene") -> None: ...
+    def __new__(cls, name: str = "scene") -> Scene: ...
     @staticmethod
     def from_file(path: str | PathLike[str]) -> Scene: ...
     @staticmethod
@@ -111,23 +133,25 @@ class Scene:
     @property
     def goal(self) -> list[float] | None: ...
 
+@final
 class EdgeCheck:
     free: bool
     s: float
     pair: tuple[str, str] | None
     evaluations: int
 
+@final
 class CollisionWorld:
     """The robot's collision geometry in a scene."""
 
-    def __init__(
-        self,
+    def __new__(
+        cls,
         robot: Robot,
         scene: Scene | None = None,
         disabled_pairs: Sequence[tuple[str, str]] | None = None,
         padding: float = 0.0,
         self_padding: float = 0.0,
-    ) -> None: ...
+    ) -> CollisionWorld: ...
     def in_collision(self, q: ArrayLike) -> bool | npt.NDArray[np.bool_]: ...
     def colliding_pair(self, q: Sequence[float] | ArrayLike) -> tuple[str, str] | None: ...
     def clearance(self, q: ArrayLike) -> tuple[float, tuple[str, str] | None] | FloatArray: ...
@@ -149,6 +173,7 @@ class CollisionWorld:
     @property
     def self_padding(self) -> float: ...
 
+@final
 class PlanResult:
     success: bool
     reason: str
@@ -178,6 +203,7 @@ class PlanResult:
         dt: float = 1e-3,
     ) -> Trajectory: ...
 
+@final
 class SmoothedPath:
     def sample(self, step: float = 0.01) -> FloatArray: ...
     def tool_path(self, step: float = 0.01) -> FloatArray: ...
@@ -194,6 +220,7 @@ class SmoothedPath:
         dt: float = 1e-3,
     ) -> Trajectory: ...
 
+@final
 class Trajectory:
     @property
     def t(self) -> FloatArray: ...
@@ -238,6 +265,7 @@ def path_metrics(
     world: CollisionWorld, scene: Scene, q: ArrayLike, attenuation: float = 0.0
 ) -> dict[str, float]: ...
 
+@final
 class SimResult:
     @property
     def t(self) -> FloatArray: ...
@@ -322,3 +350,45 @@ def ilc(
     dt: float = 1e-3,
     seed: int = 0,
 ) -> dict[str, Any]: ...
+
+@final
+class Scenario:
+    @staticmethod
+    def from_file(path: str | PathLike[str]) -> Scenario: ...
+    @staticmethod
+    def from_toml(text: str, base_dir: str | PathLike[str] | None = None) -> Scenario: ...
+    @staticmethod
+    def from_dict(scenario: dict[str, Any], base_dir: str | PathLike[str] | None = None) -> Scenario: ...
+    @staticmethod
+    def builtin(name: str) -> Scenario: ...
+    @staticmethod
+    def builtin_names() -> list[str]: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def description(self) -> str: ...
+    def to_toml(self) -> str: ...
+    def to_dict(self) -> dict[str, Any]: ...
+    def with_seed(self, seed: int) -> Scenario: ...
+    def without_supervisor(self) -> Scenario: ...
+    def check(self) -> None: ...
+    def plan(self) -> dict[str, Any]: ...
+    def run(self) -> RunResult: ...
+
+@final
+class RunResult:
+    @property
+    def status(self) -> str: ...
+    @property
+    def reason(self) -> str: ...
+    @property
+    def events(self) -> list[dict[str, Any]]: ...
+    @property
+    def metrics(self) -> dict[str, Any]: ...
+    @property
+    def sim(self) -> SimResult: ...
+    @property
+    def motions(self) -> list[dict[str, Any]]: ...
+    @property
+    def goal_pose(self) -> FloatArray: ...
+    def summary_json(self) -> str: ...

@@ -134,6 +134,69 @@ impl Scenario {
         })
     }
 
+    /// Build what the scenario names (robot, scene, collision world, start and goal, faults)
+    /// without planning: raises the error a run would meet first.
+    fn check(&self, py: Python<'_>) -> PyResult<()> {
+        py.detach(|| ftarm_system::run::Setup::new(&self.inner, &self.source))
+            .map(|_| ())
+            .map_err(system_to_py)
+    }
+
+    /// Plan, smooth and retime the scenario's task, without running it: a dict with success,
+    /// reason, waypoints (K, dof), t (N,), q (N, dof), planning_time (s), nodes_expanded,
+    /// cost.
+    fn plan<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let (setup, motion) = py
+            .detach(|| {
+                let setup = ftarm_system::run::Setup::new(&self.inner, &self.source)?;
+                let all: Vec<usize> = (0..setup.model.dof()).collect();
+                let m = ftarm_system::run::motion::make_motion(
+                    &setup.world,
+                    &setup.scene,
+                    &setup.start,
+                    &setup.goal,
+                    &all,
+                    setup.model.dof(),
+                    &self.inner.planner,
+                    &self.inner.smoothing,
+                    &self.inner.retiming,
+                )?;
+                Ok((setup, m))
+            })
+            .map_err(system_to_py)?;
+        let dof = setup.model.dof();
+        let d = PyDict::new(py);
+        d.set_item("planner", self.inner.planner.name())?;
+        match motion {
+            Ok(m) => {
+                d.set_item("success", true)?;
+                d.set_item("reason", "")?;
+                d.set_item("waypoints", rows(py, &m.plan.path, dof)?)?;
+                d.set_item("t", PyArray1::from_slice(py, &m.trajectory.t))?;
+                d.set_item("q", rows(py, &m.trajectory.q, dof)?)?;
+                d.set_item("planning_time", m.plan.planning_time)?;
+                d.set_item("nodes_expanded", m.plan.nodes_expanded)?;
+                d.set_item("cost", m.plan.cost)?;
+            }
+            Err(reason) => {
+                d.set_item("success", false)?;
+                d.set_item("reason", reason)?;
+            }
+        }
+        Ok(d)
+    }
+
+    /// A copy with the supervisor off: the faults act and nothing answers them (the monitor
+    /// does not run), as `ftarm simulate` runs a scenario.
+    fn without_supervisor(&self) -> Scenario {
+        let mut inner = self.inner.clone();
+        inner.supervisor.enabled = false;
+        Scenario {
+            inner,
+            source: self.source.clone(),
+        }
+    }
+
     /// Plan, then execute under the fault-tolerant supervisor (Fig. 5): faults detected,
     /// isolated and accommodated, a replan when a joint is lost. Returns a RunResult.
     fn run(&self, py: Python<'_>) -> PyResult<RunResult> {

@@ -678,14 +678,16 @@ impl Monitor {
         let span = self.o.window + self.o.persistence;
         let earliest = alarm.saturating_sub(span);
         // Locked: the joint held still over the later half of the samples since the alarm
-        // while its reference moved. (Not from before the alarm: an alarm soon after the lock
-        // has the joint still moving before it, and the filter's estimate settles after it.)
+        // while its reference moved on since the alarm. (Still from the later half only: an
+        // alarm soon after the lock has the joint still moving before it, and the filter's
+        // estimate settles after it. Moved over the whole span: a slow reference moves little
+        // over half of it.)
         let band = 6.0 * self.o.noise.max(ENCODER_RESOLUTION) + 1e-5;
         let settled = alarm + (len - alarm) / 2;
         let still =
             h.y.range(settled..)
                 .all(|y| (y - h.y[len - 1]).abs() <= band);
-        let moved = (h.q_ref[len - 1] - h.q_ref[settled]).abs() > 3.0 * band;
+        let moved = (h.q_ref[len - 1] - h.q_ref[alarm]).abs() > 3.0 * band;
         if still && moved {
             return Some(Diagnosed::Locked);
         }

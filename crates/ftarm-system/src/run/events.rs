@@ -36,7 +36,8 @@ pub enum EventKind {
     TimeLimit,
 }
 
-/// One event: when (s, simulated), what, on which joint, and the details.
+/// One event: when (s, simulated), what, on which joint, and the details. Events are the
+/// same for the same seed (wall-clock times are in the metrics, not here).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Event {
     /// Simulated time (s).

@@ -60,6 +60,7 @@ impl RunResult {
             "held_joints": self.held.iter().map(|(j, v)| json!({"joint": model.joint_names[j + 1], "position": v})).collect::<Vec<_>>(),
             "first_plan_time": self.motions.first().map(|m| m.compute_time),
             "replan_times": replans,
+            "decision_times": self.decision_times,
             "faults": faults,
             "false_alarms": report.false_alarms.len(),
             "peak_torque_share": share(&sim.tau_actual),

@@ -73,7 +73,7 @@ impl Setup {
         let (goal, goal_pose) = match &s.task.goal_pose {
             Some(p) => {
                 let target = p.to_se3();
-                let q = solve_goal(&world, &mut cd, &mut data, &target, tool, &start, None, 200, s.simulation.seed)
+                let q = solve_goal(&world, &mut cd, &mut data, &target, tool, &start, None, (1e-6, 1e-6), 200, s.simulation.seed)
                     .ok_or_else(|| {
                         field(
                             source,
@@ -111,8 +111,10 @@ impl Setup {
 }
 
 /// A collision-free configuration within the limits whose tool reaches `target` (with
-/// `free_axis` free, when given): IK from `near` first, then from seeded random starts, up to
-/// `attempts` in all; the first that holds is returned.
+/// `free` left free, when given) within `accept` (m, rad): IK from `near` first, then from
+/// seeded random starts, up to `attempts` in all; the first that holds is returned. (IK
+/// itself aims at 1e-6; `accept` takes a goal that the arm reaches only to within it, as a
+/// least-squares pose, when the exact one is out of reach.)
 #[allow(clippy::too_many_arguments)]
 pub fn solve_goal(
     world: &CollisionWorld,
@@ -122,6 +124,7 @@ pub fn solve_goal(
     tool: usize,
     near: &[f64],
     free: Option<IkFree>,
+    accept: (f64, f64),
     attempts: usize,
     seed: u64,
 ) -> Option<Vec<f64>> {
@@ -155,7 +158,11 @@ pub fn solve_goal(
             }
         }
         let r = ik(model, data, target, tool, &q0, &o);
-        if r.success && within_limits(model, &r.q) && cd.first_collision(world, &r.q).is_none() {
+        let close = r.position_error <= accept.0 && r.rotation_error <= accept.1;
+        if (r.success || close)
+            && within_limits(model, &r.q)
+            && cd.first_collision(world, &r.q).is_none()
+        {
             return Some(r.q);
         }
     }

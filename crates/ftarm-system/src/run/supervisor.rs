@@ -87,6 +87,9 @@ pub struct RunResult {
     pub rotation_error: f64,
     /// Joints lost, with the positions they are held at.
     pub held: Vec<(usize, f64)>,
+    /// Wall-clock time (s) of each decision after a joint was lost: from the decision to
+    /// replan to a new trajectory, or to `infeasible`.
+    pub decision_times: Vec<f64>,
 }
 
 /// What the arm is doing.
@@ -154,11 +157,10 @@ pub fn run(s: &Scenario, source: &str) -> Result<RunResult> {
                 EventKind::Planned,
                 None,
                 format!(
-                    "{}: {} waypoints, {:.2} s of motion, planned in {:.1} ms",
+                    "{}: {} waypoints, {:.2} s of motion",
                     s.planner.name(),
                     m.plan.path.len(),
                     m.trajectory.duration(),
-                    1e3 * record.compute_time
                 ),
             );
             let phase = Phase::Track {
@@ -195,6 +197,8 @@ pub fn run(s: &Scenario, source: &str) -> Result<RunResult> {
     )?;
     let mut held: Vec<Option<f64>> = vec![None; dof];
     let mut handled = vec![[false; 3]; dof]; // actuator, sensor, joint lost
+    // Since when each joint has been beyond the following error.
+    let mut off_since: Vec<Option<f64>> = vec![None; dof];
     let mut seen = 0;
     let mut rest_since: Option<f64> = None;
     let mut at_rest_told = false;
@@ -203,6 +207,7 @@ pub fn run(s: &Scenario, source: &str) -> Result<RunResult> {
     let mut reason = String::new();
     let (mut q_ref, mut qd_ref, mut qdd_ref) = (vec![0.0; dof], vec![0.0; dof], vec![0.0; dof]);
     let mut replans = 0u64;
+    let mut decision_times = Vec::new();
     loop {
         let t = run.time();
         if t > o.max_duration {
@@ -222,6 +227,8 @@ pub fn run(s: &Scenario, source: &str) -> Result<RunResult> {
         }
         run.step(&q_ref, &qd_ref, &qdd_ref)?;
         let t = run.time();
+        // The joints seen lost this tick: (joint, free-swinging).
+        let mut lost: Vec<(usize, bool)> = Vec::new();
         // The monitor's new diagnoses.
         let fresh: Vec<_> = run.diagnoses()[seen..].to_vec();
         seen += fresh.len();
@@ -262,56 +269,120 @@ pub fn run(s: &Scenario, source: &str) -> Result<RunResult> {
                     Some(j),
                     "the controller uses the monitor's corrected measurement of this joint".into(),
                 ),
-                Diagnosed::Locked | Diagnosed::FreeSwinging => {
-                    if held[j].is_some() {
-                        continue;
-                    }
-                    let stop_end = begin_stop(
-                        &mut phase,
-                        t,
-                        &accel,
-                        &held,
-                        o.stop_acceleration_scale,
-                        run.dt(),
-                    );
-                    if let Phase::Stop { duration, .. } = &phase {
+                Diagnosed::Locked => lost.push((j, false)),
+                Diagnosed::FreeSwinging => {
+                    // An actuator that gives no torque cannot keep its joint on the
+                    // reference: while the joint follows, the diagnosis is taken as a loss
+                    // of effectiveness (compensated), and the following-error check stays on.
+                    let off = (q_ref[j] - run.q_estimate()[j]).abs();
+                    if off < o.following_error {
+                        handled[j][2] = false;
                         events.push(
                             t,
-                            EventKind::Stopping,
-                            None,
-                            format!("to rest along the path in {duration:.3} s"),
+                            EventKind::Accommodated,
+                            Some(j),
+                            format!(
+                                "named free-swinging, but the joint follows its reference ({off:.4} away): treated as a loss of effectiveness, compensated"
+                            ),
                         );
+                    } else {
+                        lost.push((j, true));
                     }
-                    rest_since = None;
-                    at_rest_told = false;
-                    if d.fault == Diagnosed::FreeSwinging {
-                        pending = Pending::FreeJoint(j, t);
-                        continue;
-                    }
-                    held[j] = Some(clamp_to_limits(
-                        &model,
-                        j,
-                        held_position(&run, j, o.rest_time),
-                    ));
-                    let mut from = stop_end;
-                    for (k, h) in held.iter().enumerate() {
-                        if let Some(v) = h {
-                            from[k] = *v;
-                        }
-                    }
-                    replans += 1;
-                    pending = replan(
-                        &setup,
-                        s,
-                        &from,
-                        &held,
-                        t,
-                        replans,
-                        &mut motions,
-                        &mut events,
-                    )?;
                 }
             }
+        }
+        // The following-error check, whatever the monitor says: a joint more than
+        // `following_error` from its reference (a servo drive's following-error fault) for
+        // `rest_time` has stopped following its command. Still over that time (from the
+        // measurements: the filter's estimate lags a sudden stop), it is taken as locked;
+        // moving, as free-swinging. Only while a motion is followed: a stop or a hold moves
+        // slowly, and after an infeasible end nothing more is decided.
+        let watching = o.enabled
+            && matches!(phase, Phase::Track { .. })
+            && matches!(pending, Pending::Nothing);
+        let (m, e) = (&run.record().q_measured, &run.record().q_estimate);
+        let n = ((o.rest_time / run.dt()).round() as usize).max(1);
+        if watching && m.len() > n && e.len() == m.len() {
+            let (now, then) = (&m[m.len() - 1], &m[m.len() - 1 - n]);
+            // The distance from the estimate: a faulty sensor's reading, corrected.
+            let estimate = &e[e.len() - 1];
+            let span = n as f64 * run.dt();
+            for j in 0..dof {
+                let off = (q_ref[j] - estimate[j]).abs();
+                if handled[j][2] || held[j].is_some() || off <= o.following_error {
+                    off_since[j] = None;
+                    continue;
+                }
+                let since = *off_since[j].get_or_insert(t);
+                if t - since < o.rest_time {
+                    continue;
+                }
+                handled[j][2] = true;
+                let still = (now[j] - then[j]).abs() < o.rest_speed * span;
+                let detail = if still {
+                    format!(
+                        "locked joint: still while its reference is {off:.4} away (the following-error check)"
+                    )
+                } else {
+                    format!(
+                        "the joint does not follow its command ({off:.4} away, moving): taken as free-swinging (the following-error check)"
+                    )
+                };
+                events.push(t, EventKind::Isolated, Some(j), detail);
+                lost.push((j, !still));
+            }
+        } else {
+            off_since.iter_mut().for_each(|x| *x = None);
+        }
+        for (j, free) in lost {
+            if held[j].is_some() {
+                continue;
+            }
+            let stop_end = begin_stop(
+                &mut phase,
+                t,
+                &accel,
+                &held,
+                o.stop_acceleration_scale,
+                run.dt(),
+            );
+            if let Phase::Stop { duration, .. } = &phase {
+                events.push(
+                    t,
+                    EventKind::Stopping,
+                    None,
+                    format!("to rest along the path in {duration:.3} s"),
+                );
+            }
+            rest_since = None;
+            at_rest_told = false;
+            if free {
+                pending = Pending::FreeJoint(j, t);
+                continue;
+            }
+            // Held by its brake from now on, whatever the fault (a stalled actuator too).
+            let at = clamp_to_limits(&model, j, held_position(&run, j, o.rest_time));
+            run.apply_brake(j);
+            held[j] = Some(at);
+            let mut from = stop_end;
+            for (k, h) in held.iter().enumerate() {
+                if let Some(v) = h {
+                    from[k] = *v;
+                }
+            }
+            replans += 1;
+            let clock = Instant::now();
+            pending = replan(
+                &setup,
+                s,
+                &from,
+                &held,
+                t,
+                replans,
+                &mut motions,
+                &mut events,
+            )?;
+            decision_times.push(clock.elapsed().as_secs_f64());
         }
         // Phase changes.
         // At rest: every joint's measured position moved less than rest_speed x rest_time
@@ -401,6 +472,7 @@ pub fn run(s: &Scenario, source: &str) -> Result<RunResult> {
                             rest_since = None;
                             at_rest_told = true;
                             replans += 1;
+                            let clock = Instant::now();
                             pending = replan(
                                 &setup,
                                 s,
@@ -411,10 +483,11 @@ pub fn run(s: &Scenario, source: &str) -> Result<RunResult> {
                                 &mut motions,
                                 &mut events,
                             )?;
+                            decision_times.push(clock.elapsed().as_secs_f64());
                         }
                     }
-                    Pending::Infeasible(why) if end_at.is_none() => {
-                        // Told when it was decided; the arm holds where it stopped.
+                    Pending::Infeasible(why) if end_at.is_none() && rested => {
+                        // Told when it was decided; the arm holds where it stopped, at rest.
                         status = RunStatus::Infeasible;
                         reason = why.clone();
                         end_at = Some(t + o.settle);
@@ -480,6 +553,7 @@ pub fn run(s: &Scenario, source: &str) -> Result<RunResult> {
         goal_pose: setup.goal_pose,
         position_error,
         rotation_error,
+        decision_times,
         held: held
             .iter()
             .enumerate()
@@ -639,6 +713,11 @@ fn replan(
         tool,
         &start,
         free,
+        // Half the goal's tolerances: the rest is left to tracking.
+        (
+            0.5 * s.supervisor.position_tolerance,
+            0.5 * s.supervisor.rotation_tolerance,
+        ),
         s.supervisor.ik_restarts,
         seed,
     ) else {
@@ -677,11 +756,10 @@ fn replan(
         EventKind::Replanned,
         None,
         format!(
-            "{} joints left: {} waypoints, {:.2} s of motion, in {:.1} ms",
+            "{} joints left: {} waypoints, {:.2} s of motion",
             kept.len(),
             motion.plan.path.len(),
             motion.trajectory.duration(),
-            1e3 * record.compute_time
         ),
     );
     let reference = record.reference.clone();

@@ -49,10 +49,28 @@ use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
 /// The scenarios shipped with ftarm: name and TOML text.
-const BUILTIN: &[(&str, &str)] = &[(
-    "hotcell",
-    include_str!("../../assets/scenarios/hotcell.toml"),
-)];
+const BUILTIN: &[(&str, &str)] = &[
+    (
+        "hotcell",
+        include_str!("../../assets/scenarios/hotcell.toml"),
+    ),
+    (
+        "seed3boxes",
+        include_str!("../../assets/scenarios/seed3boxes.toml"),
+    ),
+    (
+        "indoor_table",
+        include_str!("../../assets/scenarios/indoor_table.toml"),
+    ),
+    (
+        "outdoor_yard",
+        include_str!("../../assets/scenarios/outdoor_yard.toml"),
+    ),
+    (
+        "fault_tolerance",
+        include_str!("../../assets/scenarios/fault_tolerance.toml"),
+    ),
+];
 
 /// One run: the robot, its scene and task, how to plan, smooth and retime, and how to
 /// simulate it under which faults.
@@ -160,7 +178,15 @@ impl Scenario {
         let mut s: Scenario = serde_path_to_error::deserialize(value).map_err(|e| {
             let path = e.path().to_string();
             let path = if path == "." { String::new() } else { path };
-            field(source_name, &path, e.inner().to_string())
+            // The message's first line: a TOML value's error appends its context lines.
+            let message = e.inner().to_string();
+            let first = message
+                .lines()
+                .next()
+                .unwrap_or_default()
+                .trim()
+                .to_string();
+            field(source_name, &path, first)
         })?;
         s.base_dir = base_dir.to_path_buf();
         s.validate(source_name)?;

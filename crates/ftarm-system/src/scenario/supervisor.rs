@@ -42,6 +42,10 @@ pub struct SupervisorOptions {
     /// The goal's tolerance on the tool's orientation (rad): the whole rotation's angle, or
     /// the z axis' under `position_axis`.
     pub rotation_tolerance: f64,
+    /// A joint whose measurement holds still (as `rest_speed` says) while its reference is
+    /// this far away (rad or m) is taken as locked, whatever the monitor named it: a servo
+    /// drive's following-error check.
+    pub following_error: f64,
     /// Stopping after a joint locks: the stop is planned along the path the arm was on at
     /// this share of its acceleration limits.
     pub stop_acceleration_scale: f64,
@@ -68,6 +72,7 @@ impl Default for SupervisorOptions {
             replan_goal: ReplanGoal::PositionAxis,
             position_tolerance: 1e-3,
             rotation_tolerance: 1e-2,
+            following_error: 0.02,
             stop_acceleration_scale: 1.0,
             rest_speed: 0.01,
             rest_time: 0.05,
@@ -86,6 +91,7 @@ impl SupervisorOptions {
             ("position_tolerance", self.position_tolerance),
             ("rotation_tolerance", self.rotation_tolerance),
             ("rest_speed", self.rest_speed),
+            ("following_error", self.following_error),
             ("max_duration", self.max_duration),
         ];
         for (name, v) in positive {

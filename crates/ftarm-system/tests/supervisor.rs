@@ -1,0 +1,176 @@
+//! The fault-tolerant supervisor (Fig. 5): what it does on each fault, checked on the
+//! built-in hot cell.
+
+use ftarm_system::run::{EventKind, RunStatus};
+use ftarm_system::scenario::{FaultKindName, FaultSpec, JointRef, ProfileName};
+use ftarm_system::{Scenario, run};
+
+fn hotcell_with(faults: Vec<FaultSpec>) -> Scenario {
+    let mut s = Scenario::builtin("hotcell").unwrap();
+    s.faults = faults;
+    s
+}
+
+fn fault(kind: FaultKindName, joint: &str, onset: f64) -> FaultSpec {
+    FaultSpec {
+        kind,
+        joint: JointRef::Name(joint.into()),
+        onset,
+        profile: ProfileName::default(),
+        duration: None,
+        period: None,
+        duty: None,
+        magnitude: None,
+        rho: None,
+        alpha: None,
+        beta: None,
+    }
+}
+
+fn kinds(r: &ftarm_system::RunResult) -> Vec<EventKind> {
+    r.events.iter().map(|e| e.kind).collect()
+}
+
+/// The default run: the additive fault is compensated, the wrist-3 lock is named, the arm
+/// stops, replans on five joints (wrist 3 held where it locked) and reaches the goal.
+#[test]
+fn a_locked_joint_is_replanned_around_and_the_goal_reached() {
+    let s = Scenario::builtin("hotcell").unwrap();
+    let r = run(&s, "hotcell").unwrap();
+    assert_eq!(r.status, RunStatus::GoalReached, "{}", r.reason);
+    let k = kinds(&r);
+    for want in [
+        EventKind::Planned,
+        EventKind::FaultOnset,
+        EventKind::Accommodated,
+        EventKind::Stopping,
+        EventKind::Replanned,
+        EventKind::AtRest,
+        EventKind::Resumed,
+        EventKind::GoalReached,
+    ] {
+        assert!(k.contains(&want), "no {want:?} in {k:?}");
+    }
+    let pos = |kind| k.iter().position(|x| *x == kind).unwrap();
+    assert!(pos(EventKind::Replanned) < pos(EventKind::Resumed));
+    assert!(pos(EventKind::Resumed) < pos(EventKind::GoalReached));
+    assert!(r.position_error < 1e-3 && r.rotation_error < 1e-2);
+    // Wrist 3 is held where it locked (its true position, to the encoder's noise).
+    assert_eq!(r.held.len(), 1);
+    let (j, at) = r.held[0];
+    assert_eq!(j, 5);
+    let onset = (1.0 / s.simulation.dt) as usize;
+    assert!((at - r.sim.q[onset + 1][5]).abs() < 1e-4, "held at {at}");
+    // The replanned motion keeps wrist 3 at the held value and is collision-free.
+    let replanned = &r.motions[1];
+    assert!(replanned.reference.q.iter().all(|q| q[5] == at));
+    let world = &ftarm_system::run::Setup::new(&s, "hotcell").unwrap().world;
+    let mut cd = ftarm_plan::CollisionData::new(world);
+    assert!(
+        replanned
+            .reference
+            .q
+            .iter()
+            .all(|q| cd.first_collision(world, q).is_none())
+    );
+    // No applied torque above its limit at any tick.
+    let model = r.sim.model.as_ref().unwrap();
+    for row in r.sim.tau_actual.iter() {
+        for (j, tau) in row.iter().enumerate() {
+            assert!(tau.abs() <= model.limits[j + 1].effort + 1e-9);
+        }
+    }
+}
+
+/// The shoulder pan locks early: the flask is out of reach of the five joints left. The run
+/// ends `infeasible` with the reason, the arm at rest where it stopped, collision-free.
+#[test]
+fn an_unreachable_goal_ends_infeasible_at_rest() {
+    let s = hotcell_with(vec![fault(
+        FaultKindName::Locked,
+        "shoulder_pan_joint",
+        0.5,
+    )]);
+    let r = run(&s, "hotcell").unwrap();
+    assert_eq!(r.status, RunStatus::Infeasible);
+    assert!(r.reason.contains("out of reach"), "{}", r.reason);
+    assert!(kinds(&r).contains(&EventKind::Infeasible));
+    let last = r.sim.qd.len() - 1;
+    assert!(
+        r.sim.qd[last].iter().all(|v| v.abs() < 0.01),
+        "{:?}",
+        &r.sim.qd[last]
+    );
+    let world = &ftarm_system::run::Setup::new(&s, "hotcell").unwrap().world;
+    let mut cd = ftarm_plan::CollisionData::new(world);
+    assert!(cd.first_collision(world, &r.sim.q[last]).is_none());
+}
+
+/// A free-swinging wrist: the other joints stop and hold, the free joint comes to rest, its
+/// brake is applied there (it does not move after), and the run goes on or ends with a reason.
+#[test]
+fn a_free_swinging_joint_is_braked_at_rest_then_treated_as_locked() {
+    let s = hotcell_with(vec![fault(FaultKindName::Free, "wrist_3_joint", 1.0)]);
+    let r = run(&s, "hotcell").unwrap();
+    let brake = r
+        .events
+        .iter()
+        .find(|e| e.kind == EventKind::BrakeApplied)
+        .unwrap_or_else(|| panic!("no brake in {:?}", kinds(&r)));
+    assert_eq!(brake.joint.as_deref(), Some("wrist_3_joint"));
+    let k = (brake.t / s.simulation.dt).round() as usize + 1;
+    let held = r.sim.q[k][5];
+    assert!(r.sim.q.iter().skip(k).all(|q| (q[5] - held).abs() < 1e-12));
+    assert!(
+        matches!(r.status, RunStatus::GoalReached | RunStatus::Infeasible),
+        "{:?}: {}",
+        r.status,
+        r.reason
+    );
+}
+
+/// A sensor fault (an offset of 10 mrad): the controller goes on with the monitor's
+/// corrected measurement and the goal is reached.
+#[test]
+fn a_sensor_fault_is_accommodated_with_the_corrected_measurement() {
+    let mut f = fault(FaultKindName::Sensor, "elbow_joint", 0.6);
+    f.alpha = Some(0.0);
+    f.beta = Some(0.01);
+    let s = hotcell_with(vec![f]);
+    let r = run(&s, "hotcell").unwrap();
+    let acc = r
+        .events
+        .iter()
+        .find(|e| e.kind == EventKind::Accommodated)
+        .expect("accommodated");
+    assert!(
+        acc.detail.contains("corrected measurement"),
+        "{}",
+        acc.detail
+    );
+    assert_eq!(r.status, RunStatus::GoalReached, "{}", r.reason);
+}
+
+/// A task the planner cannot solve within its budget ends `infeasible` at time 0.
+#[test]
+fn a_first_plan_that_fails_ends_infeasible() {
+    let mut s = hotcell_with(Vec::new());
+    if let ftarm_system::scenario::PlannerSpec::Iastar(o) = &mut s.planner {
+        o.max_expansions = 5;
+    }
+    let r = run(&s, "hotcell").unwrap();
+    assert_eq!(r.status, RunStatus::Infeasible);
+    assert!(r.reason.contains("max_expansions"), "{}", r.reason);
+    assert_eq!(r.events[0].kind, EventKind::Infeasible);
+}
+
+/// Every shipped scenario loads, writes itself as TOML and reads back equal.
+#[test]
+fn builtin_scenarios_round_trip() {
+    for name in Scenario::builtin_names() {
+        let s = Scenario::builtin(name).unwrap();
+        let back =
+            Scenario::from_toml_str(&s.to_toml_string(), name, std::path::Path::new(".")).unwrap();
+        assert_eq!(s, back, "{name}");
+    }
+}

@@ -1,0 +1,145 @@
+"""The system layer from Python: scenarios (files, dicts, built-ins), the supervised run and
+the command line."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import ftarm
+
+
+def test_builtin_scenarios_are_listed_and_valid():
+    names = ftarm.Scenario.builtin_names()
+    assert {"hotcell", "seed3boxes", "indoor_table", "outdoor_yard", "fault_tolerance"} <= set(names)
+    for name in names:
+        s = ftarm.Scenario.builtin(name)
+        s.check()
+        # The TOML it writes reads back to the same dict.
+        assert ftarm.Scenario.from_toml(s.to_toml()).to_dict() == s.to_dict()
+
+
+def test_a_dict_with_the_files_keys_is_a_scenario():
+    d = ftarm.Scenario.builtin("seed3boxes").to_dict()
+    d["planner"] = {"iastar": {"weights": [1.0, 0.0, 0.0]}}
+    s = ftarm.Scenario.from_dict(d)
+    assert s.to_dict()["planner"]["iastar"]["weights"] == [1.0, 0.0, 0.0]
+
+
+@pytest.mark.parametrize(
+    ("change", "path", "words"),
+    [
+        ({"planner": {"iastar": {"weights": [1.0, 0.0, "x"]}}}, "planner.iastar.weights[2]", "expected f64"),
+        ({"planner": {"iastar": {"wieghts": [1, 0, 0]}}}, "planner.iastar.wieghts", "unknown field"),
+        ({"planner": {"dijkstra": {}}}, "planner", "unknown variant"),
+        ({"supervisor": {"rest_speed": -1.0}}, "supervisor.rest_speed", "must be positive"),
+        ({"simulation": {"dt": float("nan")}}, "simulation.dt", "finite number"),
+    ],
+)
+def test_scenario_errors_name_the_field(change, path, words):
+    d = ftarm.Scenario.builtin("seed3boxes").to_dict()
+    d.update(change)
+    with pytest.raises(ftarm.ScenarioError) as e:
+        ftarm.Scenario.from_dict(d)
+    assert path in str(e.value) and words in str(e.value), str(e.value)
+
+
+def test_the_hotcell_run_compensates_replans_and_reaches_the_goal():
+    r = ftarm.Scenario.builtin("hotcell").run()
+    assert r.status == "goal_reached", r.reason
+    kinds = [e["kind"] for e in r.events]
+    for k in ["planned", "fault_onset", "detected", "isolated", "accommodated", "stopping", "replanned", "resumed", "goal_reached"]:
+        assert k in kinds, kinds
+    assert kinds.index("replanned") < kinds.index("resumed") < kinds.index("goal_reached")
+    m = r.metrics
+    assert m["position_error"] < 1e-3 and m["rotation_error"] < 1e-2
+    assert len(m["replan_times"]) == 1 and m["held_joints"][0]["joint"] == "wrist_3_joint"
+    assert max(m["peak_torque_share"]) <= 1.0
+    # The replanned motion holds wrist 3 where it locked; both motions are collision-free.
+    first, second = r.motions
+    held = m["held_joints"][0]["position"]
+    assert np.all(second["q"][:, 5] == held)
+    world = ftarm.CollisionWorld(ftarm.Robot.builtin("ur5"), scene_of(ftarm.Scenario.builtin("hotcell")))
+    assert not np.any(world.in_collision(first["q"])) and not np.any(world.in_collision(second["q"]))
+    summary = json.loads(r.summary_json())
+    assert summary["metrics"]["status"] == "goal_reached" and summary["events"] == r.events
+    assert ftarm.Scenario.from_toml(summary["scenario_toml"]).to_dict() == ftarm.Scenario.builtin("hotcell").to_dict()
+
+
+def scene_of(s: ftarm.Scenario) -> ftarm.Scene:
+    sc = s.to_dict()["scene"]
+    return ftarm.Scene.from_dict({"obstacles": sc.get("obstacles", []), "sources": sc.get("sources", [])})
+
+
+def test_without_the_supervisor_the_lock_is_not_answered():
+    r = ftarm.Scenario.builtin("hotcell").without_supervisor().run()
+    kinds = [e["kind"] for e in r.events]
+    assert "replanned" not in kinds and "detected" not in kinds
+    # Wrist 3 stays locked and the goal's orientation is missed.
+    assert r.status == "goal_missed" and r.metrics["rotation_error"] > 0.1
+
+
+def test_same_seed_same_run():
+    a = ftarm.Scenario.builtin("hotcell").with_seed(3).run()
+    b = ftarm.Scenario.builtin("hotcell").with_seed(3).run()
+    assert np.array_equal(a.sim.q, b.sim.q) and a.events == b.events
+
+
+def test_ik_with_a_free_axis():
+    robot = ftarm.Robot.builtin("ur5")
+    q = np.array([0.3, -1.2, 1.3, -1.6, -1.4, 0.0])
+    arm = robot.reduced(["wrist_3_joint"], q_ref=q)
+    goal = robot.fk(np.array([-0.2, -1.0, 1.1, -1.3, -1.2, 1.5]))
+    r = arm.ik(goal, q0=q[:5], free_axis=[0, 0, 1])
+    assert r.success
+    x = arm.fk(r.q)
+    assert np.linalg.norm(x[:3, 3] - goal[:3, 3]) < 1e-5 and x[:3, 2] @ goal[:3, 2] > 1 - 1e-9
+    assert not arm.ik(goal, q0=q[:5], restarts=3).success  # the whole pose is out of reach
+    with pytest.raises(ftarm.InputError, match="free_axis"):
+        arm.ik(goal, free_axis=[0, 0, 0])
+
+
+def cli(*args: str, cwd=None) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "ftarm", *args], capture_output=True, text=True, cwd=cwd, timeout=120)
+
+
+def test_cli_run_writes_results(tmp_path):
+    p = cli("run", "-o", str(tmp_path / "out"))
+    assert p.returncode == 0, p.stderr
+    assert "replanned" in p.stdout and "goal_reached" in p.stdout
+    res = json.loads((tmp_path / "out" / "results.json").read_text())
+    assert res["scenario"] == "hotcell" and res["metrics"]["status"] == "goal_reached"
+    npz = np.load(tmp_path / "out" / "trajectories.npz")
+    assert npz["q"].shape == (len(npz["t"]), 6) and "motion1_q" in npz
+
+
+@pytest.mark.parametrize(
+    ("text", "words"),
+    [
+        ('name = "x"\n[planner.iastar]\nwieghts = [1, 0, 0]\n', "planner.iastar.wieghts"),
+        ('name = "x"\n[task]\nstart = [0, 0]\n', "task.start"),
+        ("name = \n", "not valid TOML"),
+    ],
+)
+def test_cli_mistakes_are_one_line_with_exit_code_2(tmp_path, text, words):
+    f = tmp_path / "bad.toml"
+    f.write_text(text)
+    p = cli("validate", str(f))
+    assert p.returncode == 2, (p.stdout, p.stderr)
+    lines = p.stderr.strip().splitlines()
+    assert len(lines) == 1 and str(f) in lines[0] and words in lines[0], p.stderr
+    assert "Traceback" not in p.stderr
+
+
+def test_cli_list_help_and_unknown_scenario():
+    assert "hotcell" in cli("list").stdout
+    for args in [("--help",), ("run", "--help"), ("plan", "--help"), ("validate", "--help")]:
+        assert cli(*args).returncode == 0
+    p = cli("run", "nowhere")
+    assert p.returncode == 2 and "nowhere" in p.stderr and "Traceback" not in p.stderr
+    p = cli("plan", "seed3boxes")
+    assert p.returncode == 0 and "iastar" in p.stdout
