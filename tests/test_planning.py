@@ -310,3 +310,12 @@ def test_smoothing_in_the_workspace(setup):
     failed = ftarm.plan(robot, scene, max_expansions=2, world=world)
     with pytest.raises(ftarm.PlanningError, match="smooth_tool"):
         failed.smooth_tool()
+
+
+def test_plans_say_how_they_ended(setup):
+    robot, scene, world = setup
+    assert ftarm.plan(robot, scene, world=world).status == "solved"
+    short = ftarm.plan(robot, scene, world=world, planner="astar", max_expansions=5)
+    assert short.status == "expansion_limit" and not short.success and "max_expansions" in short.reason
+    timed = ftarm.plan(robot, scene, world=world, planner="rrt", time_limit=1e-9)
+    assert timed.status in ("time_limit", "solved")

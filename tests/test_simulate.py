@@ -287,3 +287,19 @@ def test_the_monitor_allows_for_an_unknown_payloads_inertia():
     assert blind.diagnoses, "a detector that trusts the model's inertia should alarm here"
     with pytest.raises(ftarm.InputError, match="diagnosis.inertia_uncertainty"):
         ftarm.simulate(robot, traj, diagnosis={"inertia_uncertainty": -1.0})
+
+
+def test_the_monitor_names_every_benchmark_fault_with_its_type_over_seeds():
+    """Seeds 0-11 of the fault-tolerance benchmark: each of the three faults is named with its
+    own type (none taken for a locked joint, whose test must not fire on a joint that tracks a
+    slow reference)."""
+    from ftarm import scenarios
+
+    robot = ftarm.Robot.builtin("ur5")
+    traj = scenarios.fault_tolerance_trajectory(robot)
+    kw = scenarios.CONTROLLERS["ntsm + monitor"]
+    for seed in range(12):
+        r = ftarm.simulate(robot, traj, faults=scenarios.FAULTS, payload=1.0, encoder_noise=1e-4, settle=0.5, seed=seed, **kw)
+        rep = r.diagnosis_report()
+        assert [f["diagnosed_as"] for f in rep["faults"]] == ["additive", "effectiveness", "sensor"], (seed, rep)
+        assert rep["false_alarms"] == [], (seed, rep)

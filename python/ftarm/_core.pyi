@@ -176,6 +176,7 @@ class CollisionWorld:
 @final
 class PlanResult:
     success: bool
+    status: Literal["solved", "time_limit", "expansion_limit", "no_path"]
     reason: str
     planner: str
     @property

@@ -41,7 +41,7 @@ fn planning(c: &mut Criterion) {
                     &AStarOptions::default(),
                 )
                 .unwrap();
-                assert!(r.success);
+                assert!(r.success());
                 black_box(r)
             })
         });
@@ -59,7 +59,7 @@ fn planning(c: &mut Criterion) {
                 &AStarOptions::default(),
             )
             .unwrap();
-            assert!(r.success);
+            assert!(r.success());
             black_box(smooth(&world, &mut cd, &r.path, &SmoothOptions::default()))
         })
     });
@@ -82,7 +82,7 @@ fn planning(c: &mut Criterion) {
         let o = WorkspaceOptions::default();
         b.iter(|| {
             let r = grid(&world, &scene, &start, &goal, Variant::Improved, &o).unwrap();
-            assert!(r.success);
+            assert!(r.success());
             black_box(r)
         })
     });
@@ -101,7 +101,7 @@ fn planning(c: &mut Criterion) {
         let o = TebOptions::default();
         b.iter(|| {
             let r = teb(&world, &start, &goal, &o).unwrap();
-            assert!(r.success);
+            assert!(r.success());
             black_box(r)
         })
     });

@@ -27,7 +27,7 @@ fn main() {
             &AStarOptions::default(),
         )
         .unwrap();
-        assert!(r.success);
+        assert!(r.success());
         times.push(r.planning_time * 1e3);
     }
     times.sort_by(f64::total_cmp);

@@ -17,8 +17,8 @@ pub use collision::{
     WorldOptions,
 };
 pub use error::{PlanError, Result};
-pub use planners::PlanResult;
 pub use planners::astar::{AStarOptions, Variant};
+pub use planners::{PlanResult, PlanStatus, Planner, StopCondition};
 pub use retime::{RetimeOptions, Trajectory, retime};
 pub use scene::{Scene, Source};
 pub use smoothing::{

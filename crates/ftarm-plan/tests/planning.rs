@@ -3,7 +3,7 @@
 mod common;
 use common::*;
 use ftarm_plan::planners::astar::plan;
-use ftarm_plan::{AStarOptions, CollisionData, EdgeMode, Scene, Variant};
+use ftarm_plan::{AStarOptions, CollisionData, EdgeMode, PlanStatus, Planner, Scene, Variant};
 
 fn lerp(a: &[f64], b: &[f64], s: f64) -> Vec<f64> {
     a.iter().zip(b).map(|(x, y)| x + s * (y - x)).collect()
@@ -31,7 +31,7 @@ fn improved_and_plain_astar_solve_the_papers_scene() {
     let w = ur5_world(&scene.obstacles);
     for variant in [Variant::Improved, Variant::Plain] {
         let r = plan(&w, &scene, &START, &GOAL, variant, &AStarOptions::default()).unwrap();
-        assert!(r.success, "{variant:?}: {}", r.reason);
+        assert!(r.success(), "{variant:?}: {}", r.reason);
         assert_eq!(r.path.first().unwrap(), &START.to_vec());
         assert_eq!(r.path.last().unwrap(), &GOAL.to_vec());
         assert_collision_free(&w, &r.path);
@@ -78,25 +78,36 @@ fn bad_requests_are_errors_naming_the_problem() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("weights") && e.contains("Eq. 1"), "{e}");
+    // A start in collision or a goal beyond the limits: a status naming the pair or the
+    // joint, not an error.
     let mut inside = START;
     inside[0] = 0.0; // the forearm lies in the large box
-    let e = plan(&w, &scene, &inside, &GOAL, Variant::Improved, &o)
-        .unwrap_err()
-        .to_string();
-    assert!(e.contains("start") && e.contains("box_"), "{e}");
+    let r = plan(&w, &scene, &inside, &GOAL, Variant::Improved, &o).unwrap();
+    assert_eq!(r.status, PlanStatus::InvalidStart);
+    assert!(
+        r.reason.contains("start") && r.reason.contains("box_"),
+        "{}",
+        r.reason
+    );
     let mut beyond = GOAL;
     beyond[2] = 7.0;
-    let e = plan(&w, &scene, &START, &beyond, Variant::Improved, &o)
-        .unwrap_err()
-        .to_string();
-    assert!(e.contains("goal") && e.contains("elbow_joint"), "{e}");
+    let r = plan(&w, &scene, &START, &beyond, Variant::Improved, &o).unwrap();
+    assert_eq!(r.status, PlanStatus::InvalidGoal);
+    assert!(
+        r.reason.contains("goal") && r.reason.contains("elbow_joint"),
+        "{}",
+        r.reason
+    );
+    // A wrong length stays an error.
+    assert!(plan(&w, &scene, &START[..5], &GOAL, Variant::Improved, &o).is_err());
     // No path within the budget: a result saying so, not an error or a hang.
     let tiny = AStarOptions {
         max_expansions: 5,
         ..o.clone()
     };
     let r = plan(&w, &scene, &START, &GOAL, Variant::Plain, &tiny).unwrap();
-    assert!(!r.success && r.reason.contains("max_expansions"));
+    assert_eq!(r.status, PlanStatus::ExpansionLimit);
+    assert!(!r.success() && r.reason.contains("max_expansions"));
     let _ = EdgeMode::Certified;
 }
 
@@ -157,7 +168,7 @@ fn rrt_and_rrt_connect_find_collision_free_paths_deterministically() {
                 ..RrtOptions::default()
             };
             let r = rrt(&w, &START, &GOAL, sampler, &o).unwrap();
-            assert!(r.success, "{sampler:?} seed {seed}: {}", r.reason);
+            assert!(r.success(), "{sampler:?} seed {seed}: {}", r.reason);
             assert_eq!(r.path.first().unwrap(), &START.to_vec());
             assert_eq!(r.path.last().unwrap(), &GOAL.to_vec());
             assert_collision_free(&w, &r.path);
@@ -194,7 +205,7 @@ fn simulated_annealing_finds_a_certified_path_deterministically() {
         let r = anneal(&w, &START, &GOAL, &o).unwrap();
         let again = anneal(&w, &START, &GOAL, &o).unwrap();
         assert_eq!(r.path, again.path, "seed {seed} is not reproducible");
-        if r.success {
+        if r.success() {
             solved += 1;
             assert_eq!(r.path.len(), o.waypoints + 2);
             assert_eq!(r.path.first().unwrap(), &START.to_vec());
@@ -260,7 +271,7 @@ fn an_edge_blocked_between_free_lattice_nodes_is_found_and_planned_around() {
             ..AStarOptions::default()
         };
         let r = plan(&w, &scene, &qa, &qb, variant, &opts).unwrap();
-        assert!(r.success, "{variant:?}: {}", r.reason);
+        assert!(r.success(), "{variant:?}: {}", r.reason);
         for e in r.path.windows(2) {
             assert!(cd.check_edge(&w, &e[0], &e[1], EdgeMode::Certified).free);
         }
@@ -288,13 +299,13 @@ fn teb_finds_a_certified_timed_band_deterministically() {
     let r = teb(&w, &START, &GOAL, &o).unwrap();
     eprintln!(
         "teb: {} ({}), {} evaluations, {:.1} ms, {:.3} rad",
-        r.success,
+        r.success(),
         r.reason,
         r.nodes_expanded,
         r.planning_time * 1e3,
         ftarm_plan::planners::joint_length(&r.path)
     );
-    assert!(r.success, "{}", r.reason);
+    assert!(r.success(), "{}", r.reason);
     assert_eq!(r.path.len(), o.poses + 2);
     assert_eq!(r.times.len(), r.path.len());
     assert!(r.times.windows(2).all(|t| t[1] > t[0]));
@@ -324,7 +335,7 @@ fn teb_finds_a_certified_timed_band_deterministically() {
         },
     )
     .unwrap();
-    assert!(other.success, "{}", other.reason);
+    assert!(other.success(), "{}", other.reason);
     assert_ne!(other.path, r.path);
     // One band, no second try: the straight line settles in the boxes.
     let once = teb(
@@ -338,7 +349,7 @@ fn teb_finds_a_certified_timed_band_deterministically() {
     )
     .unwrap();
     assert!(
-        !once.success && once.reason.contains("collides"),
+        !once.success() && once.reason.contains("collides"),
         "{}",
         once.reason
     );
@@ -389,13 +400,13 @@ fn the_workspace_grid_search_reaches_the_goal_continuously() {
         let r = grid(&w, &scene, &START, &GOAL, variant, &o).unwrap();
         eprintln!(
             "workspace {variant:?}: {} ({}), {} expansions, {} waypoints, {:.1} ms",
-            r.success,
+            r.success(),
             r.reason,
             r.nodes_expanded,
             r.path.len(),
             r.planning_time * 1e3
         );
-        assert!(r.success, "{variant:?}: {}", r.reason);
+        assert!(r.success(), "{variant:?}: {}", r.reason);
         assert_eq!(r.path.first().unwrap(), &START.to_vec());
         assert_eq!(r.path.last().unwrap(), &GOAL.to_vec());
         assert_collision_free(&w, &r.path);
@@ -440,4 +451,52 @@ fn the_workspace_grid_search_reaches_the_goal_continuously() {
     .unwrap_err()
     .to_string();
     assert!(e.contains("resolution"), "{e}");
+}
+
+/// Every planner behind the one trait: each solves the paper's scene or says why with a
+/// status, and each names an invalid start the same way.
+#[test]
+fn every_planner_answers_through_the_planner_trait() {
+    use ftarm_plan::planners::{annealing, astar, rrt, teb, workspace};
+    let scene = Scene::builtin("seed3boxes").unwrap();
+    let w = ur5_world(&scene.obstacles);
+    let planners: Vec<Box<dyn Planner>> = vec![
+        Box::new(astar::LatticeAStar {
+            variant: Variant::Improved,
+            options: AStarOptions::default(),
+        }),
+        Box::new(astar::LatticeAStar {
+            variant: Variant::Plain,
+            options: AStarOptions::default(),
+        }),
+        Box::new(workspace::WorkspaceAStar {
+            variant: Variant::Improved,
+            options: workspace::WorkspaceOptions::default(),
+        }),
+        Box::new(rrt::SamplingPlanner {
+            sampler: rrt::Sampler::RrtConnect,
+            options: rrt::RrtOptions::default(),
+        }),
+        Box::new(rrt::SamplingPlanner {
+            sampler: rrt::Sampler::Rrt,
+            options: rrt::RrtOptions::default(),
+        }),
+        Box::new(annealing::Annealing(annealing::AnnealingOptions::default())),
+        Box::new(teb::Teb(teb::TebOptions::default())),
+    ];
+    let mut inside = START;
+    inside[0] = 0.0;
+    for p in &planners {
+        let r = p.plan(&w, &scene, &START, &GOAL).unwrap();
+        if r.success() {
+            assert!(r.reason.is_empty(), "{}: {}", p.name(), r.reason);
+            assert_eq!(r.path.first().unwrap().as_slice(), START.as_slice());
+            assert_collision_free(&w, &r.path);
+        } else {
+            assert_ne!(r.status, PlanStatus::Solved);
+            assert!(!r.reason.is_empty(), "{}", p.name());
+        }
+        let bad = p.plan(&w, &scene, &inside, &GOAL).unwrap();
+        assert_eq!(bad.status, PlanStatus::InvalidStart, "{}", p.name());
+    }
 }

@@ -11,7 +11,7 @@ fn planned(variant: Variant) -> (ftarm_plan::CollisionWorld, Vec<Vec<f64>>) {
     let scene = Scene::builtin("seed3boxes").unwrap();
     let w = ur5_world(&scene.obstacles);
     let r = plan(&w, &scene, &START, &GOAL, variant, &AStarOptions::default()).unwrap();
-    assert!(r.success);
+    assert!(r.success());
     (w, r.path)
 }
 
@@ -182,7 +182,7 @@ fn workspace_smoothing_blends_the_tool_path_and_stays_certified() {
         &WorkspaceOptions::default(),
     )
     .unwrap();
-    assert!(r.success);
+    assert!(r.success());
     let mut cd = CollisionData::new(&w);
     let o = ToolSmoothOptions::default();
     let sm = smooth_tool_path(&w, &mut cd, &r.path, &o).unwrap();

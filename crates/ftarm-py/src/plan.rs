@@ -19,6 +19,9 @@ use std::sync::Arc;
 pub struct PlanResult {
     #[pyo3(get)]
     success: bool,
+    /// How the query ended: "solved", "time_limit", "expansion_limit" or "no_path".
+    #[pyo3(get)]
+    status: &'static str,
     #[pyo3(get)]
     reason: String,
     #[pyo3(get)]
@@ -552,6 +555,15 @@ pub fn plan(
             }
         })
         .map_err(plan_to_py)?;
+    // A start or goal that cannot be planned from is raised (PlanningError), as it always was.
+    if matches!(
+        r.status,
+        ftarm_plan::PlanStatus::InvalidStart | ftarm_plan::PlanStatus::InvalidGoal
+    ) {
+        return Err(Python::attach(|py| {
+            crate::errors::ftarm_error(py, "PlanningError", r.reason.clone())
+        }));
+    }
     let mut data = ftarm_model::Data::new(&model);
     let tool = model.default_frame();
     let tool_path = r
@@ -563,7 +575,8 @@ pub fn plan(
         })
         .collect();
     Ok(PlanResult {
-        success: r.success,
+        success: r.success(),
+        status: r.status.name(),
         reason: r.reason,
         planner: planner.to_string(),
         path: r.path,

@@ -677,17 +677,18 @@ impl Monitor {
         let alarm = len.checked_sub(self.tick - alarm_tick + 1)?;
         let span = self.o.window + self.o.persistence;
         let earliest = alarm.saturating_sub(span);
-        // Locked: the joint held still over the later half of the samples since the alarm
-        // while its reference moved on since the alarm. (Still from the later half only: an
-        // alarm soon after the lock has the joint still moving before it, and the filter's
-        // estimate settles after it. Moved over the whole span: a slow reference moves little
-        // over half of it.)
+        // Locked: over the later half of the samples since the alarm, the joint held still
+        // while its reference moved. (Not from before the alarm: an alarm soon after the lock
+        // has the joint still moving before it, and the filter's estimate settles after it.
+        // Both over the same samples: a joint that tracks a slow reference moves as little as
+        // it: with "moved since the alarm", 11 of the 90 faults of the fault-tolerance
+        // benchmark's seeds 0-29 were given the wrong type.)
         let band = 6.0 * self.o.noise.max(ENCODER_RESOLUTION) + 1e-5;
         let settled = alarm + (len - alarm) / 2;
         let still =
             h.y.range(settled..)
                 .all(|y| (y - h.y[len - 1]).abs() <= band);
-        let moved = (h.q_ref[len - 1] - h.q_ref[alarm]).abs() > 3.0 * band;
+        let moved = (h.q_ref[len - 1] - h.q_ref[settled]).abs() > 3.0 * band;
         if still && moved {
             return Some(Diagnosed::Locked);
         }

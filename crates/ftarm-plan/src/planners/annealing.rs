@@ -9,7 +9,7 @@
 //! at the samples and then certified is returned; none is a failure with that reason. Seeded
 //! (ChaCha8): the same seed gives the same path, unless `time_limit` cuts the run short.
 
-use super::{PlanResult, check_endpoint, distance, joint_length};
+use super::{PlanResult, PlanStatus, distance, joint_length};
 use crate::collision::{CollisionData, CollisionWorld, EdgeMode};
 use crate::error::{Result, input};
 use rand::{Rng, SeedableRng};
@@ -116,8 +116,9 @@ pub fn plan(
         ));
     }
     let mut cd = CollisionData::new(world);
-    check_endpoint(world, &mut cd, start, "start")?;
-    check_endpoint(world, &mut cd, goal, "goal")?;
+    if let Some(r) = super::screen_endpoints(world, &mut cd, start, goal, t_start)? {
+        return Ok(r);
+    }
     if let Some(r) = super::already_there(start, goal, t_start) {
         return Ok(r);
     }
@@ -237,14 +238,39 @@ pub fn plan(
             } else {
                 result.cost = joint_length(&p);
                 result.path = p;
-                result.success = true;
+                result.status = PlanStatus::Solved;
             }
         }
         None => {
+            result.status = if done < o.iterations {
+                PlanStatus::TimeLimit
+            } else {
+                PlanStatus::ExpansionLimit
+            };
             result.reason =
                 format!("no collision-free waypoint sequence found in {done} iterations")
         }
     }
     result.planning_time = t_start.elapsed().as_secs_f64();
     Ok(result)
+}
+
+/// Simulated annealing as a [`Planner`](super::Planner).
+#[derive(Clone, Debug)]
+pub struct Annealing(pub AnnealingOptions);
+
+impl super::Planner for Annealing {
+    fn name(&self) -> &'static str {
+        "sa"
+    }
+
+    fn plan(
+        &self,
+        world: &CollisionWorld,
+        _scene: &crate::scene::Scene,
+        start: &[f64],
+        goal: &[f64],
+    ) -> Result<PlanResult> {
+        plan(world, start, goal, &self.0)
+    }
 }

@@ -17,7 +17,7 @@
 use super::cost::{CostModel, PointCost, Weights};
 use super::open::Open;
 use super::shortcut::shortcut;
-use super::{PlanResult, check_endpoint, distance};
+use super::{PlanResult, PlanStatus, StopCondition, distance};
 use crate::collision::{CollisionData, CollisionWorld, EdgeMode};
 use crate::dose::DoseField;
 use crate::error::{Result, input};
@@ -114,7 +114,7 @@ const GOAL: usize = 1;
 enum Search {
     /// The nodes from the start to the goal, and the path's cost.
     Found(Vec<usize>, f64),
-    Failed(String),
+    Failed(PlanStatus, String),
 }
 
 impl Lattice<'_> {
@@ -155,7 +155,7 @@ impl Lattice<'_> {
         cd: &mut CollisionData,
         costs: &mut CostModel<'_>,
         options: &AStarOptions,
-        t0: Instant,
+        stop: &StopCondition,
         expansions: &mut usize,
     ) -> Search {
         let dof = self.start.len();
@@ -210,17 +210,8 @@ impl Lattice<'_> {
             }
             visit[node].closed = true;
             *expansions += 1;
-            if *expansions % 64 == 0 && t0.elapsed().as_secs_f64() > options.time_limit {
-                return Search::Failed(format!(
-                    "time limit of {} s reached after {expansions} expansions",
-                    options.time_limit
-                ));
-            }
-            if *expansions > options.max_expansions {
-                return Search::Failed(format!(
-                    "max_expansions ({}) reached",
-                    options.max_expansions
-                ));
+            if let Some((status, reason)) = stop.reached(*expansions, "max_expansions") {
+                return Search::Failed(status, reason);
             }
             let q = self.nodes[node].q.clone();
             let mut neighbours = Vec::with_capacity(2 * dof + 1);
@@ -268,7 +259,10 @@ impl Lattice<'_> {
                 }
             }
         }
-        Search::Failed("no path on the lattice: every reachable node was expanded".into())
+        Search::Failed(
+            PlanStatus::NoPath,
+            "no path on the lattice: every reachable node was expanded".into(),
+        )
     }
 
     fn evaluate(
@@ -310,20 +304,19 @@ pub fn plan(
             format!("must be >= 1, got {}", options.inflation),
         ));
     }
-    if !(options.time_limit.is_finite() && options.time_limit > 0.0) {
-        return Err(input(
-            "time_limit",
-            format!("must be positive, got {}", options.time_limit),
-        ));
-    }
+    let stop = StopCondition {
+        started: t0,
+        ..StopCondition::new(options.time_limit, options.max_expansions)?
+    };
     let weights = match variant {
         Variant::Improved => Weights::new(options.weights)?,
         Variant::Plain => Weights([1.0, 0.0, 0.0]),
     };
     options.edge_mode.validate("edge_mode")?;
     let mut cd = CollisionData::new(world);
-    check_endpoint(world, &mut cd, start, "start")?;
-    check_endpoint(world, &mut cd, goal, "goal")?;
+    if let Some(r) = super::screen_endpoints(world, &mut cd, start, goal, t0)? {
+        return Ok(r);
+    }
     if let Some(r) = super::already_there(start, goal, t0) {
         return Ok(r);
     }
@@ -367,9 +360,10 @@ pub fn plan(
     let mut proven: HashSet<(usize, usize)> = HashSet::new();
     loop {
         let (ids, cost) =
-            match lattice.search(world, &mut cd, &mut costs, options, t0, &mut expansions) {
+            match lattice.search(world, &mut cd, &mut costs, options, &stop, &mut expansions) {
                 Search::Found(ids, cost) => (ids, cost),
-                Search::Failed(reason) => {
+                Search::Failed(status, reason) => {
+                    result.status = status;
                     result.reason = reason;
                     break;
                 }
@@ -412,10 +406,39 @@ pub fn plan(
         let Some((p, c)) = outcome else { continue };
         result.path = p;
         result.cost = c;
-        result.success = true;
+        result.status = PlanStatus::Solved;
         break;
     }
     result.nodes_expanded = expansions;
     result.planning_time = t0.elapsed().as_secs_f64();
     Ok(result)
+}
+
+/// The A* on the joint lattice as a [`Planner`](super::Planner): the improved one (Eq. 1's
+/// cost) or the plain one.
+#[derive(Clone, Debug)]
+pub struct LatticeAStar {
+    /// Improved (Eq. 1) or plain.
+    pub variant: Variant,
+    /// Its options.
+    pub options: AStarOptions,
+}
+
+impl super::Planner for LatticeAStar {
+    fn name(&self) -> &'static str {
+        match self.variant {
+            Variant::Improved => "iastar",
+            Variant::Plain => "astar",
+        }
+    }
+
+    fn plan(
+        &self,
+        world: &CollisionWorld,
+        scene: &crate::scene::Scene,
+        start: &[f64],
+        goal: &[f64],
+    ) -> Result<PlanResult> {
+        plan(world, scene, start, goal, self.variant, &self.options)
+    }
 }

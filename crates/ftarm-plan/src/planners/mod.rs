@@ -1,6 +1,9 @@
-//! Motion planners. Each takes a collision world, a start and a goal (joint space) and an
-//! options object, and returns a [`PlanResult`]; a start or goal that cannot be planned from is
-//! a [`PlanError::Planning`](crate::PlanError) naming the joint or the colliding pair.
+//! Motion planners, as OMPL has them: one [`Planner`] trait, one [`StopCondition`] (time and
+//! expansions), and a [`PlanStatus`] in every [`PlanResult`]. Each planner takes a collision
+//! world, a start and a goal (joint space) and its options; a start or goal outside the limits
+//! or in collision is the status `InvalidStart` or `InvalidGoal` with the joint or the
+//! colliding pair named in `reason`. A new planner is a new file with its options and an
+//! `impl Planner`, plus its entry in the system layer's `PlannerSpec`.
 
 pub mod annealing;
 pub mod astar;
@@ -15,12 +18,113 @@ pub mod workspace;
 use crate::collision::{CollisionData, CollisionWorld};
 use crate::error::{PlanError, Result};
 
+/// How a planning query ended.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PlanStatus {
+    /// A path was found.
+    Solved,
+    /// The start is outside the joint limits or in collision.
+    InvalidStart,
+    /// The goal is outside the joint limits or in collision.
+    InvalidGoal,
+    /// The stop condition's time ran out.
+    TimeLimit,
+    /// The stop condition's expansions (nodes, samples, iterations) ran out.
+    ExpansionLimit,
+    /// The search ended without a path (every reachable node expanded, or no attempt
+    /// succeeded).
+    #[default]
+    NoPath,
+}
+
+impl PlanStatus {
+    /// The status's name, as in a scenario or in Python (`"time_limit"`).
+    pub fn name(&self) -> &'static str {
+        match self {
+            PlanStatus::Solved => "solved",
+            PlanStatus::InvalidStart => "invalid_start",
+            PlanStatus::InvalidGoal => "invalid_goal",
+            PlanStatus::TimeLimit => "time_limit",
+            PlanStatus::ExpansionLimit => "expansion_limit",
+            PlanStatus::NoPath => "no_path",
+        }
+    }
+}
+
+/// When a search gives up: after `time_limit` seconds from its start, or after
+/// `max_expansions` nodes expanded (samples drawn, iterations run).
+#[derive(Clone, Copy, Debug)]
+pub struct StopCondition {
+    /// Seconds of wall-clock time, from `started`.
+    pub time_limit: f64,
+    /// Expansions allowed.
+    pub max_expansions: usize,
+    /// When the search started.
+    pub started: std::time::Instant,
+}
+
+impl StopCondition {
+    /// A stop condition from now; `time_limit` must be positive and finite.
+    pub fn new(time_limit: f64, max_expansions: usize) -> Result<StopCondition> {
+        if !(time_limit.is_finite() && time_limit > 0.0) {
+            return Err(crate::error::input(
+                "time_limit",
+                format!("must be positive, got {time_limit}"),
+            ));
+        }
+        Ok(StopCondition {
+            time_limit,
+            max_expansions,
+            started: std::time::Instant::now(),
+        })
+    }
+
+    /// Whether to stop after `expansions`, with the status and the reason. The clock is read
+    /// every 64 expansions only.
+    pub fn reached(&self, expansions: usize, what: &str) -> Option<(PlanStatus, String)> {
+        if expansions > self.max_expansions {
+            return Some((
+                PlanStatus::ExpansionLimit,
+                format!("{what} ({}) reached", self.max_expansions),
+            ));
+        }
+        if expansions % 64 == 0 && self.started.elapsed().as_secs_f64() > self.time_limit {
+            return Some((
+                PlanStatus::TimeLimit,
+                format!(
+                    "time limit of {} s reached after {expansions} expansions",
+                    self.time_limit
+                ),
+            ));
+        }
+        None
+    }
+}
+
+/// A motion planner: its options, and a query from `start` to `goal` in `world` (the scene
+/// for the planners whose cost weighs dose).
+pub trait Planner {
+    /// The planner's name, as in `ftarm.plan(planner=...)`.
+    fn name(&self) -> &'static str;
+    /// Plan; bad options or inputs are errors, every other ending is a [`PlanStatus`].
+    fn plan(
+        &self,
+        world: &CollisionWorld,
+        scene: &crate::scene::Scene,
+        start: &[f64],
+        goal: &[f64],
+    ) -> Result<PlanResult>;
+}
+
 /// What a planner returns. `path` holds the waypoints (first the start, last the goal) when
-/// `success`; otherwise `reason` says why not.
+/// the status is `Solved`; otherwise `reason` says why not.
 #[derive(Clone, Debug, Default)]
 pub struct PlanResult {
-    pub success: bool,
+    /// How the query ended.
+    pub status: PlanStatus,
     pub path: Vec<Vec<f64>>,
+    /// Why there is no path (the pair in collision, the limit reached); empty when solved.
     pub reason: String,
     /// Nodes expanded (A*) or samples drawn (sampling planners).
     pub nodes_expanded: usize,
@@ -31,6 +135,51 @@ pub struct PlanResult {
     pub cost: f64,
     /// Time stamps of the waypoints (s) when the planner times them (TEB); else empty.
     pub times: Vec<f64>,
+}
+
+impl PlanResult {
+    /// Whether a path was found.
+    pub fn success(&self) -> bool {
+        self.status == PlanStatus::Solved
+    }
+
+    /// A result without a path.
+    pub fn failed(status: PlanStatus, reason: String, t0: std::time::Instant) -> PlanResult {
+        PlanResult {
+            status,
+            reason,
+            planning_time: t0.elapsed().as_secs_f64(),
+            ..PlanResult::default()
+        }
+    }
+}
+
+/// The start's and the goal's checks as statuses: `Some` with `InvalidStart` or `InvalidGoal`
+/// when one is outside the limits or in collision (a wrong length or a NaN stays an error).
+pub(crate) fn screen_endpoints(
+    world: &CollisionWorld,
+    cd: &mut CollisionData,
+    start: &[f64],
+    goal: &[f64],
+    t0: std::time::Instant,
+) -> Result<Option<PlanResult>> {
+    for (q, what, status) in [
+        (start, "start", PlanStatus::InvalidStart),
+        (goal, "goal", PlanStatus::InvalidGoal),
+    ] {
+        match check_endpoint(world, cd, q, what) {
+            Ok(()) => {}
+            Err(PlanError::Planning { what, message }) => {
+                return Ok(Some(PlanResult::failed(
+                    status,
+                    format!("{what}: {message}"),
+                    t0,
+                )));
+            }
+            Err(e) => return Err(e),
+        }
+    }
+    Ok(None)
 }
 
 /// Checks that q is within the joint limits and collision-free; `what` is "start" or "goal".
@@ -74,7 +223,7 @@ pub(crate) fn already_there(
     t0: std::time::Instant,
 ) -> Option<PlanResult> {
     (start == goal).then(|| PlanResult {
-        success: true,
+        status: PlanStatus::Solved,
         path: vec![start.to_vec()],
         planning_time: t0.elapsed().as_secs_f64(),
         ..PlanResult::default()

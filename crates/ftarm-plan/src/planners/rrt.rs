@@ -4,7 +4,7 @@
 //! path on any machine and thread count (unless `time_limit` cuts the run short). Every edge is checked (certified by default); paths
 //! are returned as found, without shortcuts (`smooth()` them as needed).
 
-use super::{PlanResult, check_endpoint, distance};
+use super::{PlanResult, PlanStatus, StopCondition, distance};
 use crate::collision::{CollisionData, CollisionWorld, EdgeMode};
 use crate::error::{Result, input};
 use rand::{Rng, SeedableRng};
@@ -147,16 +147,15 @@ pub fn plan(
             format!("must lie in [0, 1], got {}", o.goal_bias),
         ));
     }
-    if !(o.time_limit.is_finite() && o.time_limit > 0.0) {
-        return Err(input(
-            "time_limit",
-            format!("must be positive, got {}", o.time_limit),
-        ));
-    }
+    let stop = StopCondition {
+        started: t0,
+        ..StopCondition::new(o.time_limit, o.max_samples)?
+    };
     o.edge_mode.validate("edge_mode")?;
     let mut cd = CollisionData::new(world);
-    check_endpoint(world, &mut cd, start, "start")?;
-    check_endpoint(world, &mut cd, goal, "goal")?;
+    if let Some(r) = super::screen_endpoints(world, &mut cd, start, goal, t0)? {
+        return Ok(r);
+    }
     if let Some(r) = super::already_there(start, goal, t0) {
         return Ok(r);
     }
@@ -180,15 +179,9 @@ pub fn plan(
     let mut path = None;
     while path.is_none() {
         samples += 1;
-        if samples > o.max_samples {
-            result.reason = format!("max_samples ({}) reached", o.max_samples);
-            break;
-        }
-        if samples % 32 == 0 && t0.elapsed().as_secs_f64() > o.time_limit {
-            result.reason = format!(
-                "time limit of {} s reached after {samples} samples",
-                o.time_limit
-            );
+        if let Some((status, reason)) = stop.reached(samples, "max_samples") {
+            result.status = status;
+            result.reason = reason;
             break;
         }
         match sampler {
@@ -256,9 +249,37 @@ pub fn plan(
     if let Some(p) = path {
         result.cost = super::joint_length(&p);
         result.path = p;
-        result.success = true;
+        result.status = PlanStatus::Solved;
         result.reason.clear();
     }
     result.planning_time = t0.elapsed().as_secs_f64();
     Ok(result)
+}
+
+/// RRT or RRT-Connect as a [`Planner`](super::Planner).
+#[derive(Clone, Debug)]
+pub struct SamplingPlanner {
+    /// RRT or RRT-Connect.
+    pub sampler: Sampler,
+    /// Its options.
+    pub options: RrtOptions,
+}
+
+impl super::Planner for SamplingPlanner {
+    fn name(&self) -> &'static str {
+        match self.sampler {
+            Sampler::Rrt => "rrt",
+            Sampler::RrtConnect => "rrtconnect",
+        }
+    }
+
+    fn plan(
+        &self,
+        world: &CollisionWorld,
+        _scene: &crate::scene::Scene,
+        start: &[f64],
+        goal: &[f64],
+    ) -> Result<PlanResult> {
+        plan(world, start, goal, self.sampler, &self.options)
+    }
 }

@@ -22,7 +22,7 @@
 //! it. Clearance gradients are forward differences (only where the hinge is active); the rest
 //! of the Jacobian is differentiated numerically too, on arithmetic alone.
 
-use super::{PlanResult, check_endpoint, joint_length};
+use super::{PlanResult, PlanStatus, joint_length};
 use crate::collision::{CollisionData, CollisionWorld, EdgeMode};
 use crate::error::{Result, input};
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
@@ -398,8 +398,9 @@ pub fn plan(
     }
     o.edge_mode.validate("edge_mode")?;
     let mut cd = CollisionData::new(world);
-    check_endpoint(world, &mut cd, start, "start")?;
-    check_endpoint(world, &mut cd, goal, "goal")?;
+    if let Some(r) = super::screen_endpoints(world, &mut cd, start, goal, t0)? {
+        return Ok(r);
+    }
     if let Some(mut r) = super::already_there(start, goal, t0) {
         r.times = vec![0.0];
         return Ok(r);
@@ -436,9 +437,11 @@ pub fn plan(
     let mut result = PlanResult::default();
     let mut evaluations = 0;
     let mut last_reason = String::new();
+    let mut timed_out = false;
     for attempt in 0..o.attempts {
         if t0.elapsed().as_secs_f64() > o.time_limit {
             last_reason = format!("time limit of {} s reached", o.time_limit);
+            timed_out = true;
             break;
         }
         let via = if attempt == 0 {
@@ -540,10 +543,15 @@ pub fn plan(
         result.cost = joint_length(&path);
         result.path = path;
         result.times = times;
-        result.success = true;
+        result.status = PlanStatus::Solved;
         break;
     }
-    if !result.success {
+    if !result.success() {
+        result.status = if timed_out {
+            PlanStatus::TimeLimit
+        } else {
+            PlanStatus::NoPath
+        };
         result.reason = if last_reason.is_empty() {
             "no band could be started (no free configuration drawn)".into()
         } else {
@@ -553,4 +561,24 @@ pub fn plan(
     result.nodes_expanded = evaluations;
     result.planning_time = t0.elapsed().as_secs_f64();
     Ok(result)
+}
+
+/// The timed elastic band as a [`Planner`](super::Planner).
+#[derive(Clone, Debug)]
+pub struct Teb(pub TebOptions);
+
+impl super::Planner for Teb {
+    fn name(&self) -> &'static str {
+        "teb"
+    }
+
+    fn plan(
+        &self,
+        world: &CollisionWorld,
+        _scene: &crate::scene::Scene,
+        start: &[f64],
+        goal: &[f64],
+    ) -> Result<PlanResult> {
+        plan(world, start, goal, &self.0)
+    }
 }

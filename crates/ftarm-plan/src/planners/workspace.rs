@@ -18,7 +18,7 @@
 use super::cost::{CostModel, PointCost, Weights};
 use super::open::Open;
 use super::shortcut::shortcut;
-use super::{PlanResult, check_endpoint};
+use super::{PlanResult, PlanStatus, StopCondition};
 use crate::collision::{CollisionData, CollisionWorld, EdgeMode};
 use crate::dose::DoseField;
 use crate::error::{Result, input};
@@ -101,7 +101,6 @@ pub fn plan(
     for (name, v, min) in [
         ("resolution", options.resolution, 0.0),
         ("max_joint_step", options.max_joint_step, 0.0),
-        ("time_limit", options.time_limit, 0.0),
     ] {
         if !(v.is_finite() && v > min) {
             return Err(input(name, format!("must be positive, got {v}")));
@@ -113,14 +112,19 @@ pub fn plan(
             format!("must be >= 1, got {}", options.inflation),
         ));
     }
+    let stop = StopCondition {
+        started: t0,
+        ..StopCondition::new(options.time_limit, options.max_expansions)?
+    };
     let weights = match variant {
         Variant::Improved => Weights::new(options.weights)?,
         Variant::Plain => Weights([1.0, 0.0, 0.0]),
     };
     options.edge_mode.validate("edge_mode")?;
     let mut cd = CollisionData::new(world);
-    check_endpoint(world, &mut cd, start, "start")?;
-    check_endpoint(world, &mut cd, goal, "goal")?;
+    if let Some(r) = super::screen_endpoints(world, &mut cd, start, goal, t0)? {
+        return Ok(r);
+    }
     if let Some(r) = super::already_there(start, goal, t0) {
         return Ok(r);
     }
@@ -196,15 +200,9 @@ pub fn plan(
         }
         nodes[node].closed = true;
         expansions += 1;
-        if expansions % 64 == 0 && t0.elapsed().as_secs_f64() > options.time_limit {
-            result.reason = format!(
-                "time limit of {} s reached after {expansions} expansions",
-                options.time_limit
-            );
-            break;
-        }
-        if expansions > options.max_expansions {
-            result.reason = format!("max_expansions ({}) reached", options.max_expansions);
+        if let Some((status, reason)) = stop.reached(expansions, "max_expansions") {
+            result.status = status;
+            result.reason = reason;
             break;
         }
         let (q, x) = (nodes[node].q.clone(), nodes[node].x);
@@ -315,11 +313,39 @@ pub fn plan(
             }
         }
         result.path = path;
-        result.success = true;
+        result.status = PlanStatus::Solved;
         result.reason.clear();
     } else if result.reason.is_empty() {
         result.reason = "no path on the workspace grid: every reachable cell was expanded".into();
     }
     result.planning_time = t0.elapsed().as_secs_f64();
     Ok(result)
+}
+
+/// The A* on the tool point's 3-D grid as a [`Planner`](super::Planner).
+#[derive(Clone, Debug)]
+pub struct WorkspaceAStar {
+    /// Improved (Eq. 1) or plain.
+    pub variant: Variant,
+    /// Its options.
+    pub options: WorkspaceOptions,
+}
+
+impl super::Planner for WorkspaceAStar {
+    fn name(&self) -> &'static str {
+        match self.variant {
+            Variant::Improved => "iastar",
+            Variant::Plain => "astar",
+        }
+    }
+
+    fn plan(
+        &self,
+        world: &CollisionWorld,
+        scene: &crate::scene::Scene,
+        start: &[f64],
+        goal: &[f64],
+    ) -> Result<PlanResult> {
+        plan(world, scene, start, goal, self.variant, &self.options)
+    }
 }

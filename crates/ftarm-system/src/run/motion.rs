@@ -3,11 +3,9 @@
 
 use crate::error::Result;
 use crate::scenario::{PlannerSpec, RetimingSpec, SmoothingSpec};
-use ftarm_plan::planners::rrt::Sampler;
-use ftarm_plan::planners::{annealing, astar, rrt, teb, workspace};
 use ftarm_plan::{
     CollisionData, CollisionWorld, PlanResult, RetimeOptions, Scene, SmoothOptions, SmoothPath,
-    Trajectory, Variant,
+    Trajectory,
 };
 
 /// A planned, smoothed and timed motion.
@@ -20,8 +18,8 @@ pub struct Motion {
     pub trajectory: Trajectory,
 }
 
-/// Plan from `start` to `goal` in `world` with `planner`; `Ok(Err(reason))` when the planner
-/// finds no path (an error is a bad option or input).
+/// Plan from `start` to `goal` in `world` with `planner` (a result without a path is a
+/// status, not an error; an error is a bad option or input).
 pub fn plan(
     world: &CollisionWorld,
     scene: &Scene,
@@ -29,20 +27,7 @@ pub fn plan(
     goal: &[f64],
     planner: &PlannerSpec,
 ) -> Result<PlanResult> {
-    Ok(match planner {
-        PlannerSpec::Iastar(o) => astar::plan(world, scene, start, goal, Variant::Improved, o)?,
-        PlannerSpec::Astar(o) => astar::plan(world, scene, start, goal, Variant::Plain, o)?,
-        PlannerSpec::IastarWorkspace(o) => {
-            workspace::plan(world, scene, start, goal, Variant::Improved, o)?
-        }
-        PlannerSpec::AstarWorkspace(o) => {
-            workspace::plan(world, scene, start, goal, Variant::Plain, o)?
-        }
-        PlannerSpec::Rrt(o) => rrt::plan(world, start, goal, Sampler::Rrt, o)?,
-        PlannerSpec::Rrtconnect(o) => rrt::plan(world, start, goal, Sampler::RrtConnect, o)?,
-        PlannerSpec::Sa(o) => annealing::plan(world, start, goal, o)?,
-        PlannerSpec::Teb(o) => teb::plan(world, start, goal, o)?,
-    })
+    Ok(planner.planner().plan(world, scene, start, goal)?)
 }
 
 /// Smooth a planner's waypoints as `smoothing` says; `Ok(Err(reason))` when the tool-path
@@ -149,8 +134,13 @@ pub fn make_motion(
 ) -> Result<std::result::Result<Motion, String>> {
     let retime = retime_options(world, kept, full_dof, retiming)?;
     let p = plan(world, scene, start, goal, planner)?;
-    if !p.success {
-        return Ok(Err(format!("{}: {}", planner.name(), p.reason)));
+    if !p.success() {
+        return Ok(Err(format!(
+            "{} ({}): {}",
+            planner.name(),
+            p.status.name(),
+            p.reason
+        )));
     }
     let path = match smooth(world, &p.path, smoothing)? {
         Ok(path) => path,

@@ -5,7 +5,7 @@ use ftarm_plan::planners::annealing::AnnealingOptions;
 use ftarm_plan::planners::rrt::RrtOptions;
 use ftarm_plan::planners::teb::TebOptions;
 use ftarm_plan::planners::workspace::WorkspaceOptions;
-use ftarm_plan::{AStarOptions, SmoothOptions, ToolSmoothOptions};
+use ftarm_plan::{AStarOptions, Planner, SmoothOptions, ToolSmoothOptions, Variant};
 use serde::{Deserialize, Serialize};
 
 /// The planner, named by its table: `[planner.iastar]`, `[planner.rrtconnect]`, ...
@@ -37,6 +37,33 @@ impl Default for PlannerSpec {
 }
 
 impl PlannerSpec {
+    /// The planner it names, with its options (the one registration a new planner needs).
+    pub fn planner(&self) -> Box<dyn Planner + '_> {
+        use ftarm_plan::planners::{annealing, astar, rrt, teb, workspace};
+        let lattice = |variant, o: &AStarOptions| astar::LatticeAStar {
+            variant,
+            options: o.clone(),
+        };
+        let grid = |variant, o: &WorkspaceOptions| workspace::WorkspaceAStar {
+            variant,
+            options: o.clone(),
+        };
+        let sampling = |sampler, o: &RrtOptions| rrt::SamplingPlanner {
+            sampler,
+            options: o.clone(),
+        };
+        match self {
+            PlannerSpec::Iastar(o) => Box::new(lattice(Variant::Improved, o)),
+            PlannerSpec::Astar(o) => Box::new(lattice(Variant::Plain, o)),
+            PlannerSpec::IastarWorkspace(o) => Box::new(grid(Variant::Improved, o)),
+            PlannerSpec::AstarWorkspace(o) => Box::new(grid(Variant::Plain, o)),
+            PlannerSpec::Rrt(o) => Box::new(sampling(rrt::Sampler::Rrt, o)),
+            PlannerSpec::Rrtconnect(o) => Box::new(sampling(rrt::Sampler::RrtConnect, o)),
+            PlannerSpec::Sa(o) => Box::new(annealing::Annealing(o.clone())),
+            PlannerSpec::Teb(o) => Box::new(teb::Teb(o.clone())),
+        }
+    }
+
     /// The planner's name, as in `ftarm.plan(planner=...)`.
     pub fn name(&self) -> &'static str {
         match self {
