@@ -143,3 +143,62 @@ def test_cli_list_help_and_unknown_scenario():
     assert p.returncode == 2 and "nowhere" in p.stderr and "Traceback" not in p.stderr
     p = cli("plan", "seed3boxes")
     assert p.returncode == 0 and "iastar" in p.stdout
+
+
+def test_reproduce_writes_table1_beside_the_papers_numbers(tmp_path):
+    from ftarm import reproduce
+
+    paths = reproduce.reproduce("table1", tmp_path, seeds=1)
+    md = (tmp_path / "table1.md").read_text()
+    assert {p.name for p in paths} == {"table1.md", "table1.csv"}
+    for planner in ["astar", "rrt", "sa", "teb", "iastar", "rrtconnect"]:
+        assert f"| {planner} |" in md
+    assert "1.24 s, 31, 0.48 m, 99%" in md  # the paper's IASA row, beside ftarm's
+    rows = (tmp_path / "table1.csv").read_text().splitlines()
+    assert rows[0].startswith("planner,runs,solved") and len(rows) == 7
+    with pytest.raises(ftarm.InputError, match="what"):
+        reproduce.reproduce("table9", tmp_path)
+
+
+def test_cli_reproduce_figures(tmp_path):
+    p = cli("reproduce", "fig9", "-o", str(tmp_path))
+    assert p.returncode == 0, p.stderr
+    assert (tmp_path / "fig9_tracking_error.png").stat().st_size > 10_000
+    assert not (tmp_path / "fig10_tool_deviation.png").exists()
+
+
+@pytest.mark.parametrize(
+    ("section", "value", "path"),
+    [
+        ("controller", {"ntsm": {"eta1": -5.0}}, "controller.ntsm.eta1[0]"),
+        ("controller", {"mpc": {"horizon": 0}}, "controller.mpc.horizon"),
+        ("monitor", {"window": 1}, "monitor.window"),
+        ("planner", {"iastar": {"resolution": 0.0}}, "planner.iastar.resolution"),
+        ("simulation", {"dt": 0.5}, "simulation.dt"),
+        ("retiming", {"dt": 0.0}, "retiming.dt"),
+        ("supervisor", {"max_duration": 3600.0}, None),
+    ],
+)
+def test_values_checked_when_the_run_starts_name_their_section(section, value, path):
+    d = ftarm.Scenario.builtin("hotcell").to_dict()
+    if section in ("controller", "planner"):
+        d[section] = value
+    else:
+        d[section] = {**d[section], **value}
+    if section == "supervisor":
+        # 3600 s at a 1e-4 s period would keep 36 million ticks: refused before it starts.
+        d["simulation"] = {**d["simulation"], "dt": 1e-4}
+        path = "supervisor.max_duration"
+    with pytest.raises(ftarm.ScenarioError) as e:
+        ftarm.Scenario.from_dict(d).run()
+    assert path in str(e.value), str(e.value)
+
+
+def test_a_free_swinging_shoulder_is_answered_without_an_exception():
+    d = ftarm.Scenario.builtin("hotcell").to_dict()
+    d["faults"] = [{"kind": "free", "joint": "shoulder_lift_joint", "onset": 0.3}]
+    r = ftarm.Scenario.from_dict(d).run()
+    kinds = [e["kind"] for e in r.events]
+    assert r.status in ("goal_reached", "infeasible", "diverged", "goal_missed"), r.status
+    assert "brake_applied" in kinds or r.status == "diverged", kinds
+    assert r.reason or r.status == "goal_reached"

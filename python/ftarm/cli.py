@@ -101,7 +101,8 @@ def cmd_run(args: argparse.Namespace) -> int:
     if args.output:
         write_outputs(r, Path(args.output))
         print(f"wrote {Path(args.output) / 'results.json'} and {Path(args.output) / 'trajectories.npz'}")
-    return 0 if r.status in ("goal_reached", "infeasible") else 1
+    # A run that ends (whatever its status) is a success of the command; mistakes exit 2.
+    return 0
 
 
 def cmd_plan(args: argparse.Namespace) -> int:
@@ -126,6 +127,17 @@ def cmd_validate(args: argparse.Namespace) -> int:
     s = load(args.scenario)
     s.check()
     print(f"{args.scenario}: valid ({s!r})")
+    return 0
+
+
+def cmd_reproduce(args: argparse.Namespace) -> int:
+    from . import reproduce
+
+    paths = reproduce.reproduce(args.what, args.output, args.seeds)
+    for p in paths:
+        if p.suffix == ".md":
+            print(p.read_text())
+    print("wrote " + ", ".join(str(p) for p in paths))
     return 0
 
 
@@ -156,6 +168,14 @@ def parser() -> argparse.ArgumentParser:
     c = sub.add_parser("validate", help="check a scenario file: its keys, values, robot, scene, start and goal")
     c.add_argument("scenario")
     c.set_defaults(func=cmd_validate)
+    c = sub.add_parser(
+        "reproduce",
+        help="the paper's experiments (tables as markdown and CSV beside the paper's numbers, figures as PNG)",
+    )
+    c.add_argument("what", nargs="?", default="all", choices=["table1", "table2", "fig9", "fig10", "all"])
+    c.add_argument("-o", "--output", metavar="DIR", default="reproduced", help="folder for the files (default: reproduced)")
+    c.add_argument("--seeds", type=int, help="seeds per setting (default: 10 for table1, 30 for table2)")
+    c.set_defaults(func=cmd_reproduce)
     c = sub.add_parser("list", help="the built-in scenarios")
     c.set_defaults(func=cmd_list)
     c = sub.add_parser("describe", help="an arm's kinematics and dynamics at a pose", description=describe_cmd.__doc__)

@@ -151,6 +151,7 @@ impl Scenario {
                 let setup = ftarm_system::run::Setup::new(&self.inner, &self.source)?;
                 let all: Vec<usize> = (0..setup.model.dof()).collect();
                 let m = ftarm_system::run::motion::make_motion(
+                    &self.source,
                     &setup.world,
                     &setup.scene,
                     &setup.start,

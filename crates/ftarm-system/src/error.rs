@@ -47,3 +47,26 @@ pub(crate) fn field(source_name: &str, path: &str, message: impl Into<String>) -
         message: message.into(),
     }
 }
+
+/// An out-of-range value found by a core crate, named at its scenario section
+/// (`controller.ntsm.eta1[0]`, `monitor.window`, `planner.iastar.resolution`); other errors
+/// pass through.
+pub(crate) fn in_section(e: SystemError, source_name: &str, section: &str) -> SystemError {
+    let (arg, message) = match &e {
+        SystemError::Control(ftarm_control::ControlError::Input { arg, message })
+        | SystemError::Plan(ftarm_plan::PlanError::Input { arg, message }) => {
+            (arg.clone(), message.clone())
+        }
+        _ => return e,
+    };
+    // The control crate names the monitor's options `diagnosis.*` and the MPC's `mpc_*`, as
+    // `ftarm.simulate` takes them.
+    let (section, arg) = match arg.strip_prefix("diagnosis.") {
+        Some(rest) => ("monitor".to_string(), rest.to_string()),
+        None => (
+            section.to_string(),
+            arg.strip_prefix("mpc_").unwrap_or(&arg).to_string(),
+        ),
+    };
+    field(source_name, &format!("{section}.{arg}"), message)
+}

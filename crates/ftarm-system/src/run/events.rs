@@ -34,6 +34,8 @@ pub enum EventKind {
     GoalMissed,
     /// The run was stopped at the longest duration allowed.
     TimeLimit,
+    /// The plant left its valid range; the run ends there.
+    Diverged,
 }
 
 /// One event: when (s, simulated), what, on which joint, and the details. Events are the

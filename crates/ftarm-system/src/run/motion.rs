@@ -61,13 +61,14 @@ pub fn smooth(
 /// whose joints are those: limits from `retiming` where given, else the URDF's velocity
 /// limits and twice them per second for acceleration.
 pub fn retime_options(
+    source: &str,
     world: &CollisionWorld,
     kept: &[usize],
     full_dof: usize,
     retiming: &RetimingSpec,
 ) -> Result<RetimeOptions> {
     let model = &world.model;
-    let bad = |f: &str, m: String| crate::error::field("scenario", &format!("retiming.{f}"), m);
+    let bad = |f: &str, m: String| crate::error::field(source, &format!("retiming.{f}"), m);
     for (name, given) in [
         ("velocity_limits", &retiming.velocity_limits),
         ("acceleration_limits", &retiming.acceleration_limits),
@@ -122,6 +123,7 @@ pub fn retime_options(
 /// Plan, smooth and retime; `Ok(Err(reason))` when there is no motion to make.
 #[allow(clippy::too_many_arguments)]
 pub fn make_motion(
+    source: &str,
     world: &CollisionWorld,
     scene: &Scene,
     start: &[f64],
@@ -132,8 +134,10 @@ pub fn make_motion(
     smoothing: &SmoothingSpec,
     retiming: &RetimingSpec,
 ) -> Result<std::result::Result<Motion, String>> {
-    let retime = retime_options(world, kept, full_dof, retiming)?;
-    let p = plan(world, scene, start, goal, planner)?;
+    use crate::error::in_section;
+    let retime = retime_options(source, world, kept, full_dof, retiming)?;
+    let p = plan(world, scene, start, goal, planner)
+        .map_err(|e| in_section(e, source, planner.section()))?;
     if !p.success() {
         return Ok(Err(format!(
             "{} ({}): {}",
@@ -142,11 +146,14 @@ pub fn make_motion(
             p.reason
         )));
     }
-    let path = match smooth(world, &p.path, smoothing)? {
+    let path = match smooth(world, &p.path, smoothing)
+        .map_err(|e| in_section(e, source, smoothing.section()))?
+    {
         Ok(path) => path,
         Err(reason) => return Ok(Err(format!("tool-path smoothing: {reason}"))),
     };
-    let trajectory = ftarm_plan::retime(&path, &retime)?;
+    let trajectory =
+        ftarm_plan::retime(&path, &retime).map_err(|e| in_section(e.into(), source, "retiming"))?;
     Ok(Ok(Motion {
         plan: p,
         path,

@@ -21,7 +21,7 @@ use super::control::{compensates, controller, plant, sim_options};
 use super::events::{Event, EventKind, EventLog};
 use super::motion::{Motion, make_motion, retime_options};
 use super::setup::{IkFree, Setup, solve_goal};
-use crate::error::Result;
+use crate::error::{Result, in_section};
 use crate::scenario::{ReplanGoal, Scenario};
 use ftarm_control::{ClosedLoop, Diagnosed, Reference, SimResult};
 use ftarm_model::spatial::Se3;
@@ -44,6 +44,9 @@ pub enum RunStatus {
     Infeasible,
     /// The run reached the supervisor's longest duration.
     TimeLimit,
+    /// The plant left its valid range (a non-finite state, a joint at ten times its velocity
+    /// limit); the record ends there.
+    Diverged,
 }
 
 /// One planned motion of a run: the first, and one per replan.
@@ -123,7 +126,7 @@ pub fn run(s: &Scenario, source: &str) -> Result<RunResult> {
     let dof = model.dof();
     let all: Vec<usize> = (0..dof).collect();
     let o = &s.supervisor;
-    let accel = retime_options(&setup.world, &all, dof, &s.retiming)?.acceleration_limits;
+    let accel = retime_options(source, &setup.world, &all, dof, &s.retiming)?.acceleration_limits;
     let mut events = EventLog::new(&model.joint_names);
     for f in &setup.faults {
         events.push(
@@ -135,6 +138,7 @@ pub fn run(s: &Scenario, source: &str) -> Result<RunResult> {
     }
     let clock = Instant::now();
     let first = make_motion(
+        source,
         &setup.world,
         &setup.scene,
         &setup.start,
@@ -146,8 +150,10 @@ pub fn run(s: &Scenario, source: &str) -> Result<RunResult> {
         &s.retiming,
     )?;
     let mut motions = Vec::new();
-    let mut plant = plant(&model, setup.tool, s)?;
-    let mut ctl = controller(&model, &s.controller, o.enabled)?;
+    let mut plant =
+        plant(&model, setup.tool, s).map_err(|e| in_section(e, source, "simulation"))?;
+    let mut ctl = controller(&model, &s.controller, o.enabled)
+        .map_err(|e| in_section(e, source, &s.controller.section()))?;
     let sim = sim_options(s);
     let (mut phase, mut pending) = match first {
         Ok(m) => {
@@ -184,6 +190,20 @@ pub fn run(s: &Scenario, source: &str) -> Result<RunResult> {
         Phase::Track { reference, .. } => reference.duration() + o.settle,
         _ => o.settle,
     };
+    // The longest run is kept whole (its time and nine joint series per tick): bounded
+    // before it starts.
+    ftarm_model::limits::check_samples(o.max_duration / sim.dt + 2.0, 8 + 8 * 9 * dof).map_err(
+        |e| {
+            crate::error::field(
+                source,
+                "supervisor.max_duration",
+                format!(
+                    "{} s at simulation.dt = {} s {e}; give a shorter max_duration or a longer dt",
+                    o.max_duration, sim.dt
+                ),
+            )
+        },
+    )?;
     let ticks = ((expected / sim.dt) as usize + 2).min((o.max_duration / sim.dt) as usize + 2);
     let mut run = ClosedLoop::new(
         model.clone(),
@@ -194,7 +214,8 @@ pub fn run(s: &Scenario, source: &str) -> Result<RunResult> {
         setup.tool,
         &sim,
         ticks,
-    )?;
+    )
+    .map_err(|e| in_section(e.into(), source, "simulation"))?;
     let mut held: Vec<Option<f64>> = vec![None; dof];
     let mut handled = vec![[false; 3]; dof]; // actuator, sensor, joint lost
     // Since when each joint has been beyond the following error.
@@ -207,6 +228,8 @@ pub fn run(s: &Scenario, source: &str) -> Result<RunResult> {
     let mut reason = String::new();
     let (mut q_ref, mut qd_ref, mut qdd_ref) = (vec![0.0; dof], vec![0.0; dof], vec![0.0; dof]);
     let mut replans = 0u64;
+    // The last speed estimate of a free joint being waited for (to brake at a turning point).
+    let mut free_speed: Option<f64> = None;
     let mut decision_times = Vec::new();
     loop {
         let t = run.time();
@@ -225,7 +248,18 @@ pub fn run(s: &Scenario, source: &str) -> Result<RunResult> {
                 (q_ref[j], qd_ref[j], qdd_ref[j]) = (*v, 0.0, 0.0);
             }
         }
-        run.step(&q_ref, &qd_ref, &qdd_ref)?;
+        match run.step(&q_ref, &qd_ref, &qdd_ref) {
+            Ok(()) => {}
+            // The plant left its valid range (a runaway joint): the run ends there, its record
+            // kept, rather than as an error.
+            Err(ftarm_control::ControlError::Diverged { t, message }) => {
+                status = RunStatus::Diverged;
+                reason = format!("the simulation diverged: {message}");
+                events.push(t, EventKind::Diverged, None, reason.clone());
+                break;
+            }
+            Err(e) => return Err(e.into()),
+        }
         let t = run.time();
         // The joints seen lost this tick: (joint, free-swinging).
         let mut lost: Vec<(usize, bool)> = Vec::new();
@@ -448,7 +482,14 @@ pub fn run(s: &Scenario, source: &str) -> Result<RunResult> {
                     Pending::FreeJoint(j, since) => {
                         let j = *j;
                         let waited = t - since;
-                        if rested || waited >= o.free_rest_timeout {
+                        // A swinging joint is braked at a turning point of its swing (its
+                        // speed changes sign), a coasting one once at rest, any after the
+                        // timeout.
+                        let v = run.qd_estimate()[j];
+                        let turned = free_speed.is_some_and(|p| p * v < 0.0);
+                        free_speed = Some(v);
+                        if rested || turned || waited >= o.free_rest_timeout {
+                            free_speed = None;
                             let speed = run.qd_estimate()[j];
                             run.apply_brake(j);
                             let at =
@@ -456,6 +497,10 @@ pub fn run(s: &Scenario, source: &str) -> Result<RunResult> {
                             held[j] = Some(at);
                             let detail = if rested {
                                 format!("at rest at {at:.4} after {waited:.2} s")
+                            } else if turned {
+                                format!(
+                                    "at a turning point of its swing, {at:.4}, after {waited:.2} s"
+                                )
                             } else {
                                 format!(
                                     "still moving at {speed:.3} rad/s after {waited:.2} s (supervisor.free_rest_timeout); held at {at:.4}"
@@ -728,6 +773,7 @@ fn replan(
         ));
     };
     let motion = make_motion(
+        &s.name,
         &world,
         &setup.scene,
         &start,

@@ -26,6 +26,11 @@ impl Default for ControllerSpec {
 }
 
 impl ControllerSpec {
+    /// Its table in a scenario (`controller.ntsm`).
+    pub fn section(&self) -> String {
+        format!("controller.{}", self.name())
+    }
+
     /// The controller's name, as in `ftarm.simulate(controller=...)`.
     pub fn name(&self) -> &'static str {
         match self {

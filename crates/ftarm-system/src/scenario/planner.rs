@@ -64,6 +64,20 @@ impl PlannerSpec {
         }
     }
 
+    /// Its table in a scenario (`planner.iastar_workspace`).
+    pub fn section(&self) -> &'static str {
+        match self {
+            PlannerSpec::Iastar(_) => "planner.iastar",
+            PlannerSpec::Astar(_) => "planner.astar",
+            PlannerSpec::IastarWorkspace(_) => "planner.iastar_workspace",
+            PlannerSpec::AstarWorkspace(_) => "planner.astar_workspace",
+            PlannerSpec::Rrt(_) => "planner.rrt",
+            PlannerSpec::Rrtconnect(_) => "planner.rrtconnect",
+            PlannerSpec::Sa(_) => "planner.sa",
+            PlannerSpec::Teb(_) => "planner.teb",
+        }
+    }
+
     /// The planner's name, as in `ftarm.plan(planner=...)`.
     pub fn name(&self) -> &'static str {
         match self {
@@ -89,6 +103,17 @@ pub enum SmoothingSpec {
     Tool(ToolSmoothOptions),
     /// No smoothing.
     None,
+}
+
+impl SmoothingSpec {
+    /// Its table in a scenario.
+    pub fn section(&self) -> &'static str {
+        match self {
+            SmoothingSpec::Joint(_) => "smoothing.joint",
+            SmoothingSpec::Tool(_) => "smoothing.tool",
+            SmoothingSpec::None => "smoothing",
+        }
+    }
 }
 
 impl Default for SmoothingSpec {
