@@ -25,7 +25,7 @@ pub use algorithms::coriolis::coriolis_matrix;
 pub use algorithms::crba::crba;
 pub use algorithms::energy::{kinetic_energy, potential_energy};
 pub use algorithms::gravity::gravity;
-pub use algorithms::ik::{IkOptions, IkResult, ik};
+pub use algorithms::ik::{IkOptions, IkResult, ik, sample_in_limits};
 pub use algorithms::jacobian::{ReferenceFrame, frame_jacobian};
 pub use algorithms::kinematics::{forward_kinematics, frame_forward_kinematics, frame_placement};
 pub use algorithms::ltdl::{ltdl, ltdl_solve};

@@ -99,7 +99,9 @@ fn perpendiculars(a: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
     (b1, a.cross(&b1))
 }
 
-fn sample_in_limits(model: &Model, rng: &mut ChaCha8Rng, q: &mut [f64]) {
+/// A uniform random configuration within the joint limits (a joint without finite limits
+/// within [-pi, pi]), into `q`: IK's restarts draw theirs so.
+pub fn sample_in_limits(model: &Model, rng: &mut ChaCha8Rng, q: &mut [f64]) {
     for (i, qi) in q.iter_mut().enumerate() {
         let l = &model.limits[i + 1];
         let (lo, hi) = if l.lower.is_finite() && l.upper.is_finite() {

@@ -7,7 +7,7 @@ use ftarm_control::Fault;
 use ftarm_model::spatial::Se3;
 use ftarm_model::{Data, IkOptions, Model, frame_forward_kinematics, ik};
 use ftarm_plan::{CollisionData, CollisionWorld, Scene};
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use std::sync::Arc;
 
@@ -143,19 +143,7 @@ pub fn solve_goal(
     for k in 0..attempts.max(1) {
         if k > 0 {
             // Each later attempt from a seeded random configuration within the limits.
-            for (j, x) in q0.iter_mut().enumerate() {
-                let l = &model.limits[j + 1];
-                let (lo, hi) = if l.lower.is_finite() && l.upper.is_finite() {
-                    (l.lower, l.upper)
-                } else {
-                    (-std::f64::consts::PI, std::f64::consts::PI)
-                };
-                *x = if hi > lo {
-                    rng.random_range(lo..=hi)
-                } else {
-                    lo
-                };
-            }
+            ftarm_model::sample_in_limits(model, &mut rng, &mut q0);
         }
         let r = ik(model, data, target, tool, &q0, &o);
         let close = r.position_error <= accept.0 && r.rotation_error <= accept.1;

@@ -136,6 +136,7 @@ pub fn run(s: &Scenario, source: &str) -> Result<RunResult> {
             injected(&f.kind),
         );
     }
+    let mut replans = Replans::default();
     let clock = Instant::now();
     let first = make_motion(
         source,
@@ -149,7 +150,6 @@ pub fn run(s: &Scenario, source: &str) -> Result<RunResult> {
         &s.smoothing,
         &s.retiming,
     )?;
-    let mut motions = Vec::new();
     let mut plant =
         plant(&model, setup.tool, s).map_err(|e| in_section(e, source, "simulation"))?;
     let mut ctl = controller(&model, &s.controller, o.enabled)
@@ -173,7 +173,7 @@ pub fn run(s: &Scenario, source: &str) -> Result<RunResult> {
                 reference: record.reference.clone(),
                 t0: 0.0,
             };
-            motions.push(record);
+            replans.motions.push(record);
             (phase, Pending::Nothing)
         }
         Err(reason) => {
@@ -227,10 +227,8 @@ pub fn run(s: &Scenario, source: &str) -> Result<RunResult> {
     let mut status = RunStatus::GoalReached;
     let mut reason = String::new();
     let (mut q_ref, mut qd_ref, mut qdd_ref) = (vec![0.0; dof], vec![0.0; dof], vec![0.0; dof]);
-    let mut replans = 0u64;
     // The last speed estimate of a free joint being waited for (to brake at a turning point).
     let mut free_speed: Option<f64> = None;
-    let mut decision_times = Vec::new();
     loop {
         let t = run.time();
         if t > o.max_duration {
@@ -398,25 +396,7 @@ pub fn run(s: &Scenario, source: &str) -> Result<RunResult> {
             let at = clamp_to_limits(&model, j, held_position(&run, j, o.rest_time));
             run.apply_brake(j);
             held[j] = Some(at);
-            let mut from = stop_end;
-            for (k, h) in held.iter().enumerate() {
-                if let Some(v) = h {
-                    from[k] = *v;
-                }
-            }
-            replans += 1;
-            let clock = Instant::now();
-            pending = replan(
-                &setup,
-                s,
-                &from,
-                &held,
-                t,
-                replans,
-                &mut motions,
-                &mut events,
-            )?;
-            decision_times.push(clock.elapsed().as_secs_f64());
+            pending = replans.replan(&setup, s, &stop_end, &held, t, &mut events)?;
         }
         // Phase changes.
         // At rest: every joint's measured position moved less than rest_speed x rest_time
@@ -507,28 +487,11 @@ pub fn run(s: &Scenario, source: &str) -> Result<RunResult> {
                                 )
                             };
                             events.push(t, EventKind::BrakeApplied, Some(j), detail);
-                            let mut from = q.clone();
-                            for (k, h) in held.iter().enumerate() {
-                                if let Some(v) = h {
-                                    from[k] = *v;
-                                }
-                            }
+                            let from = with_held(q, &held);
                             phase = Phase::Hold { q: from.clone() };
                             rest_since = None;
                             at_rest_told = true;
-                            replans += 1;
-                            let clock = Instant::now();
-                            pending = replan(
-                                &setup,
-                                s,
-                                &from,
-                                &held,
-                                t,
-                                replans,
-                                &mut motions,
-                                &mut events,
-                            )?;
-                            decision_times.push(clock.elapsed().as_secs_f64());
+                            pending = replans.replan(&setup, s, &from, &held, t, &mut events)?;
                         }
                     }
                     Pending::Infeasible(why) if end_at.is_none() && rested => {
@@ -594,11 +557,11 @@ pub fn run(s: &Scenario, source: &str) -> Result<RunResult> {
         reason,
         events: events.into_sorted(),
         sim: run.finish(),
-        motions,
+        motions: replans.motions,
         goal_pose: setup.goal_pose,
         position_error,
         rotation_error,
-        decision_times,
+        decision_times: replans.decision_times,
         held: held
             .iter()
             .enumerate()
@@ -674,6 +637,50 @@ fn begin_stop(
         }
         Phase::Hold { q } => q.clone(),
         Phase::Track { .. } => unreachable!("a track was turned into a stop above"),
+    }
+}
+
+/// `base` with the held joints at their positions.
+fn with_held(base: &[f64], held: &[Option<f64>]) -> Vec<f64> {
+    base.iter()
+        .zip(held)
+        .map(|(b, h)| h.unwrap_or(*b))
+        .collect()
+}
+
+/// The motions a run planned and the wall-clock time of each decision after a lost joint.
+#[derive(Default)]
+struct Replans {
+    motions: Vec<MotionRecord>,
+    decision_times: Vec<f64>,
+}
+
+impl Replans {
+    /// Decide from `base` (the held joints at their positions): a new motion, or infeasible;
+    /// its compute time is recorded.
+    fn replan(
+        &mut self,
+        setup: &Setup,
+        s: &Scenario,
+        base: &[f64],
+        held: &[Option<f64>],
+        t: f64,
+        events: &mut EventLog,
+    ) -> Result<Pending> {
+        let clock = Instant::now();
+        let count = self.decision_times.len() as u64 + 1;
+        let pending = replan(
+            setup,
+            s,
+            &with_held(base, held),
+            held,
+            t,
+            count,
+            &mut self.motions,
+            events,
+        );
+        self.decision_times.push(clock.elapsed().as_secs_f64());
+        pending
     }
 }
 
