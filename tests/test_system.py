@@ -202,3 +202,36 @@ def test_a_free_swinging_shoulder_is_answered_without_an_exception():
     assert r.status in ("goal_reached", "infeasible", "diverged", "goal_missed"), r.status
     assert "brake_applied" in kinds or r.status == "diverged", kinds
     assert r.reason or r.status == "goal_reached"
+
+
+def test_every_section_has_an_options_class_with_the_rust_defaults():
+    classes = {c.section: c for c in ftarm.options.OPTIONS}
+    assert set(classes) == set(ftarm._core.option_sections())
+    for section, cls in classes.items():
+        o = cls()
+        assert o.to_dict() == ftarm._core.option_values(section)
+        assert section in cls.__doc__
+        for key, value in o.to_dict().items():
+            assert f"{key} = {value!r}" in cls.__doc__
+
+
+def test_options_objects_and_dicts_are_the_same_scenario_entries():
+    d = ftarm.Scenario.builtin("hotcell").to_dict()
+    with_objects = dict(d, controller=ftarm.NtsmOptions(eta1=40.0, k=10.0), monitor=ftarm.MonitorOptions(noise=1e-5))
+    with_dicts = dict(d, controller={"ntsm": {"eta1": 40.0, "k": 10.0}}, monitor={"noise": 1e-5})
+    a, b = ftarm.Scenario.from_dict(with_objects), ftarm.Scenario.from_dict(with_dicts)
+    assert a.to_dict() == b.to_dict()
+    assert a.to_dict()["controller"]["ntsm"]["eta1"] == 40.0 and a.to_dict()["controller"]["ntsm"]["eta2"] == ftarm.NtsmOptions().eta2
+    o = ftarm.IastarOptions(weights=[1.0, 0.0, 0.0])
+    assert o.weights == [1.0, 0.0, 0.0] and o.replace(inflation=2.0).inflation == 2.0 and o.inflation == ftarm.IastarOptions().inflation
+    assert ftarm.IastarOptions.from_dict({"weights": [1.0, 0.0, 0.0]}) == o
+    with pytest.raises(AttributeError, match="immutable"):
+        o.weights = [0.0, 1.0, 0.0]
+    with pytest.raises(AttributeError, match="no option 'wieghts'"):
+        o.wieghts
+    with pytest.raises(ftarm.ScenarioError, match=r"controller\.ntsm\.eta3: unknown field"):
+        ftarm.NtsmOptions(eta3=1.0)
+    with pytest.raises(ftarm.ScenarioError, match=r"planner\.iastar\.weights\[2\]"):
+        ftarm.IastarOptions(weights=[1.0, 0.0, "x"])
+    with pytest.raises(ftarm.ScenarioError, match="section"):
+        ftarm._core.option_values("controller.lqr")

@@ -20,6 +20,8 @@ __all__ = [
     "__version__",
     "builtin_urdf",
     "ilc",
+    "option_sections",
+    "option_values",
     "path_metrics",
     "plan",
     "simulate",
@@ -393,3 +395,6 @@ class RunResult:
     @property
     def goal_pose(self) -> FloatArray: ...
     def summary_json(self) -> str: ...
+
+def option_sections() -> list[str]: ...
+def option_values(section: str, values: dict[str, Any] | None = None) -> dict[str, Any]: ...

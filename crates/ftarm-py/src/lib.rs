@@ -41,5 +41,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(simulate::ilc, m)?)?;
     m.add_function(wrap_pyfunction!(builtin_urdf, m)?)?;
+    m.add_function(wrap_pyfunction!(system::option_sections, m)?)?;
+    m.add_function(wrap_pyfunction!(system::option_values, m)?)?;
     Ok(())
 }

@@ -115,6 +115,11 @@ fn to_json_at(
     if obj.is_instance_of::<PyComplex>() {
         return Err(bad(format!("expected a real number, got {obj}")));
     }
+    // An options object (`ftarm.NtsmOptions(...)`) stands for its scenario entry.
+    if obj.hasattr("_scenario_entry")? {
+        let entry = obj.call_method0("_scenario_entry")?;
+        return to_json_at(&entry, field, depth + 1, err);
+    }
     // numpy arrays and scalars: as the Python values they stand for.
     if obj.hasattr("tolist")? {
         let plain = obj.call_method0("tolist")?;

@@ -341,3 +341,37 @@ fn rows<'py>(py: Python<'py>, r: &[Vec<f64>], dof: usize) -> PyResult<Bound<'py,
     let flat: Vec<f64> = r.iter().flatten().copied().collect();
     PyArray1::from_vec(py, flat).reshape([r.len(), dof])
 }
+
+/// The option sections (`controller.ntsm`, `planner.iastar`, `monitor`, ...).
+#[pyfunction]
+pub fn option_sections() -> Vec<&'static str> {
+    ftarm_system::scenario::sections::SECTIONS.to_vec()
+}
+
+/// A section's values as a dict: `values` checked against its schema (unknown keys and wrong
+/// types are `ScenarioError`s naming `section.key`), the defaults filling what is left out;
+/// without `values`, the defaults.
+#[pyfunction]
+#[pyo3(signature = (section, values = None))]
+pub fn option_values<'py>(
+    py: Python<'py>,
+    section: &str,
+    values: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let err = |field: &str, message: String| {
+        Python::attach(|py| {
+            ftarm_error(
+                py,
+                "ScenarioError",
+                format!("{section}: {field}: {message}"),
+            )
+        })
+    };
+    let value = match values {
+        Some(v) => Some(crate::scene::to_json_as(v.as_any(), &err)?),
+        None => None,
+    };
+    let out = ftarm_system::scenario::sections::section_values(section, value, "options")
+        .map_err(system_to_py)?;
+    from_json(py, &out)
+}

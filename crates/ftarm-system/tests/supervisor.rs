@@ -174,3 +174,26 @@ fn builtin_scenarios_round_trip() {
         assert_eq!(s, back, "{name}");
     }
 }
+
+/// A PID lags the hot cell's fast wrist by more than the following-error limit: with no fault,
+/// nothing is taken as lost and the goal is reached.
+#[test]
+fn a_lagging_controller_is_not_taken_for_a_lost_joint() {
+    let mut s = hotcell_with(Vec::new());
+    s.controller =
+        ftarm_system::scenario::ControllerSpec::Pid(ftarm_control::PidOptions::default());
+    let r = run(&s, "hotcell").unwrap();
+    let k = kinds(&r);
+    assert!(
+        !k.contains(&EventKind::Isolated) && !k.contains(&EventKind::Stopping),
+        "{k:?}"
+    );
+    // It lags indeed: some joint is more than 0.02 rad off at some tick.
+    let lag = r.sim.q.iter().zip(r.sim.q_ref.iter()).map(|(a, b)| {
+        a.iter()
+            .zip(b)
+            .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
+    });
+    assert!(lag.fold(0.0f64, f64::max) > 0.02);
+    assert_eq!(r.status, RunStatus::GoalReached, "{}", r.reason);
+}

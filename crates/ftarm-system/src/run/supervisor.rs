@@ -220,6 +220,8 @@ pub fn run(s: &Scenario, source: &str) -> Result<RunResult> {
     let mut handled = vec![[false; 3]; dof]; // actuator, sensor, joint lost
     // Since when each joint has been beyond the following error.
     let mut off_since: Vec<Option<f64>> = vec![None; dof];
+    // Joints the monitor named free-swinging while they still followed their reference.
+    let mut suspect_free = vec![false; dof];
     let mut seen = 0;
     let mut rest_since: Option<f64> = None;
     let mut at_rest_told = false;
@@ -309,12 +311,13 @@ pub fn run(s: &Scenario, source: &str) -> Result<RunResult> {
                     let off = (q_ref[j] - run.q_estimate()[j]).abs();
                     if off < o.following_error {
                         handled[j][2] = false;
+                        suspect_free[j] = true;
                         events.push(
                             t,
                             EventKind::Accommodated,
                             Some(j),
                             format!(
-                                "named free-swinging, but the joint follows its reference ({off:.4} away): treated as a loss of effectiveness, compensated"
+                                "named free-swinging, but the joint follows its reference ({off:.4} away): treated as a loss of effectiveness, compensated, until it leaves its reference"
                             ),
                         );
                     } else {
@@ -325,10 +328,10 @@ pub fn run(s: &Scenario, source: &str) -> Result<RunResult> {
         }
         // The following-error check, whatever the monitor says: a joint more than
         // `following_error` from its reference (a servo drive's following-error fault) for
-        // `rest_time` has stopped following its command. Still over that time (from the
-        // measurements: the filter's estimate lags a sudden stop), it is taken as locked;
-        // moving, as free-swinging. Only while a motion is followed: a stop or a hold moves
-        // slowly, and after an infeasible end nothing more is decided.
+        // `rest_time`, and still over that time (from the measurements: the filter's estimate
+        // lags a sudden stop), has stopped following its command: it is taken as locked.
+        // Only while a motion is followed: a stop or a hold moves slowly, and after an
+        // infeasible end nothing more is decided.
         let watching = o.enabled
             && matches!(phase, Phase::Track { .. })
             && matches!(pending, Pending::Nothing);
@@ -349,19 +352,45 @@ pub fn run(s: &Scenario, source: &str) -> Result<RunResult> {
                 if t - since < o.rest_time {
                     continue;
                 }
-                handled[j][2] = true;
                 let still = (now[j] - then[j]).abs() < o.rest_speed * span;
-                let detail = if still {
+                if !still && suspect_free[j] {
+                    // Named free-swinging before, and now off its reference: it is.
+                    handled[j][2] = true;
+                    events.push(
+                        t,
+                        EventKind::Isolated,
+                        Some(j),
+                        format!(
+                            "free-swinging joint: {off:.4} from its reference, as the monitor named it (the following-error check)"
+                        ),
+                    );
+                    lost.push((j, true));
+                    continue;
+                }
+                // Still while its reference moved on, ten times as far as "still" allows
+                // (not a lagging joint at its reference's turning point).
+                let reference = &run.record().q_ref;
+                let (r_now, r_then) = (
+                    &reference[reference.len() - 1],
+                    &reference[reference.len() - 1 - n],
+                );
+                let left_behind = (r_now[j] - r_then[j]).abs() > 10.0 * o.rest_speed * span;
+                if !(still && left_behind) {
+                    // A joint that moves but lags is a controller's tracking (a PID lags a
+                    // fast wrist by more than that), not a lost joint: free-swinging ones are
+                    // the monitor's to name.
+                    continue;
+                }
+                handled[j][2] = true;
+                events.push(
+                    t,
+                    EventKind::Isolated,
+                    Some(j),
                     format!(
                         "locked joint: still while its reference is {off:.4} away (the following-error check)"
-                    )
-                } else {
-                    format!(
-                        "the joint does not follow its command ({off:.4} away, moving): taken as free-swinging (the following-error check)"
-                    )
-                };
-                events.push(t, EventKind::Isolated, Some(j), detail);
-                lost.push((j, !still));
+                    ),
+                );
+                lost.push((j, false));
             }
         } else {
             off_since.iter_mut().for_each(|x| *x = None);

@@ -29,6 +29,7 @@ mod fault;
 mod planner;
 mod robot;
 mod scene;
+pub mod sections;
 mod simulation;
 mod supervisor;
 mod task;

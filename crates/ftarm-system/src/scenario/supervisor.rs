@@ -42,9 +42,10 @@ pub struct SupervisorOptions {
     /// The goal's tolerance on the tool's orientation (rad): the whole rotation's angle, or
     /// the z axis' under `position_axis`.
     pub rotation_tolerance: f64,
-    /// A joint whose measurement holds still (as `rest_speed` says) while its reference is
-    /// this far away (rad or m) is taken as locked, whatever the monitor named it: a servo
-    /// drive's following-error check.
+    /// A joint whose measurement holds still (as `rest_speed` says) for `rest_time` while its
+    /// reference is this far away (rad or m) and moves on (ten times `rest_speed`) is taken
+    /// as locked, whatever the monitor named it: a servo drive's following-error check. (A
+    /// joint that moves but lags is left to the monitor.)
     pub following_error: f64,
     /// Stopping after a joint locks: the stop is planned along the path the arm was on at
     /// this share of its acceleration limits.
