@@ -317,5 +317,6 @@ def test_plans_say_how_they_ended(setup):
     assert ftarm.plan(robot, scene, world=world).status == "solved"
     short = ftarm.plan(robot, scene, world=world, planner="astar", max_expansions=5)
     assert short.status == "expansion_limit" and not short.success and "max_expansions" in short.reason
-    timed = ftarm.plan(robot, scene, world=world, planner="rrt", time_limit=1e-9)
-    assert timed.status in ("time_limit", "solved")
+    # Annealing reads its clock before its first move: with no time at all, no path.
+    timed = ftarm.plan(robot, scene, world=world, planner="sa", time_limit=1e-9)
+    assert timed.status == "time_limit" and not timed.success, (timed.status, timed.reason)

@@ -265,3 +265,24 @@ fn scenario_files_that_cannot_be_read_are_named() {
     assert_eq!(s.planner.name(), "rrt");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// TOML has `nan` and `inf`: a goal pose with one is refused at its field, not solved.
+#[test]
+fn a_goal_pose_that_is_not_finite_is_refused() {
+    for (pose, at) in [
+        (
+            "xyz = [0.4, 0.0, 0.6], rpy = [nan, 0.0, 0.0]",
+            "task.goal_pose.rpy[0]",
+        ),
+        (
+            "xyz = [0.4, inf, 0.6], rpy = [0.0, 0.0, 0.0]",
+            "task.goal_pose.xyz[1]",
+        ),
+    ] {
+        let text = format!("[task]\ngoal_pose = {{ {pose} }}\n");
+        let e = Scenario::from_toml_str(&text, "t.toml", Path::new("."))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(at) && e.contains("finite"), "{e}");
+    }
+}

@@ -230,6 +230,17 @@ impl Scenario {
                 "give goal (joint values) or goal_pose, not both",
             ));
         }
+        if let Some(p) = &self.task.goal_pose {
+            for (name, v) in [("xyz", p.xyz), ("rpy", p.rpy)] {
+                if let Some(k) = v.iter().position(|x| !x.is_finite()) {
+                    return Err(field(
+                        source_name,
+                        &format!("task.goal_pose.{name}[{k}]"),
+                        format!("expected a finite number, got {}", v[k]),
+                    ));
+                }
+            }
+        }
         self.supervisor
             .validate()
             .map_err(|(f, m)| field(source_name, &format!("supervisor.{f}"), m))?;
