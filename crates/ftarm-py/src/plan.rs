@@ -505,55 +505,51 @@ pub fn plan(
             )
         }
     };
+    // The keyword arguments as the planner they name; every planner answers through the one
+    // trait (the system layer's `PlannerSpec::planner` builds the same from a scenario).
+    use ftarm_plan::planners::{annealing, astar, rrt, teb, workspace};
+    let chosen: Box<dyn ftarm_plan::Planner + Send + Sync> = match kind {
+        Kind::Lattice(variant) if workspace => Box::new(workspace::WorkspaceAStar {
+            variant,
+            options: workspace::WorkspaceOptions {
+                weights: options.weights,
+                resolution: workspace_resolution,
+                inflation,
+                max_joint_step,
+                time_limit,
+                max_expansions,
+                edge_mode,
+                shortcut: true,
+                attenuation,
+            },
+        }),
+        Kind::Lattice(variant) => Box::new(astar::LatticeAStar { variant, options }),
+        Kind::Sampling(sampler) => Box::new(rrt::SamplingPlanner {
+            sampler,
+            options: rrt::RrtOptions {
+                seed,
+                range,
+                goal_bias,
+                time_limit,
+                max_samples,
+                edge_mode,
+            },
+        }),
+        Kind::Annealing => Box::new(annealing::Annealing(annealing::AnnealingOptions {
+            seed,
+            time_limit,
+            edge_mode,
+            ..Default::default()
+        })),
+        Kind::Band => Box::new(teb::Teb(teb::TebOptions {
+            seed,
+            time_limit,
+            edge_mode,
+            ..Default::default()
+        })),
+    };
     let r = py
-        .detach(|| match kind {
-            Kind::Lattice(v) if workspace => {
-                let o = ftarm_plan::planners::workspace::WorkspaceOptions {
-                    weights: options.weights,
-                    resolution: workspace_resolution,
-                    inflation,
-                    max_joint_step,
-                    time_limit,
-                    max_expansions,
-                    edge_mode,
-                    shortcut: true,
-                    attenuation,
-                };
-                ftarm_plan::planners::workspace::plan(&world, s, &start, &goal, v, &o)
-            }
-            Kind::Lattice(v) => {
-                ftarm_plan::planners::astar::plan(&world, s, &start, &goal, v, &options)
-            }
-            Kind::Sampling(k) => {
-                let o = ftarm_plan::planners::rrt::RrtOptions {
-                    seed,
-                    range,
-                    goal_bias,
-                    time_limit,
-                    max_samples,
-                    edge_mode,
-                };
-                ftarm_plan::planners::rrt::plan(&world, &start, &goal, k, &o)
-            }
-            Kind::Annealing => {
-                let o = ftarm_plan::planners::annealing::AnnealingOptions {
-                    seed,
-                    time_limit,
-                    edge_mode,
-                    ..Default::default()
-                };
-                ftarm_plan::planners::annealing::plan(&world, &start, &goal, &o)
-            }
-            Kind::Band => {
-                let o = ftarm_plan::planners::teb::TebOptions {
-                    seed,
-                    time_limit,
-                    edge_mode,
-                    ..Default::default()
-                };
-                ftarm_plan::planners::teb::plan(&world, &start, &goal, &o)
-            }
-        })
+        .detach(|| chosen.plan(&world, s, &start, &goal))
         .map_err(plan_to_py)?;
     // A start or goal that cannot be planned from is raised (PlanningError), as it always was.
     if matches!(
