@@ -15,13 +15,13 @@
 //! lattice and heuristic, no shortcuts.
 
 use super::cost::{CostModel, PointCost, Weights};
-use super::open::Open;
+use super::search::{Graph, Popped, Search, astar};
 use super::shortcut::shortcut;
 use super::{PlanResult, PlanStatus, StopCondition, distance};
 use crate::collision::{CollisionData, CollisionWorld, EdgeMode};
 use crate::dose::DoseField;
 use crate::error::{Result, input};
-use std::collections::{BinaryHeap, HashMap, HashSet};
+use std::collections::{HashMap, HashSet};
 use std::time::Instant;
 
 /// Options of the lattice A* planners.
@@ -80,20 +80,6 @@ struct Node {
     cost: PointCost,
 }
 
-/// One search's state of a node.
-#[derive(Clone, Copy)]
-struct Visit {
-    g: f64,
-    parent: usize,
-    closed: bool,
-}
-
-const UNSEEN: Visit = Visit {
-    g: f64::INFINITY,
-    parent: usize::MAX,
-    closed: false,
-};
-
 /// The lattice around the start: nodes by key, the goal as node 1, and the edges found blocked.
 struct Lattice<'a> {
     nodes: Vec<Node>,
@@ -109,13 +95,6 @@ struct Lattice<'a> {
 
 const START: usize = 0;
 const GOAL: usize = 1;
-
-/// How one search ended.
-enum Search {
-    /// The nodes from the start to the goal, and the path's cost.
-    Found(Vec<usize>, f64),
-    Failed(PlanStatus, String),
-}
 
 impl Lattice<'_> {
     /// The node at `key`, created (not yet evaluated) when new.
@@ -147,124 +126,6 @@ impl Lattice<'_> {
         }
     }
 
-    /// One A* search over the lattice without the blocked edges. Edges are not checked.
-    #[allow(clippy::too_many_arguments)]
-    fn search(
-        &mut self,
-        world: &CollisionWorld,
-        cd: &mut CollisionData,
-        costs: &mut CostModel<'_>,
-        options: &AStarOptions,
-        stop: &StopCondition,
-        expansions: &mut usize,
-    ) -> Search {
-        let dof = self.start.len();
-        let l1 = costs.weights.0[0];
-        let goal = self.goal;
-        let h = |q: &[f64]| options.inflation * l1 * distance(q, goal);
-        let mut visit = vec![UNSEEN; self.nodes.len()];
-        visit[START].g = 0.0;
-        let mut open = BinaryHeap::new();
-        open.push(Open {
-            f: h(self.start),
-            g: 0.0,
-            node: START,
-        });
-        let mut scratch_q = vec![0.0; dof];
-        while let Some(Open { g, node, .. }) = open.pop() {
-            if visit[node].closed || g > visit[node].g {
-                continue;
-            }
-            // A node is queued at a lower bound of its cost (a only: b, c >= 0), measured when
-            // popped, then queued again at its true cost. Every lattice edge into a node costs
-            // the same (its length and the terms at the node), so the best parent under the
-            // bound is the best parent under the true cost.
-            if !self.nodes[node].evaluated {
-                self.evaluate(world, cd, costs, node);
-                if self.nodes[node].collides {
-                    visit[node].closed = true;
-                    continue;
-                }
-                let p = visit[node].parent;
-                let g_true =
-                    visit[p].g + costs.edge(self.edge_len(p, node), &self.nodes[node].cost);
-                if g_true > g {
-                    visit[node].g = g_true;
-                    open.push(Open {
-                        f: g_true + h(&self.nodes[node].q),
-                        g: g_true,
-                        node,
-                    });
-                    continue;
-                }
-            }
-            if node == GOAL {
-                let mut path = vec![GOAL];
-                let mut k = GOAL;
-                while k != START {
-                    k = visit[k].parent;
-                    path.push(k);
-                }
-                path.reverse();
-                return Search::Found(path, g);
-            }
-            visit[node].closed = true;
-            *expansions += 1;
-            if let Some((status, reason)) = stop.reached(*expansions, "max_expansions") {
-                return Search::Failed(status, reason);
-            }
-            let q = self.nodes[node].q.clone();
-            let mut neighbours = Vec::with_capacity(2 * dof + 1);
-            // The goal, when within one step in every joint.
-            if q.iter()
-                .zip(goal)
-                .all(|(a, b)| (a - b).abs() <= self.res + 1e-12)
-            {
-                neighbours.push(GOAL);
-            }
-            for j in 0..dof {
-                for step in [-1i32, 1] {
-                    let mut key = self.nodes[node].key.clone();
-                    key[j] += step;
-                    scratch_q.copy_from_slice(&q);
-                    scratch_q[j] = self.start[j] + key[j] as f64 * self.res;
-                    if scratch_q[j] < self.lo[j] || scratch_q[j] > self.hi[j] {
-                        continue;
-                    }
-                    neighbours.push(self.node(key, &scratch_q));
-                }
-            }
-            if visit.len() < self.nodes.len() {
-                visit.resize(self.nodes.len(), UNSEEN);
-            }
-            for id in neighbours {
-                if visit[id].closed || self.is_blocked(node, id) {
-                    continue;
-                }
-                if self.nodes[id].evaluated && self.nodes[id].collides {
-                    continue;
-                }
-                let g2 = g + costs.edge(self.edge_len(node, id), &self.nodes[id].cost);
-                if g2 < visit[id].g {
-                    visit[id] = Visit {
-                        g: g2,
-                        parent: node,
-                        closed: false,
-                    };
-                    open.push(Open {
-                        f: g2 + h(&self.nodes[id].q),
-                        g: g2,
-                        node: id,
-                    });
-                }
-            }
-        }
-        Search::Failed(
-            PlanStatus::NoPath,
-            "no path on the lattice: every reachable node was expanded".into(),
-        )
-    }
-
     fn evaluate(
         &mut self,
         world: &CollisionWorld,
@@ -277,6 +138,82 @@ impl Lattice<'_> {
         n.collides = cd.in_collision(world, &n.q);
         if !n.collides && self.uses_terms {
             n.cost = costs.at(cd, &n.q);
+        }
+    }
+}
+
+/// The lattice as the search's graph, with what evaluating a node needs. Edges are not
+/// checked here (only those of a path found, after the search).
+struct LatticeGraph<'s, 'a, 'w> {
+    lattice: &'s mut Lattice<'a>,
+    world: &'w CollisionWorld,
+    cd: &'s mut CollisionData,
+    costs: &'s mut CostModel<'w>,
+    /// Inflation times l1: the heuristic's factor on the distance to the goal.
+    h_scale: f64,
+    scratch_q: Vec<f64>,
+}
+
+impl Graph for LatticeGraph<'_, '_, '_> {
+    fn len(&self) -> usize {
+        self.lattice.nodes.len()
+    }
+
+    fn heuristic(&self, node: usize) -> f64 {
+        self.h_scale * distance(&self.lattice.nodes[node].q, self.lattice.goal)
+    }
+
+    fn is_goal(&self, node: usize) -> bool {
+        node == GOAL
+    }
+
+    // A node is queued at a lower bound of its cost (a only: b, c >= 0), measured when
+    // popped, then queued again at its true cost. Every lattice edge into a node costs the
+    // same (its length and the terms at the node), so the best parent under the bound is the
+    // best parent under the true cost.
+    fn on_pop(&mut self, node: usize, parent: usize) -> Popped {
+        let l = &mut *self.lattice;
+        if l.nodes[node].evaluated {
+            return Popped::Accept;
+        }
+        l.evaluate(self.world, self.cd, self.costs, node);
+        if l.nodes[node].collides {
+            return Popped::Reject;
+        }
+        Popped::Measured(
+            self.costs
+                .edge(l.edge_len(parent, node), &l.nodes[node].cost),
+        )
+    }
+
+    fn expand(&mut self, node: usize, out: &mut Vec<(usize, f64)>) {
+        let l = &mut *self.lattice;
+        let dof = l.start.len();
+        let q = l.nodes[node].q.clone();
+        // The goal, when within one step in every joint.
+        if q.iter()
+            .zip(l.goal)
+            .all(|(a, b)| (a - b).abs() <= l.res + 1e-12)
+        {
+            out.push((GOAL, 0.0));
+        }
+        for j in 0..dof {
+            for step in [-1i32, 1] {
+                let mut key = l.nodes[node].key.clone();
+                key[j] += step;
+                self.scratch_q.copy_from_slice(&q);
+                self.scratch_q[j] = l.start[j] + key[j] as f64 * l.res;
+                if self.scratch_q[j] < l.lo[j] || self.scratch_q[j] > l.hi[j] {
+                    continue;
+                }
+                out.push((l.node(key, &self.scratch_q), 0.0));
+            }
+        }
+        out.retain(|&(id, _)| {
+            !(l.is_blocked(node, id) || l.nodes[id].evaluated && l.nodes[id].collides)
+        });
+        for (id, cost) in out.iter_mut() {
+            *cost = self.costs.edge(l.edge_len(node, *id), &l.nodes[*id].cost);
         }
     }
 }
@@ -359,15 +296,29 @@ pub fn plan(
     // Edges proven free, so a search that finds them again does not check them twice.
     let mut proven: HashSet<(usize, usize)> = HashSet::new();
     loop {
-        let (ids, cost) =
-            match lattice.search(world, &mut cd, &mut costs, options, &stop, &mut expansions) {
-                Search::Found(ids, cost) => (ids, cost),
-                Search::Failed(status, reason) => {
-                    result.status = status;
-                    result.reason = reason;
-                    break;
-                }
-            };
+        let mut graph = LatticeGraph {
+            lattice: &mut lattice,
+            world,
+            cd: &mut cd,
+            costs: &mut costs,
+            h_scale: options.inflation * weights.0[0],
+            scratch_q: vec![0.0; dof],
+        };
+        let found = astar(
+            &mut graph,
+            START,
+            &stop,
+            &mut expansions,
+            "no path on the lattice: every reachable node was expanded",
+        );
+        let (ids, cost) = match found {
+            Search::Found(ids, cost) => (ids, cost),
+            Search::Failed(status, reason) => {
+                result.status = status;
+                result.reason = reason;
+                break;
+            }
+        };
         let path: Vec<Vec<f64>> = ids.iter().map(|&k| lattice.nodes[k].q.clone()).collect();
         let mut edge_free = |cd: &mut CollisionData, k: usize| -> bool {
             let (a, b) = (ids[k], ids[k + 1]);

@@ -16,7 +16,7 @@
 //! shortcuts the path in joint space (Eq. 1 with a in rad), as on the lattice; plain A* does not.
 
 use super::cost::{CostModel, PointCost, Weights};
-use super::open::Open;
+use super::search::{Graph, NO_PARENT, Popped, Search, astar};
 use super::shortcut::shortcut;
 use super::{PlanResult, PlanStatus, StopCondition};
 use crate::collision::{CollisionData, CollisionWorld, EdgeMode};
@@ -26,7 +26,7 @@ use crate::planners::astar::Variant;
 use ftarm_model::spatial::Se3;
 use ftarm_model::{Data, IkOptions, frame_forward_kinematics, ik};
 use nalgebra::{Matrix3, Vector3};
-use std::collections::{BinaryHeap, HashMap};
+use std::collections::HashMap;
 use std::time::Instant;
 
 /// Options of the workspace-grid A*.
@@ -66,15 +66,13 @@ impl Default for WorkspaceOptions {
     }
 }
 
+/// A cell's node (or a goal node: one per parent that reached the goal's cell).
 struct Node {
     q: Vec<f64>,
     /// The tool point at q.
     x: Vector3<f64>,
-    g: f64,
-    parent: usize,
-    closed: bool,
-    /// Edge from `parent` already proven free.
-    edge_ok: bool,
+    /// The parent from which the edge into this node is proven free (the start: none needed).
+    proven_from: Option<usize>,
     is_goal: bool,
     cost: PointCost,
     /// The grid cell (the goal node: its parent's; it is never expanded).
@@ -86,6 +84,128 @@ fn max_abs_diff(a: &[f64], b: &[f64]) -> f64 {
         .zip(b)
         .map(|(x, y)| (x - y).abs())
         .fold(0.0, f64::max)
+}
+
+/// The grid as the search's graph: nodes are created with their IK solutions as the search
+/// reaches their cells, and an edge is checked when the node it leads to is popped.
+struct GridGraph<'w> {
+    nodes: Vec<Node>,
+    index: HashMap<[i32; 3], usize>,
+    world: &'w CollisionWorld,
+    cd: CollisionData,
+    costs: CostModel<'w>,
+    options: &'w WorkspaceOptions,
+    goal: &'w [f64],
+    x0: Vector3<f64>,
+    xg: Vector3<f64>,
+    /// Inflation times l1: the heuristic's factor on the distance to the goal's tool point.
+    h_scale: f64,
+    goal_cost: PointCost,
+    uses_terms: bool,
+    tool: usize,
+    ik_options: IkOptions,
+    ik_data: Data,
+}
+
+impl Graph for GridGraph<'_> {
+    fn len(&self) -> usize {
+        self.nodes.len()
+    }
+
+    fn heuristic(&self, node: usize) -> f64 {
+        self.h_scale * (self.nodes[node].x - self.xg).norm()
+    }
+
+    fn is_goal(&self, node: usize) -> bool {
+        self.nodes[node].is_goal
+    }
+
+    fn on_pop(&mut self, node: usize, parent: usize) -> Popped {
+        if parent == NO_PARENT || self.nodes[node].proven_from == Some(parent) {
+            return Popped::Accept;
+        }
+        let (qa, qb) = (&self.nodes[parent].q, &self.nodes[node].q);
+        if self
+            .cd
+            .check_edge(self.world, qa, qb, self.options.edge_mode)
+            .free
+        {
+            self.nodes[node].proven_from = Some(parent);
+            Popped::Accept
+        } else {
+            Popped::Retry
+        }
+    }
+
+    fn expand(&mut self, node: usize, out: &mut Vec<(usize, f64)>) {
+        let model = &*self.world.model;
+        let res = self.options.resolution;
+        let (q, x, key) = (
+            self.nodes[node].q.clone(),
+            self.nodes[node].x,
+            self.nodes[node].key,
+        );
+        let xg = self.xg;
+        if (x - xg).iter().all(|d| d.abs() <= res + 1e-12) {
+            self.nodes.push(Node {
+                q: self.goal.to_vec(),
+                x: xg,
+                proven_from: None,
+                is_goal: true,
+                cost: self.goal_cost,
+                key,
+            });
+            let cost = (x - xg).norm() * self.costs.edge(1.0, &self.goal_cost);
+            out.push((self.nodes.len() - 1, cost));
+        }
+        for d in 0..27 {
+            let off = [d % 3 - 1, (d / 3) % 3 - 1, d / 9 - 1];
+            if off == [0, 0, 0] {
+                continue;
+            }
+            let k2 = [key[0] + off[0], key[1] + off[1], key[2] + off[2]];
+            let target = self.x0 + Vector3::new(k2[0] as f64, k2[1] as f64, k2[2] as f64) * res;
+            let len = (target - x).norm();
+            if let Some(&id) = self.index.get(&k2) {
+                if max_abs_diff(&self.nodes[id].q, &q) <= self.options.max_joint_step {
+                    out.push((id, self.costs.edge(len, &self.nodes[id].cost)));
+                }
+                continue;
+            }
+            let pose = Se3::new(Matrix3::identity(), target);
+            let sol = ik(
+                model,
+                &mut self.ik_data,
+                &pose,
+                self.tool,
+                &q,
+                &self.ik_options,
+            );
+            if !sol.success
+                || max_abs_diff(&sol.q, &q) > self.options.max_joint_step
+                || self.cd.in_collision(self.world, &sol.q)
+            {
+                // Not recorded: another parent's solution may still fit the cell.
+                continue;
+            }
+            let pc = if self.uses_terms {
+                self.costs.at(&mut self.cd, &sol.q)
+            } else {
+                PointCost::default()
+            };
+            self.nodes.push(Node {
+                q: sol.q,
+                x: target,
+                proven_from: None,
+                is_goal: false,
+                cost: pc,
+                key: k2,
+            });
+            let id = self.nodes.len() - 1;
+            self.index.insert(k2, id);
+            out.push((id, self.costs.edge(len, &pc)));
+        }
+    }
 }
 
 /// Plan from `start` to `goal` (configurations) over the tool point's workspace grid.
@@ -142,181 +262,81 @@ pub fn plan(
     let mut tool_at = |q: &[f64]| frame_forward_kinematics(model, &mut data, q, tool).translation;
     let (x0, xg) = (tool_at(start), tool_at(goal));
     let res = options.resolution;
-    let l1 = weights.0[0];
-    let h = |x: &Vector3<f64>| options.inflation * l1 * (x - xg).norm();
-    let ik_options = IkOptions {
-        position_only: true,
-        max_iterations: 50,
-        position_tolerance: 1e-4 * res,
-        max_step: options.max_joint_step,
-        restarts: 0,
-        ..IkOptions::default()
-    };
-    let mut ik_data = Data::new(model);
-
-    let mut nodes = vec![Node {
-        q: start.to_vec(),
-        x: x0,
-        g: 0.0,
-        parent: usize::MAX,
-        closed: false,
-        edge_ok: true,
-        is_goal: false,
-        cost: PointCost::default(),
-        key: [0; 3],
-    }];
-    let mut index: HashMap<[i32; 3], usize> = HashMap::from([([0; 3], 0)]);
-    let mut open = BinaryHeap::from([Open {
-        f: h(&x0),
-        g: 0.0,
-        node: 0,
-    }]);
     let goal_cost = if uses_terms {
         costs.at(&mut cd, goal)
     } else {
         PointCost::default()
     };
+    let mut grid = GridGraph {
+        nodes: vec![Node {
+            q: start.to_vec(),
+            x: x0,
+            proven_from: None,
+            is_goal: false,
+            cost: PointCost::default(),
+            key: [0; 3],
+        }],
+        index: HashMap::from([([0; 3], 0)]),
+        world,
+        cd,
+        costs,
+        options,
+        goal,
+        x0,
+        xg,
+        h_scale: options.inflation * weights.0[0],
+        goal_cost,
+        uses_terms,
+        tool,
+        ik_options: IkOptions {
+            position_only: true,
+            max_iterations: 50,
+            position_tolerance: 1e-4 * res,
+            max_step: options.max_joint_step,
+            restarts: 0,
+            ..IkOptions::default()
+        },
+        ik_data: Data::new(model),
+    };
     let mut expansions = 0;
-    let mut result = PlanResult::default();
-    let mut found = None;
-    while let Some(Open { g, node, .. }) = open.pop() {
-        if nodes[node].closed || g > nodes[node].g {
-            continue;
-        }
-        if !nodes[node].edge_ok {
-            let p = nodes[node].parent;
-            if !cd
-                .check_edge(world, &nodes[p].q, &nodes[node].q, options.edge_mode)
-                .free
-            {
-                nodes[node].g = f64::INFINITY;
-                continue;
+    let found = astar(
+        &mut grid,
+        0,
+        &stop,
+        &mut expansions,
+        "no path on the workspace grid: every reachable cell was expanded",
+    );
+    let mut result = PlanResult {
+        nodes_expanded: expansions,
+        ..PlanResult::default()
+    };
+    match found {
+        Search::Found(ids, cost) => {
+            let mut path: Vec<Vec<f64>> = ids.iter().map(|&k| grid.nodes[k].q.clone()).collect();
+            result.cost = cost;
+            if variant == Variant::Improved && options.shortcut {
+                // Every edge of the grid path is already certified.
+                let step = options.max_joint_step.min(0.1);
+                if let Some((p, c)) = shortcut(
+                    world,
+                    &mut grid.cd,
+                    &mut grid.costs,
+                    &path,
+                    options.edge_mode,
+                    step,
+                    &mut |_, _| true,
+                ) {
+                    path = p;
+                    result.cost = c;
+                }
             }
-            nodes[node].edge_ok = true;
+            result.path = path;
+            result.status = PlanStatus::Solved;
         }
-        if nodes[node].is_goal {
-            found = Some(node);
-            break;
-        }
-        nodes[node].closed = true;
-        expansions += 1;
-        if let Some((status, reason)) = stop.reached(expansions, "max_expansions") {
+        Search::Failed(status, reason) => {
             result.status = status;
             result.reason = reason;
-            break;
         }
-        let (q, x) = (nodes[node].q.clone(), nodes[node].x);
-        if (x - xg).iter().all(|d| d.abs() <= res + 1e-12) {
-            let g2 = g + (x - xg).norm() * costs.edge(1.0, &goal_cost);
-            nodes.push(Node {
-                q: goal.to_vec(),
-                x: xg,
-                g: g2,
-                parent: node,
-                closed: false,
-                edge_ok: false,
-                is_goal: true,
-                cost: goal_cost,
-                key: nodes[node].key,
-            });
-            open.push(Open {
-                f: g2,
-                g: g2,
-                node: nodes.len() - 1,
-            });
-        }
-        let key = nodes[node].key;
-        for d in 0..27 {
-            let off = [d % 3 - 1, (d / 3) % 3 - 1, d / 9 - 1];
-            if off == [0, 0, 0] {
-                continue;
-            }
-            let k2 = [key[0] + off[0], key[1] + off[1], key[2] + off[2]];
-            let target = x0 + Vector3::new(k2[0] as f64, k2[1] as f64, k2[2] as f64) * res;
-            let len = (target - x).norm();
-            if let Some(&id) = index.get(&k2) {
-                if nodes[id].closed || max_abs_diff(&nodes[id].q, &q) > options.max_joint_step {
-                    continue;
-                }
-                let g2 = g + costs.edge(len, &nodes[id].cost);
-                if g2 < nodes[id].g {
-                    nodes[id].g = g2;
-                    nodes[id].parent = node;
-                    nodes[id].edge_ok = false;
-                    open.push(Open {
-                        f: g2 + h(&nodes[id].x),
-                        g: g2,
-                        node: id,
-                    });
-                }
-                continue;
-            }
-            let pose = Se3::new(Matrix3::identity(), target);
-            let sol = ik(model, &mut ik_data, &pose, tool, &q, &ik_options);
-            if !sol.success
-                || max_abs_diff(&sol.q, &q) > options.max_joint_step
-                || cd.in_collision(world, &sol.q)
-            {
-                // Not recorded: another parent's solution may still fit the cell.
-                continue;
-            }
-            let pc = if uses_terms {
-                costs.at(&mut cd, &sol.q)
-            } else {
-                PointCost::default()
-            };
-            let g2 = g + costs.edge(len, &pc);
-            nodes.push(Node {
-                q: sol.q,
-                x: target,
-                g: g2,
-                parent: node,
-                closed: false,
-                edge_ok: false,
-                is_goal: false,
-                cost: pc,
-                key: k2,
-            });
-            let id = nodes.len() - 1;
-            index.insert(k2, id);
-            open.push(Open {
-                f: g2 + h(&target),
-                g: g2,
-                node: id,
-            });
-        }
-    }
-    result.nodes_expanded = expansions;
-    if let Some(goal_id) = found {
-        let mut path = Vec::new();
-        let mut k = goal_id;
-        while k != usize::MAX {
-            path.push(nodes[k].q.clone());
-            k = nodes[k].parent;
-        }
-        path.reverse();
-        result.cost = nodes[goal_id].g;
-        if variant == Variant::Improved && options.shortcut {
-            // Every edge of the grid path is already certified.
-            let step = options.max_joint_step.min(0.1);
-            if let Some((p, c)) = shortcut(
-                world,
-                &mut cd,
-                &mut costs,
-                &path,
-                options.edge_mode,
-                step,
-                &mut |_, _| true,
-            ) {
-                path = p;
-                result.cost = c;
-            }
-        }
-        result.path = path;
-        result.status = PlanStatus::Solved;
-        result.reason.clear();
-    } else if result.reason.is_empty() {
-        result.reason = "no path on the workspace grid: every reachable cell was expanded".into();
     }
     result.planning_time = t0.elapsed().as_secs_f64();
     Ok(result)
