@@ -8,12 +8,12 @@ robot = ftarm.Robot.builtin("ur5")
 scene = ftarm.Scene.builtin("seed3boxes")
 world = ftarm.CollisionWorld(robot, scene)
 
-for planner in ["iastar", "astar"]:
+for planner in [ftarm.IastarOptions(), ftarm.AstarOptions()]:
     res = ftarm.plan(robot, scene, planner=planner, world=world)
     assert res.success, res.reason
     st = res.stats
     print(
-        f"{planner:7s} {st['waypoints']:3d} waypoints  {st['joint_length']:.3f} rad  "
+        f"{res.planner:7s} {st['waypoints']:3d} waypoints  {st['joint_length']:.3f} rad  "
         f"{st['tool_length']:.3f} m of tool travel  {st['nodes_expanded']} expansions  "
         f"{st['planning_time'] * 1e3:.1f} ms"
     )
@@ -32,6 +32,6 @@ assert not world.in_collision(smoothed.sample(0.005)).any()
 
 # With a radiation source near the boxes, weight c (the dose) in Eq. 1.
 scene.add_source([0.45, 0.0, 0.55], dose_rate_at_1m=1.0, name="Cs-137")
-res = ftarm.plan(robot, scene, weights=(0.3, 0.0, 0.7), inflation=10.0, world=world)
+res = ftarm.plan(robot, scene, planner=ftarm.IastarOptions(weights=(0.3, 0.0, 0.7), inflation=10.0), world=world)
 assert res.success, res.reason
 print(f"dose-aware: {res.stats['waypoints']} waypoints, {res.stats['joint_length']:.3f} rad")

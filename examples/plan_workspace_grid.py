@@ -7,8 +7,8 @@ robot = ftarm.Robot.builtin("ur5")
 scene = ftarm.Scene.builtin("seed3boxes")
 world = ftarm.CollisionWorld(robot, scene)
 
-for space in ["joint", "workspace"]:
-    res = ftarm.plan(robot, scene, space=space, world=world)
+for space, options in [("joint", ftarm.IastarOptions()), ("workspace", ftarm.IastarWorkspaceOptions())]:
+    res = ftarm.plan(robot, scene, planner=options, world=world)
     assert res.success, res.reason
     st, m = res.stats, res.metrics(scene, step=0.005)
     print(

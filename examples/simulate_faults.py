@@ -15,12 +15,11 @@ faults = [
     {"kind": "effectiveness", "joint": 2, "onset": 1.5, "rho": 0.4},
     {"kind": "sensor", "joint": 3, "onset": 2.0, "alpha": 0.05, "beta": 0.01},
 ]
-for controller in ["ct", "pid"]:
-    r = ftarm.simulate(
-        robot, traj, controller=controller, faults=faults, payload=1.0, encoder_noise=1e-4, settle=1.0, seed=0
-    )
+simulation = ftarm.SimulationOptions(payload=1.0, encoder_noise=1e-4, settle=1.0, seed=0)
+for name, controller in [("ct", ftarm.CtOptions()), ("pid", ftarm.PidOptions())]:
+    r = ftarm.simulate(robot, traj, controller=controller, faults=faults, simulation=simulation)
     m = r.metrics()
     print(
-        f"{controller:3s}: {r!r}; max joint error {np.round(m['max_error'], 4)} rad; "
+        f"{name:3s}: {r!r}; max joint error {np.round(m['max_error'], 4)} rad; "
         f"tool deviation x/y/z {np.round(m['tool_max_deviation'], 1)} mm"
     )

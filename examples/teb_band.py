@@ -9,7 +9,7 @@ robot = ftarm.Robot.builtin("ur5")
 scene = ftarm.Scene.builtin("seed3boxes")
 world = ftarm.CollisionWorld(robot, scene)
 
-res = ftarm.plan(robot, scene, planner="teb", seed=0, world=world)
+res = ftarm.plan(robot, scene, planner=ftarm.TebOptions(seed=0), world=world)
 assert res.success, res.reason
 st = res.stats
 print(

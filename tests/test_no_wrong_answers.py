@@ -207,10 +207,10 @@ def test_non_finite_or_negative_attenuation_is_refused_everywhere(paper, bad):
 def test_a_typo_in_a_fault_is_an_error(paper):
     robot, _, _, plan = paper
     traj = plan.smooth().retime()
-    with pytest.raises(ftarm.InputError, match=r"^faults\[0\]\.onest: unknown key"):
+    with pytest.raises(ftarm.InputError, match=r"^faults\[0\]\.onest: unknown field"):
         ftarm.simulate(robot, traj, faults=[{"kind": "additive", "joint": 1, "onest": 1.0, "magnitude": 20}])
     # A key of another kind or profile is unknown too.
-    with pytest.raises(ftarm.InputError, match=r"^faults\[1\]\.rho: unknown key"):
+    with pytest.raises(ftarm.InputError, match=r"^faults\[1\]\.rho: not a value of"):
         ftarm.simulate(
             robot,
             traj,
@@ -219,7 +219,7 @@ def test_a_typo_in_a_fault_is_an_error(paper):
                 {"kind": "additive", "joint": 1, "magnitude": 5.0, "rho": 0.5},
             ],
         )
-    with pytest.raises(ftarm.InputError, match=r"^faults\[0\]\.duration: unknown key"):
+    with pytest.raises(ftarm.InputError, match=r"^faults\[0\]\.duration: not a value of"):
         ftarm.simulate(robot, traj, faults=[{"kind": "additive", "joint": 1, "magnitude": 5.0, "duration": 1.0}])
     with pytest.raises(ftarm.InputError, match=r"^faults\[0\]\.magnitude: expected a real number"):
         ftarm.simulate(robot, traj, faults=[{"kind": "additive", "joint": 1, "magnitude": 5 + 1j}])
@@ -582,6 +582,9 @@ def test_monitor_options_cannot_wrap_around(paper):
     traj = plan.smooth().retime()
     for key in ["persistence", "classify_after"]:
         with pytest.raises(ftarm.InputError, match=rf"^diagnosis\.{key}: window \+ persistence"):
+            ftarm.simulate(robot, traj, controller="ntsm", diagnosis={key: 2**63 - 1})
+        # Past a 64-bit integer it is refused as it is read.
+        with pytest.raises(ftarm.InputError, match=rf"^diagnosis\.{key}: the integer \d+ is out of range"):
             ftarm.simulate(robot, traj, controller="ntsm", diagnosis={key: 2**64 - 1})
 
 
@@ -670,11 +673,11 @@ def test_negative_whole_numbers_are_ftarm_errors_naming_the_argument(paper):
     # A float is the wrong type: a TypeError that names the argument.
     with pytest.raises(TypeError, match=r"argument 'seed'"):
         ftarm.plan(robot, scene, world=world, seed=1.5)
-    # The signatures keep their defaults.
-    import inspect
-
-    assert inspect.signature(ftarm.plan).parameters["seed"].default == 0
-    assert inspect.signature(ftarm.plan).parameters["max_expansions"].default == 200_000
+    # A keyword left out is the options' default: the keyword form is the options form.
+    by_keywords = ftarm.plan(robot, scene, world=world, planner="rrtconnect")
+    by_options = ftarm.plan(robot, scene, world=world, planner=ftarm.RrtConnectOptions())
+    assert ftarm.RrtConnectOptions().seed == 0 and ftarm.IastarOptions().max_expansions == 200_000
+    assert np.array_equal(by_keywords.path, by_options.path)
 
 
 def test_other_malformed_arguments_name_themselves(paper):
@@ -684,9 +687,9 @@ def test_other_malformed_arguments_name_themselves(paper):
     with pytest.raises(ftarm.InputError, match=r"^workspace_resolution: "):
         ftarm.plan(robot, scene, world=world, space="workspace", workspace_resolution=0.0)
     traj = plan.smooth().retime()
-    with pytest.raises(ftarm.InputError, match=r"^ki: not a gain of the 'ct' controller"):
+    with pytest.raises(ftarm.InputError, match=r"^ki: not an option of the 'ct' controller"):
         ftarm.simulate(robot, traj, ki=[1.0] * 6)
-    with pytest.raises(ftarm.InputError, match=r"^st_k1: not a gain of the 'smc' controller without switching='super_twisting'"):
+    with pytest.raises(ftarm.InputError, match=r"^st_k1: not an option of the 'smc' controller without switching='super_twisting'"):
         ftarm.simulate(robot, traj, controller="smc", st_k1=[1.0] * 6)
     with pytest.raises(ftarm.InputError, match=r"^payload_offset: given without a payload"):
         ftarm.simulate(robot, traj, payload_offset=[0.0, 0.0, 0.1])
@@ -805,7 +808,7 @@ def test_more_values_out_of_their_domain(paper, tmp_path):
             ftarm.ilc(robot, traj, trials=2, dt=dt)
     with pytest.raises(ftarm.InputError, match=r"^weights: Eq. 1's weights are the improved A\*'s"):
         ftarm.plan(robot, scene, world=world, planner="rrt", weights=(1, 0, 0))
-    with pytest.raises(ftarm.InputError, match=r"^mpc_weights: an option of the 'mpc' controller"):
+    with pytest.raises(ftarm.InputError, match=r"^mpc_weights: not an option of the 'ct' controller"):
         ftarm.simulate(robot, traj, mpc_weights=(1, 0, 1e-5))
     with pytest.raises(ftarm.SceneError, match=r"sources\[0\]\.position: .* beyond 1000 m"):
         ftarm.Scene.from_dict({"sources": [{"position": [1e12, 0, 0], "dose_rate_at_1m": 1.0}]})
@@ -817,7 +820,7 @@ def test_more_values_out_of_their_domain(paper, tmp_path):
     s.add_source([0, 0, 1], 1.0, name="a")
     with pytest.raises(ftarm.SceneError, match=r"a source named 'a' is already in the scene"):
         s.add_source([0, 0, 2], 1.0, name="a")
-    with pytest.raises(ftarm.InputError, match=r"^faults\[0\]\.joint: expected an index or a joint name, got True"):
+    with pytest.raises(ftarm.InputError, match=r"^faults\[0\]\.joint: invalid type: boolean `true`, expected a 0-based joint index or a joint name"):
         ftarm.simulate(robot, traj, faults=[{"kind": "locked", "joint": True}])
     # A robot's own degenerate mesh is a fault of the robot, not of a scene.
     flat = tmp_path / "flat.stl"

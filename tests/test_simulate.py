@@ -217,7 +217,7 @@ def test_the_monitor_diagnoses_and_corrects_the_benchmark_faults():
     # Without the monitor the sensor fault drags the true joint away.
     plain = ftarm.simulate(robot, traj, faults=scenarios.FAULTS, payload=1.0, encoder_noise=1e-4, settle=0.5, seed=3)
     assert scenarios.run_metrics(plain)["max_error_after_sensor_fault"] > 0.05
-    with pytest.raises(ftarm.InputError, match="diagnosis: unknown option 'windw'"):
+    with pytest.raises(ftarm.InputError, match=r"^diagnosis\.windw: unknown field `windw`"):
         ftarm.simulate(robot, traj, diagnosis={"windw": 3})
     with pytest.raises(ftarm.InputError, match="diagnosis.window"):
         ftarm.simulate(robot, traj, diagnosis={"window": 2})

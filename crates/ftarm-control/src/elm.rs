@@ -251,17 +251,35 @@ impl OsElm {
     }
 }
 
-/// How to build an OS-ELM: hidden units, ridge, forgetting factor, and the random layer's seed.
+/// How to build an OS-ELM: hidden units, ridge, forgetting factor, and the random layer's seed
+/// (each defaulted when left out of a scenario's `[monitor.learner]`).
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct OsElmOptions {
+    /// Sigmoid hidden units.
     pub hidden: usize,
+    /// Ridge of the initial least squares (Eq. 9).
     pub ridge: f64,
+    /// Forgetting factor of the recursive update (1: none).
     pub forgetting: f64,
+    /// Seed of the random hidden layer.
     pub seed: u64,
 }
 
+impl Default for OsElmOptions {
+    /// The learner of the fault-tolerance benchmark's "ntsm + monitor + OS-ELM" row.
+    fn default() -> Self {
+        OsElmOptions {
+            hidden: 32,
+            ridge: 1.0,
+            forgetting: 0.999,
+            seed: 0,
+        }
+    }
+}
+
 impl OsElmOptions {
+    /// The learner for `inputs` inputs and `outputs` outputs.
     pub fn build(&self, inputs: usize, outputs: usize) -> Result<OsElm> {
         let elm = Elm::new(inputs, self.hidden, outputs, self.seed)?;
         OsElm::new(elm, self.ridge, self.forgetting).map_err(|e| match e {

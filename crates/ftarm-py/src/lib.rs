@@ -5,6 +5,7 @@ mod arrays;
 mod collision;
 mod errors;
 mod ik;
+mod options;
 mod plan;
 mod robot;
 mod scene;

@@ -7,7 +7,8 @@ use crate::scene::Scene;
 use crate::trajectory::{SmoothedPath, Trajectory, retime_options};
 use ftarm_model::frame_forward_kinematics;
 use ftarm_plan::planners::joint_length;
-use ftarm_plan::{AStarOptions, EdgeMode, Variant, WorldOptions};
+use ftarm_plan::{AStarOptions, EdgeMode, WorldOptions};
+use ftarm_system::scenario::PlannerSpec;
 use numpy::PyArray2;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -342,20 +343,25 @@ fn joint_vector(
 }
 
 /// Plan a collision-free path for `robot` in `scene` from `start` to `goal` (defaults: the
-/// scene's own). planner: "iastar" (the paper's improved A*, cost of Eq. 1 with `weights`
-/// (l1, l2, l3), default (0.6, 0.3, 0.1)), "astar" (plain A*: uniform cost, no shortcuts), "rrt" or "rrtconnect"
-/// (sampling, seeded by `seed`, edges at most `range` rad; RRT's `goal_bias`) or "sa"
-/// (simulated annealing over 4 waypoints, seeded) or "teb" (a timed elastic band of 12 poses
-/// and their time intervals, optimised together; later bands through seeded random
-/// configurations; `PlanResult.times` holds its time stamps). The lattice planners are
-/// deterministic and ignore `seed`. `space`: the A* planners search the joint-space lattice
-/// (step `resolution` rad, "joint") or the tool point's 3-D grid ("workspace": step
-/// `workspace_resolution` m, each node an IK solution moving no joint more than
-/// `max_joint_step` from its parent; the whole arm checked). `world`: a `CollisionWorld` built
-/// once for this robot and scene (its obstacles must be the scene's, and `padding`, when
-/// given, its padding); without it a world is built with `padding` (m, default 0).
+/// scene's own). `planner` is an options object (`ftarm.IastarOptions(weights=...)`,
+/// `ftarm.RrtConnectOptions(seed=...)`, ...: the scenario's `[planner.NAME]`, defaults and
+/// all) or a dict `{"iastar": {...}}` with the same keys; or, the keyword form, a name whose
+/// options are the keywords below. The planners: "iastar" (the paper's improved A*, cost of
+/// Eq. 1 with `weights` (l1, l2, l3), default (0.6, 0.3, 0.1)), "astar" (plain A*: uniform
+/// cost, no shortcuts), "rrt" or "rrtconnect" (sampling, seeded by `seed`, edges at most
+/// `range` rad; RRT's `goal_bias`) or "sa" (simulated annealing over 4 waypoints, seeded) or
+/// "teb" (a timed elastic band of 12 poses and their time intervals, optimised together;
+/// later bands through seeded random configurations; `PlanResult.times` holds its time
+/// stamps). The lattice planners are deterministic and ignore `seed`. `space`: the A*
+/// planners search the joint-space lattice (step `resolution` rad, "joint") or the tool
+/// point's 3-D grid ("workspace": step `workspace_resolution` m, each node an IK solution
+/// moving no joint more than `max_joint_step` from its parent; the whole arm checked); in the
+/// options form, `IastarWorkspaceOptions`. Keywords left out take the options' defaults.
+/// `world`: a `CollisionWorld` built once for this robot and scene (its obstacles must be the
+/// scene's, and `padding`, when given, its padding); without it a world is built with
+/// `padding` (m, default 0).
 #[pyfunction]
-#[pyo3(signature = (robot, scene, start = None, goal = None, planner = "iastar", weights = None, resolution = 0.1, inflation = 1.5, time_limit = 5.0, max_expansions = 200_000, edge_check = "certified", attenuation = 0.0, padding = None, seed = 0, world = None, range = 0.5, goal_bias = 0.05, max_samples = 100_000, space = "joint", workspace_resolution = 0.05, max_joint_step = 0.5))]
+#[pyo3(signature = (robot, scene, start = None, goal = None, planner = None, weights = None, resolution = None, inflation = None, time_limit = None, max_expansions = None, edge_check = None, attenuation = None, padding = None, seed = None, world = None, range = None, goal_bias = None, max_samples = None, space = None, workspace_resolution = None, max_joint_step = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn plan(
     py: Python<'_>,
@@ -363,29 +369,24 @@ pub fn plan(
     scene: &Scene,
     start: Option<&Bound<'_, PyAny>>,
     goal: Option<&Bound<'_, PyAny>>,
-    planner: &str,
+    planner: Option<&Bound<'_, PyAny>>,
     weights: Option<&Bound<'_, PyAny>>,
-    resolution: f64,
-    inflation: f64,
-    time_limit: f64,
-    max_expansions: i128,
-    edge_check: &str,
-    attenuation: f64,
+    resolution: Option<f64>,
+    inflation: Option<f64>,
+    time_limit: Option<f64>,
+    max_expansions: Option<i128>,
+    edge_check: Option<&str>,
+    attenuation: Option<f64>,
     padding: Option<f64>,
-    seed: i128,
+    seed: Option<i128>,
     world: Option<&CollisionWorld>,
-    range: f64,
-    goal_bias: f64,
-    max_samples: i128,
-    space: &str,
-    workspace_resolution: f64,
-    max_joint_step: f64,
+    range: Option<f64>,
+    goal_bias: Option<f64>,
+    max_samples: Option<i128>,
+    space: Option<&str>,
+    workspace_resolution: Option<f64>,
+    max_joint_step: Option<f64>,
 ) -> PyResult<PlanResult> {
-    let (seed, max_expansions) = (
-        crate::whole::seed(seed, "seed")?,
-        crate::whole::count(max_expansions, "max_expansions")?,
-    );
-    let max_samples = crate::whole::count(max_samples, "max_samples")?;
     let model = robot.model.clone();
     let dof = model.dof();
     if dof == 0 {
@@ -393,89 +394,56 @@ pub fn plan(
             "robot: has no moving joints: there is nothing to plan",
         ));
     }
-    let weights = match weights {
-        Some(_) if planner != "iastar" => {
-            return Err(input_error(format!(
-                "weights: Eq. 1's weights are the improved A*'s (planner='iastar'); '{planner}' \
-                 does not use them"
-            )));
-        }
-        Some(w) => crate::arrays::read_tuple::<3>(w, "weights")?,
-        None => AStarOptions::default().weights,
-    };
-    // The lattice step, and a quarter of it for sampled edges: no finer than the bound.
-    if !(resolution.is_finite() && resolution >= 4.0 * ftarm_model::limits::MIN_RESOLUTION) {
-        return Err(input_error(format!(
-            "resolution: must be finite and at least {:e} rad, got {resolution}",
-            4.0 * ftarm_model::limits::MIN_RESOLUTION
-        )));
-    }
     let start = joint_vector(start, scene.inner.start.clone(), "start", dof)?;
     let goal = joint_vector(goal, scene.inner.goal.clone(), "goal", dof)?;
-    use ftarm_plan::planners::rrt::Sampler;
-    enum Kind {
-        Lattice(Variant),
-        Sampling(Sampler),
-        Annealing,
-        Band,
-    }
-    let kind = match planner {
-        "iastar" => Kind::Lattice(Variant::Improved),
-        "astar" => Kind::Lattice(Variant::Plain),
-        "rrt" => Kind::Sampling(Sampler::Rrt),
-        "rrtconnect" => Kind::Sampling(Sampler::RrtConnect),
-        "sa" => Kind::Annealing,
-        "teb" => Kind::Band,
-        other => {
-            return Err(input_error(format!(
-                "planner: unknown '{other}' (available: iastar, astar, rrt, rrtconnect, sa, teb)"
-            )));
-        }
+    let name = match planner {
+        None => Some("iastar".to_string()),
+        Some(p) => p.extract::<String>().ok(),
     };
-    let workspace = match (space, &kind) {
-        ("joint", _) => false,
-        ("workspace", Kind::Lattice(_)) => true,
-        ("workspace", _) => {
-            return Err(input_error(format!(
-                "space: 'workspace' is a search space of the A* planners (iastar, astar), not of '{planner}'"
-            )));
+    let spec = match (name, planner) {
+        (Some(name), _) => keyword_planner(
+            &name,
+            KeywordOptions {
+                weights,
+                resolution,
+                inflation,
+                time_limit,
+                max_expansions,
+                edge_check,
+                attenuation,
+                seed,
+                range,
+                goal_bias,
+                max_samples,
+                space,
+                workspace_resolution,
+                max_joint_step,
+            },
+        )?,
+        (None, Some(options)) => {
+            crate::options::refuse_keywords(
+                &[
+                    ("weights", weights.is_some()),
+                    ("resolution", resolution.is_some()),
+                    ("inflation", inflation.is_some()),
+                    ("time_limit", time_limit.is_some()),
+                    ("max_expansions", max_expansions.is_some()),
+                    ("edge_check", edge_check.is_some()),
+                    ("attenuation", attenuation.is_some()),
+                    ("seed", seed.is_some()),
+                    ("range", range.is_some()),
+                    ("goal_bias", goal_bias.is_some()),
+                    ("max_samples", max_samples.is_some()),
+                    ("space", space.is_some()),
+                    ("workspace_resolution", workspace_resolution.is_some()),
+                    ("max_joint_step", max_joint_step.is_some()),
+                ],
+                "planner",
+                "ftarm.IastarOptions(inflation=3.0)",
+            )?;
+            crate::options::section_from_py::<PlannerSpec>(options, "planner", "plan")?
         }
-        (other, _) => {
-            return Err(input_error(format!(
-                "space: expected 'joint' or 'workspace', got '{other}'"
-            )));
-        }
-    };
-    if workspace && !(workspace_resolution.is_finite() && workspace_resolution >= 1e-4) {
-        return Err(input_error(format!(
-            "workspace_resolution: must be finite and at least 1e-4 m, got {workspace_resolution}"
-        )));
-    }
-    let edge_mode = match edge_check {
-        "certified" => EdgeMode::Certified,
-        "sampled" => EdgeMode::Sampled {
-            resolution: resolution / 4.0,
-        },
-        other => {
-            return Err(input_error(format!(
-                "edge_check: expected 'certified' or 'sampled', got '{other}'"
-            )));
-        }
-    };
-    if !(attenuation.is_finite() && attenuation >= 0.0) {
-        return Err(input_error(format!(
-            "attenuation: must be >= 0, got {attenuation}"
-        )));
-    }
-    let options = AStarOptions {
-        weights,
-        resolution,
-        inflation,
-        time_limit,
-        max_expansions,
-        edge_mode,
-        shortcut: true,
-        attenuation,
+        (None, None) => unreachable!("no planner is the default name"),
     };
     let s = &scene.inner;
     let world: Arc<ftarm_plan::CollisionWorld> = match world {
@@ -505,49 +473,7 @@ pub fn plan(
             )
         }
     };
-    // The keyword arguments as the planner they name; every planner answers through the one
-    // trait (the system layer's `PlannerSpec::planner` builds the same from a scenario).
-    use ftarm_plan::planners::{annealing, astar, rrt, teb, workspace};
-    let chosen: Box<dyn ftarm_plan::Planner + Send + Sync> = match kind {
-        Kind::Lattice(variant) if workspace => Box::new(workspace::WorkspaceAStar {
-            variant,
-            options: workspace::WorkspaceOptions {
-                weights: options.weights,
-                resolution: workspace_resolution,
-                inflation,
-                max_joint_step,
-                time_limit,
-                max_expansions,
-                edge_mode,
-                shortcut: true,
-                attenuation,
-            },
-        }),
-        Kind::Lattice(variant) => Box::new(astar::LatticeAStar { variant, options }),
-        Kind::Sampling(sampler) => Box::new(rrt::SamplingPlanner {
-            sampler,
-            options: rrt::RrtOptions {
-                seed,
-                range,
-                goal_bias,
-                time_limit,
-                max_samples,
-                edge_mode,
-            },
-        }),
-        Kind::Annealing => Box::new(annealing::Annealing(annealing::AnnealingOptions {
-            seed,
-            time_limit,
-            edge_mode,
-            ..Default::default()
-        })),
-        Kind::Band => Box::new(teb::Teb(teb::TebOptions {
-            seed,
-            time_limit,
-            edge_mode,
-            ..Default::default()
-        })),
-    };
+    let chosen = spec.planner();
     let r = py
         .detach(|| chosen.plan(&world, s, &start, &goal))
         .map_err(plan_to_py)?;
@@ -574,7 +500,7 @@ pub fn plan(
         success: r.success(),
         status: r.status.name(),
         reason: r.reason,
-        planner: planner.to_string(),
+        planner: spec.name().to_string(),
         path: r.path,
         tool: tool_path,
         nodes_expanded: r.nodes_expanded,
@@ -583,5 +509,154 @@ pub fn plan(
         times: r.times,
         dof,
         world,
+    })
+}
+
+/// The keyword form's values (None: the options' default).
+struct KeywordOptions<'a, 'py> {
+    weights: Option<&'a Bound<'py, PyAny>>,
+    resolution: Option<f64>,
+    inflation: Option<f64>,
+    time_limit: Option<f64>,
+    max_expansions: Option<i128>,
+    edge_check: Option<&'a str>,
+    attenuation: Option<f64>,
+    seed: Option<i128>,
+    range: Option<f64>,
+    goal_bias: Option<f64>,
+    max_samples: Option<i128>,
+    space: Option<&'a str>,
+    workspace_resolution: Option<f64>,
+    max_joint_step: Option<f64>,
+}
+
+/// The planner the keyword form names, as the options object it stands for. A keyword the
+/// named planner does not take is an error, not ignored.
+fn keyword_planner(planner: &str, k: KeywordOptions<'_, '_>) -> PyResult<PlannerSpec> {
+    use ftarm_plan::planners::{annealing, rrt, teb, workspace};
+    let lattice = AStarOptions::default();
+    let sampling = rrt::RrtOptions::default();
+    let seed = k.seed.map(|s| crate::whole::seed(s, "seed")).transpose()?;
+    let max_expansions = crate::whole::count(
+        k.max_expansions.unwrap_or(lattice.max_expansions as i128),
+        "max_expansions",
+    )?;
+    let max_samples = crate::whole::count(
+        k.max_samples.unwrap_or(sampling.max_samples as i128),
+        "max_samples",
+    )?;
+    let is_lattice = matches!(planner, "iastar" | "astar");
+    let weights = match k.weights {
+        Some(_) if planner != "iastar" => {
+            return Err(input_error(format!(
+                "weights: Eq. 1's weights are the improved A*'s (planner='iastar'); '{planner}' \
+                 does not use them"
+            )));
+        }
+        Some(w) => crate::arrays::read_tuple::<3>(w, "weights")?,
+        None => lattice.weights,
+    };
+    let resolution = k.resolution.unwrap_or(lattice.resolution);
+    // The lattice step, and a quarter of it for sampled edges: no finer than the bound.
+    if !(resolution.is_finite() && resolution >= 4.0 * ftarm_model::limits::MIN_RESOLUTION) {
+        return Err(input_error(format!(
+            "resolution: must be finite and at least {:e} rad, got {resolution}",
+            4.0 * ftarm_model::limits::MIN_RESOLUTION
+        )));
+    }
+    let workspace = match (k.space.unwrap_or("joint"), is_lattice) {
+        ("joint", _) => false,
+        ("workspace", true) => true,
+        ("workspace", false) => {
+            return Err(input_error(format!(
+                "space: 'workspace' is a search space of the A* planners (iastar, astar), not of '{planner}'"
+            )));
+        }
+        (other, _) => {
+            return Err(input_error(format!(
+                "space: expected 'joint' or 'workspace', got '{other}'"
+            )));
+        }
+    };
+    let grid = workspace::WorkspaceOptions::default();
+    let workspace_resolution = k.workspace_resolution.unwrap_or(grid.resolution);
+    if workspace && !(workspace_resolution.is_finite() && workspace_resolution >= 1e-4) {
+        return Err(input_error(format!(
+            "workspace_resolution: must be finite and at least 1e-4 m, got {workspace_resolution}"
+        )));
+    }
+    let edge_mode = match k.edge_check.unwrap_or("certified") {
+        "certified" => EdgeMode::Certified,
+        "sampled" => EdgeMode::Sampled {
+            resolution: resolution / 4.0,
+        },
+        other => {
+            return Err(input_error(format!(
+                "edge_check: expected 'certified' or 'sampled', got '{other}'"
+            )));
+        }
+    };
+    let attenuation = k.attenuation.unwrap_or(lattice.attenuation);
+    if !(attenuation.is_finite() && attenuation >= 0.0) {
+        return Err(input_error(format!(
+            "attenuation: must be >= 0, got {attenuation}"
+        )));
+    }
+    let time_limit = k.time_limit.unwrap_or(lattice.time_limit);
+    let inflation = k.inflation.unwrap_or(lattice.inflation);
+    let astar = AStarOptions {
+        weights,
+        resolution,
+        inflation,
+        time_limit,
+        max_expansions,
+        edge_mode,
+        shortcut: true,
+        attenuation,
+    };
+    let grid = workspace::WorkspaceOptions {
+        weights,
+        resolution: workspace_resolution,
+        inflation,
+        max_joint_step: k.max_joint_step.unwrap_or(grid.max_joint_step),
+        time_limit,
+        max_expansions,
+        edge_mode,
+        shortcut: true,
+        attenuation,
+    };
+    let sampling = rrt::RrtOptions {
+        seed: seed.unwrap_or(sampling.seed),
+        range: k.range.unwrap_or(sampling.range),
+        goal_bias: k.goal_bias.unwrap_or(sampling.goal_bias),
+        time_limit,
+        max_samples,
+        edge_mode,
+    };
+    Ok(match planner {
+        "iastar" if workspace => PlannerSpec::IastarWorkspace(grid),
+        "astar" if workspace => PlannerSpec::AstarWorkspace(grid),
+        "iastar" => PlannerSpec::Iastar(astar),
+        "astar" => PlannerSpec::Astar(astar),
+        "rrt" => PlannerSpec::Rrt(sampling),
+        "rrtconnect" => PlannerSpec::Rrtconnect(sampling),
+        "sa" => PlannerSpec::Sa(annealing::AnnealingOptions {
+            seed: seed.unwrap_or_default(),
+            time_limit,
+            edge_mode,
+            ..Default::default()
+        }),
+        "teb" => PlannerSpec::Teb(teb::TebOptions {
+            seed: seed.unwrap_or_default(),
+            time_limit,
+            edge_mode,
+            ..Default::default()
+        }),
+        other => {
+            return Err(input_error(format!(
+                "planner: unknown '{other}' (available: iastar, astar, rrt, rrtconnect, sa, teb; \
+                 or an options object such as ftarm.IastarOptions())"
+            )));
+        }
     })
 }

@@ -2,18 +2,22 @@
 
 use crate::arrays::{read_optional, read_tuple};
 use crate::errors::{ftarm_error, input_error, to_py};
+use crate::options::section_from_py;
 use crate::robot::Robot;
+use crate::system::system_to_py;
 use crate::trajectory::{Trajectory, rows};
 use ftarm_control::{
     Compensation, ComputedTorque, ComputedTorqueOptions, ControlError, Controller, Elm, Fault,
-    FaultKind, Gains, Integrator, MomentumObserver, MonitorOptions, Mpc, MpcOptions, Ntsm,
-    NtsmOptions, OsElm, OsElmOptions, Payload, Pid, PidOptions, Plant, PlantOptions, Profile,
-    Reference, SimOptions, Smc, SmcOptions, SwitchingOptions,
+    Gains, Integrator, MomentumObserver, MonitorOptions, Mpc, MpcOptions, Ntsm, NtsmOptions, OsElm,
+    OsElmOptions, Payload, Pid, PidOptions, Plant, PlantOptions, Reference, SimOptions, Smc,
+    SmcOptions, SwitchingOptions,
 };
+use ftarm_system::run::control::{self, Friction};
+use ftarm_system::scenario::{ControllerSpec, FaultSpec, SimulationSpec};
 use nalgebra::Vector3;
 use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList};
+use pyo3::types::PyDict;
 
 pub fn control_to_py(e: ControlError) -> PyErr {
     match e {
@@ -217,7 +221,8 @@ fn diagnosis_dict<'py>(
 }
 
 /// The monitor's options: None or False (no monitor), True (the defaults, noise from the
-/// encoder's), or a dict overriding some of them.
+/// encoder's), a `MonitorOptions` object (as it is), or a dict overriding some of the
+/// defaults (its noise, when left out, the encoder's).
 fn monitor_of(
     diagnosis: Option<&Bound<'_, PyAny>>,
     encoder_noise: f64,
@@ -225,182 +230,26 @@ fn monitor_of(
     let Some(v) = diagnosis else {
         return Ok(None);
     };
-    let mut o = MonitorOptions {
-        noise: encoder_noise,
-        ..MonitorOptions::default()
-    };
-    if let Ok(on) = v.extract::<bool>() {
-        return Ok(on.then_some(o));
+    if v.is_instance_of::<pyo3::types::PyBool>() {
+        let on: bool = v.extract()?;
+        return Ok(on.then(|| MonitorOptions {
+            noise: encoder_noise,
+            ..MonitorOptions::default()
+        }));
     }
-    let d = v
-        .cast::<PyDict>()
-        .map_err(|_| input_error("diagnosis: expected True, False or a dict of options"))?;
-    for (key, val) in d.iter() {
-        let key: String = key
-            .extract()
-            .map_err(|_| input_error("diagnosis: option names are strings"))?;
-        let num = || real_number(&val, &format!("diagnosis.{key}"));
-        let count = || {
-            val.extract::<usize>()
-                .map_err(|_| input_error(format!("diagnosis.{key}: expected a whole number")))
-        };
-        match key.as_str() {
-            "noise" => o.noise = num()?,
-            "disturbance_rate" => o.disturbance_rate = num()?,
-            "sensor_alpha_std" => o.sensor_alpha_std = num()?,
-            "window" => o.window = count()?,
-            "identify_span" => o.identify_span = count()?,
-            "step_window" => o.step_window = count()?,
-            "step_onset" => o.step_onset = if val.is_none() { None } else { Some(count()?) },
-            "threshold_sigma" => o.threshold_sigma = num()?,
-            "threshold_floor" => {
-                o.threshold_floor = match real_number(&val, "diagnosis.threshold_floor") {
-                    Ok(x) => vec![x],
-                    Err(_) => val.extract::<Vec<f64>>().map_err(|_| {
-                        input_error("diagnosis.threshold_floor: expected a number or a list")
-                    })?,
-                }
-            }
-            "baseline_time" => o.baseline_time = num()?,
-            "inertia_uncertainty" => o.inertia_uncertainty = num()?,
-            "persistence" => o.persistence = count()?,
-            "classify_after" => o.classify_after = count()?,
-            "jump_sigma" => o.jump_sigma = num()?,
-            other => {
-                return Err(input_error(format!(
-                    "diagnosis: unknown option '{other}' (noise, disturbance_rate, sensor_alpha_std, window, identify_span, step_onset, step_window, threshold_sigma, threshold_floor, inertia_uncertainty, baseline_time, persistence, classify_after, jump_sigma)"
-                )));
-            }
+    if let Ok(d) = v.cast::<PyDict>() {
+        if !d.contains("noise")? {
+            let d = d.copy()?;
+            d.set_item("noise", encoder_noise)?;
+            return section_from_py(d.as_any(), "diagnosis", "simulate").map(Some);
         }
-    }
-    Ok(Some(o))
-}
-
-/// A real number (a complex or boolean value is refused rather than converted).
-pub fn real_number(v: &Bound<'_, PyAny>, field: &str) -> PyResult<f64> {
-    if v.is_instance_of::<pyo3::types::PyComplex>() || v.is_instance_of::<pyo3::types::PyBool>() {
+    } else if !v.hasattr("_scenario_entry")? {
         return Err(input_error(format!(
-            "{field}: expected a real number, got {v}"
+            "diagnosis: expected True, False or a dict of options (or ftarm.MonitorOptions), got {}",
+            v.get_type().name()?
         )));
     }
-    v.extract::<f64>()
-        .map_err(|_| input_error(format!("{field}: expected a number, got {v}")))
-}
-
-fn number(d: &Bound<'_, PyDict>, key: &str, field: &str, default: Option<f64>) -> PyResult<f64> {
-    match d.get_item(key)? {
-        Some(v) => real_number(&v, &format!("{field}.{key}")),
-        None => default.ok_or_else(|| input_error(format!("{field}.{key}: missing"))),
-    }
-}
-
-/// The keys a fault dict may hold: the common ones, its profile's and its kind's.
-fn fault_keys(kind: &str, profile: &str) -> Vec<&'static str> {
-    let mut keys = vec!["kind", "joint", "onset", "profile"];
-    keys.extend_from_slice(match profile {
-        "ramp" => &["duration"][..],
-        "intermittent" => &["period", "duty"],
-        _ => &[],
-    });
-    keys.extend_from_slice(match kind {
-        "additive" => &["magnitude"][..],
-        "effectiveness" => &["rho"],
-        "sensor" => &["alpha", "beta"],
-        _ => &[],
-    });
-    keys
-}
-
-/// One fault from its dict: kind, joint (index or name), onset, profile and the kind's values.
-/// A key the kind and profile do not use (a typo such as `onest`) is an error.
-fn fault_from_dict(robot: &Robot, d: &Bound<'_, PyAny>, field: &str) -> PyResult<Fault> {
-    let d = d
-        .cast::<PyDict>()
-        .map_err(|_| input_error(format!("{field}: expected a dict")))?;
-    let kind: String = d
-        .get_item("kind")?
-        .ok_or_else(|| input_error(format!("{field}.kind: missing")))?
-        .extract()
-        .map_err(|_| input_error(format!("{field}.kind: expected a string")))?;
-    let profile_name: String = match d.get_item("profile")? {
-        None => "step".into(),
-        Some(p) => p
-            .extract()
-            .map_err(|_| input_error(format!("{field}.profile: expected a string")))?,
-    };
-    let allowed = fault_keys(&kind, &profile_name);
-    for key in d.keys() {
-        let key: String = key
-            .extract()
-            .map_err(|_| input_error(format!("{field}: keys are strings, got {key}")))?;
-        if !allowed.contains(&key.as_str()) {
-            return Err(input_error(format!(
-                "{field}.{key}: unknown key for a '{kind}' fault with a '{profile_name}' profile (keys: {})",
-                allowed.join(", ")
-            )));
-        }
-    }
-    let joint_item = d
-        .get_item("joint")?
-        .ok_or_else(|| input_error(format!("{field}.joint: missing")))?;
-    let names = &robot.model.joint_names[1..];
-    let joint = if let Ok(name) = joint_item.extract::<String>() {
-        names.iter().position(|n| *n == name).ok_or_else(|| {
-            input_error(format!(
-                "{field}.joint: no joint '{name}' (joints: {})",
-                names.join(", ")
-            ))
-        })?
-    } else if joint_item.is_instance_of::<pyo3::types::PyBool>() {
-        return Err(input_error(format!(
-            "{field}.joint: expected an index or a joint name, got {joint_item}"
-        )));
-    } else {
-        joint_item
-            .extract::<usize>()
-            .map_err(|_| input_error(format!("{field}.joint: expected an index or a joint name")))?
-    };
-    let onset = number(d, "onset", field, Some(0.0))?;
-    let profile = match profile_name.as_str() {
-        "step" => Profile::Step,
-        "ramp" => Profile::Ramp {
-            duration: number(d, "duration", field, None)?,
-        },
-        "intermittent" => Profile::Intermittent {
-            period: number(d, "period", field, None)?,
-            duty: number(d, "duty", field, Some(0.5))?,
-        },
-        other => {
-            return Err(input_error(format!(
-                "{field}.profile: unknown '{other}' (step, ramp, intermittent)"
-            )));
-        }
-    };
-    let kind = match kind.as_str() {
-        "additive" => FaultKind::Additive {
-            magnitude: number(d, "magnitude", field, None)?,
-        },
-        "effectiveness" => FaultKind::LossOfEffectiveness {
-            rho: number(d, "rho", field, None)?,
-        },
-        "locked" => FaultKind::Locked,
-        "free" => FaultKind::FreeSwinging,
-        "sensor" => FaultKind::Sensor {
-            alpha: number(d, "alpha", field, Some(0.0))?,
-            beta: number(d, "beta", field, Some(0.0))?,
-        },
-        other => {
-            return Err(input_error(format!(
-                "{field}.kind: unknown '{other}' (additive, effectiveness, locked, free, sensor)"
-            )));
-        }
-    };
-    Ok(Fault {
-        kind,
-        joint,
-        onset,
-        profile,
-    })
+    section_from_py(v, "diagnosis", "simulate").map(Some)
 }
 
 /// The trajectory as the closed loop's reference, checked against the robot.
@@ -422,16 +271,21 @@ fn reference_of(trajectory: &Trajectory, dof: usize) -> PyResult<Reference> {
     .map_err(control_to_py)
 }
 
-/// The faults from their dicts (each error names `faults[k].field`).
-fn faults_of(robot: &Robot, faults: Option<&Bound<'_, PyList>>) -> PyResult<Vec<Fault>> {
-    match faults {
-        None => Ok(Vec::new()),
-        Some(list) => list
-            .iter()
-            .enumerate()
-            .map(|(k, f)| fault_from_dict(robot, &f, &format!("faults[{k}]")))
-            .collect(),
-    }
+/// The faults from their dicts, the scenario's `[[faults]]` tables (each error names
+/// `faults[k].field`).
+fn faults_of(robot: &Robot, faults: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<Fault>> {
+    let Some(list) = faults else {
+        return Ok(Vec::new());
+    };
+    let specs: Vec<FaultSpec> = section_from_py(list, "faults", "simulate")?;
+    specs
+        .iter()
+        .enumerate()
+        .map(|(k, f)| {
+            f.to_fault(&robot.model, "simulate", &format!("faults[{k}]"))
+                .map_err(crate::options::argument_error)
+        })
+        .collect()
 }
 
 /// Simulate `robot` tracking `trajectory` (a `Trajectory`, e.g. from `retime`) in closed loop,
@@ -459,48 +313,271 @@ fn faults_of(robot: &Robot, faults: Option<&Bound<'_, PyList>>) -> PyResult<Vec<
 /// difference (`velocity_cutoff` Hz). The run lasts the trajectory plus `settle` s at `dt`.
 /// Raises SimulationError (with the time) if the state turns non-finite or runs away.
 #[pyfunction]
-#[pyo3(signature = (robot, trajectory, controller = "ct", faults = None, kp = None, ki = None, kd = None, gravity_compensation = true, lambda_ = None, k = None, phi = 0.05, eta1 = None, eta2 = None, p = 2.0, l = 1.0, observer_gain = None, elm_hidden = 0, elm_ridge = 1e-2, elm_forgetting = 0.995, dt = 1e-3, settle = 0.0, integrator = "rk4", viscous = None, coulomb = None, payload = 0.0, payload_offset = None, encoder_noise = 0.0, velocity_cutoff = 200.0, diagnosis = None, mpc_horizon = 10, mpc_step = 0.01, mpc_weights = None, switching = "boundary", st_k1 = None, st_k2 = None, seed = 0))]
+#[pyo3(signature = (robot, trajectory, controller = None, faults = None, kp = None, ki = None, kd = None, gravity_compensation = None, lambda_ = None, k = None, phi = None, eta1 = None, eta2 = None, p = None, l = None, observer_gain = None, elm_hidden = None, elm_ridge = None, elm_forgetting = None, dt = None, settle = None, integrator = None, viscous = None, coulomb = None, payload = None, payload_offset = None, encoder_noise = None, velocity_cutoff = None, diagnosis = None, mpc_horizon = None, mpc_step = None, mpc_weights = None, switching = None, st_k1 = None, st_k2 = None, seed = None, simulation = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn simulate(
     py: Python<'_>,
     robot: &Robot,
     trajectory: &Trajectory,
-    controller: &str,
-    faults: Option<&Bound<'_, PyList>>,
+    controller: Option<&Bound<'_, PyAny>>,
+    faults: Option<&Bound<'_, PyAny>>,
     kp: Option<&Bound<'_, PyAny>>,
     ki: Option<&Bound<'_, PyAny>>,
     kd: Option<&Bound<'_, PyAny>>,
-    gravity_compensation: bool,
+    gravity_compensation: Option<bool>,
     lambda_: Option<&Bound<'_, PyAny>>,
     k: Option<&Bound<'_, PyAny>>,
-    phi: f64,
+    phi: Option<f64>,
     eta1: Option<&Bound<'_, PyAny>>,
     eta2: Option<&Bound<'_, PyAny>>,
-    p: f64,
-    l: f64,
+    p: Option<f64>,
+    l: Option<f64>,
     observer_gain: Option<&Bound<'_, PyAny>>,
-    elm_hidden: i128,
-    elm_ridge: f64,
-    elm_forgetting: f64,
-    dt: f64,
-    settle: f64,
-    integrator: &str,
+    elm_hidden: Option<i128>,
+    elm_ridge: Option<f64>,
+    elm_forgetting: Option<f64>,
+    dt: Option<f64>,
+    settle: Option<f64>,
+    integrator: Option<&str>,
     viscous: Option<&Bound<'_, PyAny>>,
     coulomb: Option<&Bound<'_, PyAny>>,
-    payload: f64,
+    payload: Option<f64>,
     payload_offset: Option<&Bound<'_, PyAny>>,
-    encoder_noise: f64,
-    velocity_cutoff: f64,
+    encoder_noise: Option<f64>,
+    velocity_cutoff: Option<f64>,
     diagnosis: Option<&Bound<'_, PyAny>>,
-    mpc_horizon: i128,
-    mpc_step: f64,
+    mpc_horizon: Option<i128>,
+    mpc_step: Option<f64>,
     mpc_weights: Option<&Bound<'_, PyAny>>,
-    switching: &str,
+    switching: Option<&str>,
     st_k1: Option<&Bound<'_, PyAny>>,
     st_k2: Option<&Bound<'_, PyAny>>,
-    seed: i128,
+    seed: Option<i128>,
+    simulation: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<SimResult> {
-    let super_twisting = match switching {
+    let model = robot.model.clone();
+    let dof = model.dof();
+    if dof == 0 {
+        return Err(input_error(
+            "robot: has no moving joints: there is nothing to simulate",
+        ));
+    }
+    let sim = simulation_of(
+        simulation,
+        SimulationKeywords {
+            dt,
+            settle,
+            integrator,
+            payload,
+            payload_offset,
+            encoder_noise,
+            velocity_cutoff,
+            seed,
+        },
+    )?;
+    let monitor = monitor_of(diagnosis, sim.encoder_noise)?;
+    let gain = |g, name| read_optional(g, name, dof);
+    let friction = Friction {
+        viscous: gain(viscous, "viscous")?.unwrap_or_default(),
+        coulomb: gain(coulomb, "coulomb")?.unwrap_or_default(),
+    };
+    let reference = reference_of(trajectory, dof)?;
+    let faults = faults_of(robot, faults)?;
+    let tool = model.default_frame();
+    let mut plant = control::plant(&model, tool, &sim, friction).map_err(system_to_py)?;
+    let name = match controller {
+        None => Some("ct".to_string()),
+        Some(c) => c.extract::<String>().ok(),
+    };
+    let (mut ctl, monitor) = match (name, controller) {
+        (Some(name), _) => keyword_controller(
+            &model,
+            &name,
+            &sim,
+            monitor,
+            ControllerKeywords {
+                kp,
+                ki,
+                kd,
+                gravity_compensation,
+                lambda_,
+                k,
+                phi,
+                eta1,
+                eta2,
+                p,
+                l,
+                observer_gain,
+                elm_hidden,
+                elm_ridge,
+                elm_forgetting,
+                mpc_horizon,
+                mpc_step,
+                mpc_weights,
+                switching,
+                st_k1,
+                st_k2,
+            },
+        )?,
+        (None, Some(options)) => {
+            crate::options::refuse_keywords(
+                &[
+                    ("kp", kp.is_some()),
+                    ("ki", ki.is_some()),
+                    ("kd", kd.is_some()),
+                    ("gravity_compensation", gravity_compensation.is_some()),
+                    ("lambda_", lambda_.is_some()),
+                    ("k", k.is_some()),
+                    ("phi", phi.is_some()),
+                    ("eta1", eta1.is_some()),
+                    ("eta2", eta2.is_some()),
+                    ("p", p.is_some()),
+                    ("l", l.is_some()),
+                    ("observer_gain", observer_gain.is_some()),
+                    ("elm_hidden", elm_hidden.is_some()),
+                    ("elm_ridge", elm_ridge.is_some()),
+                    ("elm_forgetting", elm_forgetting.is_some()),
+                    ("mpc_horizon", mpc_horizon.is_some()),
+                    ("mpc_step", mpc_step.is_some()),
+                    ("mpc_weights", mpc_weights.is_some()),
+                    ("switching", switching.is_some()),
+                    ("st_k1", st_k1.is_some()),
+                    ("st_k2", st_k2.is_some()),
+                ],
+                "controller",
+                "ftarm.NtsmOptions(eta1=40.0); the OS-ELM: ftarm.MonitorOptions(learner=...)",
+            )?;
+            let spec: ControllerSpec = section_from_py(options, "controller", "simulate")?;
+            let ctl =
+                control::controller(&model, &spec, monitor.is_some()).map_err(system_to_py)?;
+            (ctl, monitor)
+        }
+        (None, None) => unreachable!("no controller is the default name"),
+    };
+    let o = control::sim_options(&sim, monitor);
+    let r = py
+        .detach(|| {
+            ftarm_control::simulate(
+                &model,
+                &mut plant,
+                ctl.as_mut(),
+                &reference,
+                &faults,
+                tool,
+                &o,
+            )
+        })
+        .map_err(control_to_py)?;
+    Ok(SimResult { inner: r })
+}
+
+/// The keyword form's simulation values (None: the `[simulation]` defaults).
+struct SimulationKeywords<'a, 'py> {
+    dt: Option<f64>,
+    settle: Option<f64>,
+    integrator: Option<&'a str>,
+    payload: Option<f64>,
+    payload_offset: Option<&'a Bound<'py, PyAny>>,
+    encoder_noise: Option<f64>,
+    velocity_cutoff: Option<f64>,
+    seed: Option<i128>,
+}
+
+/// The closed loop's options: `simulation` (a `SimulationOptions` or a dict) or the keywords.
+fn simulation_of(
+    simulation: Option<&Bound<'_, PyAny>>,
+    k: SimulationKeywords<'_, '_>,
+) -> PyResult<SimulationSpec> {
+    if let Some(v) = simulation {
+        crate::options::refuse_keywords(
+            &[
+                ("dt", k.dt.is_some()),
+                ("settle", k.settle.is_some()),
+                ("integrator", k.integrator.is_some()),
+                ("payload", k.payload.is_some()),
+                ("payload_offset", k.payload_offset.is_some()),
+                ("encoder_noise", k.encoder_noise.is_some()),
+                ("velocity_cutoff", k.velocity_cutoff.is_some()),
+                ("seed", k.seed.is_some()),
+            ],
+            "simulation",
+            "ftarm.SimulationOptions(dt=1e-3, seed=1)",
+        )?;
+        return section_from_py(v, "simulation", "simulate");
+    }
+    let d = SimulationSpec::default();
+    let payload = k.payload.unwrap_or(d.payload);
+    if k.payload_offset.is_some() && payload == 0.0 {
+        return Err(input_error(
+            "payload_offset: given without a payload (payload = 0 kg)",
+        ));
+    }
+    let integrator = match k.integrator {
+        None => d.integrator,
+        Some("rk4") => Integrator::Rk4,
+        Some("euler") => Integrator::SemiImplicitEuler,
+        Some(other) => {
+            return Err(input_error(format!(
+                "integrator: expected 'rk4' or 'euler', got '{other}'"
+            )));
+        }
+    };
+    Ok(SimulationSpec {
+        dt: k.dt.unwrap_or(d.dt),
+        settle: k.settle.unwrap_or(d.settle),
+        integrator,
+        payload,
+        payload_offset: match k.payload_offset {
+            Some(o) => read_tuple::<3>(o, "payload_offset")?,
+            None => d.payload_offset,
+        },
+        encoder_noise: k.encoder_noise.unwrap_or(d.encoder_noise),
+        velocity_cutoff: k.velocity_cutoff.unwrap_or(d.velocity_cutoff),
+        seed: match k.seed {
+            Some(s) => crate::whole::seed(s, "seed")?,
+            None => d.seed,
+        },
+    })
+}
+
+/// The keyword form's controller values (None: the controller's default).
+struct ControllerKeywords<'a, 'py> {
+    kp: Option<&'a Bound<'py, PyAny>>,
+    ki: Option<&'a Bound<'py, PyAny>>,
+    kd: Option<&'a Bound<'py, PyAny>>,
+    gravity_compensation: Option<bool>,
+    lambda_: Option<&'a Bound<'py, PyAny>>,
+    k: Option<&'a Bound<'py, PyAny>>,
+    phi: Option<f64>,
+    eta1: Option<&'a Bound<'py, PyAny>>,
+    eta2: Option<&'a Bound<'py, PyAny>>,
+    p: Option<f64>,
+    l: Option<f64>,
+    observer_gain: Option<&'a Bound<'py, PyAny>>,
+    elm_hidden: Option<i128>,
+    elm_ridge: Option<f64>,
+    elm_forgetting: Option<f64>,
+    mpc_horizon: Option<i128>,
+    mpc_step: Option<f64>,
+    mpc_weights: Option<&'a Bound<'py, PyAny>>,
+    switching: Option<&'a str>,
+    st_k1: Option<&'a Bound<'py, PyAny>>,
+    st_k2: Option<&'a Bound<'py, PyAny>>,
+}
+
+/// The controller the keyword form names, with its compensation (its own observer, the
+/// monitor's estimate, an OS-ELM on either), and the monitor (with the ELM when it learns
+/// there). A keyword the named controller does not take is an error, not ignored.
+fn keyword_controller(
+    model: &std::sync::Arc<ftarm_model::Model>,
+    controller: &str,
+    sim: &SimulationSpec,
+    monitor: Option<MonitorOptions>,
+    kw: ControllerKeywords<'_, '_>,
+) -> PyResult<(Box<dyn Controller + Send>, Option<MonitorOptions>)> {
+    let dof = model.dof();
+    let seed = sim.seed;
+    let super_twisting = match kw.switching.unwrap_or("boundary") {
         "boundary" => false,
         "super_twisting" => true,
         other => {
@@ -514,36 +591,40 @@ pub fn simulate(
             "switching: super-twisting is an option of the 'smc' controller, not of '{controller}'"
         )));
     }
-    let (seed, elm_hidden) = (
-        crate::whole::seed(seed, "seed")?,
-        crate::whole::count(elm_hidden, "elm_hidden")?,
-    );
-    let mpc_horizon = crate::whole::count(mpc_horizon, "mpc_horizon")?;
+    let elm_hidden = crate::whole::count(kw.elm_hidden.unwrap_or(0), "elm_hidden")?;
     // A gain the chosen controller does not use would be ignored without a word.
     let used: &[&str] = match controller {
         "ct" => &["kp", "kd"],
-        "pid" => &["kp", "ki", "kd"],
-        "smc" if super_twisting => &["lambda_", "k", "observer_gain", "st_k1", "st_k2"],
-        "smc" => &["lambda_", "k", "observer_gain"],
-        "ntsm" => &["eta1", "eta2", "k", "observer_gain"],
-        "mpc" => &[],
+        "pid" => &["kp", "ki", "kd", "gravity_compensation"],
+        "smc" if super_twisting => &["lambda_", "k", "phi", "observer_gain", "st_k1", "st_k2"],
+        "smc" => &["lambda_", "k", "phi", "observer_gain"],
+        "ntsm" => &["eta1", "eta2", "k", "p", "l", "phi", "observer_gain"],
+        "mpc" => &["mpc_horizon", "mpc_step", "mpc_weights"],
         other => {
             return Err(input_error(format!(
-                "controller: unknown '{other}' (ct, pid, smc, ntsm, mpc)"
+                "controller: unknown '{other}' (ct, pid, smc, ntsm, mpc; or an options object \
+                 such as ftarm.NtsmOptions())"
             )));
         }
     };
     for (name, given) in [
-        ("kp", kp.is_some()),
-        ("ki", ki.is_some()),
-        ("kd", kd.is_some()),
-        ("lambda_", lambda_.is_some()),
-        ("k", k.is_some()),
-        ("eta1", eta1.is_some()),
-        ("eta2", eta2.is_some()),
-        ("observer_gain", observer_gain.is_some()),
-        ("st_k1", st_k1.is_some()),
-        ("st_k2", st_k2.is_some()),
+        ("kp", kw.kp.is_some()),
+        ("ki", kw.ki.is_some()),
+        ("kd", kw.kd.is_some()),
+        ("gravity_compensation", kw.gravity_compensation.is_some()),
+        ("lambda_", kw.lambda_.is_some()),
+        ("k", kw.k.is_some()),
+        ("phi", kw.phi.is_some()),
+        ("eta1", kw.eta1.is_some()),
+        ("eta2", kw.eta2.is_some()),
+        ("p", kw.p.is_some()),
+        ("l", kw.l.is_some()),
+        ("observer_gain", kw.observer_gain.is_some()),
+        ("st_k1", kw.st_k1.is_some()),
+        ("st_k2", kw.st_k2.is_some()),
+        ("mpc_horizon", kw.mpc_horizon.is_some()),
+        ("mpc_step", kw.mpc_step.is_some()),
+        ("mpc_weights", kw.mpc_weights.is_some()),
     ] {
         if given && !used.contains(&name) {
             let hint = if name.starts_with("st_") {
@@ -552,53 +633,17 @@ pub fn simulate(
                 ""
             };
             return Err(input_error(format!(
-                "{name}: not a gain of the '{controller}' controller{hint} (its gains: {})",
-                if used.is_empty() {
-                    "none of these".to_string()
-                } else {
-                    used.join(", ")
-                }
+                "{name}: not an option of the '{controller}' controller{hint} (its options: {})",
+                used.join(", ")
             )));
         }
     }
-    if mpc_weights.is_some() && controller != "mpc" {
-        return Err(input_error(format!(
-            "mpc_weights: an option of the 'mpc' controller, not of '{controller}'"
-        )));
-    }
-    if payload_offset.is_some() && payload == 0.0 {
-        return Err(input_error(
-            "payload_offset: given without a payload (payload = 0 kg)",
-        ));
-    }
-    let monitor = monitor_of(diagnosis, encoder_noise)?;
-    let model = robot.model.clone();
-    let dof = model.dof();
-    if dof == 0 {
-        return Err(input_error(
-            "robot: has no moving joints: there is nothing to simulate",
-        ));
-    }
     let gain = |g, name| read_optional(g, name, dof);
-    let (kp, ki, kd) = (gain(kp, "kp")?, gain(ki, "ki")?, gain(kd, "kd")?);
-    let (lambda_, k) = (gain(lambda_, "lambda_")?, gain(k, "k")?);
-    let (eta1, eta2) = (gain(eta1, "eta1")?, gain(eta2, "eta2")?);
-    let observer_gain = gain(observer_gain, "observer_gain")?;
-    let (viscous, coulomb) = (gain(viscous, "viscous")?, gain(coulomb, "coulomb")?);
-    let (st_k1, st_k2) = (gain(st_k1, "st_k1")?, gain(st_k2, "st_k2")?);
-    let payload_offset = match payload_offset {
-        Some(o) => read_tuple::<3>(o, "payload_offset")?,
-        None => [0.0; 3],
-    };
-    let mpc_defaults = MpcOptions::default();
-    let mpc_weights = match mpc_weights {
-        Some(w) => read_tuple::<3>(w, "mpc_weights")?,
-        None => [
-            mpc_defaults.position_weight,
-            mpc_defaults.velocity_weight,
-            mpc_defaults.effort_weight,
-        ],
-    };
+    let (kp, ki, kd) = (gain(kw.kp, "kp")?, gain(kw.ki, "ki")?, gain(kw.kd, "kd")?);
+    let (lambda_, k) = (gain(kw.lambda_, "lambda_")?, gain(kw.k, "k")?);
+    let (eta1, eta2) = (gain(kw.eta1, "eta1")?, gain(kw.eta2, "eta2")?);
+    let observer_gain = gain(kw.observer_gain, "observer_gain")?;
+    let (st_k1, st_k2) = (gain(kw.st_k1, "st_k1")?, gain(kw.st_k2, "st_k2")?);
     if elm_hidden > ftarm_control::elm::MAX_HIDDEN {
         return Err(input_error(format!(
             "elm_hidden: at most {} hidden units (its recursive least squares keeps a matrix \
@@ -612,37 +657,30 @@ pub fn simulate(
              controllers (smc, ntsm), not by '{controller}'"
         )));
     }
-    let reference = reference_of(trajectory, dof)?;
-    let faults = faults_of(robot, faults)?;
-    let integrator = match integrator {
-        "rk4" => Integrator::Rk4,
-        "euler" => Integrator::SemiImplicitEuler,
-        other => {
+    for (name, given) in [
+        ("elm_ridge", kw.elm_ridge.is_some()),
+        ("elm_forgetting", kw.elm_forgetting.is_some()),
+    ] {
+        if given && elm_hidden == 0 {
             return Err(input_error(format!(
-                "integrator: expected 'rk4' or 'euler', got '{other}'"
+                "{name}: an option of the OS-ELM, which runs only with elm_hidden > 0"
             )));
         }
-    };
-    let tool = model.default_frame();
-    let plant_options = PlantOptions {
-        viscous: viscous.unwrap_or_default(),
-        coulomb: coulomb.unwrap_or_default(),
-        payload: (payload != 0.0).then_some(Payload {
-            mass: payload,
-            offset: Vector3::from(payload_offset),
-        }),
-        integrator,
-    };
-    let mut plant = Plant::new(&model, tool, &plant_options).map_err(control_to_py)?;
-    let observer_gain_given = observer_gain.as_ref().map(|_| ());
+    }
+    // The keyword form's OS-ELM: a light ridge and slow forgetting.
+    let (elm_ridge, elm_forgetting) = (
+        kw.elm_ridge.unwrap_or(1e-2),
+        kw.elm_forgetting.unwrap_or(0.995),
+    );
+    let observer_gain_given = observer_gain.is_some();
     // The compensated estimate: the controller's own observer's, else the monitor's.
     let source = match (observer_gain, &monitor) {
         (Some(g), _) => Some(Compensation::new(
             MomentumObserver::new(model.clone(), &g).map_err(control_to_py)?,
-            &model,
+            model,
         )),
         (None, Some(_)) if matches!(controller, "smc" | "ntsm") => {
-            Some(Compensation::from_monitor(&model))
+            Some(Compensation::from_monitor(model))
         }
         (None, _) if elm_hidden > 0 => {
             return Err(input_error(
@@ -652,7 +690,7 @@ pub fn simulate(
         (None, _) => None,
     };
     // Without an observer of its own the learner works inside the monitor.
-    let elm_in_monitor = elm_hidden > 0 && observer_gain_given.is_none() && monitor.is_some();
+    let elm_in_monitor = elm_hidden > 0 && !observer_gain_given && monitor.is_some();
     let compensation = match source {
         Some(c) if elm_hidden > 0 && !elm_in_monitor => {
             let elm = Elm::new(2 * dof, elm_hidden, dof, seed).map_err(control_to_py)?;
@@ -669,14 +707,15 @@ pub fn simulate(
     }
     // Gains not given are the controllers' own defaults (`ftarm_control`'s option structs).
     let given = |g: Option<Vec<f64>>, default: Gains| g.map_or(default, Gains::PerJoint);
-    let mut ctl: Box<dyn Controller + Send> = match controller {
+    let m = model.clone();
+    let ctl: Box<dyn Controller + Send> = match controller {
         "ct" => {
             let d = ComputedTorqueOptions::default();
             let o = ComputedTorqueOptions {
                 kp: given(kp, d.kp),
                 kd: given(kd, d.kd),
             };
-            Box::new(ComputedTorque::from_options(model.clone(), &o).map_err(control_to_py)?)
+            Box::new(ComputedTorque::from_options(m, &o).map_err(control_to_py)?)
         }
         "pid" => {
             let d = PidOptions::default();
@@ -684,9 +723,9 @@ pub fn simulate(
                 kp: given(kp, d.kp),
                 ki: given(ki, d.ki),
                 kd: given(kd, d.kd),
-                gravity_compensation,
+                gravity_compensation: kw.gravity_compensation.unwrap_or(d.gravity_compensation),
             };
-            Box::new(Pid::from_options(model.clone(), &o).map_err(control_to_py)?)
+            Box::new(Pid::from_options(m, &o).map_err(control_to_py)?)
         }
         "smc" => {
             let d = SmcOptions::default();
@@ -702,10 +741,10 @@ pub fn simulate(
             let o = SmcOptions {
                 lambda: given(lambda_, d.lambda),
                 k: given(k, d.k),
-                phi,
+                phi: kw.phi.unwrap_or(d.phi),
                 switching,
             };
-            Box::new(Smc::from_options(model.clone(), &o, compensation).map_err(control_to_py)?)
+            Box::new(Smc::from_options(m, &o, compensation).map_err(control_to_py)?)
         }
         "ntsm" => {
             let d = NtsmOptions::default();
@@ -713,29 +752,35 @@ pub fn simulate(
                 eta1: given(eta1, d.eta1),
                 eta2: given(eta2, d.eta2),
                 k: given(k, d.k),
-                p,
-                l,
-                phi,
+                p: kw.p.unwrap_or(d.p),
+                l: kw.l.unwrap_or(d.l),
+                phi: kw.phi.unwrap_or(d.phi),
             };
-            Box::new(Ntsm::from_options(model.clone(), &o, compensation).map_err(control_to_py)?)
+            Box::new(Ntsm::from_options(m, &o, compensation).map_err(control_to_py)?)
         }
-        "mpc" => Box::new(
-            Mpc::new(
-                model.clone(),
-                &MpcOptions {
-                    horizon: mpc_horizon,
-                    step: mpc_step,
-                    position_weight: mpc_weights[0],
-                    velocity_weight: mpc_weights[1],
-                    effort_weight: mpc_weights[2],
-                },
+        _ => {
+            let d = MpcOptions::default();
+            let w = match kw.mpc_weights {
+                Some(w) => read_tuple::<3>(w, "mpc_weights")?,
+                None => [d.position_weight, d.velocity_weight, d.effort_weight],
+            };
+            let horizon = match kw.mpc_horizon {
+                Some(h) => crate::whole::count(h, "mpc_horizon")?,
+                None => d.horizon,
+            };
+            Box::new(
+                Mpc::new(
+                    m,
+                    &MpcOptions {
+                        horizon,
+                        step: kw.mpc_step.unwrap_or(d.step),
+                        position_weight: w[0],
+                        velocity_weight: w[1],
+                        effort_weight: w[2],
+                    },
+                )
+                .map_err(control_to_py)?,
             )
-            .map_err(control_to_py)?,
-        ),
-        other => {
-            return Err(input_error(format!(
-                "controller: unknown '{other}' (ct, pid, smc, ntsm, mpc)"
-            )));
         }
     };
     let monitor = monitor.map(|m| MonitorOptions {
@@ -747,28 +792,7 @@ pub fn simulate(
         }),
         ..m
     });
-    let o = SimOptions {
-        dt,
-        settle,
-        encoder_noise,
-        velocity_cutoff,
-        seed,
-        monitor,
-    };
-    let r = py
-        .detach(|| {
-            ftarm_control::simulate(
-                &model,
-                &mut plant,
-                ctl.as_mut(),
-                &reference,
-                &faults,
-                tool,
-                &o,
-            )
-        })
-        .map_err(control_to_py)?;
-    Ok(SimResult { inner: r })
+    Ok((ctl, monitor))
 }
 
 /// Iterative learning control (Eqs. 5-6): `trials` closed-loop runs of `trajectory` with a PD
@@ -789,7 +813,7 @@ pub fn ilc<'py>(
     kd: Option<&Bound<'py, PyAny>>,
     gamma_p: Option<&Bound<'py, PyAny>>,
     gamma_d: Option<&Bound<'py, PyAny>>,
-    faults: Option<&Bound<'py, PyList>>,
+    faults: Option<&Bound<'py, PyAny>>,
     payload: f64,
     encoder_noise: f64,
     dt: f64,

@@ -69,7 +69,8 @@ pub struct MonitorOptions {
     pub step_onset: Option<usize>,
     pub step_window: usize,
     pub threshold_sigma: f64,
-    /// N m (or N) per joint; one value for all, or one per joint.
+    /// N m (or N) per joint; one value for all, or one per joint (a number is read as one).
+    #[serde(deserialize_with = "one_or_many")]
     pub threshold_floor: Vec<f64>,
     /// The share of the mass matrix the model may miss (an unknown payload's inertia, say): while
     /// the reference's acceleration is D away from its own baseline (the residual's time
@@ -115,9 +116,24 @@ mod zero_is_none {
         s.serialize_u64(v.unwrap_or(0) as u64)
     }
     pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<usize>, D::Error> {
-        let k = usize::deserialize(d)?;
-        Ok((k > 0).then_some(k))
+        // A null (from Python's None) is None too.
+        Ok(Option::<usize>::deserialize(d)?.filter(|&k| k > 0))
     }
+}
+
+/// A list of numbers, or one number as a list of one.
+fn one_or_many<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Vec<f64>, D::Error> {
+    #[derive(serde::Deserialize)]
+    #[serde(untagged)]
+    enum OneOrMany {
+        One(f64),
+        Many(Vec<f64>),
+    }
+    use serde::Deserialize;
+    Ok(match OneOrMany::deserialize(d)? {
+        OneOrMany::One(x) => vec![x],
+        OneOrMany::Many(v) => v,
+    })
 }
 
 /// What a diagnosis says the fault is, with its estimated size.

@@ -3,25 +3,30 @@
 //! the simulation options.
 
 use crate::error::Result;
-use crate::scenario::{ControllerSpec, Scenario};
+use crate::scenario::{ControllerSpec, SimulationSpec};
 use ftarm_control::{
-    Compensation, ComputedTorque, Controller, Mpc, Ntsm, Payload, Pid, Plant, PlantOptions,
-    SimOptions, Smc,
+    Compensation, ComputedTorque, Controller, MonitorOptions, Mpc, Ntsm, Payload, Pid, Plant,
+    PlantOptions, SimOptions, Smc,
 };
 use ftarm_model::Model;
 use nalgebra::Vector3;
 use std::sync::Arc;
 
-/// The plant: the true arm, with the scenario's payload at its tool.
-pub fn plant(model: &Model, tool: usize, s: &Scenario) -> Result<Plant> {
-    let sim = &s.simulation;
+/// The plant: the true arm, with the simulation's payload at its tool and its friction.
+pub fn plant(
+    model: &Model,
+    tool: usize,
+    sim: &SimulationSpec,
+    friction: Friction,
+) -> Result<Plant> {
     let o = PlantOptions {
+        viscous: friction.viscous,
+        coulomb: friction.coulomb,
         payload: (sim.payload != 0.0).then_some(Payload {
             mass: sim.payload,
             offset: Vector3::from(sim.payload_offset),
         }),
         integrator: sim.integrator,
-        ..PlantOptions::default()
     };
     Ok(Plant::new(model, tool, &o)?)
 }
@@ -52,15 +57,23 @@ pub fn compensates(spec: &ControllerSpec) -> bool {
     }
 }
 
-/// The loop's options (with the monitor when the supervisor is on).
-pub fn sim_options(s: &Scenario) -> SimOptions {
-    let sim = &s.simulation;
+/// The plant's friction per joint: empty, the URDF's (a scenario always takes the URDF's).
+#[derive(Clone, Debug, Default)]
+pub struct Friction {
+    /// Viscous coefficients (N m s/rad).
+    pub viscous: Vec<f64>,
+    /// Coulomb torques (N m).
+    pub coulomb: Vec<f64>,
+}
+
+/// The loop's options, with the monitor if there is one.
+pub fn sim_options(sim: &SimulationSpec, monitor: Option<MonitorOptions>) -> SimOptions {
     SimOptions {
         dt: sim.dt,
         settle: sim.settle,
         encoder_noise: sim.encoder_noise,
         velocity_cutoff: sim.velocity_cutoff,
         seed: sim.seed,
-        monitor: s.supervisor.enabled.then(|| s.monitor.clone()),
+        monitor,
     }
 }

@@ -17,7 +17,7 @@
 //!   the limits, or no path), the arm holds where it stopped and the run ends `infeasible`
 //!   with the reason.
 
-use super::control::{compensates, controller, plant, sim_options};
+use super::control::{Friction, compensates, controller, plant, sim_options};
 use super::events::{Event, EventKind, EventLog};
 use super::motion::{Motion, make_motion, retime_options};
 use super::setup::{IkFree, Setup, solve_goal};
@@ -150,11 +150,11 @@ pub fn run(s: &Scenario, source: &str) -> Result<RunResult> {
         &s.smoothing,
         &s.retiming,
     )?;
-    let mut plant =
-        plant(&model, setup.tool, s).map_err(|e| in_section(e, source, "simulation"))?;
+    let mut plant = plant(&model, setup.tool, &s.simulation, Friction::default())
+        .map_err(|e| in_section(e, source, "simulation"))?;
     let mut ctl = controller(&model, &s.controller, o.enabled)
         .map_err(|e| in_section(e, source, &s.controller.section()))?;
-    let sim = sim_options(s);
+    let sim = sim_options(&s.simulation, o.enabled.then(|| s.monitor.clone()));
     let (mut phase, mut pending) = match first {
         Ok(m) => {
             let record = record_of(&m, 0.0, &[], &all, dof, clock.elapsed().as_secs_f64())?;

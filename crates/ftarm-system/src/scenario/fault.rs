@@ -36,13 +36,40 @@ pub enum ProfileName {
 }
 
 /// A joint by 0-based index or by name.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 #[serde(untagged)]
 pub enum JointRef {
     /// 0-based, in the robot's joint order.
     Index(usize),
     /// A joint name of the robot.
     Name(String),
+}
+
+impl<'de> Deserialize<'de> for JointRef {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        struct Visitor;
+        impl serde::de::Visitor<'_> for Visitor {
+            type Value = JointRef;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a 0-based joint index or a joint name")
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> std::result::Result<JointRef, E> {
+                usize::try_from(v)
+                    .map(JointRef::Index)
+                    .map_err(|_| E::invalid_value(serde::de::Unexpected::Unsigned(v), &self))
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> std::result::Result<JointRef, E> {
+                match u64::try_from(v) {
+                    Ok(u) => self.visit_u64(u),
+                    Err(_) => Err(E::invalid_value(serde::de::Unexpected::Signed(v), &self)),
+                }
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> std::result::Result<JointRef, E> {
+                Ok(JointRef::Name(v.to_string()))
+            }
+        }
+        d.deserialize_any(Visitor)
+    }
 }
 
 /// One fault. Values its kind and profile do not use are errors, not ignored.

@@ -38,7 +38,7 @@ impl Default for PlannerSpec {
 
 impl PlannerSpec {
     /// The planner it names, with its options (the one registration a new planner needs).
-    pub fn planner(&self) -> Box<dyn Planner + '_> {
+    pub fn planner(&self) -> Box<dyn Planner + Send + Sync + '_> {
         use ftarm_plan::planners::{annealing, astar, rrt, teb, workspace};
         let lattice = |variant, o: &AStarOptions| astar::LatticeAStar {
             variant,

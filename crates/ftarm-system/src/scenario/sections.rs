@@ -40,6 +40,23 @@ pub const SECTIONS: &[&str] = &[
     "collision",
 ];
 
+/// `value` read as the schema's `T` at `section` (a scenario's table, or an options argument
+/// of the bindings: `planner`, `controller`, `monitor`): errors name `section.field`.
+pub fn read<T: DeserializeOwned>(value: Value, source: &str, section: &str) -> Result<T> {
+    serde_path_to_error::deserialize(value).map_err(|e| {
+        let path = e.path().to_string();
+        let at = if path == "." {
+            section.to_string()
+        } else if path.starts_with('[') {
+            format!("{section}{path}")
+        } else {
+            format!("{section}.{path}")
+        };
+        let message = e.inner().to_string();
+        field(source, &at, message.lines().next().unwrap_or_default())
+    })
+}
+
 /// `value` read as a T (its defaults filling what is left out) and written back; None: the
 /// defaults. Errors name `section.field`.
 fn through<T: Default + Serialize + DeserializeOwned>(
@@ -49,16 +66,7 @@ fn through<T: Default + Serialize + DeserializeOwned>(
 ) -> Result<Value> {
     let t: T = match value {
         None => T::default(),
-        Some(v) => serde_path_to_error::deserialize(v).map_err(|e| {
-            let path = e.path().to_string();
-            let at = if path == "." {
-                section.to_string()
-            } else {
-                format!("{section}.{path}")
-            };
-            let message = e.inner().to_string();
-            field(source, &at, message.lines().next().unwrap_or_default())
-        })?,
+        Some(v) => read(v, source, section)?,
     };
     Ok(serde_json::to_value(t).expect("every option struct has a JSON form"))
 }
