@@ -235,3 +235,36 @@ def test_options_objects_and_dicts_are_the_same_scenario_entries():
         ftarm.IastarOptions(weights=[1.0, 0.0, "x"])
     with pytest.raises(ftarm.ScenarioError, match="section"):
         ftarm._core.option_values("controller.lqr")
+
+
+def test_the_straight_line_distance_of_figure_7():
+    from ftarm.reproduce import segment_distance
+
+    a, b = np.zeros(3), np.array([1.0, 0.0, 0.0])
+    points = np.array([[0.5, 0.2, 0.0], [-1.0, 0.0, 0.0], [2.0, 0.0, 2.0], [0.3, 0.0, 0.0]])
+    assert np.allclose(segment_distance(points, a, b), [0.2, 1.0, np.sqrt(5.0), 0.0])
+    # A segment of no length: the distance to its point.
+    assert np.allclose(segment_distance(points, a, a), np.linalg.norm(points, axis=1))
+
+
+def test_reproduce_figures_7_and_8_in_both_scenes(tmp_path):
+    from ftarm import reproduce
+
+    paths = reproduce.reproduce("fig8", tmp_path, seeds=1)
+    assert {p.name for p in paths} == {"fig7_fig8.csv", "fig8.md", "fig8_motion_length.png"}
+    assert (tmp_path / "fig8_motion_length.png").stat().st_size > 10_000
+    md = (tmp_path / "fig8.md").read_text()
+    for scene in reproduce.PATH_SCENES:
+        for planner in reproduce.PATH_PLANNERS:
+            assert f"| {scene} | {planner} |" in md
+    rows = list(__import__("csv").DictReader((tmp_path / "fig7_fig8.csv").open()))
+    robot = ftarm.Robot.builtin("ur5")
+    for r in rows:
+        if int(r["solved"]):
+            # The tool travels at least the straight line, and strays from it by less than it travels.
+            scene = ftarm.Scene.builtin(r["scene"])
+            straight = np.linalg.norm(robot.fk(scene.goal)[:3, 3] - robot.fk(scene.start)[:3, 3])
+            assert float(r["median_motion_length_m"]) >= straight - 1e-9
+            assert 0.0 <= float(r["median_max_deviation_m"]) < float(r["median_motion_length_m"])
+    # The paper's own figures stand beside ftarm's.
+    assert "| indoor_table | iastar | 1/1 |" in md and "| 2.3 |" in md

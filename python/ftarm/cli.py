@@ -172,9 +172,9 @@ def parser() -> argparse.ArgumentParser:
         "reproduce",
         help="the paper's experiments (tables as markdown and CSV beside the paper's numbers, figures as PNG)",
     )
-    c.add_argument("what", nargs="?", default="all", choices=["table1", "table2", "fig9", "fig10", "all"])
+    c.add_argument("what", nargs="?", default="all", choices=["table1", "table2", "fig7", "fig8", "fig9", "fig10", "all"])
     c.add_argument("-o", "--output", metavar="DIR", default="reproduced", help="folder for the files (default: reproduced)")
-    c.add_argument("--seeds", type=int, help="seeds per setting (default: 10 for table1, 30 for table2)")
+    c.add_argument("--seeds", type=int, help="seeds per setting (default: 10 for table1, fig7 and fig8 (tasks per scene), 30 for table2)")
     c.set_defaults(func=cmd_reproduce)
     c = sub.add_parser("list", help="the built-in scenarios")
     c.set_defaults(func=cmd_list)

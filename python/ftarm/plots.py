@@ -4,7 +4,10 @@
 - Fig. 9: each joint's tracking error |q - q_ref| (rad) over time, one panel per joint (numbered
   from 1 at the base, as in the paper), a line per controller, the faults' onsets marked;
 - Fig. 10: the tool's deviation from where the reference puts it, x, y and z (mm), one panel per
-  axis.
+  axis;
+- Figs. 7-8 of the planners: the tool point's deviation from the straight line between its
+  start and goal, and its accumulated travel, over the motion's normalised time, one panel per
+  scene (see `ftarm.reproduce`).
 """
 
 from __future__ import annotations
@@ -91,3 +94,28 @@ def save_fault_tolerance_figures(runs: dict[str, Any], directory: str | Path, fa
         plt.close(fig)
         paths.append(path)
     return paths
+
+
+def save_path_figure(curves: dict[str, dict[str, Any]], figure: str, directory: str | Path) -> Path:
+    """Fig. 7 (`figure="fig7"`: path deviation) or Fig. 8 ("fig8": motion length) from
+    `ftarm.reproduce.scene_paths()["curves"]`, as a PNG in `directory`; returns its path."""
+    if figure not in ("fig7", "fig8"):
+        raise InputError(f"figure: expected 'fig7' or 'fig8', got {figure!r}")
+    if not isinstance(curves, dict) or not curves:
+        raise InputError("curves: expected the curves of at least one scene")
+    plt = _pyplot()
+    fig, axes = plt.subplots(1, len(curves), figsize=(5 * len(curves), 3.6), squeeze=False)
+    for k, (ax, (scene, by_planner)) in enumerate(zip(axes[0], curves.items())):
+        for planner, (s, deviation, length) in by_planner.items():
+            ax.plot(s, deviation if figure == "fig7" else length, lw=1.0, label=planner)
+        ax.set_title(f"Scenario {k + 1}: {scene}")
+        ax.set_xlabel("normalised time")
+        ax.set_ylabel("tool deviation from the straight line (m)" if figure == "fig7" else "tool travel (m)")
+        ax.legend(fontsize=7)
+    fig.suptitle("Path deviation (Fig. 7)" if figure == "fig7" else "Motion length (Fig. 8)")
+    fig.tight_layout()
+    path = Path(directory) / ("fig7_path_deviation.png" if figure == "fig7" else "fig8_motion_length.png")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path

@@ -14,11 +14,20 @@ folder.
   seeds (medians). Mean moving deviation is the mean |tool - tool_ref| over the run (mm);
   angular deviation is the mean |q - q_ref| over the run and the joints (rad). The paper's
   "run time" has no stated definition and is not reproduced.
+- **fig7**, **fig8**: the paper's "path error" and "path length change" of each planner in
+  the indoor (Scenario 1, `indoor_table`) and outdoor (Scenario 2, `outdoor_yard`) scenes,
+  which the paper does not define. ftarm's definitions: each planner's path (A*, RRT, SA,
+  TEB, IASA; seeded by the task's index) is smoothed and retimed at half the velocity limits,
+  and the tool point is followed along the trajectory at 1 kHz. **Path deviation** (Fig. 7)
+  is the tool point's distance (m) from the straight segment joining its start and goal
+  positions: how far the path strays from the direct line. **Motion length** (Fig. 8) is the
+  tool point's accumulated travel (m). The figures draw both over the motion's normalised
+  time for the scene's own task; the tables give, over `seeds` tasks (the scene's own, then
+  its start and goal each moved by up to 0.3 rad per joint, seeded by the task's index,
+  collision-free), the median and the worst of each path's largest deviation and of its
+  length. Nothing here is tuned: every planner runs at its defaults.
 - **fig9**, **fig10**: joint tracking errors and the tool's deviation per axis, seed 0
   (matplotlib).
-
-The paper's Figs. 7-8 ("path error", "path length change" in the indoor and outdoor scenes)
-give no definitions; they are not reproduced yet.
 """
 
 from __future__ import annotations
@@ -28,6 +37,8 @@ import statistics
 import sys
 from pathlib import Path
 from typing import Any
+
+import numpy as np
 
 from . import CollisionWorld, Robot, Scene, plan, plots, scenarios
 from .errors import InputError
@@ -48,7 +59,16 @@ PAPER_TABLE2 = {
     "Improved A-star + SM controller": (0.50, 2.00),
 }
 
-EXPERIMENTS = ("table1", "table2", "fig9", "fig10")
+#: The paper's Figs. 7-8 as its text reads them (m): the largest path error, and the largest
+#: motion length, of the planners it names, per scene.
+PAPER_FIG7 = {"indoor_table": {"iastar": 0.4, "rrt": 2.2}, "outdoor_yard": {"iastar": 0.6, "rrt": 2.1}}
+PAPER_FIG8 = {"indoor_table": {"iastar": 2.3, "teb": 3.0}, "outdoor_yard": {"iastar": 2.0, "sa": 2.8}}
+
+#: Scenario 1 (indoor) and Scenario 2 (outdoor) of Figs. 7-8, and the planners they compare.
+PATH_SCENES = ("indoor_table", "outdoor_yard")
+PATH_PLANNERS = ("astar", "rrt", "sa", "teb", "iastar")
+
+EXPERIMENTS = ("table1", "table2", "fig7", "fig8", "fig9", "fig10")
 
 
 def _progress(done: int, total: int, label: str) -> None:
@@ -107,6 +127,98 @@ def table2(seeds: int = 30) -> dict[str, dict]:
         out.update(scenarios.fault_tolerance(seeds=seeds, controllers={name: scenarios.CONTROLLERS[name]}))
         _progress(k + 1, len(names), "table2")
     return out
+
+
+def segment_distance(points: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Each point's distance (m) from the segment from `a` to `b`."""
+    ab = b - a
+    span = float(ab @ ab)
+    s = np.clip((points - a) @ ab / span, 0.0, 1.0) if span > 0 else np.zeros(len(points))
+    return np.linalg.norm(points - (a + s[:, None] * ab), axis=1)
+
+
+def _tasks(robot: Robot, world: CollisionWorld, scene: Scene, count: int) -> list[tuple[np.ndarray, np.ndarray]]:
+    """The scene's own task, then its start and goal moved by up to 0.3 rad per joint (task k
+    seeded by k), each collision-free and within the limits."""
+    lo, hi = robot.limits["lower"], robot.limits["upper"]
+    start, goal = np.asarray(scene.start), np.asarray(scene.goal)
+    tasks = [(start, goal)]
+    for k in range(1, count):
+        rng = np.random.default_rng(k)
+        for _ in range(1000):
+            a, b = (np.clip(q + rng.uniform(-0.3, 0.3, len(q)), lo, hi) for q in (start, goal))
+            if not world.in_collision(np.vstack([a, b])).any():
+                tasks.append((a, b))
+                break
+        else:  # pragma: no cover - the shipped scenes have room around their tasks
+            raise InputError(f"seeds: no collision-free task {k} near the scene's own")
+    return tasks
+
+
+def scene_paths(seeds: int = 10) -> dict[str, Any]:
+    """Figs. 7-8: per scene and planner, the rows over the tasks and the curves of the scene's
+    own task (normalised time, deviation, accumulated length)."""
+    seeds = scenarios._seeds(seeds)
+    robot = Robot.builtin("ur5")
+    rows, curves = [], {}
+    jobs = len(PATH_SCENES) * seeds * len(PATH_PLANNERS)
+    done = 0
+    for name in PATH_SCENES:
+        scene = Scene.builtin(name)
+        world = CollisionWorld(robot, scene)
+        per: dict[str, list[tuple[float, float]]] = {p: [] for p in PATH_PLANNERS}
+        failed: dict[str, list[str]] = {p: [] for p in PATH_PLANNERS}
+        for k, (start, goal) in enumerate(_tasks(robot, world, scene, seeds)):
+            for planner in PATH_PLANNERS:
+                options = {} if planner in ("astar", "iastar") else {"seed": k}
+                r = plan(robot, scene, start, goal, planner={planner: options}, world=world)
+                done += 1
+                _progress(done, jobs, "fig7-8")
+                if not r.success:
+                    failed[planner].append(r.status)
+                    continue
+                traj = r.smooth().retime(velocity_scale=0.5)
+                tool = robot.fk(traj.q)[:, :3, 3]
+                deviation = segment_distance(tool, tool[0], tool[-1])
+                length = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(tool, axis=0), axis=1))])
+                per[planner].append((float(deviation.max()), float(length[-1])))
+                if k == 0:
+                    curves.setdefault(name, {})[planner] = (traj.t / traj.t[-1], deviation, length)
+        for planner, runs in per.items():
+            dev = [d for d, _ in runs]
+            length = [n for _, n in runs]
+            stat = (lambda f, v: f(v) if v else float("nan"))
+            rows.append(
+                {
+                    "scene": name,
+                    "planner": planner,
+                    "tasks": seeds,
+                    "solved": len(runs),
+                    "median_max_deviation_m": stat(statistics.median, dev),
+                    "worst_max_deviation_m": stat(max, dev),
+                    "median_motion_length_m": stat(statistics.median, length),
+                    "worst_motion_length_m": stat(max, length),
+                    "failures": "; ".join(f"{st} x{failed[planner].count(st)}" for st in sorted(set(failed[planner]))),
+                }
+            )
+    return {"rows": rows, "curves": curves}
+
+
+def scene_paths_markdown(rows: list[dict[str, Any]], figure: str) -> str:
+    """Fig. 7's (deviation) or Fig. 8's (length) table, the paper's figures beside."""
+    key, paper = ("max_deviation", PAPER_FIG7) if figure == "fig7" else ("motion_length", PAPER_FIG8)
+    what = "largest path deviation" if figure == "fig7" else "motion length"
+    lines = [
+        f"| scene | planner | solved | median {what} (m) | worst (m) | paper (m) | unsolved |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        p = paper[r["scene"]].get(r["planner"])
+        lines.append(
+            f"| {r['scene']} | {r['planner']} | {r['solved']}/{r['tasks']} | {r[f'median_{key}_m']:.3f} | "
+            f"{r[f'worst_{key}_m']:.3f} | {p if p is not None else '(not given)'} | {r['failures'] or '-'} |"
+        )
+    return "\n".join(lines)
 
 
 def _write_csv(path: Path, rows: list[dict[str, Any]]) -> None:
@@ -168,6 +280,15 @@ def reproduce(what: str, out: str | Path, seeds: int | None = None) -> list[Path
         _write_csv(out / "table2.csv", flat)
         (out / "table2.md").write_text("# Table 2 (the fault-tolerance benchmark)\n\n" + table2_markdown(table) + "\n")
         written += [out / "table2.md", out / "table2.csv"]
+    path_figs = [f for f in ("fig7", "fig8") if f in todo]
+    if path_figs:
+        result = scene_paths(seeds if seeds is not None else 10)
+        _write_csv(out / "fig7_fig8.csv", result["rows"])
+        written.append(out / "fig7_fig8.csv")
+        titles = {"fig7": "Fig. 7: path deviation", "fig8": "Fig. 8: motion length"}
+        for f in path_figs:
+            (out / f"{f}.md").write_text(f"# {titles[f]} (indoor and outdoor scenes)\n\n" + scene_paths_markdown(result["rows"], f) + "\n")
+            written += [out / f"{f}.md", plots.save_path_figure(result["curves"], f, out)]
     figs = [f for f in ("fig9", "fig10") if f in todo]
     if figs:
         runs = scenarios.fault_tolerance_runs(0)
