@@ -268,3 +268,39 @@ def test_reproduce_figures_7_and_8_in_both_scenes(tmp_path):
             assert 0.0 <= float(r["median_max_deviation_m"]) < float(r["median_motion_length_m"])
     # The paper's own figures stand beside ftarm's.
     assert "| indoor_table | iastar | 1/1 |" in md and "| 2.3 |" in md
+
+
+def test_a_run_tells_its_progress_and_a_failing_callback_is_raised():
+    calls: list[tuple[float, float]] = []
+    r = ftarm.Scenario.builtin("hotcell").run(progress=lambda t, end: calls.append((t, end)))
+    times = [t for t, _ in calls]
+    assert times == sorted(times) and times[0] == 0.0
+    # Every 50 ms of simulated time, up to the end; the expected end never lies behind.
+    assert len(calls) == pytest.approx(r.metrics["duration"] / 0.05, abs=2)
+    assert all(end >= t for t, end in calls)
+    assert calls[-1][1] == pytest.approx(r.metrics["duration"], abs=0.01)
+    with pytest.raises(ZeroDivisionError):
+        ftarm.Scenario.builtin("hotcell").run(progress=lambda t, end: 1 / 0)
+    with pytest.raises(ftarm.InputError, match="^progress: expected a callable"):
+        ftarm.Scenario.builtin("hotcell").run(progress=3)
+
+
+def test_the_progress_bar_shows_on_a_terminal_after_its_delay_only():
+    import io
+
+    from ftarm.progress import ProgressBar
+
+    class Terminal(io.StringIO):
+        def isatty(self) -> bool:
+            return True
+
+    shown = Terminal()
+    bar = ProgressBar("run", delay=0.0, stream=shown)
+    bar.update(1.0, 4.0, "s")
+    bar.close()
+    assert "[#######" in shown.getvalue() and "1.0/4.0 s" in shown.getvalue() and shown.getvalue().endswith("\n")
+    for stream, delay in [(io.StringIO(), 0.0), (Terminal(), 60.0)]:
+        bar = ProgressBar("run", delay=delay, stream=stream)
+        bar.update(1.0, 4.0)
+        bar.close()
+        assert stream.getvalue() == ""

@@ -16,6 +16,7 @@ import numpy as np
 from . import describe as describe_cmd
 from ._core import Scenario
 from .errors import Error
+from .progress import ProgressBar
 
 
 def load(name: str) -> Scenario:
@@ -93,7 +94,11 @@ def cmd_run(args: argparse.Namespace) -> int:
         s = s.with_seed(args.seed)
     if args.command == "simulate":
         s = s.without_supervisor()
-    r = s.run()
+    bar = ProgressBar(args.command)
+    try:
+        r = s.run(progress=lambda t, end: bar.update(t, end, "s"))
+    finally:
+        bar.close()
     summary = " ".join(s.description.split()).split(". ")[0]
     print(f"{s.name}: {summary}" if summary else s.name)
     print(_events(r))

@@ -34,7 +34,6 @@ from __future__ import annotations
 
 import csv
 import statistics
-import sys
 from pathlib import Path
 from typing import Any
 
@@ -42,6 +41,7 @@ import numpy as np
 
 from . import CollisionWorld, Robot, Scene, plan, plots, scenarios
 from .errors import InputError
+from .progress import ProgressBar
 
 #: The paper's Table 1: running time (s), nodes, path cost (m), mobility performance (%).
 PAPER_TABLE1 = {
@@ -71,15 +71,15 @@ PATH_PLANNERS = ("astar", "rrt", "sa", "teb", "iastar")
 EXPERIMENTS = ("table1", "table2", "fig7", "fig8", "fig9", "fig10")
 
 
+_bars: dict[str, ProgressBar] = {}
+
+
 def _progress(done: int, total: int, label: str) -> None:
-    """A progress bar on stderr, when it is a terminal."""
-    if not sys.stderr.isatty():
-        return
-    width = 30
-    filled = int(width * done / max(total, 1))
-    end = "\n" if done >= total else ""
-    sys.stderr.write(f"\r{label:>8s} [{'#' * filled}{'.' * (width - filled)}] {done}/{total}{end}")
-    sys.stderr.flush()
+    """The experiment's progress bar (on a terminal, after its first second)."""
+    bar = _bars.setdefault(label, ProgressBar(label))
+    bar.update(done, total)
+    if done >= total:
+        _bars.pop(label).close()
 
 
 def table1(seeds: int = 10) -> list[dict[str, Any]]:

@@ -200,10 +200,34 @@ impl Scenario {
 
     /// Plan, then execute under the fault-tolerant supervisor (Fig. 5): faults detected,
     /// isolated and accommodated, a replan when a joint is lost. Returns a RunResult.
-    fn run(&self, py: Python<'_>) -> PyResult<RunResult> {
-        let r = py
-            .detach(|| ftarm_system::run(&self.inner, &self.source))
-            .map_err(system_to_py)?;
+    /// `progress`, if given, is called as progress(t, expected_end) every 50 ms of simulated
+    /// time (s; the expected end moves when a fault stops the arm or a replan adds motion);
+    /// an exception it raises ends the calls and is raised when the run is over.
+    #[pyo3(signature = (progress = None))]
+    fn run(&self, py: Python<'_>, progress: Option<Py<PyAny>>) -> PyResult<RunResult> {
+        if let Some(f) = &progress {
+            if !f.bind(py).is_callable() {
+                return Err(crate::errors::input_error(format!(
+                    "progress: expected a callable progress(t, expected_end), got {}",
+                    f.bind(py).get_type().name()?
+                )));
+            }
+        }
+        let mut failure: Option<PyErr> = None;
+        let r = py.detach(|| {
+            let mut tell = |p: ftarm_system::run::Progress| {
+                if let (Some(f), None) = (&progress, &failure) {
+                    let called =
+                        Python::attach(|py| f.call1(py, (p.time, p.expected_end)).map(|_| ()));
+                    failure = called.err();
+                }
+            };
+            ftarm_system::run::run_with_progress(&self.inner, &self.source, &mut tell)
+        });
+        if let Some(e) = failure {
+            return Err(e);
+        }
+        let r = r.map_err(system_to_py)?;
         Ok(RunResult {
             summary: r.summary(&self.inner),
             inner: r,

@@ -10,4 +10,4 @@ pub mod supervisor;
 
 pub use events::{Event, EventKind};
 pub use setup::Setup;
-pub use supervisor::{MotionRecord, RunResult, RunStatus, run};
+pub use supervisor::{MotionRecord, Progress, RunResult, RunStatus, run, run_with_progress};

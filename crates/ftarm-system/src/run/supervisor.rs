@@ -121,6 +121,25 @@ enum Pending {
 
 /// Run a scenario under the supervisor; `source` names it in errors.
 pub fn run(s: &Scenario, source: &str) -> Result<RunResult> {
+    run_with_progress(s, source, &mut |_| {})
+}
+
+/// How far a run has come, told every 50 ms of simulated time.
+#[derive(Clone, Copy, Debug)]
+pub struct Progress {
+    /// Simulated time (s).
+    pub time: f64,
+    /// When the run is now expected to end (s): the motion being followed, then the settling
+    /// time; it moves when a fault stops the arm or a replan adds motion.
+    pub expected_end: f64,
+}
+
+/// [`run`], telling `progress` how far it has come (for a progress bar).
+pub fn run_with_progress(
+    s: &Scenario,
+    source: &str,
+    progress: &mut dyn FnMut(Progress),
+) -> Result<RunResult> {
     let setup = Setup::new(s, source)?;
     let model = setup.model.clone();
     let dof = model.dof();
@@ -231,8 +250,23 @@ pub fn run(s: &Scenario, source: &str) -> Result<RunResult> {
     let (mut q_ref, mut qd_ref, mut qdd_ref) = (vec![0.0; dof], vec![0.0; dof], vec![0.0; dof]);
     // The last speed estimate of a free joint being waited for (to brake at a turning point).
     let mut free_speed: Option<f64> = None;
+    let tell_every = ((0.05 / sim.dt).round() as usize).max(1);
+    let mut tick = 0usize;
     loop {
         let t = run.time();
+        if tick % tell_every == 0 {
+            let expected_end = match (&phase, end_at) {
+                (_, Some(e)) => e,
+                (Phase::Track { reference, t0 }, None) => t0 + reference.duration() + o.settle,
+                (Phase::Stop { begun, duration, .. }, None) => begun + duration + o.settle,
+                (Phase::Hold { .. }, None) => t + o.settle,
+            };
+            progress(Progress {
+                time: t,
+                expected_end: expected_end.max(t),
+            });
+        }
+        tick += 1;
         if t > o.max_duration {
             status = RunStatus::TimeLimit;
             reason = format!(
