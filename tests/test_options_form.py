@@ -136,3 +136,37 @@ def test_the_monitors_learner_is_the_keyword_forms_os_elm(benchmark):
         diagnosis=ftarm.MonitorOptions(noise=1e-4), **common,
     )
     assert not np.array_equal(without.fault_estimate, by_options.fault_estimate)
+
+
+def test_smoothing_retiming_and_collision_options_act_as_their_keywords(paper):
+    robot, scene, world = paper
+    res = ftarm.plan(robot, scene, world=world)
+    by_keywords = res.smooth(blend=0.3, max_blend=0.4).retime(velocity_scale=0.5, dt=2e-3)
+    by_options = res.smooth(options=ftarm.JointSmoothingOptions(blend=0.3, max_blend=0.4)).retime(
+        options=ftarm.RetimingOptions(velocity_scale=0.5, dt=2e-3)
+    )
+    assert np.array_equal(by_keywords.q, by_options.q) and np.array_equal(by_keywords.t, by_options.t)
+    default = res.smooth().retime()
+    assert not np.array_equal(default.t[-1:], by_options.t[-1:])
+    tool = res.smooth_tool(options={"spacing": 0.01})
+    assert np.array_equal(tool.sample(0.01), res.smooth_tool(spacing=0.01).sample(0.01))
+    padded = ftarm.CollisionWorld(robot, scene, options=ftarm.CollisionOptions(padding=0.05))
+    assert padded.padding == ftarm.CollisionWorld(robot, scene, padding=0.05).padding == 0.05
+    # The improved A*'s path passes within millimetres of a box: free, but not with 5 cm to spare.
+    dense = ftarm.plan(robot, scene, world=world).smooth().sample(0.01)
+    assert not world.in_collision(dense).any() and padded.in_collision(dense).any()
+
+
+def test_an_options_object_of_another_section_is_refused_by_name(paper):
+    robot, scene, world = paper
+    res = ftarm.plan(robot, scene, world=world)
+    with pytest.raises(ftarm.InputError, match=r"^options: expected the options of \[smoothing\.joint\], got ToolSmoothingOptions"):
+        res.smooth(options=ftarm.ToolSmoothingOptions())
+    with pytest.raises(ftarm.InputError, match=r"^planner: expected the options of \[planner\], got NtsmOptions"):
+        ftarm.plan(robot, scene, world=world, planner=ftarm.NtsmOptions())
+    with pytest.raises(ftarm.InputError, match=r"^blend: give it in the options object"):
+        res.smooth(blend=0.3, options=ftarm.JointSmoothingOptions())
+    with pytest.raises(ftarm.InputError, match=r"^blend: must be in \(0, 0.5\]"):
+        res.smooth(options={"blend": 0.9})
+    with pytest.raises(ftarm.InputError, match=r"^velocity_limits: "):
+        res.retime(options=ftarm.RetimingOptions(velocity_limits=[1.0, 2.0]))

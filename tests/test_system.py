@@ -38,6 +38,9 @@ def test_a_dict_with_the_files_keys_is_a_scenario():
         ({"planner": {"dijkstra": {}}}, "planner", "unknown variant"),
         ({"supervisor": {"rest_speed": -1.0}}, "supervisor.rest_speed", "must be positive"),
         ({"simulation": {"dt": float("nan")}}, "simulation.dt", "finite number"),
+        ({"smoothing": {"joint": {"blend": 0.9}}}, "smoothing.joint.blend", "must be in (0, 0.5]"),
+        ({"smoothing": {"joint": {"max_blend": -1.0}}}, "smoothing.joint.max_blend", "must be positive"),
+        ({"smoothing": {"tool": {"spacing": 0.0}}}, "smoothing.tool.spacing", "must be positive"),
     ],
 )
 def test_scenario_errors_name_the_field(change, path, words):

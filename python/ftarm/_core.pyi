@@ -153,8 +153,9 @@ class CollisionWorld:
         robot: Robot,
         scene: Scene | None = None,
         disabled_pairs: Sequence[tuple[str, str]] | None = None,
-        padding: float = 0.0,
-        self_padding: float = 0.0,
+        padding: float | None = None,
+        self_padding: float | None = None,
+        options: Options | Mapping[str, Any] | None = None,
     ) -> CollisionWorld: ...
     def in_collision(self, q: ArrayLike) -> bool | npt.NDArray[np.bool_]: ...
     def colliding_pair(self, q: Sequence[float] | ArrayLike) -> tuple[str, str] | None: ...
@@ -192,20 +193,27 @@ class PlanResult:
     @property
     def stats(self) -> dict[str, float]: ...
     def metrics(self, scene: Scene, step: float = 0.01, attenuation: float = 0.0) -> dict[str, float]: ...
-    def smooth(self, blend: float = 0.45, max_blend: float = 0.6) -> SmoothedPath: ...
+    def smooth(
+        self,
+        blend: float | None = None,
+        max_blend: float | None = None,
+        options: Options | Mapping[str, Any] | None = None,
+    ) -> SmoothedPath: ...
     def smooth_tool(
         self,
-        blend: float = 0.45,
-        max_blend: float = 0.15,
-        spacing: float = 0.005,
-        max_joint_step: float = 0.1,
+        blend: float | None = None,
+        max_blend: float | None = None,
+        spacing: float | None = None,
+        max_joint_step: float | None = None,
+        options: Options | Mapping[str, Any] | None = None,
     ) -> SmoothedPath: ...
     def retime(
         self,
         velocity_limits: Sequence[float] | None = None,
         acceleration_limits: Sequence[float] | None = None,
-        velocity_scale: float = 1.0,
-        dt: float = 1e-3,
+        velocity_scale: float | None = None,
+        dt: float | None = None,
+        options: Options | Mapping[str, Any] | None = None,
     ) -> Trajectory: ...
 
 @final
@@ -221,8 +229,9 @@ class SmoothedPath:
         self,
         velocity_limits: Sequence[float] | None = None,
         acceleration_limits: Sequence[float] | None = None,
-        velocity_scale: float = 1.0,
-        dt: float = 1e-3,
+        velocity_scale: float | None = None,
+        dt: float | None = None,
+        options: Options | Mapping[str, Any] | None = None,
     ) -> Trajectory: ...
 
 @final

@@ -15,8 +15,9 @@ use std::sync::{Arc, Mutex};
 /// and pairs proven never to collide are not checked. A robot shape and an obstacle closer
 /// than `padding` (m) count as colliding; two robot shapes closer than `self_padding` (m,
 /// default 0). A robot pair that collides at every sampled configuration is refused with its
-/// names. The world keeps the scene's obstacles: calls that take a world and a scene check
-/// that they match.
+/// names. `options`: a `CollisionOptions` (or a dict with its keys) in place of the keywords.
+/// The world keeps the scene's obstacles: calls that take a world and a scene check that they
+/// match.
 #[pyclass(module = "ftarm._core", frozen)]
 pub struct CollisionWorld {
     pub world: Arc<RsWorld>,
@@ -92,37 +93,40 @@ impl CollisionWorld {
 #[pymethods]
 impl CollisionWorld {
     #[new]
-    #[pyo3(signature = (robot, scene = None, disabled_pairs = None, padding = 0.0, self_padding = 0.0))]
+    #[pyo3(signature = (robot, scene = None, disabled_pairs = None, padding = None, self_padding = None, options = None))]
     fn new(
         py: Python<'_>,
         robot: &Robot,
         scene: Option<&Scene>,
         disabled_pairs: Option<&Bound<'_, PyAny>>,
-        padding: f64,
-        self_padding: f64,
+        padding: Option<f64>,
+        self_padding: Option<f64>,
+        options: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
-        let disabled_pairs = match disabled_pairs {
-            None => Vec::new(),
-            Some(list) => list
-                .try_iter()
-                .map_err(|_| input_error("disabled_pairs: expected a list of (link, link) pairs"))?
-                .enumerate()
-                .map(|(k, item)| {
-                    item?.extract::<(String, String)>().map_err(|_| {
-                        input_error(format!(
-                            "disabled_pairs[{k}]: expected a pair of link names"
-                        ))
-                    })
-                })
-                .collect::<PyResult<Vec<_>>>()?,
+        let options = match options {
+            Some(v) => {
+                crate::options::refuse_keywords(
+                    &[
+                        ("disabled_pairs", disabled_pairs.is_some()),
+                        ("padding", padding.is_some()),
+                        ("self_padding", self_padding.is_some()),
+                    ],
+                    "options",
+                    "ftarm.CollisionOptions(padding=0.01)",
+                )?;
+                crate::options::section_from_py(v, "options", "CollisionWorld", "collision")?
+            }
+            None => {
+                let d = WorldOptions::default();
+                WorldOptions {
+                    disabled_pairs: pairs_of(disabled_pairs)?,
+                    padding: padding.unwrap_or(d.padding),
+                    self_padding: self_padding.unwrap_or(d.self_padding),
+                    ..d
+                }
+            }
         };
         let obstacles = scene.map(|s| s.inner.obstacles.clone()).unwrap_or_default();
-        let options = WorldOptions {
-            disabled_pairs,
-            padding,
-            self_padding,
-            ..WorldOptions::default()
-        };
         let model = robot.model.clone();
         let world = py
             .detach(|| RsWorld::new(model, &obstacles, &options))
@@ -250,5 +254,24 @@ impl CollisionWorld {
             self.world.objects.len(),
             self.world.pairs.len()
         )
+    }
+}
+
+/// The link pairs of the keyword `disabled_pairs`.
+fn pairs_of(disabled_pairs: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<(String, String)>> {
+    match disabled_pairs {
+        None => Ok(Vec::new()),
+        Some(list) => list
+            .try_iter()
+            .map_err(|_| input_error("disabled_pairs: expected a list of (link, link) pairs"))?
+            .enumerate()
+            .map(|(k, item)| {
+                item?.extract::<(String, String)>().map_err(|_| {
+                    input_error(format!(
+                        "disabled_pairs[{k}]: expected a pair of link names"
+                    ))
+                })
+            })
+            .collect(),
     }
 }

@@ -5,14 +5,32 @@ use crate::errors::ftarm_error;
 use pyo3::prelude::*;
 use serde::de::DeserializeOwned;
 
-/// `value` (an options object, or a dict with the schema's keys) as the section `T` that the
-/// argument `arg` of the function `source` takes; an unknown key or a wrong type is a
-/// `ScenarioError` that begins with `arg.field`.
+/// `value` (an options object of the scenario's `section`, or a dict with its keys) as the
+/// section's type `T`, for the argument `arg` of the function `source`. A `section` of
+/// tagged tables (`planner`, `controller`) takes any of its options classes; an options
+/// object of another section, an unknown key or a wrong type is an error that begins with
+/// `arg` (a `ScenarioError` at `arg.field` for the last two). An empty `section`: plain
+/// values only (the fault dicts).
 pub fn section_from_py<T: DeserializeOwned>(
     value: &Bound<'_, PyAny>,
     arg: &str,
     source: &str,
+    section: &str,
 ) -> PyResult<T> {
+    let mut value = value.clone();
+    if value.hasattr("_scenario_entry")? {
+        let given: String = value.getattr("section")?.extract()?;
+        let tagged = given.split_once('.').map(|(head, _)| head) == Some(section);
+        if !(tagged || given == section) {
+            return Err(crate::errors::input_error(format!(
+                "{arg}: expected the options of [{section}], got {} (the options of [{given}])",
+                value.get_type().name()?
+            )));
+        }
+        if !tagged {
+            value = value.call_method0("to_dict")?;
+        }
+    }
     let err = |field: &str, message: String| {
         let at = match field {
             "(document)" => arg.to_string(),
@@ -21,7 +39,7 @@ pub fn section_from_py<T: DeserializeOwned>(
         };
         Python::attach(|py| ftarm_error(py, "ScenarioError", format!("{at}: {message}")))
     };
-    let json = crate::scene::to_json_as(value, &err)?;
+    let json = crate::scene::to_json_as(&value, &err)?;
     ftarm_system::scenario::sections::read(json, source, arg).map_err(argument_error)
 }
 

@@ -4,7 +4,7 @@ use crate::collision::CollisionWorld;
 use crate::errors::{input_error, plan_to_py};
 use crate::robot::Robot;
 use crate::scene::Scene;
-use crate::trajectory::{SmoothedPath, Trajectory, retime_options};
+use crate::trajectory::{RetimeArgs, SmoothedPath, Trajectory, retime_options};
 use ftarm_model::frame_forward_kinematics;
 use ftarm_plan::planners::joint_length;
 use ftarm_plan::{AStarOptions, EdgeMode, WorldOptions};
@@ -134,31 +134,43 @@ impl PlanResult {
     }
 
     /// Smooth the path with Bezier corner blends (Eqs. 2-4), each proven collision-free in
-    /// the world it was planned in; `blend`: the largest share of the shorter adjacent
-    /// segment a blend takes (<= 0.5), `max_blend` its largest length (rad).
-    #[pyo3(signature = (blend = 0.45, max_blend = 0.6))]
-    fn smooth(&self, py: Python<'_>, blend: f64, max_blend: f64) -> PyResult<SmoothedPath> {
+    /// the world it was planned in. `options`: a `JointSmoothingOptions` (or a dict with its
+    /// keys); or the keywords `blend` (the largest share of the shorter adjacent segment a
+    /// blend takes, <= 0.5) and `max_blend` (its largest length, rad), the rest its defaults.
+    #[pyo3(signature = (blend = None, max_blend = None, options = None))]
+    fn smooth(
+        &self,
+        py: Python<'_>,
+        blend: Option<f64>,
+        max_blend: Option<f64>,
+        options: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<SmoothedPath> {
         if !self.success {
             return Err(plan_to_py(ftarm_plan::PlanError::Planning {
                 what: "smooth".into(),
                 message: format!("there is no path to smooth ({})", self.reason),
             }));
         }
-        if !(blend.is_finite() && blend > 0.0 && blend <= 0.5) {
-            return Err(input_error(format!(
-                "blend: must be in (0, 0.5], got {blend}"
-            )));
-        }
-        if !(max_blend.is_finite() && max_blend > 0.0) {
-            return Err(input_error(format!(
-                "max_blend: must be positive, got {max_blend}"
-            )));
-        }
-        let o = ftarm_plan::SmoothOptions {
-            blend,
-            max_blend,
-            ..ftarm_plan::SmoothOptions::default()
+        let d = ftarm_plan::SmoothOptions::default();
+        let o = match options {
+            Some(v) => {
+                crate::options::refuse_keywords(
+                    &[
+                        ("blend", blend.is_some()),
+                        ("max_blend", max_blend.is_some()),
+                    ],
+                    "options",
+                    "ftarm.JointSmoothingOptions(blend=0.3)",
+                )?;
+                crate::options::section_from_py(v, "options", "smooth", "smoothing.joint")?
+            }
+            None => ftarm_plan::SmoothOptions {
+                blend: blend.unwrap_or(d.blend),
+                max_blend: max_blend.unwrap_or(d.max_blend),
+                ..d
+            },
         };
+        o.validate().map_err(plan_to_py)?;
         let world = self.world.clone();
         let path = py.detach(|| {
             let mut cd = ftarm_plan::CollisionData::new(&world);
@@ -178,14 +190,17 @@ impl PlanResult {
     /// fails the blends around it are halved. The samples are then joined with small joint-space
     /// blends so the path can be retimed. Best on paths planned with space="workspace"; raises
     /// PlanningError when no blend at all can be followed.
-    #[pyo3(signature = (blend = 0.45, max_blend = 0.15, spacing = 0.005, max_joint_step = 0.1))]
+    /// `options`: a `ToolSmoothingOptions` (or a dict with its keys), or the keywords, the rest
+    /// its defaults.
+    #[pyo3(signature = (blend = None, max_blend = None, spacing = None, max_joint_step = None, options = None))]
     fn smooth_tool(
         &self,
         py: Python<'_>,
-        blend: f64,
-        max_blend: f64,
-        spacing: f64,
-        max_joint_step: f64,
+        blend: Option<f64>,
+        max_blend: Option<f64>,
+        spacing: Option<f64>,
+        max_joint_step: Option<f64>,
+        options: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<SmoothedPath> {
         if !self.success {
             return Err(plan_to_py(ftarm_plan::PlanError::Planning {
@@ -193,12 +208,28 @@ impl PlanResult {
                 message: format!("there is no path to smooth ({})", self.reason),
             }));
         }
-        let o = ftarm_plan::ToolSmoothOptions {
-            blend,
-            max_blend,
-            spacing,
-            max_joint_step,
-            ..ftarm_plan::ToolSmoothOptions::default()
+        let d = ftarm_plan::ToolSmoothOptions::default();
+        let o = match options {
+            Some(v) => {
+                crate::options::refuse_keywords(
+                    &[
+                        ("blend", blend.is_some()),
+                        ("max_blend", max_blend.is_some()),
+                        ("spacing", spacing.is_some()),
+                        ("max_joint_step", max_joint_step.is_some()),
+                    ],
+                    "options",
+                    "ftarm.ToolSmoothingOptions(spacing=0.01)",
+                )?;
+                crate::options::section_from_py(v, "options", "smooth_tool", "smoothing.tool")?
+            }
+            None => ftarm_plan::ToolSmoothOptions {
+                blend: blend.unwrap_or(d.blend),
+                max_blend: max_blend.unwrap_or(d.max_blend),
+                spacing: spacing.unwrap_or(d.spacing),
+                max_joint_step: max_joint_step.unwrap_or(d.max_joint_step),
+                ..d
+            },
         };
         let world = self.world.clone();
         let (tool, path) = py
@@ -231,14 +262,15 @@ impl PlanResult {
 
     /// Time-parameterise the waypoint path as it is (stopping at every corner); smooth it
     /// first for a path that keeps moving. See `SmoothedPath.retime`.
-    #[pyo3(signature = (velocity_limits = None, acceleration_limits = None, velocity_scale = 1.0, dt = 1e-3))]
+    #[pyo3(signature = (velocity_limits = None, acceleration_limits = None, velocity_scale = None, dt = None, options = None))]
     fn retime(
         &self,
         py: Python<'_>,
         velocity_limits: Option<&Bound<'_, PyAny>>,
         acceleration_limits: Option<&Bound<'_, PyAny>>,
-        velocity_scale: f64,
-        dt: f64,
+        velocity_scale: Option<f64>,
+        dt: Option<f64>,
+        options: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Trajectory> {
         if !self.success {
             return Err(plan_to_py(ftarm_plan::PlanError::Planning {
@@ -246,13 +278,15 @@ impl PlanResult {
                 message: format!("there is no path to retime ({})", self.reason),
             }));
         }
-        let model = &self.world.model;
         let o = retime_options(
-            model,
-            velocity_limits,
-            acceleration_limits,
-            velocity_scale,
-            dt,
+            &self.world.model,
+            RetimeArgs {
+                velocity_limits,
+                acceleration_limits,
+                velocity_scale,
+                dt,
+                options,
+            },
         )?;
         let path = ftarm_plan::SmoothPath::polyline(&self.path);
         let t = py
@@ -441,7 +475,7 @@ pub fn plan(
                 "planner",
                 "ftarm.IastarOptions(inflation=3.0)",
             )?;
-            crate::options::section_from_py::<PlannerSpec>(options, "planner", "plan")?
+            crate::options::section_from_py::<PlannerSpec>(options, "planner", "plan", "planner")?
         }
         (None, None) => unreachable!("no planner is the default name"),
     };

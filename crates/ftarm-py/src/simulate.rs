@@ -241,7 +241,7 @@ fn monitor_of(
         if !d.contains("noise")? {
             let d = d.copy()?;
             d.set_item("noise", encoder_noise)?;
-            return section_from_py(d.as_any(), "diagnosis", "simulate").map(Some);
+            return section_from_py(d.as_any(), "diagnosis", "simulate", "monitor").map(Some);
         }
     } else if !v.hasattr("_scenario_entry")? {
         return Err(input_error(format!(
@@ -249,7 +249,7 @@ fn monitor_of(
             v.get_type().name()?
         )));
     }
-    section_from_py(v, "diagnosis", "simulate").map(Some)
+    section_from_py(v, "diagnosis", "simulate", "monitor").map(Some)
 }
 
 /// The trajectory as the closed loop's reference, checked against the robot.
@@ -277,7 +277,7 @@ fn faults_of(robot: &Robot, faults: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<F
     let Some(list) = faults else {
         return Ok(Vec::new());
     };
-    let specs: Vec<FaultSpec> = section_from_py(list, "faults", "simulate")?;
+    let specs: Vec<FaultSpec> = section_from_py(list, "faults", "simulate", "")?;
     specs
         .iter()
         .enumerate()
@@ -447,7 +447,8 @@ pub fn simulate(
                 "controller",
                 "ftarm.NtsmOptions(eta1=40.0); the OS-ELM: ftarm.MonitorOptions(learner=...)",
             )?;
-            let spec: ControllerSpec = section_from_py(options, "controller", "simulate")?;
+            let spec: ControllerSpec =
+                section_from_py(options, "controller", "simulate", "controller")?;
             let ctl =
                 control::controller(&model, &spec, monitor.is_some()).map_err(system_to_py)?;
             (ctl, monitor)
@@ -503,7 +504,7 @@ fn simulation_of(
             "simulation",
             "ftarm.SimulationOptions(dt=1e-3, seed=1)",
         )?;
-        return section_from_py(v, "simulation", "simulate");
+        return section_from_py(v, "simulation", "simulate", "simulation");
     }
     let d = SimulationSpec::default();
     let payload = k.payload.unwrap_or(d.payload);

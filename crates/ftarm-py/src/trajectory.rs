@@ -1,9 +1,10 @@
 //! `SmoothedPath` and `Trajectory`: what `PlanResult.smooth()` and `.retime()` return.
 
 use crate::arrays::read_optional;
-use crate::errors::{input_error, plan_to_py};
+use crate::errors::{input_error, plan_to_py, to_py};
 use ftarm_model::{Data, Model, frame_forward_kinematics};
 use ftarm_plan::{RetimeOptions, SmoothPath};
+use ftarm_system::scenario::RetimingSpec;
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -21,25 +22,63 @@ pub fn rows<'py>(
     Ok(PyArray2::from_vec2(py, v)?)
 }
 
+/// The arguments of `retime`: a `RetimingOptions` (or a dict with its keys) or the keywords.
+pub struct RetimeArgs<'a, 'py> {
+    pub velocity_limits: Option<&'a Bound<'py, PyAny>>,
+    pub acceleration_limits: Option<&'a Bound<'py, PyAny>>,
+    pub velocity_scale: Option<f64>,
+    pub dt: Option<f64>,
+    pub options: Option<&'a Bound<'py, PyAny>>,
+}
+
 /// Joint limits for retiming: the URDF's velocity limits (times `velocity_scale`) unless given;
 /// acceleration limits as given, or twice the velocity limits per second.
-pub fn retime_options(
-    model: &Model,
-    velocity_limits: Option<&Bound<'_, PyAny>>,
-    acceleration_limits: Option<&Bound<'_, PyAny>>,
-    velocity_scale: f64,
-    dt: f64,
-) -> PyResult<RetimeOptions> {
+pub fn retime_options(model: &Model, args: RetimeArgs<'_, '_>) -> PyResult<RetimeOptions> {
     let dof = model.dof();
-    let velocity_limits = read_optional(velocity_limits, "velocity_limits", dof)?;
-    let acceleration_limits = read_optional(acceleration_limits, "acceleration_limits", dof)?;
+    let spec: RetimingSpec = match args.options {
+        Some(v) => {
+            crate::options::refuse_keywords(
+                &[
+                    ("velocity_limits", args.velocity_limits.is_some()),
+                    ("acceleration_limits", args.acceleration_limits.is_some()),
+                    ("velocity_scale", args.velocity_scale.is_some()),
+                    ("dt", args.dt.is_some()),
+                ],
+                "options",
+                "ftarm.RetimingOptions(velocity_scale=0.5)",
+            )?;
+            crate::options::section_from_py(v, "options", "retime", "retiming")?
+        }
+        None => {
+            let d = RetimingSpec::default();
+            RetimingSpec {
+                velocity_scale: args.velocity_scale.unwrap_or(d.velocity_scale),
+                dt: args.dt.unwrap_or(d.dt),
+                velocity_limits: read_optional(args.velocity_limits, "velocity_limits", dof)?,
+                acceleration_limits: read_optional(
+                    args.acceleration_limits,
+                    "acceleration_limits",
+                    dof,
+                )?,
+            }
+        }
+    };
+    for (name, given) in [
+        ("velocity_limits", &spec.velocity_limits),
+        ("acceleration_limits", &spec.acceleration_limits),
+    ] {
+        if let Some(v) = given {
+            model.check_vector(name, v).map_err(to_py)?;
+        }
+    }
+    let velocity_scale = spec.velocity_scale;
     if !(velocity_scale.is_finite() && velocity_scale > 0.0 && velocity_scale <= 1.0) {
         return Err(input_error(format!(
             "velocity_scale: must be in (0, 1], got {velocity_scale}"
         )));
     }
     let urdf: Vec<f64> = model.limits.iter().skip(1).map(|l| l.velocity).collect();
-    if velocity_limits.is_none() {
+    if spec.velocity_limits.is_none() {
         if let Some(j) = urdf.iter().position(|v| !v.is_finite()) {
             return Err(input_error(format!(
                 "velocity_limits: joint '{}' has no velocity limit in its URDF (velocity 0 or no \
@@ -48,12 +87,14 @@ pub fn retime_options(
             )));
         }
     }
-    let v = velocity_limits.unwrap_or(urdf);
-    let a = acceleration_limits.unwrap_or_else(|| v.iter().map(|x| 2.0 * x).collect());
+    let v = spec.velocity_limits.unwrap_or(urdf);
+    let a = spec
+        .acceleration_limits
+        .unwrap_or_else(|| v.iter().map(|x| 2.0 * x).collect());
     Ok(RetimeOptions {
         velocity_limits: v.iter().map(|x| x * velocity_scale).collect(),
         acceleration_limits: a,
-        dt,
+        dt: spec.dt,
         ds: 0.002,
     })
 }
@@ -151,21 +192,27 @@ impl SmoothedPath {
     }
 
     /// Time-parameterise within joint limits (see `Trajectory`), sampled every `dt` s.
-    #[pyo3(signature = (velocity_limits = None, acceleration_limits = None, velocity_scale = 1.0, dt = 1e-3))]
+    /// `options`: a `RetimingOptions` (or a dict with its keys), or the keywords, the rest its
+    /// defaults.
+    #[pyo3(signature = (velocity_limits = None, acceleration_limits = None, velocity_scale = None, dt = None, options = None))]
     fn retime(
         &self,
         py: Python<'_>,
         velocity_limits: Option<&Bound<'_, PyAny>>,
         acceleration_limits: Option<&Bound<'_, PyAny>>,
-        velocity_scale: f64,
-        dt: f64,
+        velocity_scale: Option<f64>,
+        dt: Option<f64>,
+        options: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Trajectory> {
         let o = retime_options(
             &self.model,
-            velocity_limits,
-            acceleration_limits,
-            velocity_scale,
-            dt,
+            RetimeArgs {
+                velocity_limits,
+                acceleration_limits,
+                velocity_scale,
+                dt,
+                options,
+            },
         )?;
         let t = py
             .detach(|| ftarm_plan::retime(&self.path, &o))

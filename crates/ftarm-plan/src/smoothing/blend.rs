@@ -34,6 +34,25 @@ impl Default for SmoothOptions {
     }
 }
 
+impl SmoothOptions {
+    /// Check every option's range; the error names the option.
+    pub fn validate(&self) -> crate::Result<()> {
+        if !(self.blend.is_finite() && self.blend > 0.0 && self.blend <= 0.5) {
+            return Err(crate::error::input(
+                "blend",
+                format!("must be in (0, 0.5], got {}", self.blend),
+            ));
+        }
+        if !(self.max_blend.is_finite() && self.max_blend > 0.0) {
+            return Err(crate::error::input(
+                "max_blend",
+                format!("must be positive, got {}", self.max_blend),
+            ));
+        }
+        Ok(())
+    }
+}
+
 /// One piece of a smoothed path.
 #[derive(Clone, Debug)]
 pub enum Piece {

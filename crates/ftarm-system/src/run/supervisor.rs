@@ -258,7 +258,12 @@ pub fn run_with_progress(
             let expected_end = match (&phase, end_at) {
                 (_, Some(e)) => e,
                 (Phase::Track { reference, t0 }, None) => t0 + reference.duration() + o.settle,
-                (Phase::Stop { begun, duration, .. }, None) => begun + duration + o.settle,
+                (
+                    Phase::Stop {
+                        begun, duration, ..
+                    },
+                    None,
+                ) => begun + duration + o.settle,
                 (Phase::Hold { .. }, None) => t + o.settle,
             };
             progress(Progress {

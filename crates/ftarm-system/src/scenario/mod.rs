@@ -241,6 +241,14 @@ impl Scenario {
                 }
             }
         }
+        let smoothing = match &self.smoothing {
+            SmoothingSpec::Joint(o) => o.validate(),
+            SmoothingSpec::Tool(o) => o.validate(),
+            SmoothingSpec::None => Ok(()),
+        };
+        smoothing.map_err(|e| {
+            crate::error::in_section(e.into(), source_name, self.smoothing.section())
+        })?;
         self.supervisor
             .validate()
             .map_err(|(f, m)| field(source_name, &format!("supervisor.{f}"), m))?;
