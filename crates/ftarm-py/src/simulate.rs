@@ -289,29 +289,39 @@ fn faults_of(robot: &Robot, faults: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<F
 }
 
 /// Simulate `robot` tracking `trajectory` (a `Trajectory`, e.g. from `retime`) in closed loop,
-/// wholly in Rust: `controller` "ct" (computed torque on the nominal model; gains `kp`, `kd`),
-/// "pid" (per joint, anti-windup, `gravity_compensation`; gains `kp`, `ki`, `kd`) or "smc"
-/// (sliding mode, Eqs. 16-20: surface slope `lambda_`, switching gain `k` (N m), boundary
-/// layer `phi`; or with `switching="super_twisting"` the super-twisting term, gains `st_k1`,
-/// `st_k2` per joint) or "ntsm" (the paper's SM fault-tolerant controller, Eqs. 11-15: gains `eta1`,
-/// `eta2`, terminal exponents `p` > 1 and `l` > 0, reaching gain `k` with boundary layer
-/// `phi`); "mpc" (linear MPC on the feedback-linearised dynamics with the torque limits as
-/// constraints, a QP solved by Clarabel every tick: `mpc_horizon` steps of `mpc_step` s,
-/// `mpc_weights` (position, speed, correction; default (1, 0, 6.25e-6), each 0 or within
-/// [1e-12, 1e12])); for smc and ntsm, with `observer_gain` (1/s per joint) a generalised-momentum observer's fault
-/// estimate is compensated, Eq. 20, and returned as `fault_estimate`; with `elm_hidden` > 0
-/// an OS-ELM of that many sigmoid units (Eqs. 7-10; ridge `elm_ridge`, forgetting factor
-/// `elm_forgetting`, random layer seeded by `seed`) learns the fault torque as a function of
-/// (q, qd) from the observer online and its prediction is compensated instead);
-/// `faults` (a locked joint stays locked, whatever other faults its joint has): dicts with kind ("additive" with `magnitude` N m, Eq. 21; "effectiveness" with
-/// `rho`; "locked"; "free"; "sensor" with `alpha`, `beta`, Eq. 22), `joint` (0-based index or
-/// name), `onset` (s) and `profile` ("step", "ramp" with `duration`, "intermittent" with
-/// `period` and `duty`). The plant: `integrator` "rk4" or "euler" (semi-implicit), friction
-/// `viscous` and `coulomb` per joint (default: the URDF's), an unknown `payload` (kg) at the
-/// tool with `payload_offset` (m, tool frame, default 0), torque saturation at the effort limits, hard
-/// stops. Sensing: `encoder_noise` (rad, std, seeded by `seed`), speed by a filtered
-/// difference (`velocity_cutoff` Hz). The run lasts the trajectory plus `settle` s at `dt`.
-/// Raises SimulationError (with the time) if the state turns non-finite or runs away.
+/// wholly in Rust. The options form: `controller` an options object (`ftarm.NtsmOptions`,
+/// `CtOptions`, `PidOptions`, `SmcOptions`, `MpcOptions`) or a dict `{"ntsm": {...}}`;
+/// `simulation` a `SimulationOptions` (period, integrator, payload, noise, seed) or a dict;
+/// `diagnosis` a `MonitorOptions` (its `learner`: the OS-ELM of Eqs. 7-10) or a dict (noise,
+/// when left out, the encoder's) or True; with a monitor, the sliding-mode controllers
+/// compensate its fault estimate. The keyword form names the controller and takes its options
+/// as keywords, each left out the options' default: "ct" (computed torque on the nominal
+/// model; gains `kp`, `kd`), "pid" (per joint, anti-windup, `gravity_compensation`; gains
+/// `kp`, `ki`, `kd`) or "smc" (sliding mode, Eqs. 16-20: surface slope `lambda_`, switching
+/// gain `k` (N m), boundary layer `phi`; or with `switching="super_twisting"` the
+/// super-twisting term, gains `st_k1`, `st_k2` per joint) or "ntsm" (the paper's SM
+/// fault-tolerant controller, Eqs. 11-15: gains `eta1`, `eta2`, terminal exponents `p` > 1 and
+/// `l` > 0, reaching gain `k` with boundary layer `phi`); "mpc" (linear MPC on the
+/// feedback-linearised dynamics with the torque limits as constraints, a QP solved by Clarabel
+/// every tick: `mpc_horizon` steps of `mpc_step` s, `mpc_weights` (position, speed,
+/// correction; default (1, 0, 6.25e-6), each 0 or within [1e-12, 1e12])); for smc and ntsm,
+/// with `observer_gain` (1/s per joint) a generalised-momentum observer's fault estimate is
+/// compensated, Eq. 20, and returned as `fault_estimate`; with `elm_hidden` > 0 an OS-ELM of
+/// that many sigmoid units (Eqs. 7-10; ridge `elm_ridge`, default 1e-2, forgetting factor
+/// `elm_forgetting`, default 0.995, random layer seeded by `seed`) learns the fault torque as
+/// a function of (q, qd) from the observer (or inside the monitor) and its prediction is
+/// compensated instead. A keyword the named controller does not take is an error, as is a
+/// keyword beside the options object it belongs in. `faults` (a locked joint stays locked,
+/// whatever other faults its joint has): dicts, the scenario's `[[faults]]` tables, with kind
+/// ("additive" with `magnitude` N m, Eq. 21; "effectiveness" with `rho`; "locked"; "free";
+/// "sensor" with `alpha`, `beta`, Eq. 22), `joint` (0-based index or name), `onset` (s) and
+/// `profile` ("step", "ramp" with `duration`, "intermittent" with `period` and `duty`). The
+/// plant: `integrator` "rk4" or "euler" (semi-implicit), friction `viscous` and `coulomb` per
+/// joint (default: the URDF's), an unknown `payload` (kg) at the tool with `payload_offset`
+/// (m, tool frame, default 0), torque saturation at the effort limits, hard stops. Sensing:
+/// `encoder_noise` (rad, std, seeded by `seed`), speed by a filtered difference
+/// (`velocity_cutoff` Hz). The run lasts the trajectory plus `settle` s at `dt`. Raises
+/// SimulationError (with the time) if the state turns non-finite or runs away.
 #[pyfunction]
 #[pyo3(signature = (robot, trajectory, controller = None, faults = None, kp = None, ki = None, kd = None, gravity_compensation = None, lambda_ = None, k = None, phi = None, eta1 = None, eta2 = None, p = None, l = None, observer_gain = None, elm_hidden = None, elm_ridge = None, elm_forgetting = None, dt = None, settle = None, integrator = None, viscous = None, coulomb = None, payload = None, payload_offset = None, encoder_noise = None, velocity_cutoff = None, diagnosis = None, mpc_horizon = None, mpc_step = None, mpc_weights = None, switching = None, st_k1 = None, st_k2 = None, seed = None, simulation = None))]
 #[allow(clippy::too_many_arguments)]
