@@ -1,6 +1,8 @@
 """`ftarm`: the command line. `ftarm run` (the main job: the built-in `hotcell` scenario unless
 another is named) plans, executes under the fault-tolerant supervisor, prints the events and
-the metrics, and with `-o DIR` writes DIR/results.json and DIR/trajectories.npz."""
+the metrics, and with `-o DIR` writes DIR/results.json, DIR/trajectories.npz and
+DIR/scene.html (the run in 3-D, one self-contained page). `ftarm view` shows a run in
+meshcat."""
 
 from __future__ import annotations
 
@@ -104,8 +106,10 @@ def cmd_run(args: argparse.Namespace) -> int:
     print(_events(r))
     print(_metrics(r))
     if args.output:
-        write_outputs(r, Path(args.output))
-        print(f"wrote {Path(args.output) / 'results.json'} and {Path(args.output) / 'trajectories.npz'}")
+        out = Path(args.output)
+        write_outputs(r, out)
+        r.save_html(out / "scene.html")
+        print(f"wrote {out / 'results.json'}, {out / 'trajectories.npz'} and {out / 'scene.html'}")
     # A run that ends (whatever its status) is a success of the command; mistakes exit 2.
     return 0
 
@@ -126,6 +130,34 @@ def cmd_plan(args: argparse.Namespace) -> int:
         np.savez_compressed(out / "plan.npz", waypoints=p["waypoints"], t=p["t"], q=p["q"])
         print(f"wrote {out / 'plan.npz'}")
     return 0
+
+
+def cmd_view(args: argparse.Namespace) -> int:
+    import time
+    import webbrowser
+
+    target = Path(args.target)
+    if target.is_dir():
+        page = target / "scene.html"
+        if not page.exists():
+            raise ScenarioNameError(f"target: {target} has no scene.html (write one with ftarm run -o {target})")
+        print(f"{page.resolve()}")
+        if not args.no_browser:
+            webbrowser.open(page.resolve().as_uri())
+        return 0
+    s = load(args.target)
+    bar = ProgressBar("view")
+    try:
+        r = s.run(progress=lambda t, end: bar.update(t, end, "s"))
+    finally:
+        bar.close()
+    vis = r.view(collision=args.collision, open_browser=not args.no_browser)
+    print(f"{s.name}: {r.status}; meshcat at {vis.url()} (Ctrl-C ends it)")
+    try:
+        while True:
+            time.sleep(3600)
+    except KeyboardInterrupt:
+        return 0
 
 
 def cmd_validate(args: argparse.Namespace) -> int:
@@ -163,7 +195,9 @@ def parser() -> argparse.ArgumentParser:
     ]:
         c = sub.add_parser(name, help=help_text, description=help_text)
         c.add_argument("scenario", nargs="?", default="hotcell", help="a built-in name (ftarm list) or a .toml file")
-        c.add_argument("-o", "--output", metavar="DIR", help="write DIR/results.json and DIR/trajectories.npz")
+        c.add_argument(
+            "-o", "--output", metavar="DIR", help="write DIR/results.json, DIR/trajectories.npz and DIR/scene.html"
+        )
         c.add_argument("--seed", type=int, help="the simulation's seed (noise, IK restarts)")
         c.set_defaults(func=cmd_run)
     c = sub.add_parser("plan", help="plan, smooth and retime a scenario's task only")
@@ -181,6 +215,14 @@ def parser() -> argparse.ArgumentParser:
     c.add_argument("-o", "--output", metavar="DIR", default="reproduced", help="folder for the files (default: reproduced)")
     c.add_argument("--seeds", type=int, help="seeds per setting (default: 10 for table1, fig7 and fig8 (tasks per scene), 30 for table2)")
     c.set_defaults(func=cmd_reproduce)
+    c = sub.add_parser(
+        "view",
+        help="watch a scenario's run in meshcat's live viewer (127.0.0.1), or open a finished run's DIR/scene.html",
+    )
+    c.add_argument("target", nargs="?", default="hotcell", help="a built-in scenario, a .toml file, or a run's -o DIR")
+    c.add_argument("--collision", action="store_true", help="draw the collision geometry instead of the visual")
+    c.add_argument("--no-browser", action="store_true", help="print the address without opening a browser")
+    c.set_defaults(func=cmd_view)
     c = sub.add_parser("list", help="the built-in scenarios")
     c.set_defaults(func=cmd_list)
     c = sub.add_parser("describe", help="an arm's kinematics and dynamics at a pose", description=describe_cmd.__doc__)

@@ -44,4 +44,7 @@ pub struct GeometryObject {
     /// Pose of the shape in the parent joint's frame.
     pub placement: Se3,
     pub shape: Shape,
+    /// The URDF material's colour (red, green, blue, alpha in [0, 1]) of a visual, its own or
+    /// the robot-level material it names; None for collision shapes and uncoloured visuals.
+    pub color: Option<[f64; 4]>,
 }

@@ -27,7 +27,9 @@ pub use algorithms::energy::{kinetic_energy, potential_energy};
 pub use algorithms::gravity::gravity;
 pub use algorithms::ik::{IkOptions, IkResult, ik, sample_in_limits};
 pub use algorithms::jacobian::{ReferenceFrame, frame_jacobian};
-pub use algorithms::kinematics::{forward_kinematics, frame_forward_kinematics, frame_placement};
+pub use algorithms::kinematics::{
+    forward_kinematics, frame_forward_kinematics, frame_placement, geometry_placement,
+};
 pub use algorithms::ltdl::{ltdl, ltdl_solve};
 pub use algorithms::manipulability::manipulability;
 pub use algorithms::minverse::minverse;

@@ -503,6 +503,24 @@ impl<'a> Builder<'a> {
         Ok(s)
     }
 
+    /// A visual's colour: its material's own, else the robot-level material of that name; a
+    /// colour outside [0, 1] or not finite is left out (drawn in the default colour).
+    fn color(&self, material: Option<&urdf_rs::Material>) -> Option<[f64; 4]> {
+        let m = material?;
+        let c = match &m.color {
+            Some(c) => Some(c.rgba.0),
+            None => self
+                .robot
+                .materials
+                .iter()
+                .find(|r| r.name == m.name)
+                .and_then(|r| r.color.as_ref().map(|c| c.rgba.0)),
+        }?;
+        c.iter()
+            .all(|v| v.is_finite() && (0.0..=1.0).contains(v))
+            .then_some(c)
+    }
+
     fn add_geometry(&mut self, link: &urdf_rs::Link, joint: usize, placement: &Se3) -> Result<()> {
         for (k, v) in link.visual.iter().enumerate() {
             let el = format!("link '{}' visual {k}", link.name);
@@ -512,6 +530,7 @@ impl<'a> Builder<'a> {
                 parent_joint: joint,
                 placement: placement.compose(&self.pose(&el, &v.origin)?),
                 shape: self.shape(&link.name, &v.geometry)?,
+                color: self.color(v.material.as_ref()),
             };
             self.model.visuals.push(obj);
         }
@@ -523,6 +542,7 @@ impl<'a> Builder<'a> {
                 parent_joint: joint,
                 placement: placement.compose(&self.pose(&el, &c.origin)?),
                 shape: self.shape(&link.name, &c.geometry)?,
+                color: None,
             };
             self.model.collisions.push(obj);
         }

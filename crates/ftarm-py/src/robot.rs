@@ -255,6 +255,7 @@ fn geometry_dict<'py>(
     d.set_item("name", &g.name)?;
     d.set_item("link", &g.link)?;
     d.set_item("parent_joint", &model.joint_names[g.parent_joint])?;
+    d.set_item("color", g.color.map(|c| c.to_vec()))?;
     d.set_item(
         "placement",
         new_array(py, &[4, 4], |o| copy_pose(&g.placement, o)),
@@ -430,7 +431,8 @@ impl Robot {
     }
 
     /// Collision (`kind="collision"`) or visual (`kind="visual"`) geometry: a list of dicts
-    /// with name, link, parent_joint, placement (4x4 in the parent joint frame), type and sizes.
+    /// with name, link, parent_joint, placement (4x4 in the parent joint frame), color (the
+    /// URDF material's rgba, or None), type and sizes.
     #[pyo3(signature = (kind = "collision"))]
     fn geometries<'py>(&self, py: Python<'py>, kind: &str) -> PyResult<Vec<Bound<'py, PyDict>>> {
         let list = match kind {
@@ -473,6 +475,43 @@ impl Robot {
         let q = self.states(q, "q")?;
         self.eval(py, [("q", &q)], &[4, 4], out, |m, d, [q], out| {
             copy_pose(&fm::frame_forward_kinematics(m, d, q, fid), out)
+        })
+    }
+
+    /// Poses (G, 4, 4) in the base frame of every visual (`kind="visual"`) or collision shape
+    /// at q, in the order of `geometries(kind)`; (N, G, 4, 4) for a batch (N, dof).
+    #[pyo3(signature = (q, kind = "visual", out = None))]
+    fn geometry_poses<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        kind: &str,
+        out: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let visual = match kind {
+            "visual" => true,
+            "collision" => false,
+            other => {
+                return Err(input_error(format!(
+                    "kind: '{other}' is not 'collision' or 'visual'"
+                )));
+            }
+        };
+        let count = if visual {
+            self.model.visuals.len()
+        } else {
+            self.model.collisions.len()
+        };
+        let q = self.states(q, "q")?;
+        self.eval(py, [("q", &q)], &[count, 4, 4], out, |m, d, [q], out| {
+            fm::forward_kinematics(m, d, q);
+            let list = if visual { &m.visuals } else { &m.collisions };
+            for (k, g) in list.iter().enumerate() {
+                copy_pose(
+                    &fm::geometry_placement(d, g),
+                    &mut out[16 * k..16 * (k + 1)],
+                );
+            }
         })
     }
 

@@ -134,6 +134,22 @@ impl Scenario {
         })
     }
 
+    /// The robot the scenario names (a `Robot`).
+    fn robot(&self, py: Python<'_>) -> PyResult<crate::robot::Robot> {
+        let model = py
+            .detach(|| self.inner.robot.load(&self.inner.base_dir))
+            .map_err(system_to_py)?;
+        Ok(crate::robot::Robot::new(model))
+    }
+
+    /// The scene the scenario names (a `Scene`: obstacles, sources, background dose rate).
+    fn scene(&self, py: Python<'_>) -> PyResult<crate::scene::Scene> {
+        let inner = py
+            .detach(|| self.inner.scene.load(&self.source, &self.inner.base_dir))
+            .map_err(system_to_py)?;
+        Ok(crate::scene::Scene { inner })
+    }
+
     /// Build what the scenario names (robot, scene, collision world, start and goal, faults)
     /// without planning: raises the error a run would meet first.
     fn check(&self, py: Python<'_>) -> PyResult<()> {
@@ -231,6 +247,8 @@ impl Scenario {
         Ok(RunResult {
             summary: r.summary(&self.inner),
             inner: r,
+            scenario: self.inner.clone(),
+            source: self.source.clone(),
         })
     }
 
@@ -262,10 +280,68 @@ impl Scenario {
 pub struct RunResult {
     inner: ftarm_system::RunResult,
     summary: serde_json::Value,
+    /// The scenario as run, for the viewer (its robot and scene).
+    scenario: ftarm_system::Scenario,
+    source: String,
 }
 
 #[pymethods]
 impl RunResult {
+    /// The scenario as it was run.
+    #[getter]
+    fn scenario(&self) -> Scenario {
+        Scenario {
+            inner: self.scenario.clone(),
+            source: self.source.clone(),
+        }
+    }
+
+    /// Write the run as one self-contained HTML file (the 3-D scene, the paths, the motion as
+    /// an animation that plays, pauses and scrubs, from disk with no network); returns its
+    /// path. See `ftarm.viewer`.
+    #[pyo3(signature = (path, collision = false))]
+    fn save_html<'py>(
+        slf: &Bound<'py, Self>,
+        path: &Bound<'py, PyAny>,
+        collision: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let py = slf.py();
+        let kwargs = PyDict::new(py);
+        kwargs.set_item("scenario", slf.borrow().scenario())?;
+        kwargs.set_item("collision", collision)?;
+        py.import("ftarm.viewer")?
+            .getattr("save_html")?
+            .call((slf, path), Some(&kwargs))
+    }
+
+    /// Draw the run in meshcat's live viewer (its server on 127.0.0.1); returns the meshcat
+    /// Visualizer, whose `url()` is the page.
+    #[pyo3(signature = (collision = false, open_browser = false))]
+    fn view<'py>(
+        slf: &Bound<'py, Self>,
+        collision: bool,
+        open_browser: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let py = slf.py();
+        let kwargs = PyDict::new(py);
+        kwargs.set_item("scenario", slf.borrow().scenario())?;
+        kwargs.set_item("collision", collision)?;
+        kwargs.set_item("open_browser", open_browser)?;
+        py.import("ftarm.viewer")?
+            .getattr("view")?
+            .call((slf,), Some(&kwargs))
+    }
+
+    /// The run inline in a notebook: an iframe whose page is its `srcdoc`.
+    fn _repr_html_<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+        let py = slf.py();
+        let kwargs = PyDict::new(py);
+        kwargs.set_item("scenario", slf.borrow().scenario())?;
+        py.import("ftarm.viewer")?
+            .getattr("inline_html")?
+            .call((slf,), Some(&kwargs))
+    }
+
     /// "goal_reached", "goal_missed", "infeasible" or "time_limit".
     #[getter]
     fn status(&self) -> String {

@@ -33,6 +33,12 @@ pub fn frame_placement(model: &Model, data: &Data, frame: usize) -> Se3 {
     data.o_m_i[f.parent_joint].compose(&f.placement)
 }
 
+/// Pose of a geometry object (a visual or collision shape) in the world, after
+/// [`forward_kinematics`]: its parent joint's pose times its placement.
+pub fn geometry_placement(data: &Data, g: &crate::geometry::GeometryObject) -> Se3 {
+    data.o_m_i[g.parent_joint].compose(&g.placement)
+}
+
 /// The pose of one frame: forward kinematics along the joints that support it only (on a tree,
 /// the other branches are skipped), then `oMf = oMi iMf`. Only those joints' `data.o_m_i` are
 /// updated.

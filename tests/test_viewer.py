@@ -1,0 +1,207 @@
+"""The viewer: the run's scene.html drawn by a real headless Chromium (Debian's `chromium`,
+installed by .ci/run), checked from screenshots, and from Chromium's network log for requests
+the page makes."""
+
+from __future__ import annotations
+
+import colorsys
+import json
+import os
+import shutil
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import ftarm
+from ftarm import viewer
+
+
+def chromium() -> str:
+    for name in ("chromium", "chromium-browser"):
+        path = shutil.which(name)
+        if path:
+            return path
+    if os.environ.get("FTARM_REQUIRE_PEERS") == "1":
+        pytest.fail("chromium is required for the browser tests (FTARM_REQUIRE_PEERS=1): apt-get install chromium")
+    pytest.skip("chromium not installed (apt-get install chromium)")
+
+
+def render(page: Path, out: Path, budget_ms: int, net_log: Path | None = None) -> np.ndarray:
+    """A screenshot (H, W, 3) of `page` after `budget_ms` of virtual time."""
+    from PIL import Image
+
+    args = [
+        chromium(), "--headless=new", "--no-sandbox", "--disable-gpu", "--enable-unsafe-swiftshader",
+        "--use-angle=swiftshader", "--window-size=800,600", f"--virtual-time-budget={budget_ms}",
+        f"--user-data-dir={out.parent / 'profile'}", f"--screenshot={out}",
+    ]
+    if net_log is not None:
+        args.append(f"--log-net-log={net_log}")
+    subprocess.run([*args, page.resolve().as_uri()], capture_output=True, timeout=120, check=True)
+    return np.asarray(Image.open(out).convert("RGB"))
+
+
+def masks(img: np.ndarray) -> dict[str, np.ndarray]:
+    """Pixels of the UR5's blue, of the faulty links' red, and of the obstacles' grey, right
+    of the events overlay."""
+    region = img[:, 280:, :].reshape(-1, 3) / 255.0
+    hsv = np.array([colorsys.rgb_to_hsv(*p) for p in region[::3]])
+    h, s, v = hsv[:, 0] * 360, hsv[:, 1], hsv[:, 2]
+    return {
+        "blue": (h > 195) & (h < 225) & (s > 0.35) & (v > 0.35),
+        "red": ((h < 15) | (h > 345)) & (s > 0.55) & (v > 0.35),
+        "grey": (s < 0.2) & (v > 0.45) & (v < 0.9),
+        "white": (s < 0.03) & (v > 0.97),
+    }
+
+
+def page_requests(net_log: Path) -> list[str]:
+    """The http(s) and ws(s) URLs the page asked for (Chromium's own background requests,
+    initiated by no origin, are left out)."""
+    text = net_log.read_text()
+    try:
+        log = json.loads(text)
+    except json.JSONDecodeError:  # a log cut short when the browser exits
+        log = json.loads(text.rstrip().rstrip(",") + "]}")
+    names = {v: k for k, v in log["constants"]["logEventTypes"].items()}
+    urls = []
+    for e in log["events"]:
+        p = e.get("params", {})
+        if names.get(e["type"]) == "URL_REQUEST_START_JOB" and p.get("initiator") != "not an origin":
+            url = p.get("url", "")
+            if url.split(":")[0] in ("http", "https", "ws", "wss"):
+                urls.append(url)
+    return urls
+
+
+@pytest.fixture(scope="module")
+def hotcell_page(tmp_path_factory) -> Path:
+    out = tmp_path_factory.mktemp("run")
+    s = ftarm.Scenario.builtin("hotcell")
+    r = s.run()
+    path = r.save_html(out / "scene.html")
+    assert path.stat().st_size < 5e6
+    return path
+
+
+def test_scene_html_draws_the_cell_the_arm_and_its_motion(hotcell_page):
+    start = render(hotcell_page, hotcell_page.parent / "start.png", 300)
+    later = render(hotcell_page, hotcell_page.parent / "later.png", 2400)
+    a, b = masks(start), masks(later)
+    share = {k: float(m.mean()) for k, m in a.items()}
+    # Not blank: the cell's walls and floor (grey), the arm (the URDF's blue) and the white
+    # background are all there.
+    assert start.std() > 20, "the page is blank"
+    assert share["grey"] > 0.10 and share["blue"] > 0.002 and share["white"] > 0.02, share
+    # The shoulder fault is detected at 0.632 s: its link is red later, not at the start.
+    assert a["red"].mean() < 0.0005 < b["red"].mean(), (a["red"].mean(), b["red"].mean())
+    # The arm has moved: its pixels (blue, or red once faulty) are elsewhere.
+    arm_a, arm_b = a["blue"] | a["red"], b["blue"] | b["red"]
+    moved = (arm_a ^ arm_b).sum() / max(arm_a.sum(), 1)
+    assert moved > 0.3, moved
+
+
+def test_scene_html_asks_nothing_of_the_network(hotcell_page, tmp_path):
+    log = tmp_path / "net.json"
+    render(hotcell_page, tmp_path / "shot.png", 500, net_log=log)
+    assert page_requests(log) == []
+    # The check sees a page that does ask (an image on another host).
+    leaky = tmp_path / "leaky.html"
+    leaky.write_text('<html><body><img src="http://ftarm.invalid/x.png"></body></html>')
+    log2 = tmp_path / "net2.json"
+    render(leaky, tmp_path / "leaky.png", 500, net_log=log2)
+    assert any("ftarm.invalid" in u for u in page_requests(log2))
+
+
+def test_the_recording_is_meshcats_scene_tree():
+    import meshcat
+
+    rec = viewer.Recording()
+    vis = meshcat.Visualizer(window=rec)
+    vis["a"]["b"].set_object(meshcat.geometry.Box([1, 1, 1]))
+    vis["a"]["b"].set_transform(np.eye(4))
+    vis["a"]["c"].set_object(meshcat.geometry.Sphere(0.1))
+    assert len(rec.commands()) == 3
+    vis["a"]["c"].delete()
+    assert len(rec.commands()) == 2
+    # Setting an object again replaces it (and its properties), as meshcat's server does.
+    vis["a"]["b"].set_property("visible", False)
+    vis["a"]["b"].set_object(meshcat.geometry.Box([2, 2, 2]))
+    assert len(rec.commands()) == 2
+    page = rec.html()
+    assert page.count("viewer.handle_command_bytearray") == 2 and "MeshCat.Viewer" in page
+
+
+def test_the_run_page_holds_the_paths_the_ghost_and_the_faulty_links():
+    s = ftarm.Scenario.builtin("hotcell")
+    r = s.run()
+    import meshcat
+
+    rec = viewer.Recording()
+    drawn = viewer.draw_run(meshcat.Visualizer(window=rec), s.robot(), s.scene(), r)
+    # 1.7 s of motion and a replan: ~2.5 s at 30 frames per second.
+    assert drawn["frames"] == pytest.approx(30 * r.metrics["duration"], abs=2)
+    assert drawn["faulty_links"] == ["upper_arm_link", "wrist_3_link"]
+    tree = rec.tree.children["meshcat"].children
+    assert {"scene", "goal", "paths", "robot", "reference", "faulty"} <= set(tree)
+    assert len(tree["paths"].children) == len(r.motions) == 2
+    assert set(tree["robot"].children) == set(tree["reference"].children) == set(drawn["shapes"])
+
+
+def test_cli_run_writes_scene_html_and_view_finds_it(tmp_path):
+    import sys
+
+    p = subprocess.run([sys.executable, "-m", "ftarm", "run", "-o", str(tmp_path)], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    assert (tmp_path / "scene.html").stat().st_size > 500_000
+    p = subprocess.run([sys.executable, "-m", "ftarm", "view", str(tmp_path), "--no-browser"], capture_output=True, text=True)
+    assert p.returncode == 0 and p.stdout.strip().endswith("scene.html"), p.stdout + p.stderr
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    p = subprocess.run([sys.executable, "-m", "ftarm", "view", str(empty), "--no-browser"], capture_output=True, text=True)
+    assert p.returncode == 2 and "has no scene.html" in p.stderr
+
+
+def test_the_live_viewer_listens_on_loopback_only():
+    s = ftarm.Scenario.builtin("hotcell")
+    vis = s.run().view()
+    try:
+        assert vis.url().startswith("http://127.0.0.1:")
+    finally:
+        vis.window.server_proc.kill()
+
+
+def test_a_notebook_shows_the_run_inline():
+    r = ftarm.Scenario.builtin("hotcell").run()
+    page = r._repr_html_()
+    assert page.startswith("<iframe srcdoc=") and "MeshCat.Viewer" in page
+
+
+def test_visuals_carry_their_urdf_colours_and_world_poses():
+    urdf = """<robot name="r">
+      <material name="steel"><color rgba="0.5 0.5 0.6 1"/></material>
+      <link name="base"><visual><geometry><box size="0.1 0.1 0.1"/></geometry><material name="steel"/></visual></link>
+      <link name="arm">
+        <visual><origin xyz="0 0 0.2"/><geometry><cylinder radius="0.02" length="0.4"/></geometry>
+          <material name="paint"><color rgba="1 0 0 0.5"/></material></visual>
+        <visual><geometry><sphere radius="0.03"/></geometry></visual>
+      </link>
+      <joint name="j" type="revolute"><parent link="base"/><child link="arm"/><origin xyz="0 0 0.1"/>
+        <axis xyz="0 1 0"/><limit lower="-3" upper="3" effort="10" velocity="1"/></joint>
+    </robot>"""
+    robot = ftarm.Robot.from_urdf_string(urdf)
+    shapes = robot.geometries("visual")
+    assert [s["color"] for s in shapes] == [[0.5, 0.5, 0.6, 1.0], [1.0, 0.0, 0.0, 0.5], None]
+    assert all(s["color"] is None for s in robot.geometries("collision"))
+    q = np.array([0.7])
+    poses = robot.geometry_poses(q)
+    # The cylinder: 0.2 m along the arm's z, the arm turned 0.7 rad about y, 0.1 m up.
+    expected = np.array([0.2 * np.sin(0.7), 0.0, 0.1 + 0.2 * np.cos(0.7)])
+    assert np.allclose(poses[1][:3, 3], expected, atol=1e-12)
+    assert np.allclose(poses[1][:3, :3], robot.link_poses(q)["arm"][:3, :3], atol=1e-12)
+    batch = robot.geometry_poses(np.array([[0.0], [0.7]]))
+    assert batch.shape == (2, 3, 4, 4) and np.allclose(batch[1], poses)
+    with pytest.raises(ftarm.InputError, match="kind"):
+        robot.geometry_poses(q, kind="both")
