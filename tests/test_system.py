@@ -153,7 +153,7 @@ def test_reproduce_writes_table1_beside_the_papers_numbers(tmp_path):
 
     paths = reproduce.reproduce("table1", tmp_path, seeds=1)
     md = (tmp_path / "table1.md").read_text()
-    assert {p.name for p in paths} == {"table1.md", "table1.csv"}
+    assert {p.name for p in paths} == {"table1.md", "table1.csv", "report.html"}
     for planner in ["astar", "rrt", "sa", "teb", "iastar", "rrtconnect"]:
         assert f"| {planner} |" in md
     assert "1.24 s, 31, 0.48 m, 99%" in md  # the paper's IASA row, beside ftarm's
@@ -168,6 +168,9 @@ def test_cli_reproduce_figures(tmp_path):
     assert p.returncode == 0, p.stderr
     assert (tmp_path / "fig9_tracking_error.png").stat().st_size > 10_000
     assert not (tmp_path / "fig10_tool_deviation.png").exists()
+    # The same figure in the experiment's report, embedded.
+    report = (tmp_path / "report.html").read_text()
+    assert report.count('src="data:image/png;base64,') == 1 and "fig9_tracking_error" in report
 
 
 @pytest.mark.parametrize(
@@ -254,7 +257,7 @@ def test_reproduce_figures_7_and_8_in_both_scenes(tmp_path):
     from ftarm import reproduce
 
     paths = reproduce.reproduce("fig8", tmp_path, seeds=1)
-    assert {p.name for p in paths} == {"fig7_fig8.csv", "fig8.md", "fig8_motion_length.png"}
+    assert {p.name for p in paths} == {"fig7_fig8.csv", "fig8.md", "fig8_motion_length.png", "report.html"}
     assert (tmp_path / "fig8_motion_length.png").stat().st_size > 10_000
     md = (tmp_path / "fig8.md").read_text()
     for scene in reproduce.PATH_SCENES:

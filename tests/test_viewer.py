@@ -77,13 +77,21 @@ def page_requests(net_log: Path) -> list[str]:
 
 
 @pytest.fixture(scope="module")
-def hotcell_page(tmp_path_factory) -> Path:
+def hotcell_run(tmp_path_factory) -> Path:
+    """A folder with the hot cell's scene.html and report.html, as `ftarm run -o` writes them."""
+    from ftarm import cli
+
     out = tmp_path_factory.mktemp("run")
     s = ftarm.Scenario.builtin("hotcell")
-    r = s.run()
-    path = r.save_html(out / "scene.html")
-    assert path.stat().st_size < 5e6
-    return path
+    cli.write_pages(s, s.run(), out)
+    for name in ("scene.html", "report.html"):
+        assert (out / name).stat().st_size < 5e6
+    return out
+
+
+@pytest.fixture(scope="module")
+def hotcell_page(hotcell_run) -> Path:
+    return hotcell_run / "scene.html"
 
 
 def test_scene_html_draws_the_cell_the_arm_and_its_motion(hotcell_page):
@@ -113,6 +121,40 @@ def test_scene_html_asks_nothing_of_the_network(hotcell_page, tmp_path):
     log2 = tmp_path / "net2.json"
     render(leaky, tmp_path / "leaky.png", 500, net_log=log2)
     assert any("ftarm.invalid" in u for u in page_requests(log2))
+
+
+def test_report_html_draws_its_plots_and_asks_nothing_of_the_network(hotcell_run, tmp_path):
+    report = hotcell_run / "report.html"
+    text = report.read_text()
+    # Five plots embedded as PNG data, the 3-D scene inline, the scenario as run.
+    assert text.count('src="data:image/png;base64,') == 5
+    assert "<iframe srcdoc=" in text and "[planner.iastar]" in text
+    for words in ["tool error to the goal (mm)", "dose at the tool (mSv)", "isolated after (ms)", "wrist_3_joint"]:
+        assert words in text, words
+    log = tmp_path / "net.json"
+    from PIL import Image
+
+    args_height = 4200
+    img = render_tall(report, tmp_path / "report.png", args_height, log)
+    assert page_requests(log) == []
+    # The plots are drawn: matplotlib's first two line colours (tab:blue, tab:orange) below
+    # the 3-D pane.
+    lower = img[900:].reshape(-1, 3).astype(int)
+    near = lambda rgb: (np.abs(lower - np.array(rgb)).sum(axis=1) < 40).sum()  # noqa: E731
+    assert near((31, 119, 180)) > 500 and near((255, 127, 14)) > 200, (near((31, 119, 180)), near((255, 127, 14)))
+    assert Image.open(tmp_path / "report.png").size == (1100, args_height)
+
+
+def render_tall(page: Path, out: Path, height: int, net_log: Path) -> np.ndarray:
+    from PIL import Image
+
+    args = [
+        chromium(), "--headless=new", "--no-sandbox", "--disable-gpu", "--enable-unsafe-swiftshader",
+        "--use-angle=swiftshader", f"--window-size=1100,{height}", "--virtual-time-budget=1500",
+        f"--user-data-dir={out.parent / 'profile'}", f"--screenshot={out}", f"--log-net-log={net_log}",
+    ]
+    subprocess.run([*args, page.resolve().as_uri()], capture_output=True, timeout=120, check=True)
+    return np.asarray(Image.open(out).convert("RGB"))
 
 
 def test_the_recording_is_meshcats_scene_tree():
@@ -156,6 +198,7 @@ def test_cli_run_writes_scene_html_and_view_finds_it(tmp_path):
     p = subprocess.run([sys.executable, "-m", "ftarm", "run", "-o", str(tmp_path)], capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
     assert (tmp_path / "scene.html").stat().st_size > 500_000
+    assert (tmp_path / "report.html").stat().st_size > (tmp_path / "scene.html").stat().st_size
     p = subprocess.run([sys.executable, "-m", "ftarm", "view", str(tmp_path), "--no-browser"], capture_output=True, text=True)
     assert p.returncode == 0 and p.stdout.strip().endswith("scene.html"), p.stdout + p.stderr
     empty = tmp_path / "empty"

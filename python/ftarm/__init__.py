@@ -47,6 +47,7 @@ from .options import (
     TebOptions,
     ToolSmoothingOptions,
 )
+from . import report, viewer
 from .errors import (
     Error,
     InputError,
@@ -112,5 +113,7 @@ __all__ = [
     "ilc",
     "path_metrics",
     "plan",
+    "report",
     "simulate",
+    "viewer",
 ]

@@ -111,6 +111,7 @@ class Robot:
 
 @final
 class Scene:
+    def dose_rate(self, points: ArrayLike, attenuation: float = 0.0) -> Any: ...
     """Obstacles and point radiation sources in the robot's base frame."""
 
     def __new__(cls, name: str = "scene") -> Scene: ...

@@ -1,8 +1,8 @@
 """`ftarm`: the command line. `ftarm run` (the main job: the built-in `hotcell` scenario unless
 another is named) plans, executes under the fault-tolerant supervisor, prints the events and
 the metrics, and with `-o DIR` writes DIR/results.json, DIR/trajectories.npz and
-DIR/scene.html (the run in 3-D, one self-contained page). `ftarm view` shows a run in
-meshcat."""
+DIR/scene.html (the run in 3-D, one self-contained page) and DIR/report.html (its report).
+`ftarm view` shows a run in meshcat."""
 
 from __future__ import annotations
 
@@ -90,6 +90,17 @@ def write_outputs(result, out: Path) -> None:
     np.savez_compressed(out / "trajectories.npz", **arrays)
 
 
+def write_pages(scenario, result, out: Path) -> list[Path]:
+    """DIR/scene.html (the run in 3-D) and DIR/report.html (the report, the same scene in it)."""
+    from . import report, viewer
+
+    robot, scene = scenario.robot(), scenario.scene()
+    page = viewer.run_html(result, robot, scene, scenario=scenario)
+    (out / "scene.html").write_text(page)
+    report.run_report(result, out / "report.html", scenario=scenario, robot=robot, scene=scene, scene_page=page)
+    return [out / "scene.html", out / "report.html"]
+
+
 def cmd_run(args: argparse.Namespace) -> int:
     s = load(args.scenario)
     if args.seed is not None:
@@ -108,8 +119,8 @@ def cmd_run(args: argparse.Namespace) -> int:
     if args.output:
         out = Path(args.output)
         write_outputs(r, out)
-        r.save_html(out / "scene.html")
-        print(f"wrote {out / 'results.json'}, {out / 'trajectories.npz'} and {out / 'scene.html'}")
+        written = write_pages(s, r, out)
+        print(f"wrote {out / 'results.json'}, {out / 'trajectories.npz'}, " + " and ".join(str(p) for p in written))
     # A run that ends (whatever its status) is a success of the command; mistakes exit 2.
     return 0
 
@@ -196,7 +207,10 @@ def parser() -> argparse.ArgumentParser:
         c = sub.add_parser(name, help=help_text, description=help_text)
         c.add_argument("scenario", nargs="?", default="hotcell", help="a built-in name (ftarm list) or a .toml file")
         c.add_argument(
-            "-o", "--output", metavar="DIR", help="write DIR/results.json, DIR/trajectories.npz and DIR/scene.html"
+            "-o",
+            "--output",
+            metavar="DIR",
+            help="write DIR/results.json, DIR/trajectories.npz, DIR/scene.html and DIR/report.html",
         )
         c.add_argument("--seed", type=int, help="the simulation's seed (noise, IK restarts)")
         c.set_defaults(func=cmd_run)

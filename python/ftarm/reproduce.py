@@ -42,6 +42,7 @@ import numpy as np
 from . import CollisionWorld, Robot, Scene, plan, plots, scenarios
 from .errors import InputError
 from .progress import ProgressBar
+from .report import files_report
 
 #: The paper's Table 1: running time (s), nodes, path cost (m), mobility performance (%).
 PAPER_TABLE1 = {
@@ -260,7 +261,8 @@ def table2_markdown(table: dict[str, dict]) -> str:
 
 
 def reproduce(what: str, out: str | Path, seeds: int | None = None) -> list[Path]:
-    """Run one experiment (or "all") and write its files into `out`; returns their paths."""
+    """Run one experiment (or "all") and write its files into `out`, with out/report.html
+holding its tables and figures in one page; returns their paths."""
     if what != "all" and what not in EXPERIMENTS:
         raise InputError(f"what: expected one of {', '.join(EXPERIMENTS)} or all, got {what!r}")
     out = Path(out)
@@ -299,4 +301,7 @@ def reproduce(what: str, out: str | Path, seeds: int | None = None) -> list[Path
                 written.append(p)
             else:
                 p.unlink()
+    report_path = out / "report.html"
+    files_report(f"ftarm reproduce {what}", written, report_path)
+    written.append(report_path)
     return written

@@ -433,7 +433,11 @@ def view(result, robot=None, scene=None, *, scenario=None, collision: bool = Fal
 def inline_html(result, robot=None, scene=None, *, scenario=None, height: int = 480) -> str:
     """The run as an iframe whose page is inline (`srcdoc`), for notebooks: it works where
     meshcat's live iframe does not (JupyterHub, Colab, remote kernels)."""
-    page = run_html(result, robot, scene, scenario=scenario)
+    return iframe(run_html(result, robot, scene, scenario=scenario), height)
+
+
+def iframe(page: str, height: int = 480) -> str:
+    """An HTML page as an iframe with the page inline (`srcdoc`)."""
     return (
         f'<iframe srcdoc="{html.escape(page, quote=True)}" '
         f'style="width: 100%; height: {int(height)}px; border: none"></iframe>'

@@ -329,6 +329,37 @@ impl Scene {
         self.inner.background_dose_rate
     }
 
+    /// Dose rate (Sv/h) at `points` (3,) or (N, 3) (m, base frame): the background plus each
+    /// source's rate at 1 m over the squared distance, attenuated through the obstacles by
+    /// exp(-`attenuation` x chord) (1/m; 0: no shielding), as Eq. 1's dose term sees it. A
+    /// float for one point, an array (N,) for a batch.
+    #[pyo3(signature = (points, attenuation = 0.0))]
+    fn dose_rate<'py>(
+        &self,
+        py: Python<'py>,
+        points: &Bound<'py, PyAny>,
+        attenuation: f64,
+    ) -> PyResult<Py<PyAny>> {
+        let s = &self.inner;
+        let field = ftarm_plan::dose::DoseField::new(
+            &s.sources,
+            s.background_dose_rate,
+            &s.obstacles,
+            attenuation,
+        )
+        .map_err(plan_to_py)?;
+        let states = crate::arrays::read_states(points, "points", 3)?;
+        let rate = |p: &[f64]| field.rate(&nalgebra::Vector3::new(p[0], p[1], p[2]));
+        let data = states.data();
+        Ok(match states.rows {
+            None => rate(data).into_pyobject(py)?.into_any().unbind(),
+            Some(_) => {
+                let rates: Vec<f64> = data.chunks_exact(3).map(rate).collect();
+                numpy::PyArray1::from_vec(py, rates).into_any().unbind()
+            }
+        })
+    }
+
     /// The start configuration the scene carries, if any.
     #[getter]
     fn start(&self) -> Option<Vec<f64>> {
