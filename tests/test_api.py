@@ -207,8 +207,9 @@ EXAMPLES = sorted((Path(__file__).resolve().parent.parent / "examples").glob("*.
 
 
 @pytest.mark.parametrize("script", EXAMPLES, ids=lambda p: p.name)
-def test_examples_run(script):
-    out = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=120)
+def test_examples_run(script, tmp_path):
+    # In a folder of its own: an example that writes files writes them there.
+    out = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=120, cwd=tmp_path)
     assert out.returncode == 0, out.stderr
     assert "False" not in out.stdout, out.stdout
 
