@@ -158,7 +158,7 @@ def render_tall(page: Path, out: Path, height: int, net_log: Path) -> np.ndarray
 
 
 def test_the_recording_is_meshcats_scene_tree():
-    import meshcat
+    meshcat, _ = viewer._meshcat()
 
     rec = viewer.Recording()
     vis = meshcat.Visualizer(window=rec)
@@ -179,7 +179,7 @@ def test_the_recording_is_meshcats_scene_tree():
 def test_the_run_page_holds_the_paths_the_ghost_and_the_faulty_links():
     s = ftarm.Scenario.builtin("hotcell")
     r = s.run()
-    import meshcat
+    meshcat, _ = viewer._meshcat()
 
     rec = viewer.Recording()
     drawn = viewer.draw_run(meshcat.Visualizer(window=rec), s.robot(), s.scene(), r)
@@ -248,3 +248,60 @@ def test_visuals_carry_their_urdf_colours_and_world_poses():
     assert batch.shape == (2, 3, 4, 4) and np.allclose(batch[1], poses)
     with pytest.raises(ftarm.InputError, match="kind"):
         robot.geometry_poses(q, kind="both")
+
+
+def test_the_dose_field_slice_follows_the_inverse_square_law():
+    meshcat, _ = viewer._meshcat()
+
+    s = ftarm.Scenario.builtin("hotcell")
+    scene = s.scene()
+    rec = viewer.Recording()
+    drawn = viewer.draw_dose_field(meshcat.Visualizer(window=rec)["field"], scene, spacing=0.1)
+    source = scene.sources[0]
+    # The slice is at the source's height; its strongest point is the grid point nearest the
+    # source, its weakest the farthest, by the inverse square law (no shielding at its default).
+    assert drawn["height"] == source["position"][2]
+    assert 0.0 < drawn["min"] < drawn["max"] <= scene.dose_rate(source["position"])
+    far = scene.dose_rate([source["position"][0] + 2.0, source["position"][1], source["position"][2]])
+    assert far == pytest.approx(source["dose_rate_at_1m"] / 4.0)
+    assert len(rec.commands()) == 1
+    with pytest.raises(ftarm.InputError, match="spacing"):
+        viewer.draw_dose_field(meshcat.Visualizer(window=viewer.Recording()), scene, spacing=0.0)
+    with pytest.raises(ftarm.InputError, match="zero everywhere"):
+        viewer.draw_dose_field(meshcat.Visualizer(window=viewer.Recording()), ftarm.Scene.builtin("seed3boxes"))
+
+
+def test_each_motion_is_labelled_and_the_dose_field_is_drawn_on_request(tmp_path):
+    meshcat, _ = viewer._meshcat()
+
+    s = ftarm.Scenario.builtin("hotcell")
+    r = s.run()
+    rec = viewer.Recording()
+    viewer.draw_run(meshcat.Visualizer(window=rec), s.robot(), s.scene(), r, dose_field=True)
+    tree = rec.tree.children["meshcat"].children
+    assert "dose_field" in tree
+    assert all("label" in m.children for m in tree["paths"].children.values())
+    plain = viewer.Recording()
+    viewer.draw_run(meshcat.Visualizer(window=plain), s.robot(), s.scene(), r)
+    assert "dose_field" not in plain.tree.children["meshcat"].children
+
+
+def test_urdf_meshes_are_drawn(erd_share, tmp_path):
+    urdf = erd_share / "example-robot-data/robots/ur_description/urdf/ur5_robot.urdf"
+    robot = ftarm.Robot.from_urdf(str(urdf), package_dirs=[str(erd_share)])
+    meshcat, _ = viewer._meshcat()
+    pages = {}
+    for name, with_robot in (("robot", True), ("empty", False)):
+        rec = viewer.Recording()
+        vis = meshcat.Visualizer(window=rec)
+        if with_robot:
+            names = viewer.draw_robot(vis["robot"], robot, np.array([0, -1.2, 1.4, -1.8, -1.57, 0]))
+            assert len(names) == len(robot.geometries("visual")) == 7
+        viewer.look_at(vis, [0, 0, 0.4], 1.6)
+        vis["/Background"].set_property("visible", False)
+        pages[name] = tmp_path / f"{name}.html"
+        pages[name].write_text(rec.html())
+    # The meshes (Collada) travel inside the page.
+    assert pages["robot"].stat().st_size > pages["empty"].stat().st_size + 1e6
+    drawn = {k: (render(p, tmp_path / f"{k}.png", 2500).sum(axis=2) < 700).mean() for k, p in pages.items()}
+    assert drawn["robot"] > drawn["empty"] + 0.01, drawn

@@ -162,7 +162,7 @@ def cmd_view(args: argparse.Namespace) -> int:
         r = s.run(progress=lambda t, end: bar.update(t, end, "s"))
     finally:
         bar.close()
-    vis = r.view(collision=args.collision, open_browser=not args.no_browser)
+    vis = r.view(collision=args.collision, dose_field=args.dose_field, open_browser=not args.no_browser)
     print(f"{s.name}: {r.status}; meshcat at {vis.url()} (Ctrl-C ends it)")
     try:
         while True:
@@ -235,6 +235,7 @@ def parser() -> argparse.ArgumentParser:
     )
     c.add_argument("target", nargs="?", default="hotcell", help="a built-in scenario, a .toml file, or a run's -o DIR")
     c.add_argument("--collision", action="store_true", help="draw the collision geometry instead of the visual")
+    c.add_argument("--dose-field", action="store_true", help="draw a slice of the dose-rate field")
     c.add_argument("--no-browser", action="store_true", help="print the address without opening a browser")
     c.set_defaults(func=cmd_view)
     c = sub.add_parser("list", help="the built-in scenarios")

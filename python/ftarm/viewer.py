@@ -284,6 +284,75 @@ def draw_polyline(vis, points, color: int, radius: float = 0.004, max_segments: 
         node.set_transform(t)
 
 
+def draw_label(vis, text: str, position, height: float = 0.18) -> None:
+    """`text` on a small plane at `position`, turned towards the default camera (meshcat draws
+    the text onto a canvas texture)."""
+    meshcat, _ = _meshcat()
+    g = meshcat.geometry
+
+    class Plane(g.Geometry):
+        def __init__(self, width: float, height: float) -> None:
+            super().__init__()
+            self.width, self.height = width, height
+
+        def lower(self, object_data):
+            return {"uuid": self.uuid, "type": "PlaneGeometry", "width": self.width, "height": self.height}
+
+    texture = g.GenericTexture({"type": "_text", "text": text, "font_size": 40, "font_face": "sans-serif"})
+    material = g.MeshBasicMaterial(map=texture, transparent=True, opacity=1.0)
+    # The plane's normal (z) towards the camera, its x horizontal.
+    z = _CAMERA_DIRECTION
+    x = np.cross([0.0, 0.0, 1.0], z)
+    x /= np.linalg.norm(x)
+    y = np.cross(z, x)
+    t = np.eye(4)
+    t[:3, 0], t[:3, 1], t[:3, 2], t[:3, 3] = x, y, z, position
+    vis.set_object(Plane(2 * height, 2 * height), material)
+    vis.set_transform(t)
+
+
+def _log_color(value: np.ndarray) -> np.ndarray:
+    """Colours (N, 3) in [0, 1] from blue (0) through yellow to red (1)."""
+    v = np.clip(value, 0.0, 1.0)[:, None]
+    blue, yellow, red = np.array([0.15, 0.35, 0.95]), np.array([1.0, 0.85, 0.1]), np.array([0.9, 0.1, 0.1])
+    return np.where(v < 0.5, blue + (yellow - blue) * (2 * v), yellow + (red - yellow) * (2 * v - 1))
+
+
+def draw_dose_field(
+    vis, scene, *, height: float | None = None, spacing: float = 0.04, attenuation: float = 0.0
+) -> dict[str, float]:
+    """A horizontal slice of the dose-rate field at `height` m (default: the strongest
+    source's), as points `spacing` m apart over the scene's obstacles (0.2 m beyond their
+    centres), coloured by log dose rate from blue (the lowest) to red (the highest); returns
+    the range drawn (Sv/h) and the number of points."""
+    meshcat, _ = _meshcat()
+    if not (math.isfinite(spacing) and spacing > 0):
+        raise InputError(f"spacing: must be positive, got {spacing}")
+    sources = scene.sources
+    centers = [np.asarray(o["pose"])[:3, 3] for o in scene.obstacles()] + [np.asarray(s["position"]) for s in sources]
+    if not centers:
+        raise InputError("scene: has neither obstacles nor sources to draw a dose field around")
+    if height is None:
+        height = max(sources, key=lambda s: s["dose_rate_at_1m"])["position"][2] if sources else 0.5
+    if not math.isfinite(height):
+        raise InputError(f"height: must be finite, got {height}")
+    lo, hi = np.min(centers, axis=0)[:2] - 0.2, np.max(centers, axis=0)[:2] + 0.2
+    counts = np.minimum(np.ceil((hi - lo) / spacing).astype(int) + 1, 200)
+    xs, ys = np.meshgrid(np.linspace(lo[0], hi[0], counts[0]), np.linspace(lo[1], hi[1], counts[1]), indexing="ij")
+    points = np.stack([xs.ravel(), ys.ravel(), np.full(xs.size, float(height))], axis=1)
+    rate = np.asarray(scene.dose_rate(points, attenuation), dtype=float)
+    positive = rate[rate > 0]
+    if positive.size == 0:
+        raise InputError("scene: its dose rate is zero everywhere (no sources, no background)")
+    low, high = float(positive.min()), float(positive.max())
+    level = (np.log10(np.maximum(rate, low)) - math.log10(low)) / max(math.log10(high / low), 1e-12)
+    vis.set_object(
+        meshcat.geometry.PointsGeometry(points.T.astype(np.float32), _log_color(level).T.astype(np.float32)),
+        meshcat.geometry.PointsMaterial(size=0.5 * spacing),
+    )
+    return {"min": low, "max": high, "points": float(len(points)), "height": float(height)}
+
+
 def _frame_indices(t: np.ndarray, fps: int = FPS) -> tuple[np.ndarray, np.ndarray]:
     """Sample indices of the run at `fps` frames per second of simulated time, and the frames'
     times."""
@@ -291,11 +360,14 @@ def _frame_indices(t: np.ndarray, fps: int = FPS) -> tuple[np.ndarray, np.ndarra
     return np.minimum(np.searchsorted(t, times), len(t) - 1), times
 
 
-def draw_run(vis, robot, scene, result, *, collision: bool = False, ghost: bool = True) -> dict[str, Any]:
+def draw_run(
+    vis, robot, scene, result, *, collision: bool = False, ghost: bool = True, dose_field: bool = False
+) -> dict[str, Any]:
     """A finished `RunResult` under `vis`: the scene, the goal, each motion's waypoint path and
     its smoothed tool path (labelled by when it was planned), the robot animated over the run,
-    the reference as a ghost, the faulty joints' links in red from their detection on. Returns
-    what was drawn (frames, shapes, the faulty links)."""
+    the reference as a ghost, the faulty joints' links in red from their detection on; with
+    `dose_field`, the dose-rate field as a point cloud. Returns what was drawn (frames, shapes,
+    the faulty links)."""
     meshcat, _ = _meshcat()
     sim = result.sim
     if len(sim.t) == 0:
@@ -312,6 +384,10 @@ def draw_run(vis, robot, scene, result, *, collision: bool = False, ghost: bool 
         draw_polyline(vis["paths"][label]["waypoints"], waypoints, color, radius=0.0025)
         smoothed = robot.fk(np.asarray(m["q"]), tool)[:, :3, 3]
         draw_polyline(vis["paths"][label]["smoothed"], smoothed, color, radius=0.005)
+        text = "plan" if k == 0 else f"replan at {m['planned_at']:.2f} s"
+        draw_label(vis["paths"][label]["label"], text, smoothed[0] + np.array([0.0, 0.0, 0.08]))
+    if dose_field:
+        draw_dose_field(vis["dose_field"], scene)
     kind = "collision" if collision else "visual"
     shapes = robot.geometries(kind)
     names = draw_robot(vis["robot"], robot, sim.q[0], collision=collision)
@@ -358,12 +434,16 @@ def _scene_center(scene, robot_poses) -> np.ndarray:
     return np.mean(points, axis=0) if points else np.zeros(3)
 
 
+#: Where the default camera looks from (a unit vector from the target): front right, above.
+_CAMERA_DIRECTION = np.array([0.75, -0.55, 0.45]) / np.linalg.norm([0.75, -0.55, 0.45])
+
+
 def look_at(vis, target, distance: float = 2.2) -> None:
     """Point meshcat's default camera at `target` from `distance` m, from the front right and
     above (meshcat's camera node is y-up: its position is (x, z, -y) of ftarm's z-up frame)."""
     target = np.asarray(target, dtype=float)
     vis["/Cameras/default"].set_transform(_translation(target))
-    offset = distance * np.array([0.75, -0.55, 0.45]) / np.linalg.norm([0.75, -0.55, 0.45])
+    offset = distance * _CAMERA_DIRECTION
     vis["/Cameras/default/rotated/<object>"].set_property("position", [offset[0], offset[2], -offset[1]])
 
 
@@ -397,26 +477,41 @@ def _inputs(result, robot=None, scene=None, scenario=None):
     return robot, scene
 
 
-def run_html(result, robot=None, scene=None, *, scenario=None, collision: bool = False) -> str:
+def run_html(
+    result, robot=None, scene=None, *, scenario=None, collision: bool = False, dose_field: bool = False
+) -> str:
     """A finished run as one self-contained HTML page (see `save_html`)."""
     robot, scene = _inputs(result, robot, scene, scenario)
     meshcat, _ = _meshcat()
     rec = Recording()
-    draw_run(meshcat.Visualizer(window=rec), robot, scene, result, collision=collision)
+    draw_run(meshcat.Visualizer(window=rec), robot, scene, result, collision=collision, dose_field=dose_field)
     title = f"ftarm: {scenario.name}" if scenario is not None else "ftarm run"
     return rec.html(title=title, overlay=events_overlay(result))
 
 
-def save_html(result, path, robot=None, scene=None, *, scenario=None, collision: bool = False) -> Path:
+def save_html(
+    result, path, robot=None, scene=None, *, scenario=None, collision: bool = False, dose_field: bool = False
+) -> Path:
     """Write a finished run as one self-contained HTML file that plays, pauses and scrubs in a
-    browser from disk, with no network; returns its path."""
+    browser from disk, with no network; returns its path. `collision`: draw the robot's
+    collision geometry instead of its visuals; `dose_field`: draw the dose-rate field as a
+    point cloud."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(run_html(result, robot, scene, scenario=scenario, collision=collision))
+    path.write_text(run_html(result, robot, scene, scenario=scenario, collision=collision, dose_field=dose_field))
     return path
 
 
-def view(result, robot=None, scene=None, *, scenario=None, collision: bool = False, open_browser: bool = False):
+def view(
+    result,
+    robot=None,
+    scene=None,
+    *,
+    scenario=None,
+    collision: bool = False,
+    dose_field: bool = False,
+    open_browser: bool = False,
+):
     """Draw a finished run in meshcat's live viewer (a server on 127.0.0.1); returns the
     meshcat Visualizer (its `url()` is the page)."""
     robot, scene = _inputs(result, robot, scene, scenario)
@@ -424,7 +519,7 @@ def view(result, robot=None, scene=None, *, scenario=None, collision: bool = Fal
     import meshcat.servers.zmqserver  # noqa: F401  (the server; loaded only here)
 
     vis = meshcat.Visualizer()
-    draw_run(vis, robot, scene, result, collision=collision)
+    draw_run(vis, robot, scene, result, collision=collision, dose_field=dose_field)
     if open_browser:
         vis.open()
     return vis

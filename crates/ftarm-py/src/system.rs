@@ -298,35 +298,30 @@ impl RunResult {
 
     /// Write the run as one self-contained HTML file (the 3-D scene, the paths, the motion as
     /// an animation that plays, pauses and scrubs, from disk with no network); returns its
-    /// path. See `ftarm.viewer`.
-    #[pyo3(signature = (path, collision = false))]
+    /// path. `options`: those of `ftarm.viewer.save_html` (collision, dose_field).
+    #[pyo3(signature = (path, **options))]
     fn save_html<'py>(
         slf: &Bound<'py, Self>,
         path: &Bound<'py, PyAny>,
-        collision: bool,
+        options: Option<&Bound<'py, PyDict>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let py = slf.py();
-        let kwargs = PyDict::new(py);
-        kwargs.set_item("scenario", slf.borrow().scenario())?;
-        kwargs.set_item("collision", collision)?;
+        let kwargs = viewer_options(slf, options)?;
         py.import("ftarm.viewer")?
             .getattr("save_html")?
             .call((slf, path), Some(&kwargs))
     }
 
     /// Draw the run in meshcat's live viewer (its server on 127.0.0.1); returns the meshcat
-    /// Visualizer, whose `url()` is the page.
-    #[pyo3(signature = (collision = false, open_browser = false))]
+    /// Visualizer, whose `url()` is the page. `options`: those of `ftarm.viewer.view`
+    /// (collision, dose_field, open_browser).
+    #[pyo3(signature = (**options))]
     fn view<'py>(
         slf: &Bound<'py, Self>,
-        collision: bool,
-        open_browser: bool,
+        options: Option<&Bound<'py, PyDict>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let py = slf.py();
-        let kwargs = PyDict::new(py);
-        kwargs.set_item("scenario", slf.borrow().scenario())?;
-        kwargs.set_item("collision", collision)?;
-        kwargs.set_item("open_browser", open_browser)?;
+        let kwargs = viewer_options(slf, options)?;
         py.import("ftarm.viewer")?
             .getattr("view")?
             .call((slf,), Some(&kwargs))
@@ -435,6 +430,19 @@ impl RunResult {
             self.inner.rotation_error
         )
     }
+}
+
+/// The viewer's keyword arguments: the caller's, and the scenario the run came from.
+fn viewer_options<'py>(
+    run: &Bound<'py, RunResult>,
+    options: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let kwargs = match options {
+        Some(o) => o.copy()?,
+        None => PyDict::new(run.py()),
+    };
+    kwargs.set_item("scenario", run.borrow().scenario())?;
+    Ok(kwargs)
 }
 
 fn rows<'py>(py: Python<'py>, r: &[Vec<f64>], dof: usize) -> PyResult<Bound<'py, PyArray2<f64>>> {
