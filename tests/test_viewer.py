@@ -4,7 +4,6 @@ the page makes."""
 
 from __future__ import annotations
 
-import colorsys
 import json
 import os
 import shutil
@@ -46,8 +45,9 @@ def render(page: Path, out: Path, budget_ms: int, net_log: Path | None = None) -
 def masks(img: np.ndarray) -> dict[str, np.ndarray]:
     """Pixels of the UR5's blue, of the faulty links' red, and of the obstacles' grey, right
     of the events overlay."""
-    region = img[:, 280:, :].reshape(-1, 3) / 255.0
-    hsv = np.array([colorsys.rgb_to_hsv(*p) for p in region[::3]])
+    from matplotlib.colors import rgb_to_hsv
+
+    hsv = rgb_to_hsv(img[:, 280:, :].reshape(-1, 3) / 255.0)
     h, s, v = hsv[:, 0] * 360, hsv[:, 1], hsv[:, 2]
     return {
         "blue": (h > 195) & (h < 225) & (s > 0.35) & (v > 0.35),
@@ -305,3 +305,20 @@ def test_urdf_meshes_are_drawn(erd_share, tmp_path):
     assert pages["robot"].stat().st_size > pages["empty"].stat().st_size + 1e6
     drawn = {k: (render(p, tmp_path / f"{k}.png", 2500).sum(axis=2) < 700).mean() for k, p in pages.items()}
     assert drawn["robot"] > drawn["empty"] + 0.01, drawn
+
+
+def test_quaternions_match_meshcats_own_conversion():
+    meshcat, _ = viewer._meshcat()
+    from meshcat import transformations as tf
+
+    rng = np.random.default_rng(4)
+    rotations = [tf.random_rotation_matrix(rng.random(3))[:3, :3] for _ in range(200)]
+    # And the hard cases: the identity, half turns about each axis.
+    rotations += [np.eye(3), np.diag([1.0, -1, -1]), np.diag([-1.0, 1, -1]), np.diag([-1.0, -1, 1])]
+    q = viewer.quaternions_xyzw(np.array(rotations))
+    for r, mine in zip(rotations, q):
+        h = np.eye(4)
+        h[:3, :3] = r
+        w, x, y, z = tf.quaternion_from_matrix(h)
+        theirs = np.array([x, y, z, w])
+        assert min(np.abs(mine - theirs).max(), np.abs(mine + theirs).max()) < 1e-9

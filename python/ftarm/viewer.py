@@ -353,6 +353,43 @@ def draw_dose_field(
     return {"min": low, "max": high, "points": float(len(points)), "height": float(height)}
 
 
+def quaternions_xyzw(rotations: np.ndarray) -> np.ndarray:
+    """Unit quaternions (N, 4), (x, y, z, w) as three.js orders them, of rotation matrices
+    (N, 3, 3): from the largest of the four diagonal combinations, for accuracy everywhere."""
+    m = np.asarray(rotations, dtype=float)
+    m00, m11, m22 = m[:, 0, 0], m[:, 1, 1], m[:, 2, 2]
+    candidates = np.stack([1 + m00 + m11 + m22, 1 + m00 - m11 - m22, 1 - m00 + m11 - m22, 1 - m00 - m11 + m22], axis=1)
+    best = candidates.argmax(axis=1)
+    q = np.empty((len(m), 4))
+    for k, rows in enumerate(best[None, :] == np.arange(4)[:, None]):
+        if not rows.any():
+            continue
+        r = m[rows]
+        s = 2.0 * np.sqrt(np.maximum(candidates[rows, k], 1e-300))
+        d = {
+            # w, x, y, z for each choice of the largest component.
+            0: (s / 4, (r[:, 2, 1] - r[:, 1, 2]) / s, (r[:, 0, 2] - r[:, 2, 0]) / s, (r[:, 1, 0] - r[:, 0, 1]) / s),
+            1: ((r[:, 2, 1] - r[:, 1, 2]) / s, s / 4, (r[:, 0, 1] + r[:, 1, 0]) / s, (r[:, 0, 2] + r[:, 2, 0]) / s),
+            2: ((r[:, 0, 2] - r[:, 2, 0]) / s, (r[:, 0, 1] + r[:, 1, 0]) / s, s / 4, (r[:, 1, 2] + r[:, 2, 1]) / s),
+            3: ((r[:, 1, 0] - r[:, 0, 1]) / s, (r[:, 0, 2] + r[:, 2, 0]) / s, (r[:, 1, 2] + r[:, 2, 1]) / s, s / 4),
+        }[k]
+        w, x, y, z = d
+        q[rows] = np.stack([x, y, z, w], axis=1)
+    return q / np.linalg.norm(q, axis=1, keepdims=True)
+
+
+def _animate_pose(anim, path, frames: list[int], poses: np.ndarray):
+    """The clip that moves the node at `path` through `poses` (F, 4, 4), one per frame."""
+    meshcat, _ = _meshcat()
+    A = meshcat.animation
+    clip = anim.clips.setdefault(path, A.AnimationClip(fps=anim.default_framerate))
+    clip.tracks["position"] = A.AnimationTrack("position", "vector3", list(frames), poses[:, :3, 3].tolist())
+    clip.tracks["quaternion"] = A.AnimationTrack(
+        "quaternion", "quaternion", list(frames), quaternions_xyzw(poses[:, :3, :3]).tolist()
+    )
+    return clip
+
+
 def _frame_indices(t: np.ndarray, fps: int = FPS) -> tuple[np.ndarray, np.ndarray]:
     """Sample indices of the run at `fps` frames per second of simulated time, and the frames'
     times."""
@@ -407,21 +444,17 @@ def draw_run(
     poses = robot.geometry_poses(sim.q[rows], kind)
     ref_poses = robot.geometry_poses(sim.q_ref[rows], kind) if ghost else None
     anim = meshcat.animation.Animation(default_framerate=FPS)
-    for f in range(len(rows)):
-        with anim.at_frame(vis, f) as frame:
-            for g, name in enumerate(names):
-                frame["robot"][name].set_transform(poses[f, g])
-                if ref_poses is not None:
-                    frame["reference"][name].set_transform(ref_poses[f, g])
-            for k, s, _ in red:
-                frame["faulty"][s["name"]].set_transform(poses[f, k])
+    frames = list(range(len(rows)))
+    for g, name in enumerate(names):
+        _animate_pose(anim, vis["robot"][name].path, frames, poses[:, g])
+        if ref_poses is not None:
+            _animate_pose(anim, vis["reference"][name].path, frames, ref_poses[:, g])
     for k, s, t_detect in red:
+        clip = _animate_pose(anim, vis["faulty"][s["name"]].path, frames, poses[:, k])
         first = int(np.searchsorted(times, t_detect))
-        with anim.at_frame(vis, 0) as frame:
-            frame["faulty"][s["name"]].set_property("visible", "boolean", first == 0)
+        clip.set_property(0, "visible", "boolean", first == 0)
         if 0 < first < len(rows):
-            with anim.at_frame(vis, first) as frame:
-                frame["faulty"][s["name"]].set_property("visible", "boolean", True)
+            clip.set_property(first, "visible", "boolean", True)
     vis.set_animation(anim, play=True, repetitions=1)
     look_at(vis, _scene_center(scene, poses[0]))
     # A plain background: the arm, the obstacles and the paths stand out against it.
