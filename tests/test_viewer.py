@@ -322,3 +322,31 @@ def test_quaternions_match_meshcats_own_conversion():
         w, x, y, z = tf.quaternion_from_matrix(h)
         theirs = np.array([x, y, z, w])
         assert min(np.abs(mine - theirs).max(), np.abs(mine + theirs).max()) < 1e-9
+
+
+def test_ftarm_view_serves_a_scenario_live_on_loopback_until_interrupted():
+    import re
+    import signal
+    import sys
+    import time
+    import urllib.request
+
+    p = subprocess.Popen(
+        [sys.executable, "-m", "ftarm", "view", "hotcell", "--no-browser"],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+    )
+    try:
+        url, deadline = None, time.monotonic() + 60
+        while url is None and time.monotonic() < deadline:
+            line = p.stdout.readline()
+            if not line:
+                break
+            m = re.search(r"meshcat at (http://127\.0\.0\.1:\d+/static/)", line)
+            url = m.group(1) if m else None
+        assert url, p.stderr.read() if p.poll() is not None else "no address printed"
+        page = urllib.request.urlopen(url, timeout=10).read().decode()
+        assert "meshcat" in page.lower()
+    finally:
+        p.send_signal(signal.SIGINT)
+        code = p.wait(timeout=30)
+    assert code == 0
