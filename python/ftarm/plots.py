@@ -1,5 +1,4 @@
-"""Figures of the fault-tolerance benchmark, as the paper draws them (matplotlib, optional:
-``pip install ftarm[plot]``).
+"""Figures of the fault-tolerance benchmark, as the paper draws them (matplotlib).
 
 - Fig. 9: each joint's tracking error |q - q_ref| (rad) over time, one panel per joint (numbered
   from 1 at the base, as in the paper), a line per controller, the faults' onsets marked;
@@ -27,7 +26,7 @@ def _pyplot():
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
     except ImportError as e:  # pragma: no cover - depends on the environment
-        raise ImportError("ftarm's figures need matplotlib: pip install ftarm[plot]") from e
+        raise ImportError("ftarm's figures need matplotlib: pip install matplotlib") from e
     return plt
 
 

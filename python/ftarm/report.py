@@ -8,7 +8,7 @@ an inline page, no external URL):
 - `files_report(title, paths, path)`: the tables (markdown) and figures (PNG) an experiment
   wrote (`ftarm reproduce` writes DIR/report.html).
 
-The plots need matplotlib (`pip install ftarm[plot]`).
+The plots are drawn with matplotlib, a dependency of the package.
 """
 
 from __future__ import annotations
@@ -39,7 +39,7 @@ def _subplots(rows: int = 1, figsize=(9, 3.4), **kw):
     try:
         from matplotlib.figure import Figure
     except ImportError as e:  # pragma: no cover - depends on the environment
-        raise ImportError("ftarm's reports need matplotlib: pip install ftarm[plot]") from e
+        raise ImportError("ftarm's reports need matplotlib: pip install matplotlib") from e
     fig = Figure(figsize=figsize)
     return fig, fig.subplots(rows, 1, **kw)
 
