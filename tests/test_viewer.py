@@ -350,3 +350,18 @@ def test_ftarm_view_serves_a_scenario_live_on_loopback_until_interrupted():
         p.send_signal(signal.SIGINT)
         code = p.wait(timeout=30)
     assert code == 0
+
+
+def test_the_new_array_entry_points_refuse_bad_input_by_name():
+    scene = ftarm.Scenario.builtin("hotcell").scene()
+    robot = ftarm.Robot.builtin("ur5")
+    for bad, words in [([0.0, float("nan"), 1.0], "points"), (np.zeros((4, 2)), "points"), ("xyz", "points")]:
+        with pytest.raises(ftarm.InputError, match=words):
+            scene.dose_rate(bad)
+    for attenuation in (-1.0, float("inf"), float("nan")):
+        with pytest.raises(ftarm.InputError, match="attenuation"):
+            scene.dose_rate([0.0, 0.0, 0.5], attenuation)
+    assert scene.dose_rate(np.zeros((0, 3))).shape == (0,)
+    for bad in (np.zeros(5), np.full(6, np.inf), np.zeros((3, 7))):
+        with pytest.raises(ftarm.InputError, match="q"):
+            robot.geometry_poses(bad)
