@@ -4,6 +4,7 @@ the page makes."""
 
 from __future__ import annotations
 
+import base64
 import json
 import os
 import shutil
@@ -27,18 +28,27 @@ def chromium() -> str:
     pytest.skip("chromium not installed (apt-get install chromium)")
 
 
-def render(page: Path, out: Path, budget_ms: int, net_log: Path | None = None) -> np.ndarray:
-    """A screenshot (H, W, 3) of `page` after `budget_ms` of virtual time."""
+def render(
+    page: Path,
+    out: Path,
+    budget_ms: int,
+    net_log: Path | None = None,
+    at: float | None = None,
+    size: tuple[int, int] = (800, 600),
+) -> np.ndarray:
+    """A screenshot (H, W, 3) of `page` in a window of `size` after `budget_ms` of virtual
+    time; `at`: opened at `#t=at`, the run at that moment (s), paused."""
     from PIL import Image
 
     args = [
         chromium(), "--headless=new", "--no-sandbox", "--disable-gpu", "--enable-unsafe-swiftshader",
-        "--use-angle=swiftshader", "--window-size=800,600", f"--virtual-time-budget={budget_ms}",
+        "--use-angle=swiftshader", f"--window-size={size[0]},{size[1]}", f"--virtual-time-budget={budget_ms}",
         f"--user-data-dir={out.parent / 'profile'}", f"--screenshot={out}",
     ]
     if net_log is not None:
         args.append(f"--log-net-log={net_log}")
-    subprocess.run([*args, page.resolve().as_uri()], capture_output=True, timeout=120, check=True)
+    url = page.resolve().as_uri() + ("" if at is None else f"#t={at}")
+    subprocess.run([*args, url], capture_output=True, timeout=120, check=True)
     return np.asarray(Image.open(out).convert("RGB"))
 
 
@@ -95,8 +105,10 @@ def hotcell_page(hotcell_run) -> Path:
 
 
 def test_scene_html_draws_the_cell_the_arm_and_its_motion(hotcell_page):
-    start = render(hotcell_page, hotcell_page.parent / "start.png", 300)
-    later = render(hotcell_page, hotcell_page.parent / "later.png", 2400)
+    # Fixed moments (#t=): where a playing page is after some virtual time depends on how fast
+    # the machine loads it.
+    start = render(hotcell_page, hotcell_page.parent / "start.png", 1500, at=0.1)
+    later = render(hotcell_page, hotcell_page.parent / "later.png", 1500, at=2.0)
     a, b = masks(start), masks(later)
     share = {k: float(m.mean()) for k, m in a.items()}
     # Not blank: the cell's walls and floor (grey), the arm (the URDF's blue) and the white
@@ -135,7 +147,7 @@ def test_report_html_draws_its_plots_and_asks_nothing_of_the_network(hotcell_run
     from PIL import Image
 
     args_height = 4200
-    img = render_tall(report, tmp_path / "report.png", args_height, log)
+    img = render(report, tmp_path / "report.png", 1500, net_log=log, size=(1100, args_height))
     assert page_requests(log) == []
     # The plots are drawn: matplotlib's first two line colours (tab:blue, tab:orange) below
     # the 3-D pane.
@@ -143,18 +155,6 @@ def test_report_html_draws_its_plots_and_asks_nothing_of_the_network(hotcell_run
     near = lambda rgb: (np.abs(lower - np.array(rgb)).sum(axis=1) < 40).sum()  # noqa: E731
     assert near((31, 119, 180)) > 500 and near((255, 127, 14)) > 200, (near((31, 119, 180)), near((255, 127, 14)))
     assert Image.open(tmp_path / "report.png").size == (1100, args_height)
-
-
-def render_tall(page: Path, out: Path, height: int, net_log: Path) -> np.ndarray:
-    from PIL import Image
-
-    args = [
-        chromium(), "--headless=new", "--no-sandbox", "--disable-gpu", "--enable-unsafe-swiftshader",
-        "--use-angle=swiftshader", f"--window-size=1100,{height}", "--virtual-time-budget=1500",
-        f"--user-data-dir={out.parent / 'profile'}", f"--screenshot={out}", f"--log-net-log={net_log}",
-    ]
-    subprocess.run([*args, page.resolve().as_uri()], capture_output=True, timeout=120, check=True)
-    return np.asarray(Image.open(out).convert("RGB"))
 
 
 def test_the_recording_is_meshcats_scene_tree():
@@ -173,7 +173,18 @@ def test_the_recording_is_meshcats_scene_tree():
     vis["a"]["b"].set_object(meshcat.geometry.Box([2, 2, 2]))
     assert len(rec.commands()) == 2
     page = rec.html()
-    assert page.count("viewer.handle_command_bytearray") == 2 and "MeshCat.Viewer" in page
+    encoded = [base64.b64encode(c).decode() for c in rec.commands()]
+    assert all(f'"{e}"' in page for e in encoded) and "MeshCat.Viewer" in page
+    # Animations come after every object and property, whichever was set first: an animation
+    # starts from the state of what it moves.
+    anim = meshcat.animation.Animation()
+    with anim.at_frame(vis["a"]["b"], 0) as frame:
+        frame.set_transform(np.eye(4))
+    vis.set_animation(anim, play=False)
+    vis["a"]["d"].set_object(meshcat.geometry.Sphere(0.1))
+    vis["a"]["d"].set_property("visible", False)
+    last = rec.commands()[-1]
+    assert b"set_animation" in last and len(rec.commands()) == 5
 
 
 def test_the_run_page_holds_the_paths_the_ghost_and_the_faulty_links():

@@ -7,7 +7,8 @@ Two ways to see it, drawn by the same code:
 
 - `save_html(result, path)` (and `RunResult.save_html`): one self-contained HTML file,
   meshcat's viewer with its JavaScript inlined and the scene as data: it opens from disk with
-  no network, and plays, pauses and scrubs (meshcat's "Animations" panel);
+  no network, and plays, pauses and scrubs (meshcat's "Animations" panel); opened at
+  `scene.html#t=1.25` it shows the run at 1.25 s, paused;
 - `view(result)` (and `RunResult.view`): meshcat's live server, bound to 127.0.0.1 only.
 
 Drawing needs no server: `Recording` is a meshcat window that keeps the scene tree in memory,
@@ -103,8 +104,13 @@ class Recording:
                 self.tree = _Node()
 
     def commands(self) -> list[bytes]:
-        """Every command that rebuilds the scene, in meshcat's server order."""
+        """Every command that rebuilds the scene: each node's object, properties and transform
+        in meshcat's server order, then the animations. An animation takes the state of what it
+        moves when it is set as the state to change from: set before a property that hides a
+        node, its first change back would be missed (the node would stay hidden when the page
+        is opened at a later moment)."""
         out: list[bytes] = []
+        animations: list[bytes] = []
         for node in self.tree.walk():
             if node.object is not None:
                 out.append(node.object)
@@ -112,8 +118,8 @@ class Recording:
             if node.transform is not None:
                 out.append(node.transform)
             if node.animation is not None:
-                out.append(node.animation)
-        return out
+                animations.append(node.animation)
+        return out + animations
 
     def html(self, title: str = "ftarm", overlay: str = "") -> str:
         """The scene as one HTML page: meshcat's viewer inlined, the commands as data: URLs,
@@ -122,11 +128,7 @@ class Recording:
         script = (Path(meshcat.__file__).parent / "viewer" / "dist" / "main.min.js").read_text()
         # A "</script>" inside the viewer's source would end the element early.
         script = script.replace("</script", "<\\/script")
-        commands = "\n".join(
-            f'fetch("data:application/octet-binary;base64,{base64.b64encode(c).decode()}")'
-            ".then(r => r.arrayBuffer()).then(b => viewer.handle_command_bytearray(new Uint8Array(b)));"
-            for c in self.commands()
-        )
+        commands = ",\n".join(f'"{base64.b64encode(c).decode()}"' for c in self.commands())
         return _PAGE.format(title=html.escape(title), script=script, commands=commands, overlay=overlay)
 
 
@@ -146,7 +148,26 @@ body {{ margin: 0; }}
 <script>{script}</script>
 <script>
 var viewer = new MeshCat.Viewer(document.getElementById("meshcat-pane"));
+// The scene's commands, decoded in parallel and handled in their order (an animation is set
+// after the objects it moves). A page opened at "#t=SECONDS" shows that moment, paused.
+Promise.all([
 {commands}
+].map(function (c) {{
+  return fetch("data:application/octet-binary;base64," + c).then(function (r) {{ return r.arrayBuffer(); }});
+}})).then(function (buffers) {{
+  buffers.forEach(function (b) {{ viewer.handle_command_bytearray(new Uint8Array(b)); }});
+  var at = /(?:^#|&)t=([0-9]*\.?[0-9]+)/.exec(location.hash);
+  if (at) {{
+    var t = parseFloat(at[1]);
+    viewer.animator.pause();
+    viewer.animator.seek(t);
+    viewer.animator.display_progress(t);
+    // Keep drawing while paused: a canvas that stops changing gives headless browsers no
+    // frame to capture.
+    (function redraw() {{ viewer.set_dirty(); requestAnimationFrame(redraw); }})();
+  }}
+  document.body.setAttribute("data-ftarm-ready", "1");
+}});
 </script>
 </body>
 </html>
@@ -526,7 +547,8 @@ def save_html(
     result, path, robot=None, scene=None, *, scenario=None, collision: bool = False, dose_field: bool = False
 ) -> Path:
     """Write a finished run as one self-contained HTML file that plays, pauses and scrubs in a
-    browser from disk, with no network; returns its path. `collision`: draw the robot's
+    browser from disk, with no network (open it at `#t=SECONDS` for that moment, paused);
+    returns its path. `collision`: draw the robot's
     collision geometry instead of its visuals; `dose_field`: draw the dose-rate field as a
     point cloud."""
     path = Path(path)
