@@ -84,7 +84,11 @@ pub(crate) fn astar<G: Graph>(
     }]);
     let mut neighbours = Vec::new();
     while let Some(Open { g, node, .. }) = open.pop() {
-        if visit[node].closed || g > visit[node].g {
+        // Only the entry at the node's current g is live. Older entries are stale both ways:
+        // above it (a better path was found since) and below it (a lower bound that the pop
+        // check has since raised to the true cost; expanding one would relax the neighbours
+        // from a cost the node does not have).
+        if visit[node].closed || g != visit[node].g {
             continue;
         }
         let parent = visit[node].parent;
