@@ -39,18 +39,30 @@ fn planar3() -> Arc<ftarm_model::Model> {
     )
 }
 
-/// A post just beyond the arm's reach, which the stretched arm comes within 5 cm of (b's
-/// clearance term), and a strong source near the
-/// straight way between start and goal (c).
+/// A peg on the straight way between start and goal, a post just beyond the arm's reach that
+/// the stretched arm comes within 5 cm of (b's clearance term), and a strong source near the
+/// straight way (c).
 fn scene() -> Scene {
     Scene {
-        obstacles: vec![Obstacle {
-            name: "post".into(),
-            shape: ShapeSpec::Box {
-                half_extents: [0.03, 0.03, 0.2],
+        obstacles: vec![
+            Obstacle {
+                name: "post".into(),
+                shape: ShapeSpec::Box {
+                    half_extents: [0.03, 0.03, 0.2],
+                },
+                pose: Se3::new(nalgebra::Matrix3::identity(), Vector3::new(0.79, 0.06, 0.0)),
             },
-            pose: Se3::new(nalgebra::Matrix3::identity(), Vector3::new(0.79, 0.06, 0.0)),
-        }],
+            // At the tool tip halfway along the straight edge from the start to the goal,
+            // which the planner would otherwise take (or beat) without searching.
+            Obstacle {
+                name: "peg".into(),
+                shape: ShapeSpec::Sphere { radius: 0.01 },
+                pose: Se3::new(
+                    nalgebra::Matrix3::identity(),
+                    Vector3::new(0.745, -0.032, 0.0),
+                ),
+            },
+        ],
         sources: vec![Source {
             name: "hot".into(),
             position: Vector3::new(0.6, -0.03, 0.05),
@@ -171,6 +183,11 @@ fn the_improved_astar_finds_the_least_eq1_cost_on_the_lattice() {
     let scene = scene();
     let w = CollisionWorld::new(model, &scene.obstacles, &WorldOptions::default()).unwrap();
     let res = 0.1;
+    let mut cd = CollisionData::new(&w);
+    assert!(
+        !cd.check_edge(&w, &START, &GOAL, EdgeMode::Certified).free,
+        "the peg blocks the straight edge"
+    );
     for weights in [
         [1.0, 0.0, 0.0],
         [0.2, 0.0, 0.8],

@@ -500,3 +500,61 @@ fn every_planner_answers_through_the_planner_trait() {
         assert_eq!(bad.status, PlanStatus::InvalidStart, "{}", p.name());
     }
 }
+
+#[test]
+fn a_free_straight_edge_is_taken_or_beaten_without_a_long_search() {
+    // Random pairs in the paper's scene whose straight edge the certified check passes: the
+    // improved A* returns that edge outright when Eq. 1 is the length alone, and otherwise a
+    // path costing no more than it (it is the bound the search must beat).
+    let scene = Scene::builtin("seed3boxes").unwrap();
+    let w = ur5_world(&scene.obstacles);
+    let mut cd = CollisionData::new(&w);
+    let configs = random_configs(400, 71);
+    let pairs: Vec<_> = configs
+        .chunks(2)
+        .filter(|p| {
+            !cd.in_collision(&w, &p[0])
+                && !cd.in_collision(&w, &p[1])
+                && cd.check_edge(&w, &p[0], &p[1], EdgeMode::Certified).free
+        })
+        .take(6)
+        .collect();
+    assert_eq!(pairs.len(), 6);
+    for p in pairs {
+        let length = ftarm_plan::planners::joint_length(&[p[0].to_vec(), p[1].to_vec()]);
+        let only_length = AStarOptions {
+            weights: [1.0, 0.0, 0.0],
+            ..AStarOptions::default()
+        };
+        let r = plan(&w, &scene, &p[0], &p[1], Variant::Improved, &only_length).unwrap();
+        assert!(r.success(), "{}", r.reason);
+        assert_eq!(r.path, vec![p[0].to_vec(), p[1].to_vec()]);
+        assert_eq!(r.nodes_expanded, 0);
+        assert!((r.cost - length).abs() < 1e-12);
+        // With b and c in the cost, the search queues only what beats the edge.
+        let opts = AStarOptions {
+            weights: [0.6, 0.3, 0.1],
+            ..AStarOptions::default()
+        };
+        let r = plan(&w, &scene, &p[0], &p[1], Variant::Improved, &opts).unwrap();
+        assert!(r.success(), "{}", r.reason);
+        let mut costs = ftarm_plan::planners::cost::CostModel::new(
+            &w,
+            ftarm_plan::planners::cost::Weights(opts.weights),
+            ftarm_plan::dose::DoseField::new(&scene.sources, scene.background_dose_rate, &[], 0.0)
+                .unwrap(),
+            w.model.default_frame(),
+            &p[0],
+            &p[1],
+        );
+        let edge = ftarm_plan::planners::shortcut::segment_cost(
+            &mut costs,
+            &mut cd,
+            &p[0],
+            &p[1],
+            opts.resolution,
+        );
+        assert!(r.cost <= edge + 1e-12, "{} > {edge}", r.cost);
+        assert_collision_free(&w, &r.path);
+    }
+}

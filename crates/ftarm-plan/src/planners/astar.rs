@@ -11,12 +11,16 @@
 //! length); `inflation` > 1 trades optimality for speed.
 //!
 //! IASA: edge costs of Eq. 1 (see [`cost`](super::cost)), then greedy shortcuts kept only where
-//! they lower the Eq. 1 cost. Plain A* (Table 1's baseline): uniform cost (a only), the same
+//! they lower the Eq. 1 cost. Before searching it checks the straight edge from the start to
+//! the goal: when free, that edge is returned at once if Eq. 1 is the length alone (nothing is
+//! shorter), and otherwise it is the path to beat: the search queues only nodes whose cost so
+//! far plus l1 times their distance to the goal is below the edge's cost, and the edge is
+//! returned when the search ends without a cheaper path. Plain A* (Table 1's baseline): uniform cost (a only), the same
 //! lattice and heuristic, no shortcuts.
 
 use super::cost::{CostModel, PointCost, Weights};
 use super::search::{Graph, Popped, Search, astar};
-use super::shortcut::shortcut;
+use super::shortcut::{segment_cost, shortcut};
 use super::{PlanResult, PlanStatus, StopCondition, distance};
 use crate::collision::{CollisionData, CollisionWorld, EdgeMode};
 use crate::dose::DoseField;
@@ -151,6 +155,8 @@ struct LatticeGraph<'s, 'a, 'w> {
     costs: &'s mut CostModel<'w>,
     /// Inflation times l1: the heuristic's factor on the distance to the goal.
     h_scale: f64,
+    /// l1: every edge costs at least l1 times its length.
+    l1: f64,
     scratch_q: Vec<f64>,
 }
 
@@ -161,6 +167,10 @@ impl Graph for LatticeGraph<'_, '_, '_> {
 
     fn heuristic(&self, node: usize) -> f64 {
         self.h_scale * distance(&self.lattice.nodes[node].q, self.lattice.goal)
+    }
+
+    fn lower_bound(&self, node: usize) -> f64 {
+        self.l1 * distance(&self.lattice.nodes[node].q, self.lattice.goal)
     }
 
     fn is_goal(&self, node: usize) -> bool {
@@ -291,6 +301,23 @@ pub fn plan(
     for id in [START, GOAL] {
         lattice.evaluate(world, &mut cd, &mut costs, id);
     }
+    // The straight edge, when free, is the path to beat (IASA): the shortest outright when
+    // Eq. 1 is the length alone, else the search queues only what could cost less.
+    let mut direct = None;
+    if variant == Variant::Improved && cd.check_edge(world, start, goal, options.edge_mode).free {
+        let path = vec![start.to_vec(), goal.to_vec()];
+        let cost = segment_cost(&mut costs, &mut cd, start, goal, options.resolution);
+        if !uses_terms {
+            return Ok(PlanResult {
+                status: PlanStatus::Solved,
+                path,
+                cost,
+                planning_time: t0.elapsed().as_secs_f64(),
+                ..PlanResult::default()
+            });
+        }
+        direct = Some((path, cost));
+    }
     let mut expansions = 0;
     let mut result = PlanResult::default();
     // Edges proven free, so a search that finds them again does not check them twice.
@@ -302,6 +329,7 @@ pub fn plan(
             cd: &mut cd,
             costs: &mut costs,
             h_scale: options.inflation * weights.0[0],
+            l1: weights.0[0],
             scratch_q: vec![0.0; dof],
         };
         let found = astar(
@@ -310,9 +338,18 @@ pub fn plan(
             &stop,
             &mut expansions,
             "no path on the lattice: every reachable node was expanded",
+            direct.as_ref().map_or(f64::INFINITY, |(_, c)| *c),
         );
         let (ids, cost) = match found {
             Search::Found(ids, cost) => (ids, cost),
+            // Nothing beats the straight edge, or nothing better was found in time.
+            Search::Failed(_, _) if direct.is_some() => {
+                let (p, c) = direct.take().unwrap();
+                result.path = p;
+                result.cost = c;
+                result.status = PlanStatus::Solved;
+                break;
+            }
             Search::Failed(status, reason) => {
                 result.status = status;
                 result.reason = reason;
@@ -355,8 +392,10 @@ pub fn plan(
         };
         // A blocked lattice edge: search again without it.
         let Some((p, c)) = outcome else { continue };
-        result.path = p;
-        result.cost = c;
+        (result.path, result.cost) = match direct.take() {
+            Some((dp, dc)) if dc <= c => (dp, dc),
+            _ => (p, c),
+        };
         result.status = PlanStatus::Solved;
         break;
     }

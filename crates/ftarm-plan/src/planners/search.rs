@@ -35,6 +35,11 @@ pub(crate) trait Graph {
     fn len(&self) -> usize;
     /// The heuristic (already inflated) from `node` to the goal.
     fn heuristic(&self, node: usize) -> f64;
+    /// A lower bound of the cost from `node` to the goal (the heuristic before inflation),
+    /// for pruning against a known path's cost; 0 (no pruning) unless the graph has one.
+    fn lower_bound(&self, _node: usize) -> f64 {
+        0.0
+    }
     /// Whether `node` ends the search.
     fn is_goal(&self, node: usize) -> bool;
     /// The lazy check of `node`, popped from `parent` ([`NO_PARENT`] for the start).
@@ -67,13 +72,16 @@ const UNSEEN: Visit = Visit {
 
 /// A* from `start` until a goal node is popped and accepted, the stop condition is reached
 /// (expansions counted in `expansions`, across searches), or the open list is empty (`NoPath`
-/// with `exhausted` as the reason).
+/// with `exhausted` as the reason). A node is not queued when its g plus the graph's lower
+/// bound reaches `bound`, the cost of a path known already (infinite when there is none):
+/// the search then finds only paths that beat it.
 pub(crate) fn astar<G: Graph>(
     graph: &mut G,
     start: usize,
     stop: &StopCondition,
     expansions: &mut usize,
     exhausted: &str,
+    bound: f64,
 ) -> Search {
     let mut visit = vec![UNSEEN; graph.len()];
     visit[start].g = 0.0;
@@ -144,7 +152,7 @@ pub(crate) fn astar<G: Graph>(
                 continue;
             }
             let g2 = g + cost;
-            if g2 < visit[id].g {
+            if g2 < visit[id].g && g2 + graph.lower_bound(id) < bound {
                 visit[id] = Visit {
                     g: g2,
                     parent: node,
@@ -209,6 +217,9 @@ mod tests {
         fn heuristic(&self, node: usize) -> f64 {
             (self.goal as f64 - node as f64).abs()
         }
+        fn lower_bound(&self, node: usize) -> f64 {
+            self.heuristic(node)
+        }
         fn is_goal(&self, node: usize) -> bool {
             node == self.goal
         }
@@ -243,7 +254,7 @@ mod tests {
             popped: vec![],
         };
         let mut e = 0;
-        match astar(&mut g, 2, &stop(100), &mut e, "none") {
+        match astar(&mut g, 2, &stop(100), &mut e, "none", f64::INFINITY) {
             Search::Found(path, cost) => {
                 assert_eq!(path, vec![2, 3, 4, 5, 6]);
                 assert_eq!(cost, 4.0);
@@ -263,7 +274,7 @@ mod tests {
             popped: vec![],
         };
         let mut e = 0;
-        match astar(&mut g, 2, &stop(100), &mut e, "exhausted") {
+        match astar(&mut g, 2, &stop(100), &mut e, "exhausted", f64::INFINITY) {
             Search::Failed(status, reason) => {
                 assert_eq!(status, PlanStatus::NoPath);
                 assert_eq!(reason, "exhausted");
@@ -275,6 +286,32 @@ mod tests {
     }
 
     #[test]
+    fn a_known_path_that_cannot_be_beaten_ends_the_search_at_once() {
+        let mut g = Chain {
+            n: 10,
+            goal: 6,
+            wall: None,
+            popped: vec![],
+        };
+        let mut e = 0;
+        // The chain's path costs 4: a known path of cost 4 leaves nothing to queue.
+        match astar(&mut g, 2, &stop(100), &mut e, "nothing better", 4.0) {
+            Search::Failed(status, reason) => {
+                assert_eq!(status, PlanStatus::NoPath);
+                assert_eq!(reason, "nothing better");
+            }
+            Search::Found(..) => panic!("found a path no better than the known one"),
+        }
+        assert_eq!(e, 1);
+        // One of cost 4.5 is beaten.
+        let mut e = 0;
+        assert!(matches!(
+            astar(&mut g, 2, &stop(100), &mut e, "", 4.5),
+            Search::Found(_, c) if c == 4.0
+        ));
+    }
+
+    #[test]
     fn the_expansion_limit_stops_it() {
         let mut g = Chain {
             n: 100,
@@ -283,7 +320,7 @@ mod tests {
             popped: vec![],
         };
         let mut e = 0;
-        match astar(&mut g, 0, &stop(5), &mut e, "") {
+        match astar(&mut g, 0, &stop(5), &mut e, "", f64::INFINITY) {
             Search::Failed(status, _) => assert_eq!(status, PlanStatus::ExpansionLimit),
             Search::Found(..) => panic!("ran past the limit"),
         }

@@ -305,6 +305,7 @@ pub fn plan(
         &stop,
         &mut expansions,
         "no path on the workspace grid: every reachable cell was expanded",
+        f64::INFINITY,
     );
     let mut result = PlanResult {
         nodes_expanded: expansions,
