@@ -111,8 +111,10 @@ class Robot:
 
 @final
 class Scene:
+    """Obstacles (with their shielding), point radiation sources and survey readings in the
+    robot's base frame."""
+
     def dose_rate(self, points: ArrayLike, attenuation: float = 0.0) -> Any: ...
-    """Obstacles and point radiation sources in the robot's base frame."""
 
     def __new__(cls, name: str = "scene") -> Scene: ...
     @staticmethod
@@ -136,6 +138,11 @@ class Scene:
     def sources(self) -> list[dict[str, Any]]: ...
     @property
     def background_dose_rate(self) -> float: ...
+    def set_survey(
+        self, points: ArrayLike, dose_rates: ArrayLike, method: str = "rbf", power: float | None = None
+    ) -> None: ...
+    @property
+    def survey(self) -> dict[str, Any] | None: ...
     @property
     def start(self) -> list[float] | None: ...
     @property

@@ -156,7 +156,7 @@ Promise.all([
   return fetch("data:application/octet-binary;base64," + c).then(function (r) {{ return r.arrayBuffer(); }});
 }})).then(function (buffers) {{
   buffers.forEach(function (b) {{ viewer.handle_command_bytearray(new Uint8Array(b)); }});
-  var at = /(?:^#|&)t=([0-9]*\.?[0-9]+)/.exec(location.hash);
+  var at = /(?:^#|&)t=([0-9]*[.]?[0-9]+)/.exec(location.hash);
   if (at) {{
     var t = parseFloat(at[1]);
     viewer.animator.pause();

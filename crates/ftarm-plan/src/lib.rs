@@ -11,6 +11,7 @@ pub mod planners;
 pub mod retime;
 pub mod scene;
 pub mod smoothing;
+pub mod survey;
 
 pub use collision::{
     Clearance, CollisionData, CollisionWorld, EdgeCheck, EdgeMode, Obstacle, ShapeSpec,

@@ -8,13 +8,18 @@
 //!    {"name": "drum", "type": "cylinder", "radius": 0.3, "length": 0.9, "pose": [[...4x4...]]},
 //!    {"name": "pipe", "type": "capsule", "radius": 0.05, "length": 1.0, "position": [...]},
 //!    {"name": "ball", "type": "sphere", "radius": 0.1, "position": [...]},
+//!    {"name": "shield", "type": "box", "size": [0.1, 1, 1], "position": [...], "material": "lead"},
 //!    {"name": "valve", "type": "mesh", "file": "valve.stl", "scale": [1, 1, 1], "convex": false}],
 //!  "sources": [{"name": "Co-60", "position": [0.5, 0.5, 0.2], "dose_rate_at_1m": 2.0e-3}],
 //!  "background_dose_rate": 1.0e-6}
 //! ```
 //! The paper's scene format (`"boxes"` with `center`, `half_extents`, `quat_wxyz`) is read too.
 //! Cylinder and capsule axes are along z; `length` excludes a capsule's caps. Dose rates are in
-//! Sv/h; mesh paths are relative to the scene file's folder.
+//! Sv/h; mesh paths are relative to the scene file's folder. An obstacle shields gamma rays when
+//! it has an `attenuation` (linear coefficient, 1/m) or a `material` (`lead`, `steel`,
+//! `concrete`, `water`: see [`MATERIALS`](crate::dose::MATERIALS)). A scene may also carry
+//! survey readings, interpolated into a dose map ([`survey`](crate::survey)):
+//! `"survey": {"method": "rbf", "readings": [{"position": [0.4, 0.1, 0.3], "dose_rate": 2e-3}]}`.
 
 use crate::collision::convert::quat_wxyz_to_matrix;
 use crate::collision::mesh_io::read_mesh;
@@ -42,6 +47,8 @@ pub struct Scene {
     pub sources: Vec<Source>,
     /// Dose rate everywhere (Sv/h).
     pub background_dose_rate: f64,
+    /// A dose-rate map from survey readings, added to the sources' field.
+    pub survey: Option<crate::survey::Survey>,
     /// Start and goal configurations when the scene carries them (as the paper's does).
     pub start: Option<Vec<f64>>,
     pub goal: Option<Vec<f64>>,
@@ -213,7 +220,16 @@ fn shape(o: &Value, field: &str, base: &Path) -> Result<ShapeSpec> {
             ));
         }
     };
-    let mut allowed = vec!["name", "type", "pose", "position", "center", "quat_wxyz"];
+    let mut allowed = vec![
+        "name",
+        "type",
+        "pose",
+        "position",
+        "center",
+        "quat_wxyz",
+        "attenuation",
+        "material",
+    ];
     allowed.extend_from_slice(sizes);
     check_keys(o, field, &allowed)?;
     one_of(o, field, "half_extents", "size")?;
@@ -309,6 +325,97 @@ fn shape(o: &Value, field: &str, base: &Path) -> Result<ShapeSpec> {
     })
 }
 
+/// `survey`: `{"method": "rbf" (the default) | "idw", "power": p (idw only, 2 by default),
+/// "readings": [{"position": [x, y, z], "dose_rate": Sv/h}, ...]}`.
+fn survey(v: &Value) -> Result<crate::survey::Survey> {
+    use crate::survey::{Interpolation, Survey};
+    if !v.is_object() {
+        return Err(err("survey", "expected an object"));
+    }
+    check_keys(v, "survey", &["method", "power", "readings"])?;
+    let method = match optional_string(v, "method", "survey")?.as_deref() {
+        Some("idw") => Interpolation::InverseDistance {
+            power: match v.get("power") {
+                Some(p) => number(p, "survey.power")?,
+                None => 2.0,
+            },
+        },
+        None | Some("rbf") => {
+            if v.get("power").is_some() {
+                return Err(err("survey.power", "only the idw method has a power"));
+            }
+            Interpolation::RadialBasis
+        }
+        Some(other) => {
+            return Err(err(
+                "survey.method",
+                format!("unknown method '{other}' (idw, rbf)"),
+            ));
+        }
+    };
+    let list = get(v, "readings", "survey")?
+        .as_array()
+        .ok_or_else(|| err("survey.readings", "expected a list"))?;
+    let (mut points, mut rates) = (Vec::new(), Vec::new());
+    for (i, r) in list.iter().enumerate() {
+        let field = format!("survey.readings[{i}]");
+        if !r.is_object() {
+            return Err(err(&field, "expected an object"));
+        }
+        check_keys(r, &field, &["position", "dose_rate"])?;
+        let f = format!("{field}.position");
+        let p = numbers::<3>(get(r, "position", &field)?, &f)?;
+        within_reach(&p, &f)?;
+        points.push(Vector3::from(p));
+        rates.push(number(
+            get(r, "dose_rate", &field)?,
+            &format!("{field}.dose_rate"),
+        )?);
+    }
+    Survey::new(points, rates, method).map_err(|e| match e {
+        PlanError::Input { arg, message } => err(&format!("survey.{arg}"), message),
+        other => other,
+    })
+}
+
+/// An obstacle's shielding: `attenuation` (1/m) or a `material` of
+/// [`MATERIALS`](crate::dose::MATERIALS); neither: `None`.
+fn shielding(o: &Value, field: &str, shape: &ShapeSpec) -> Result<Option<f64>> {
+    one_of(o, field, "attenuation", "material")?;
+    let (key, mu) = match (o.get("attenuation"), optional_string(o, "material", field)?) {
+        (Some(a), _) => {
+            let f = format!("{field}.attenuation");
+            let mu = number(a, &f)?;
+            if mu < 0.0 {
+                return Err(err(&f, format!("must be >= 0 (1/m), got {mu}")));
+            }
+            ("attenuation", mu)
+        }
+        (None, Some(name)) => {
+            let mu = crate::dose::material_attenuation(&name).ok_or_else(|| {
+                let names: Vec<&str> = crate::dose::MATERIALS.iter().map(|(n, _)| *n).collect();
+                err(
+                    &format!("{field}.material"),
+                    format!(
+                        "unknown material '{name}' (known: {}; or give attenuation in 1/m)",
+                        names.join(", ")
+                    ),
+                )
+            })?;
+            ("material", mu)
+        }
+        (None, None) => return Ok(None),
+    };
+    if matches!(shape, ShapeSpec::TriMesh { .. }) {
+        return Err(err(
+            &format!("{field}.{key}"),
+            "a non-convex mesh cannot shield (a ray's path through it is not one interval): \
+             give type convex_mesh",
+        ));
+    }
+    Ok(Some(mu))
+}
+
 impl Scene {
     /// A scene from JSON text; mesh paths are relative to `base_dir`.
     pub fn from_json_str(text: &str, base_dir: &Path) -> Result<Scene> {
@@ -360,6 +467,7 @@ impl Scene {
                 "boxes",
                 "sources",
                 "background_dose_rate",
+                "survey",
                 "start",
                 "goal",
                 "robot",
@@ -397,10 +505,12 @@ impl Scene {
                 let shape = shape(o, &field, base_dir)?;
                 // Catch bad sizes here, where the field can be named.
                 shape.build(&field)?;
+                let attenuation = shielding(o, &field, &shape)?;
                 scene.obstacles.push(Obstacle {
                     name,
                     shape,
                     pose: pose(o, &field)?,
+                    attenuation,
                 });
             }
         }
@@ -458,6 +568,9 @@ impl Scene {
                     ),
                 ));
             }
+        }
+        if let Some(sv) = v.get("survey") {
+            scene.survey = Some(survey(sv)?);
         }
         for (key, slot) in [("start", &mut scene.start), ("goal", &mut scene.goal)] {
             if let Some(q) = v.get(key) {
@@ -554,6 +667,34 @@ mod tests {
                 r#"{"obstacles": [{"name": "a", "size": [1, 1, 1]}, {"name": "a", "size": [1, 1, 1]}]}"#,
                 "obstacles[1].name",
             ),
+            (
+                r#"{"obstacles": [{"size": [1, 1, 1], "material": "unobtainium"}]}"#,
+                "obstacles[0].material",
+            ),
+            (
+                r#"{"survey": {"readings": [{"position": [0, 0, 0], "dose_rate": 1e-3}, {"position": [1, 0, 0], "dose_rate": -1}]}}"#,
+                "survey.readings[1].dose_rate",
+            ),
+            (
+                r#"{"survey": {"method": "kriging", "readings": []}}"#,
+                "survey.method",
+            ),
+            (
+                r#"{"survey": {"method": "rbf", "power": 3, "readings": []}}"#,
+                "survey.power",
+            ),
+            (
+                r#"{"survey": {"readings": [{"position": [0, 0], "dose_rate": 1}]}}"#,
+                "survey.readings[0].position",
+            ),
+            (
+                r#"{"obstacles": [{"size": [1, 1, 1], "attenuation": -3}]}"#,
+                "obstacles[0].attenuation",
+            ),
+            (
+                r#"{"obstacles": [{"size": [1, 1, 1], "attenuation": 3, "material": "lead"}]}"#,
+                "obstacles[0].material",
+            ),
         ];
         for (text, field) in bad {
             let e = Scene::from_json_str(text, Path::new("."))
@@ -561,6 +702,17 @@ mod tests {
                 .to_string();
             assert!(e.contains(field), "{text}: {e}");
         }
+    }
+
+    #[test]
+    fn obstacles_shield_by_material_or_coefficient_and_others_do_not() {
+        let text = r#"{"obstacles": [
+            {"name": "wall", "size": [0.1, 1, 1], "material": "Lead"},
+            {"name": "slab", "size": [0.1, 1, 1], "attenuation": 12.5},
+            {"name": "crate", "size": [0.1, 1, 1]}]}"#;
+        let s = Scene::from_json_str(text, Path::new(".")).unwrap();
+        let mu: Vec<Option<f64>> = s.obstacles.iter().map(|o| o.attenuation).collect();
+        assert_eq!(mu, vec![Some(126.0), Some(12.5), None]);
     }
 
     #[test]

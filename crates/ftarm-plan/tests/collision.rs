@@ -93,11 +93,13 @@ fn closed_form_pairs_agree_with_parrys_gjk() {
                 half_extents: [0.1, 0.2, 0.15],
             },
             pose: at(0.4, 0.2, 0.3),
+            attenuation: None,
         },
         Obstacle {
             name: "ball".into(),
             shape: ShapeSpec::Sphere { radius: 0.12 },
             pose: at(-0.3, 0.3, 0.4),
+            attenuation: None,
         },
         Obstacle {
             name: "pipe".into(),
@@ -106,6 +108,7 @@ fn closed_form_pairs_agree_with_parrys_gjk() {
                 half_length: 0.3,
             },
             pose: at(0.0, -0.4, 0.3),
+            attenuation: None,
         },
         Obstacle {
             name: "drum".into(),
@@ -114,6 +117,7 @@ fn closed_form_pairs_agree_with_parrys_gjk() {
                 half_length: 0.2,
             },
             pose: at(-0.4, -0.3, 0.2),
+            attenuation: None,
         },
     ];
     let options = WorldOptions {
@@ -269,6 +273,7 @@ fn a_thin_wall_between_samples_is_caught_only_by_the_certified_check() {
             half_extents: [0.05, 0.001, 0.05],
         },
         pose: Se3::new(rz, rz * centre),
+        attenuation: None,
     };
     let w = CollisionWorld::new(model, &[plate], &WorldOptions::default()).unwrap();
     let mut cd = CollisionData::new(&w);
@@ -403,6 +408,7 @@ fn bad_shapes_are_errors_naming_the_field() {
             half_extents: [0.1, -0.2, 0.1],
         },
         pose: Se3::identity(),
+        attenuation: None,
     };
     let e = CollisionWorld::new(model.clone(), &[bad], &WorldOptions::default())
         .err()
@@ -418,6 +424,7 @@ fn bad_shapes_are_errors_naming_the_field() {
             points: vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
         },
         pose: Se3::identity(),
+        attenuation: None,
     };
     let e = CollisionWorld::new(model, &[flat], &WorldOptions::default())
         .err()

@@ -37,6 +37,7 @@ pub fn three_boxes() -> Vec<Obstacle> {
             name: name.to_string(),
             shape: ShapeSpec::Box { half_extents: *h },
             pose: Se3::new(quat_wxyz_to_matrix(*q), Vector3::from(*c)),
+            attenuation: None,
         })
         .collect()
 }

@@ -51,6 +51,7 @@ fn scene() -> Scene {
                     half_extents: [0.03, 0.03, 0.2],
                 },
                 pose: Se3::new(nalgebra::Matrix3::identity(), Vector3::new(0.79, 0.06, 0.0)),
+                attenuation: None,
             },
             // At the tool tip halfway along the straight edge from the start to the goal,
             // which the planner would otherwise take (or beat) without searching.
@@ -61,6 +62,7 @@ fn scene() -> Scene {
                     nalgebra::Matrix3::identity(),
                     Vector3::new(0.745, -0.032, 0.0),
                 ),
+                attenuation: None,
             },
         ],
         sources: vec![Source {

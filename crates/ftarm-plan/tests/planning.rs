@@ -248,6 +248,7 @@ fn an_edge_blocked_between_free_lattice_nodes_is_found_and_planned_around() {
             half_extents: [0.05, 0.001, 0.05],
         },
         pose: Se3::new(rz, rz * centre),
+        attenuation: None,
     };
     let scene = Scene {
         obstacles: vec![plate],

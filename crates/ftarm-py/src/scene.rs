@@ -2,6 +2,7 @@
 
 use crate::errors::plan_to_py;
 use ftarm_plan::Scene as RsScene;
+use numpy::PyArrayMethods;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use serde_json::Value;
@@ -248,6 +249,84 @@ impl Scene {
         Ok(())
     }
 
+    /// Set the scene's survey: dose rates `dose_rates` (N,) (Sv/h, > 0) read at `points`
+    /// (N, 3) (m, base frame), interpolated in log space by `method` "rbf" (the polyharmonic
+    /// spline with a linear term, through every reading) or "idw" (inverse-distance weighting
+    /// with `power`, 2 by default), clamped to the readings' range. The map adds to the
+    /// sources' field, in the planner's cost and in the dose metrics alike.
+    #[pyo3(signature = (points, dose_rates, method = "rbf", power = None))]
+    fn set_survey(
+        &mut self,
+        points: &Bound<'_, PyAny>,
+        dose_rates: &Bound<'_, PyAny>,
+        method: &str,
+        power: Option<f64>,
+    ) -> PyResult<()> {
+        use ftarm_plan::survey::{Interpolation, Survey};
+        let states = crate::arrays::read_states(points, "points", 3)?;
+        let n = states.rows.unwrap_or(1);
+        let rates = crate::arrays::read_exact(dose_rates, "dose_rates", &[n])?;
+        let method = match (method, power) {
+            ("rbf", None) => Interpolation::RadialBasis,
+            ("rbf", Some(_)) => {
+                return Err(crate::errors::input_error(
+                    "power: only the idw method has a power",
+                ));
+            }
+            ("idw", p) => Interpolation::InverseDistance {
+                power: p.unwrap_or(2.0),
+            },
+            (other, _) => {
+                return Err(crate::errors::input_error(format!(
+                    "method: unknown method '{other}' (rbf, idw)"
+                )));
+            }
+        };
+        let xyz = states
+            .data()
+            .chunks_exact(3)
+            .map(|p| nalgebra::Vector3::new(p[0], p[1], p[2]))
+            .collect();
+        // The map's fields, as this call's arguments: readings[i].position is points[i].
+        let argument = |field: &str| match field.strip_prefix("readings") {
+            Some(rest) if rest.ends_with(".dose_rate") => {
+                format!("dose_rates{}", rest.trim_end_matches(".dose_rate"))
+            }
+            Some(rest) => format!("points{}", rest.trim_end_matches(".position")),
+            None => field.to_string(),
+        };
+        let survey = Survey::new(xyz, rates, method).map_err(|e| match e {
+            ftarm_plan::PlanError::Input { arg, message } => {
+                crate::errors::input_error(format!("{}: {message}", argument(&arg)))
+            }
+            other => plan_to_py(other),
+        })?;
+        self.inner.survey = Some(survey);
+        Ok(())
+    }
+
+    /// The survey as a dict (`method`, `power` for idw, `points` (N, 3), `dose_rates` (N,)),
+    /// or None.
+    #[getter]
+    fn survey<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+        let Some(sv) = &self.inner.survey else {
+            return Ok(None);
+        };
+        let d = PyDict::new(py);
+        d.set_item("method", sv.method.name())?;
+        if let ftarm_plan::survey::Interpolation::InverseDistance { power } = sv.method {
+            d.set_item("power", power)?;
+        }
+        let flat: Vec<f64> = sv.points.iter().flat_map(|p| [p.x, p.y, p.z]).collect();
+        let points = numpy::PyArray1::from_vec(py, flat).reshape([sv.points.len(), 3])?;
+        d.set_item("points", points)?;
+        d.set_item(
+            "dose_rates",
+            numpy::PyArray1::from_vec(py, sv.rates.clone()),
+        )?;
+        Ok(Some(d))
+    }
+
     #[getter]
     fn name(&self) -> &str {
         &self.inner.name
@@ -263,7 +342,8 @@ impl Scene {
             .collect()
     }
 
-    /// Each obstacle as a dict: name, type, pose (4x4 as nested lists) and its sizes.
+    /// Each obstacle as a dict: name, type, pose (4x4 as nested lists), its sizes, and its
+    /// attenuation coefficient (1/m) when it shields.
     fn obstacles<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
         use ftarm_plan::ShapeSpec;
         self.inner
@@ -278,6 +358,9 @@ impl Scene {
                     .map(|i| (0..4).map(|j| t[(i, j)]).collect())
                     .collect();
                 d.set_item("pose", rows)?;
+                if let Some(mu) = o.attenuation {
+                    d.set_item("attenuation", mu)?;
+                }
                 match &o.shape {
                     ShapeSpec::Box { half_extents } => {
                         d.set_item("half_extents", half_extents.to_vec())?
@@ -330,8 +413,9 @@ impl Scene {
     }
 
     /// Dose rate (Sv/h) at `points` (3,) or (N, 3) (m, base frame): the background plus each
-    /// source's rate at 1 m over the squared distance, attenuated through the obstacles by
-    /// exp(-`attenuation` x chord) (1/m; 0: no shielding), as Eq. 1's dose term sees it. A
+    /// source's rate at 1 m over the squared distance, attenuated through each shielding
+    /// obstacle by exp(-mu x chord), as Eq. 1's dose term sees it: mu is the obstacle's own
+    /// (its `attenuation` or `material`), else `attenuation` (1/m; 0: it does not shield). A
     /// float for one point, an array (N,) for a batch.
     #[pyo3(signature = (points, attenuation = 0.0))]
     fn dose_rate<'py>(
@@ -341,13 +425,7 @@ impl Scene {
         attenuation: f64,
     ) -> PyResult<Py<PyAny>> {
         let s = &self.inner;
-        let field = ftarm_plan::dose::DoseField::new(
-            &s.sources,
-            s.background_dose_rate,
-            &s.obstacles,
-            attenuation,
-        )
-        .map_err(plan_to_py)?;
+        let field = ftarm_plan::dose::DoseField::of_scene(s, attenuation).map_err(plan_to_py)?;
         let states = crate::arrays::read_states(points, "points", 3)?;
         let rate = |p: &[f64]| field.rate(&nalgebra::Vector3::new(p[0], p[1], p[2]));
         let data = states.data();
@@ -373,8 +451,12 @@ impl Scene {
     }
 
     fn __repr__(&self) -> String {
+        let survey = match &self.inner.survey {
+            Some(sv) => format!(", a survey of {} readings", sv.points.len()),
+            None => String::new(),
+        };
         format!(
-            "Scene('{}', {} obstacles, {} sources)",
+            "Scene('{}', {} obstacles, {} sources{survey})",
             self.inner.name,
             self.inner.obstacles.len(),
             self.inner.sources.len()

@@ -266,8 +266,8 @@ impl Trajectory {
     }
     /// The dose (Sv) the tool point accumulates along the trajectory from `scene`'s sources
     /// and background: the trapezoidal integral over t of the dose rate (Sv/h) at the tool
-    /// (`world`'s robot, its default frame); `attenuation`: the obstacles' linear attenuation
-    /// coefficient (1/m).
+    /// (`world`'s robot, its default frame); `attenuation`: the linear attenuation coefficient
+    /// (1/m) of the obstacles without one of their own.
     #[pyo3(signature = (world, scene, attenuation = 0.0))]
     fn accumulated_dose(
         &self,

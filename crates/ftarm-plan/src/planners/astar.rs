@@ -45,7 +45,8 @@ pub struct AStarOptions {
     pub edge_mode: EdgeMode,
     /// Shortcut the lattice path (IASA); plain A* never does.
     pub shortcut: bool,
-    /// Linear attenuation coefficient of the obstacles for the dose term (1/m).
+    /// Linear attenuation coefficient (1/m) for the dose term of the obstacles that have no
+    /// `attenuation` or `material` of their own (0: they do not shield).
     pub attenuation: f64,
 }
 
@@ -268,12 +269,7 @@ pub fn plan(
         return Ok(r);
     }
     let model = &*world.model;
-    let dose = DoseField::new(
-        &scene.sources,
-        scene.background_dose_rate,
-        &scene.obstacles,
-        options.attenuation,
-    )?;
+    let dose = DoseField::of_scene(scene, options.attenuation)?;
     let tool = model.default_frame();
     let mut costs = CostModel::new(world, weights, dose, tool, start, goal);
     let uses_terms = weights.0[1] > 0.0 || weights.0[2] > 0.0;

@@ -58,12 +58,7 @@ pub fn trajectory_dose(
 ) -> crate::Result<f64> {
     let model = &*world.model;
     let tool = model.default_frame();
-    let dose = DoseField::new(
-        &scene.sources,
-        scene.background_dose_rate,
-        &scene.obstacles,
-        attenuation,
-    )?;
+    let dose = DoseField::of_scene(scene, attenuation)?;
     if dose.is_zero() {
         return Ok(0.0);
     }
@@ -86,12 +81,7 @@ pub fn path_metrics(
     samples: &[Vec<f64>],
     attenuation: f64,
 ) -> crate::Result<PathMetrics> {
-    let dose = DoseField::new(
-        &scene.sources,
-        scene.background_dose_rate,
-        &scene.obstacles,
-        attenuation,
-    )?;
+    let dose = DoseField::of_scene(scene, attenuation)?;
     if samples.is_empty() {
         return Ok(PathMetrics::default());
     }

@@ -46,7 +46,8 @@ pub struct WorkspaceOptions {
     pub edge_mode: EdgeMode,
     /// Shortcut the grid path (IASA); plain A* never does.
     pub shortcut: bool,
-    /// Linear attenuation coefficient of the obstacles for the dose term (1/m).
+    /// Linear attenuation coefficient (1/m) for the dose term of the obstacles that have no
+    /// `attenuation` or `material` of their own (0: they do not shield).
     pub attenuation: f64,
 }
 
@@ -250,12 +251,7 @@ pub fn plan(
     }
     let model = &*world.model;
     let tool = model.default_frame();
-    let dose = DoseField::new(
-        &scene.sources,
-        scene.background_dose_rate,
-        &scene.obstacles,
-        options.attenuation,
-    )?;
+    let dose = DoseField::of_scene(scene, options.attenuation)?;
     let mut costs = CostModel::new(world, weights, dose, tool, start, goal);
     let uses_terms = weights.0[1] > 0.0 || weights.0[2] > 0.0;
     let mut data = Data::new(model);

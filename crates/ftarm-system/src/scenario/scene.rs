@@ -6,8 +6,8 @@ use ftarm_plan::Scene;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
-/// The scene: `builtin` or `file` (or neither: empty), then `obstacles`, `sources` and
-/// `background_dose_rate` added to it, each entry as in a scene file.
+/// The scene: `builtin` or `file` (or neither: empty), then `obstacles`, `sources`,
+/// `background_dose_rate` and `survey` added to it, each entry as in a scene file.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SceneSpec {
@@ -26,6 +26,10 @@ pub struct SceneSpec {
     /// A uniform dose rate (Sv/h) replacing the scene's.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub background_dose_rate: Option<f64>,
+    /// Survey readings (a scene file's `survey`: `method`, `power`, `readings`) replacing the
+    /// scene's.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub survey: Option<serde_json::Value>,
 }
 
 impl SceneSpec {
@@ -54,6 +58,9 @@ impl SceneSpec {
         if let Some(b) = self.background_dose_rate {
             extra.insert("background_dose_rate".into(), b.into());
         }
+        if let Some(sv) = &self.survey {
+            extra.insert("survey".into(), sv.clone());
+        }
         let more =
             Scene::from_value(&serde_json::Value::Object(extra), base_dir).map_err(
                 |e| match e {
@@ -79,6 +86,9 @@ impl SceneSpec {
         )?;
         if self.background_dose_rate.is_some() {
             scene.background_dose_rate = more.background_dose_rate;
+        }
+        if self.survey.is_some() {
+            scene.survey = more.survey;
         }
         Ok(scene)
     }
