@@ -100,3 +100,28 @@ def test_bad_readings_name_the_argument():
     # From a dict, as a scene file has it.
     s = ftarm.Scene.from_dict({"survey": {"method": "idw", "power": 3, "readings": [{"position": [0, 0, 0], "dose_rate": 1e-3}]}})
     assert s.survey["power"] == 3.0 and s.dose_rate([1.0, 1.0, 1.0]) == pytest.approx(1e-3)
+
+
+def test_dose_per_point_integrates_the_rate_at_each_joint_and_the_tool():
+    robot = ftarm.Robot.builtin("ur5")
+    scene = ftarm.Scene()
+    scene.add_source([0.3, 0.2, 0.4], 1.0)
+    world = ftarm.CollisionWorld(robot, scene)
+    t = np.linspace(0.0, 2.0, 201)
+    q = np.linspace([0.0, -1.2, 1.2, -1.5, -1.57, 0.0], [1.0, -1.0, 1.0, -1.5, -1.57, 0.5], 201)
+    doses = ftarm.dose_per_point(world, scene, t, q)
+    assert list(doses) == [*robot.joint_names, "tool0"]
+    # Each point's dose, integrated independently from its positions.
+    frames = [*robot.joint_names, "tool0"]
+    for name in frames:
+        x = robot.fk(q, name)[:, :3, 3]
+        rate = scene.dose_rate(x)
+        expected = np.sum(0.5 * (rate[1:] + rate[:-1]) * np.diff(t)) / 3600.0
+        assert doses[name] == pytest.approx(expected, rel=1e-9), name
+    assert ftarm.dose_per_point(world, scene, t, q, points=["wrist_1_joint"]) == {"wrist_1_joint": doses["wrist_1_joint"]}
+    with pytest.raises(ValueError, match="points"):
+        ftarm.dose_per_point(world, scene, t, q, points=["elbow"])
+    with pytest.raises(ValueError, match="t"):
+        ftarm.dose_per_point(world, scene, t[::-1], q)
+    with pytest.raises(ValueError, match="t"):
+        ftarm.dose_per_point(world, scene, t[:10], q)

@@ -21,6 +21,7 @@ __all__ = [
     "Trajectory",
     "__version__",
     "builtin_urdf",
+    "dose_per_point",
     "ilc",
     "option_sections",
     "option_values",
@@ -288,6 +289,14 @@ def plan(
 
 def path_metrics(
     world: CollisionWorld, scene: Scene, q: ArrayLike, attenuation: float = 0.0
+) -> dict[str, float]: ...
+def dose_per_point(
+    world: CollisionWorld,
+    scene: Scene,
+    t: ArrayLike,
+    q: ArrayLike,
+    points: Sequence[str] | None = None,
+    attenuation: float = 0.0,
 ) -> dict[str, float]: ...
 
 @final

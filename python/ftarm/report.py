@@ -4,7 +4,8 @@ an inline page, no external URL):
 - `run_report(result, path)`: a finished run (`ftarm run -o DIR` writes DIR/report.html): the
   scenario, the 3-D scene, the metrics and events, and plots of the joint errors, the tool's
   deviation (as Fig. 10), each faulty actuator's estimated fault against the injected one, the
-  dose rate at the tool and the dose accumulated, and the events on the time axis;
+  dose rate at the tool and the dose accumulated, the dose at each joint's actuator, and the
+  events on the time axis;
 - `files_report(title, paths, path)`: the tables (markdown) and figures (PNG) an experiment
   wrote (`ftarm reproduce` writes DIR/report.html).
 
@@ -21,6 +22,7 @@ from typing import Any
 
 import numpy as np
 
+from . import _core
 from .errors import InputError
 
 _STYLE = """
@@ -237,6 +239,12 @@ def run_report_html(result, *, scenario=None, robot=None, scene=None, scene_page
         ]
         for f in m["faults"]
     ]
+    # The dose where the damage happens: each joint's actuator, and the tool.
+    per_point = _core.dose_per_point(_core.CollisionWorld(robot, scene), scene, result.sim.t, result.sim.q)
+    parts.append(
+        "<h2>Dose per joint</h2>"
+        + table_html([[name, 1e3 * d] for name, d in per_point.items()], ["actuator (joint frame) or tool", "dose (mSv)"])
+    )
     if faults:
         parts.append(
             "<h2>Faults</h2>"

@@ -6,6 +6,7 @@
 
 pub mod collision;
 pub mod dose;
+pub mod dose_points;
 pub mod error;
 pub mod planners;
 pub mod retime;

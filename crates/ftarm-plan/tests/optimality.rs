@@ -98,7 +98,8 @@ fn dijkstra(w: &CollisionWorld, scene: &Scene, weights: [f64; 3], res: f64) -> f
     )
     .unwrap();
     let tool = w.model.default_frame();
-    let mut costs = CostModel::new(w, Weights(weights), dose, tool, &START, &GOAL);
+    let points = ftarm_plan::dose_points::ArmPoints::resolve(&w.model, None).unwrap();
+    let mut costs = CostModel::new(w, Weights(weights), dose, tool, points, &START, &GOAL);
     let mut cd = CollisionData::new(w);
     let (lo, hi) = (
         w.model.lower_limits().to_vec(),

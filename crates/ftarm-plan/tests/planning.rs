@@ -545,6 +545,7 @@ fn a_free_straight_edge_is_taken_or_beaten_without_a_long_search() {
             ftarm_plan::dose::DoseField::new(&scene.sources, scene.background_dose_rate, &[], 0.0)
                 .unwrap(),
             w.model.default_frame(),
+            ftarm_plan::dose_points::ArmPoints::resolve(&w.model, None).unwrap(),
             &p[0],
             &p[1],
         );

@@ -3,6 +3,7 @@
 
 mod arrays;
 mod collision;
+mod dose;
 mod errors;
 mod ik;
 mod options;
@@ -39,6 +40,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<system::RunResult>()?;
     m.add_function(wrap_pyfunction!(plan::plan, m)?)?;
     m.add_function(wrap_pyfunction!(plan::path_metrics, m)?)?;
+    m.add_function(wrap_pyfunction!(dose::dose_per_point, m)?)?;
     m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(simulate::ilc, m)?)?;
     m.add_function(wrap_pyfunction!(builtin_urdf, m)?)?;

@@ -24,6 +24,7 @@ use super::shortcut::{segment_cost, shortcut};
 use super::{PlanResult, PlanStatus, StopCondition, distance};
 use crate::collision::{CollisionData, CollisionWorld, EdgeMode};
 use crate::dose::DoseField;
+use crate::dose_points::{ArmPoints, DosePoint};
 use crate::error::{Result, input};
 use std::collections::{HashMap, HashSet};
 use std::time::Instant;
@@ -48,6 +49,10 @@ pub struct AStarOptions {
     /// Linear attenuation coefficient (1/m) for the dose term of the obstacles that have no
     /// `attenuation` or `material` of their own (0: they do not shield).
     pub attenuation: f64,
+    /// Where the dose term takes the dose rate: frames of the arm with weights; left out,
+    /// each joint's actuator (its frame) and the tool frame, weighted equally.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub dose_points: Option<Vec<DosePoint>>,
 }
 
 impl Default for AStarOptions {
@@ -61,6 +66,7 @@ impl Default for AStarOptions {
             edge_mode: EdgeMode::Certified,
             shortcut: true,
             attenuation: 0.0,
+            dose_points: None,
         }
     }
 }
@@ -271,7 +277,8 @@ pub fn plan(
     let model = &*world.model;
     let dose = DoseField::of_scene(scene, options.attenuation)?;
     let tool = model.default_frame();
-    let mut costs = CostModel::new(world, weights, dose, tool, start, goal);
+    let points = ArmPoints::resolve(model, options.dose_points.as_deref())?;
+    let mut costs = CostModel::new(world, weights, dose, tool, points, start, goal);
     let uses_terms = weights.0[1] > 0.0 || weights.0[2] > 0.0;
     let dof = model.dof();
     let mut lattice = Lattice {

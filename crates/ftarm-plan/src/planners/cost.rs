@@ -9,12 +9,16 @@
 //!   fixed sample of configurations), p_limit = max over joints of max(0, 1 - m_j / (0.05
 //!   range_j)) for the distance m_j to the nearer limit. These are the three conditions of the
 //!   motion-performance metric MP: b is 0 where a sample counts towards MP.
-//! - c (radiation) = L * rate(x_tool(q)) / rate_ref, the dose rate at the tool point relative to
-//!   the larger of the rates at the start and the goal (so that c is on a's scale).
+//! - c (radiation) = L * rate(q) / rate_ref, with rate(q) = sum_k w_k rate(x_k(q)) the weighted
+//!   mean dose rate at the arm's dose points (by default each joint's actuator and the tool:
+//!   see [`dose_points`](crate::dose_points)), relative to the larger of its values at the
+//!   start and the goal (so that c is on a's scale). l3 = 0.5 with l1 = 0.5 thus trades 1 rad
+//!   of joint travel for 1 rad spent at the endpoints' dose rate.
 
 use crate::collision::{CollisionData, CollisionWorld};
 use crate::dose::DoseField;
-use ftarm_model::{Data, Model, frame_forward_kinematics, manipulability};
+use crate::dose_points::ArmPoints;
+use ftarm_model::{Data, Model, manipulability};
 use rand::{Rng, SeedableRng};
 
 /// The clearance below which b's penalty starts (m): the MP threshold.
@@ -80,10 +84,13 @@ pub struct CostModel<'a> {
     pub weights: Weights,
     pub dose: DoseField,
     pub tool: usize,
+    /// Where the dose rate is taken.
+    pub points: ArmPoints,
     w_max: f64,
     rate_ref: f64,
     data: Data,
     jac: Vec<f64>,
+    positions: Vec<nalgebra::Vector3<f64>>,
 }
 
 /// The terms at one configuration, per unit of edge length.
@@ -94,7 +101,7 @@ pub struct PointCost {
     pub manipulability: f64,
     /// (p_clear + p_manip + p_limit) / 3.
     pub penalty: f64,
-    /// Dose rate at the tool (Sv/h).
+    /// Dose rate at the dose points, their weighted mean (Sv/h).
     pub dose_rate: f64,
     /// Whether the configuration meets all three MP conditions.
     pub meets_mp: bool,
@@ -106,6 +113,7 @@ impl<'a> CostModel<'a> {
         weights: Weights,
         dose: DoseField,
         tool: usize,
+        points: ArmPoints,
         start: &[f64],
         goal: &[f64],
     ) -> Self {
@@ -123,12 +131,14 @@ impl<'a> CostModel<'a> {
             weights,
             dose,
             tool,
+            points,
             w_max,
             rate_ref: 1.0,
             data,
             jac,
+            positions: Vec::new(),
         };
-        let r = m.tool_rate(start).max(m.tool_rate(goal));
+        let r = m.arm_rate(start).max(m.arm_rate(goal));
         m.rate_ref = if r > 0.0 { r } else { 1.0 };
         m
     }
@@ -137,12 +147,18 @@ impl<'a> CostModel<'a> {
         &self.world.model
     }
 
-    fn tool_rate(&mut self, q: &[f64]) -> f64 {
+    /// The weighted mean dose rate at the dose points at q (Sv/h).
+    fn arm_rate(&mut self, q: &[f64]) -> f64 {
         if self.dose.is_zero() {
             return 0.0;
         }
-        let x = frame_forward_kinematics(&self.world.model, &mut self.data, q, self.tool);
-        self.dose.rate(&x.translation)
+        self.points
+            .positions(&self.world.model, &mut self.data, q, &mut self.positions);
+        self.positions
+            .iter()
+            .zip(&self.points.weights)
+            .map(|(x, w)| w * self.dose.rate(x))
+            .sum()
     }
 
     /// Every term at q; `cd` is used for the clearance.
@@ -166,7 +182,7 @@ impl<'a> CostModel<'a> {
                 p_limit = p_limit.max((1.0 - margin / (LIMIT_SHARE * range)).clamp(0.0, 1.0));
             }
         }
-        let dose_rate = self.tool_rate(q);
+        let dose_rate = self.arm_rate(q);
         PointCost {
             clearance,
             manipulability: w,

@@ -8,8 +8,42 @@
 use super::cost::{CostModel, Weights};
 use crate::collision::{CollisionData, CollisionWorld};
 use crate::dose::DoseField;
+use crate::dose_points::ArmPoints;
 use crate::scene::Scene;
 use ftarm_model::{Data, frame_forward_kinematics};
+
+/// The dose (Sv) each of `points` accumulates along a timed trajectory (the trapezoidal
+/// integral over `t` (s) of the dose rate (Sv/h) there), in the order of `points.names`.
+pub fn trajectory_dose_per_point(
+    world: &CollisionWorld,
+    scene: &Scene,
+    t: &[f64],
+    q: &[Vec<f64>],
+    attenuation: f64,
+    points: &ArmPoints,
+) -> crate::Result<Vec<f64>> {
+    let model = &*world.model;
+    let dose = DoseField::of_scene(scene, attenuation)?;
+    let mut out = vec![0.0; points.len()];
+    if dose.is_zero() || q.is_empty() {
+        return Ok(out);
+    }
+    let mut data = Data::new(model);
+    let mut x = Vec::new();
+    let mut rates = |q: &[f64]| -> Vec<f64> {
+        points.positions(model, &mut data, q, &mut x);
+        x.iter().map(|p| dose.rate(p)).collect()
+    };
+    let mut before = rates(&q[0]);
+    for k in 1..t.len().min(q.len()) {
+        let now = rates(&q[k]);
+        for (d, (a, b)) in out.iter_mut().zip(before.iter().zip(&now)) {
+            *d += 0.5 * (a + b) * (t[k] - t[k - 1]) / 3600.0;
+        }
+        before = now;
+    }
+    Ok(out)
+}
 
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct PathMetrics {
@@ -90,7 +124,8 @@ pub fn path_metrics(
     let (first, last) = (&samples[0], &samples[samples.len() - 1]);
     // Weights with l2 > 0, so that the manipulability reference is measured.
     let weights = Weights([0.0, 1.0, 0.0]);
-    let mut costs = CostModel::new(world, weights, dose, tool, first, last);
+    let points = crate::dose_points::ArmPoints::tool(model);
+    let mut costs = CostModel::new(world, weights, dose, tool, points, first, last);
     let mut cd = CollisionData::new(world);
     let mut data = Data::new(model);
     let mut m = PathMetrics {

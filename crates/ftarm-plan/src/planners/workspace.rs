@@ -252,7 +252,9 @@ pub fn plan(
     let model = &*world.model;
     let tool = model.default_frame();
     let dose = DoseField::of_scene(scene, options.attenuation)?;
-    let mut costs = CostModel::new(world, weights, dose, tool, start, goal);
+    // The grid moves the tool point: its dose term is the tool's.
+    let points = crate::dose_points::ArmPoints::tool(model);
+    let mut costs = CostModel::new(world, weights, dose, tool, points, start, goal);
     let uses_terms = weights.0[1] > 0.0 || weights.0[2] > 0.0;
     let mut data = Data::new(model);
     let mut tool_at = |q: &[f64]| frame_forward_kinematics(model, &mut data, q, tool).translation;

@@ -1,0 +1,163 @@
+//! Eq. 1's dose term does its job: on the paper's scene with a source where the dose-blind
+//! path passes, a stronger dose weight gives no more dose, and a dose weight gives clearly less
+//! than none; the dose counted at the joints' actuators steers the arm differently from the
+//! dose at the tool.
+
+mod common;
+use common::*;
+use ftarm_plan::dose_points::{ArmPoints, DosePoint};
+use ftarm_plan::planners::astar::plan;
+use ftarm_plan::planners::metrics::trajectory_dose_per_point;
+use ftarm_plan::{AStarOptions, CollisionWorld, Scene, Source, Variant};
+use nalgebra::Vector3;
+
+/// The paths' configurations every 0.01 rad, at 0.5 rad/s along the path.
+fn timed(path: &[Vec<f64>]) -> (Vec<f64>, Vec<Vec<f64>>) {
+    let (mut t, mut q) = (vec![0.0], vec![path[0].clone()]);
+    for e in path.windows(2) {
+        let len = ftarm_plan::planners::joint_length(e);
+        let n = (len / 0.01).ceil().max(1.0) as usize;
+        for k in 1..=n {
+            let s = k as f64 / n as f64;
+            q.push(
+                e[0].iter()
+                    .zip(&e[1])
+                    .map(|(a, b)| a + s * (b - a))
+                    .collect(),
+            );
+            t.push(t.last().unwrap() + len / n as f64 / 0.5);
+        }
+    }
+    (t, q)
+}
+
+/// The dose (Sv) summed over `points` along `path`.
+fn dose(w: &CollisionWorld, scene: &Scene, path: &[Vec<f64>], points: &ArmPoints) -> f64 {
+    let (t, q) = timed(path);
+    trajectory_dose_per_point(w, scene, &t, &q, 0.0, points)
+        .unwrap()
+        .iter()
+        .sum()
+}
+
+/// seed3boxes with a 5 Sv/h-at-1-m source at `offset` (m) from the point halfway along the
+/// dose-blind plan's tool path.
+fn scene_with_source_by_the_blind_path(w: &CollisionWorld, offset: [f64; 3]) -> Scene {
+    let mut scene = Scene::builtin("seed3boxes").unwrap();
+    let blind = plan(
+        w,
+        &scene,
+        &START,
+        &GOAL,
+        Variant::Improved,
+        &weights([1.0, 0.0, 0.0]),
+    )
+    .unwrap();
+    let (_, q) = timed(&blind.path);
+    let mid = &q[q.len() / 2];
+    let mut data = ftarm_model::Data::new(&w.model);
+    let x =
+        ftarm_model::frame_forward_kinematics(&w.model, &mut data, mid, w.model.default_frame())
+            .translation;
+    scene.sources.push(Source {
+        name: "hot".into(),
+        position: x + Vector3::from(offset),
+        dose_rate_at_1m: 5.0,
+    });
+    scene
+}
+
+fn weights(l: [f64; 3]) -> AStarOptions {
+    // A weighted search (within 3x of the lattice optimum), as the hot cell uses.
+    AStarOptions {
+        weights: l,
+        inflation: 3.0,
+        ..AStarOptions::default()
+    }
+}
+
+#[test]
+fn a_stronger_dose_weight_gives_less_dose_and_none_gives_more() {
+    let scene0 = Scene::builtin("seed3boxes").unwrap();
+    let w = ur5_world(&scene0.obstacles);
+    let scene = scene_with_source_by_the_blind_path(&w, [0.0; 3]);
+    let arm = ArmPoints::resolve(&w.model, None).unwrap();
+    let mut doses = Vec::new();
+    // Up to l3 = 0.3: beyond it the lattice search runs out of expansions on this task (the
+    // planner's known limit at strong dose weights).
+    for l3 in [0.0, 0.15, 0.3] {
+        let r = plan(
+            &w,
+            &scene,
+            &START,
+            &GOAL,
+            Variant::Improved,
+            &weights([1.0 - l3, 0.0, l3]),
+        )
+        .unwrap();
+        assert!(r.success(), "l3 = {l3}: {}", r.reason);
+        let d = dose(&w, &scene, &r.path, &arm);
+        eprintln!(
+            "l3 = {l3}: {:.2} mSv summed over the joints and the tool, {:.3} rad, {:.1} ms",
+            d * 1e3,
+            ftarm_plan::planners::joint_length(&r.path),
+            r.planning_time * 1e3
+        );
+        doses.push(d);
+    }
+    // Ignoring the dose term would leave the three alike; it cuts the dose by a third or more.
+    assert!(doses[1] < 0.67 * doses[0], "{doses:?}");
+    // More weight, no more dose (within 5%).
+    assert!(doses[2] <= 1.05 * doses[1], "{doses:?}");
+}
+
+#[test]
+fn the_default_dose_term_counts_the_actuators_and_the_tool() {
+    use ftarm_plan::dose::DoseField;
+    use ftarm_plan::planners::cost::{CostModel, Weights};
+    let scene0 = Scene::builtin("seed3boxes").unwrap();
+    let w = ur5_world(&scene0.obstacles);
+    // 0.25 m above the tool's way: the tool passes under it, the wrists nearer.
+    let scene = scene_with_source_by_the_blind_path(&w, [0.0, 0.0, 0.25]);
+    let field = DoseField::of_scene(&scene, 0.0).unwrap();
+    let model = &w.model;
+    let mut data = ftarm_model::Data::new(model);
+    let mut cd = ftarm_plan::CollisionData::new(&w);
+    let cost = |points: ArmPoints| {
+        CostModel::new(
+            &w,
+            Weights([0.5, 0.0, 0.5]),
+            field.clone(),
+            model.default_frame(),
+            points,
+            &START,
+            &GOAL,
+        )
+    };
+    let mut arm = cost(ArmPoints::resolve(model, None).unwrap());
+    let mut tool = cost(ArmPoints::tool(model));
+    let mut wrist = cost(
+        ArmPoints::resolve(
+            model,
+            Some(&[DosePoint {
+                frame: "wrist_2_joint".into(),
+                weight: 1.0,
+            }]),
+        )
+        .unwrap(),
+    );
+    for q in random_configs(20, 5) {
+        ftarm_model::forward_kinematics(model, &mut data, &q);
+        // Independently: the rate at each joint's origin and at the tool, averaged.
+        let mut rates: Vec<f64> = (1..=6)
+            .map(|j| field.rate(&data.o_m_i[j].translation))
+            .collect();
+        let x_tool = ftarm_model::frame_placement(model, &data, model.default_frame()).translation;
+        rates.push(field.rate(&x_tool));
+        let mean = rates.iter().sum::<f64>() / 7.0;
+        let at = |c: &mut CostModel<'_>, cd: &mut ftarm_plan::CollisionData| c.at(cd, &q).dose_rate;
+        assert!((at(&mut arm, &mut cd) - mean).abs() <= 1e-12 * mean);
+        assert!((at(&mut tool, &mut cd) - rates[6]).abs() <= 1e-12 * rates[6]);
+        assert!((at(&mut wrist, &mut cd) - rates[4]).abs() <= 1e-12 * rates[4]);
+    }
+}
