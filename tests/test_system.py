@@ -310,3 +310,25 @@ def test_the_progress_bar_shows_on_a_terminal_after_its_delay_only():
         bar.update(1.0, 4.0)
         bar.close()
         assert stream.getvalue() == ""
+
+
+def test_the_dose_sweep_plans_each_weight_and_plots_dose_against_length(tmp_path):
+    from ftarm import sweep
+
+    s = ftarm.Scenario.builtin("hotcell")
+    rows = sweep.dose_sweep(s, (0.0, 0.4))
+    assert [r["l3"] for r in rows] == [0.0, 0.4] and all(r["success"] for r in rows)
+    # The dose weight lowers the dose (the hot cell: 24.1 mSv at l3 = 0, 21.1 at 0.4).
+    assert rows[1]["dose"] < rows[0]["dose"]
+    # Each row's dose is the scenario's plan at those weights, measured as dose_per_point does.
+    p = s.with_planner({"iastar": {"weights": [0.6, 0.0, 0.4], "inflation": 3.0}}).plan()
+    world = ftarm.CollisionWorld(s.robot(), s.scene())
+    assert rows[1]["dose"] == pytest.approx(sum(ftarm.dose_per_point(world, s.scene(), p["t"], p["q"]).values()))
+    with pytest.raises(ftarm.InputError, match="l3_values"):
+        sweep.dose_sweep(s, (1.0,))
+    with pytest.raises(ftarm.InputError, match="planner"):
+        sweep.dose_sweep(s.with_planner({"rrtconnect": {}}), (0.0,))
+    r = cli("plan", "hotcell", "--sweep-dose", "--l3", "0,0.4", "-o", str(tmp_path))
+    assert r.returncode == 0, r.stderr
+    assert "dose (mSv)" in r.stdout and (tmp_path / "sweep.png").stat().st_size > 10_000
+    assert len((tmp_path / "sweep.csv").read_text().splitlines()) == 3

@@ -127,6 +127,16 @@ def cmd_run(args: argparse.Namespace) -> int:
 
 def cmd_plan(args: argparse.Namespace) -> int:
     s = load(args.scenario)
+    if args.sweep_dose:
+        from . import sweep
+
+        rows = sweep.dose_sweep(s, args.l3 or sweep.DEFAULT_L3)
+        print(f"{s.name}: the dose at the joints and the tool against the path, l1 = 1 - l3, l2 = 0")
+        print(sweep.table(rows))
+        if args.output:
+            written = sweep.write(rows, Path(args.output), f"{s.name}: dose against path length over l3")
+            print("wrote " + " and ".join(str(p) for p in written))
+        return 0
     p = s.plan()
     if not p["success"]:
         print(f"{s.name}: no motion ({p['reason']})")
@@ -216,7 +226,18 @@ def parser() -> argparse.ArgumentParser:
         c.set_defaults(func=cmd_run)
     c = sub.add_parser("plan", help="plan, smooth and retime a scenario's task only")
     c.add_argument("scenario", nargs="?", default="hotcell")
-    c.add_argument("-o", "--output", metavar="DIR", help="write DIR/plan.npz")
+    c.add_argument("-o", "--output", metavar="DIR", help="write DIR/plan.npz (with --sweep-dose: DIR/sweep.csv and sweep.png)")
+    c.add_argument(
+        "--sweep-dose",
+        action="store_true",
+        help="plan at each dose weight l3 = 0, 0.1, ..., 0.9 (l1 = 1 - l3, l2 = 0) and print the dose against the path length",
+    )
+    c.add_argument(
+        "--l3",
+        type=lambda text: [float(x) for x in text.split(",")],
+        metavar="L3,L3,...",
+        help="the dose weights of --sweep-dose (default 0,0.1,...,0.9)",
+    )
     c.set_defaults(func=cmd_plan)
     c = sub.add_parser("validate", help="check a scenario file: its keys, values, robot, scene, start and goal")
     c.add_argument("scenario")

@@ -134,6 +134,18 @@ impl Scenario {
         })
     }
 
+    /// The same scenario with another planner: an options object (`ftarm.IastarOptions(...)`)
+    /// or a dict with the scenario's `[planner]` keys (`{"iastar": {"weights": [...]}}`).
+    fn with_planner(&self, planner: &Bound<'_, PyAny>) -> PyResult<Scenario> {
+        let mut inner = self.inner.clone();
+        inner.planner =
+            crate::options::section_from_py(planner, "planner", "with_planner", "planner")?;
+        Ok(Scenario {
+            inner,
+            source: self.source.clone(),
+        })
+    }
+
     /// The robot the scenario names (a `Robot`).
     fn robot(&self, py: Python<'_>) -> PyResult<crate::robot::Robot> {
         let model = py
