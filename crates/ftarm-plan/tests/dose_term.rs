@@ -83,9 +83,9 @@ fn a_stronger_dose_weight_gives_less_dose_and_none_gives_more() {
     let scene = scene_with_source_by_the_blind_path(&w, [0.0; 3]);
     let arm = ArmPoints::resolve(&w.model, None).unwrap();
     let mut doses = Vec::new();
-    // Up to l3 = 0.3: beyond it the lattice search runs out of expansions on this task (the
-    // planner's known limit at strong dose weights).
-    for l3 in [0.0, 0.15, 0.3] {
+    // Beyond l3 = 0.3 the lattice search gives up on this task and the length-only path,
+    // refined under Eq. 1, stands in.
+    for l3 in [0.0, 0.15, 0.3, 0.6, 0.9] {
         let r = plan(
             &w,
             &scene,
@@ -108,7 +108,9 @@ fn a_stronger_dose_weight_gives_less_dose_and_none_gives_more() {
     // Ignoring the dose term would leave the three alike; it cuts the dose by a third or more.
     assert!(doses[1] < 0.67 * doses[0], "{doses:?}");
     // More weight, no more dose (within 5%).
-    assert!(doses[2] <= 1.05 * doses[1], "{doses:?}");
+    for k in 2..doses.len() {
+        assert!(doses[k] <= 1.05 * doses[k - 1], "{doses:?}");
+    }
 }
 
 #[test]

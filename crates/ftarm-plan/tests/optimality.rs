@@ -202,6 +202,12 @@ fn the_improved_astar_finds_the_least_eq1_cost_on_the_lattice() {
             resolution: res,
             inflation: 1.0,
             shortcut: false,
+            // The search alone: no fallback, no refinement after it.
+            search_expansions: usize::MAX,
+            refine: ftarm_plan::planners::refine::RefineOptions {
+                max_sweeps: 0,
+                ..Default::default()
+            },
             ..AStarOptions::default()
         };
         let r = plan(&w, &scene, &START, &GOAL, Variant::Improved, &opts).unwrap();

@@ -647,7 +647,7 @@ fn keyword_planner(planner: &str, k: KeywordOptions<'_, '_>) -> PyResult<Planner
         edge_mode,
         shortcut: true,
         attenuation,
-        dose_points: None,
+        ..lattice.clone()
     };
     let grid = workspace::WorkspaceOptions {
         weights,

@@ -15,10 +15,15 @@
 //! the goal: when free, that edge is returned at once if Eq. 1 is the length alone (nothing is
 //! shorter), and otherwise it is the path to beat: the search queues only nodes whose cost so
 //! far plus l1 times their distance to the goal is below the edge's cost, and the edge is
-//! returned when the search ends without a cheaper path. Plain A* (Table 1's baseline): uniform cost (a only), the same
+//! returned when the search ends without a cheaper path. With b or c in the cost the search
+//! gives up after `search_expansions` (its heuristic knows only the length term, so at strong
+//! b or c weights it would grow towards an exhaustive search of the 6-D lattice), and the
+//! length-only answer (the straight edge when free, else the search at l1 = 1) stands in,
+//! refined under Eq. 1 ([`refine`](super::refine)) and shortcut again. Plain A* (Table 1's baseline): uniform cost (a only), the same
 //! lattice and heuristic, no shortcuts.
 
 use super::cost::{CostModel, PointCost, Weights};
+use super::refine::{RefineOptions, refine};
 use super::search::{Graph, Popped, Search, astar};
 use super::shortcut::{segment_cost, shortcut};
 use super::{PlanResult, PlanStatus, StopCondition, distance};
@@ -53,6 +58,12 @@ pub struct AStarOptions {
     /// each joint's actuator (its frame) and the tool frame, weighted equally.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub dose_points: Option<Vec<DosePoint>>,
+    /// IASA with b or c in the cost: the expansions its Eq. 1 search may take before it falls
+    /// back to the length-only path (the search at l1 = 1), refined under Eq. 1.
+    pub search_expansions: usize,
+    /// IASA with b or c in the cost: the local refinement of the path under Eq. 1
+    /// (`max_sweeps = 0` turns it off).
+    pub refine: RefineOptions,
 }
 
 impl Default for AStarOptions {
@@ -67,6 +78,8 @@ impl Default for AStarOptions {
             shortcut: true,
             attenuation: 0.0,
             dose_points: None,
+            search_expansions: 1_000,
+            refine: RefineOptions::default(),
         }
     }
 }
@@ -258,13 +271,25 @@ pub fn plan(
             format!("must be >= 1, got {}", options.inflation),
         ));
     }
-    let stop = StopCondition {
-        started: t0,
-        ..StopCondition::new(options.time_limit, options.max_expansions)?
-    };
     let weights = match variant {
         Variant::Improved => Weights::new(options.weights)?,
         Variant::Plain => Weights([1.0, 0.0, 0.0]),
+    };
+    options.refine.validate()?;
+    let uses_terms = weights.0[1] > 0.0 || weights.0[2] > 0.0;
+    // With b or c in the cost, the search may give up early: the length-only path refined
+    // under Eq. 1 stands in.
+    let falls_back = variant == Variant::Improved && uses_terms;
+    let stop = StopCondition {
+        started: t0,
+        ..StopCondition::new(
+            options.time_limit,
+            if falls_back {
+                options.search_expansions.min(options.max_expansions)
+            } else {
+                options.max_expansions
+            },
+        )?
     };
     options.edge_mode.validate("edge_mode")?;
     let mut cd = CollisionData::new(world);
@@ -279,7 +304,6 @@ pub fn plan(
     let tool = model.default_frame();
     let points = ArmPoints::resolve(model, options.dose_points.as_deref())?;
     let mut costs = CostModel::new(world, weights, dose, tool, points, start, goal);
-    let uses_terms = weights.0[1] > 0.0 || weights.0[2] > 0.0;
     let dof = model.dof();
     let mut lattice = Lattice {
         nodes: Vec::new(),
@@ -323,6 +347,9 @@ pub fn plan(
     }
     let mut expansions = 0;
     let mut result = PlanResult::default();
+    // Whether the Eq. 1 search gave up (its expansions spent): the length-only answer (the
+    // straight edge, or the search at l1 = 1) is then refined under Eq. 1.
+    let mut gave_up = false;
     // Edges proven free, so a search that finds them again does not check them twice.
     let mut proven: HashSet<(usize, usize)> = HashSet::new();
     loop {
@@ -346,7 +373,8 @@ pub fn plan(
         let (ids, cost) = match found {
             Search::Found(ids, cost) => (ids, cost),
             // Nothing beats the straight edge, or nothing better was found in time.
-            Search::Failed(_, _) if direct.is_some() => {
+            Search::Failed(status, _) if direct.is_some() => {
+                gave_up = status == PlanStatus::ExpansionLimit;
                 let (p, c) = direct.take().unwrap();
                 result.path = p;
                 result.cost = c;
@@ -401,6 +429,58 @@ pub fn plan(
         };
         result.status = PlanStatus::Solved;
         break;
+    }
+    if falls_back && result.status == PlanStatus::ExpansionLimit {
+        gave_up = true;
+        let length_only = AStarOptions {
+            weights: [1.0, 0.0, 0.0],
+            max_expansions: options.max_expansions.saturating_sub(expansions),
+            time_limit: (options.time_limit - t0.elapsed().as_secs_f64()).max(1e-3),
+            ..options.clone()
+        };
+        let r = plan(world, scene, start, goal, Variant::Improved, &length_only)?;
+        expansions += r.nodes_expanded;
+        if r.success() {
+            result.cost = r
+                .path
+                .windows(2)
+                .map(|e| segment_cost(&mut costs, &mut cd, &e[0], &e[1], options.resolution))
+                .sum();
+            result.path = r.path;
+            result.status = PlanStatus::Solved;
+            result.reason.clear();
+        } else {
+            result.status = r.status;
+            result.reason = r.reason;
+        }
+    }
+    if falls_back && gave_up && result.success() && options.refine.max_sweeps > 0 {
+        let (p, c) = refine(
+            world,
+            &mut cd,
+            &mut costs,
+            &result.path,
+            options.edge_mode,
+            options.resolution,
+            &options.refine,
+        );
+        if c < result.cost {
+            // The refinement leaves a waypoint every 0.3 rad or so: the shortcuts keep those
+            // that Eq. 1 needs (each kept edge was certified by the refinement).
+            let mut free = |_: &mut CollisionData, _: usize| true;
+            (result.path, result.cost) = match shortcut(
+                world,
+                &mut cd,
+                &mut costs,
+                &p,
+                options.edge_mode,
+                options.resolution,
+                &mut free,
+            ) {
+                Some((q, cq)) if cq <= c => (q, cq),
+                _ => (p, c),
+            };
+        }
     }
     result.nodes_expanded = expansions;
     result.planning_time = t0.elapsed().as_secs_f64();

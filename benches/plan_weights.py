@@ -1,0 +1,123 @@
+"""The improved A* at every weight of Eq. 1: each triple (l1, l2, l3) of the simplex grid of
+step 0.1 (66 triples) on seed3boxes with a source at each of three places, and on the hot cell
+(shielding on). Per triple: solved or not, plan + joint-space smoothing time (from Python,
+the collision world built once per scene), joint length, and the dose summed over the arm's
+dose points (each joint's actuator and the tool) along the smoothed path retimed at half the
+limits. Then, along l1 + l3 = 1 (l2 = 0), whether the dose falls as l3 grows.
+
+The three sources on seed3boxes (5 Sv/h at 1 m), placed from the dose-blind plan (l1 = 1):
+`on_path` at its tool path's midpoint, `beside` 0.25 m above that point, `behind_box` 0.3 m
+beyond the large box's far side at the midpoint's height, the box then of steel
+(`material = "steel"`). Every planner option but the weights is the scene's default (the hot
+cell: its scenario's, inflation 3). These are evaluation cases: nothing was tuned on them.
+
+    python benches/plan_weights.py [--time-limit 1.0] [--scenes on_path,beside,behind_box,hotcell]
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+
+import numpy as np
+
+import ftarm
+
+
+def simplex(step: float = 0.1) -> list[tuple[float, float, float]]:
+    n = round(1 / step)
+    return [(round(i * step, 10), round(j * step, 10), round((n - i - j) * step, 10)) for i in range(n + 1) for j in range(n + 1 - i)]
+
+
+def seed3boxes_with_source(robot, where: str):
+    base = ftarm.Scene.builtin("seed3boxes")
+    blind = ftarm.plan(robot, base, planner={"iastar": {"weights": [1.0, 0.0, 0.0]}})
+    p = np.asarray(blind.path)
+    dense = np.concatenate([np.linspace(a, b, 40, endpoint=False) for a, b in zip(p[:-1], p[1:])] + [p[-1:]])
+    mid = robot.fk(dense[len(dense) // 2], robot.default_frame)[:3, 3]
+    spec = {"obstacles": base.obstacles(), "start": base.start, "goal": base.goal}
+    if where == "on_path":
+        source = mid
+    elif where == "beside":
+        source = mid + [0.0, 0.0, 0.25]
+    else:  # behind the large box, seen from the midpoint, the box of steel
+        large = next(o for o in spec["obstacles"] if o["name"].startswith("box_large"))
+        centre = np.asarray(large["pose"])[:3, 3]
+        away = (centre - mid) * [1, 1, 0]
+        away /= np.linalg.norm(away)
+        source = centre + away * (max(large["half_extents"]) + 0.3)
+        source[2] = mid[2]
+        large["material"] = "steel"
+    spec["sources"] = [{"name": "hot", "position": list(map(float, source)), "dose_rate_at_1m": 5.0}]
+    return ftarm.Scene.from_dict(spec), {"iastar": {}}
+
+
+def run_scene(name, robot, scene, start, goal, planner, time_limit):
+    world = ftarm.CollisionWorld(robot, scene)
+    kind, base = next(iter(planner.items()))
+    rows = []
+    for w in simplex():
+        options = dict(base, weights=list(w), time_limit=time_limit)
+        t0 = time.perf_counter()
+        res = ftarm.plan(robot, scene, start, goal, planner={kind: options}, world=world)
+        sm = res.smooth() if res.success else None
+        dt = time.perf_counter() - t0
+        row = {"w": w, "ok": res.success, "time": dt, "status": res.status}
+        if sm is not None:
+            traj = sm.retime(velocity_scale=0.5)
+            row["length"] = res.stats["joint_length"]
+            row["dose"] = sum(ftarm.dose_per_point(world, scene, traj.t, traj.q).values())
+        rows.append(row)
+    return rows
+
+
+def summary(name, rows):
+    times = [1e3 * r["time"] for r in rows if r["ok"]]
+    solved = sum(r["ok"] for r in rows)
+    line = [r for r in rows if r["w"][1] == 0.0]
+    line.sort(key=lambda r: r["w"][2])
+    falls, prev = True, None
+    for r in line:
+        if not r["ok"]:
+            continue
+        if prev is not None and r["dose"] > 1.05 * prev:
+            falls = False
+        prev = r["dose"] if prev is None else min(prev, r["dose"])
+    print(
+        f"{name:11s} solved {solved}/{len(rows)} ({100 * solved / len(rows):.0f}%), plan + smoothing median "
+        f"{statistics.median(times):.1f} ms, worst solved {max(times):.1f} ms; dose falls along l1 + l3 = 1: "
+        f"{'yes' if falls else 'no'} (within 5%)"
+    )
+    print("    l3:   " + "  ".join(f"{r['w'][2]:5.1f}" for r in line))
+    print("    mSv:  " + "  ".join(f"{1e3 * r['dose']:5.1f}" if r["ok"] else "   --" for r in line))
+    print("    rad:  " + "  ".join(f"{r['length']:5.2f}" if r["ok"] else "   --" for r in line))
+    failed = {}
+    for r in rows:
+        if not r["ok"]:
+            failed[r["status"]] = failed.get(r["status"], 0) + 1
+    if failed:
+        print("    unsolved: " + ", ".join(f"{k} x{v}" for k, v in failed.items()))
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--time-limit", type=float, default=1.0, help="each plan's time limit (s; default 1)")
+    ap.add_argument("--scenes", default="on_path,beside,behind_box,hotcell")
+    args = ap.parse_args()
+    robot = ftarm.Robot.builtin("ur5")
+    print(f"ftarm {ftarm.__version__}: the improved A* over 66 weight triples, time limit {args.time_limit} s")
+    for name in args.scenes.split(","):
+        if name == "hotcell":
+            s = ftarm.Scenario.builtin("hotcell")
+            spec = s.to_dict()
+            scene, planner = s.scene(), spec["planner"]
+            start, goal = spec["task"]["start"], spec["task"]["goal"]
+        else:
+            scene, planner = seed3boxes_with_source(robot, name)
+            start, goal = scene.start, scene.goal
+        summary(name, run_scene(name, robot, scene, start, goal, planner, args.time_limit))
+
+
+if __name__ == "__main__":
+    main()
