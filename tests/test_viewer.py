@@ -147,7 +147,7 @@ def test_report_html_draws_its_plots_and_asks_nothing_of_the_network(hotcell_run
     from PIL import Image
 
     args_height = 4200
-    img = render(report, tmp_path / "report.png", 1500, net_log=log, size=(1100, args_height))
+    img = render(report, tmp_path / "report.png", 4000, net_log=log, size=(1100, args_height))
     assert page_requests(log) == []
     # The plots are drawn: matplotlib's first two line colours (tab:blue, tab:orange) below
     # the 3-D pane.

@@ -78,7 +78,7 @@ impl Default for AStarOptions {
             shortcut: true,
             attenuation: 0.0,
             dose_points: None,
-            search_expansions: 1_000,
+            search_expansions: 5_000,
             refine: RefineOptions::default(),
         }
     }
