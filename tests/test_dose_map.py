@@ -125,3 +125,14 @@ def test_dose_per_point_integrates_the_rate_at_each_joint_and_the_tool():
         ftarm.dose_per_point(world, scene, t[::-1], q)
     with pytest.raises(ValueError, match="t"):
         ftarm.dose_per_point(world, scene, t[:10], q)
+
+
+def test_bad_dose_points_and_refinement_options_name_the_field():
+    robot = ftarm.Robot.builtin("ur5")
+    scene = ftarm.Scene.builtin("seed3boxes")
+    with pytest.raises(ValueError, match=r"dose_points\[0\]\.frame"):
+        ftarm.plan(robot, scene, planner={"iastar": {"dose_points": [{"frame": "elbow"}]}})
+    with pytest.raises(ValueError, match=r"dose_points\[0\]\.weight"):
+        ftarm.plan(robot, scene, planner={"iastar": {"dose_points": [{"frame": "tool0", "weight": -1.0}]}})
+    with pytest.raises(ValueError, match=r"refine\.step"):
+        ftarm.plan(robot, scene, planner={"iastar": {"refine": {"step": float("nan")}}})

@@ -58,3 +58,23 @@ pub fn random_configs(n: usize, seed: u64) -> Vec<[f64; 6]> {
         })
         .collect()
 }
+
+/// A path's configurations every 0.01 rad, timed at 0.5 rad/s along it: (t, q).
+pub fn timed(path: &[Vec<f64>]) -> (Vec<f64>, Vec<Vec<f64>>) {
+    let (mut t, mut q) = (vec![0.0], vec![path[0].clone()]);
+    for e in path.windows(2) {
+        let len = ftarm_plan::planners::joint_length(e);
+        let n = (len / 0.01).ceil().max(1.0) as usize;
+        for k in 1..=n {
+            let s = k as f64 / n as f64;
+            q.push(
+                e[0].iter()
+                    .zip(&e[1])
+                    .map(|(a, b)| a + s * (b - a))
+                    .collect(),
+            );
+            t.push(t.last().unwrap() + len / n as f64 / 0.5);
+        }
+    }
+    (t, q)
+}

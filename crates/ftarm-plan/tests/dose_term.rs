@@ -11,26 +11,6 @@ use ftarm_plan::planners::metrics::trajectory_dose_per_point;
 use ftarm_plan::{AStarOptions, CollisionWorld, Scene, Source, Variant};
 use nalgebra::Vector3;
 
-/// The paths' configurations every 0.01 rad, at 0.5 rad/s along the path.
-fn timed(path: &[Vec<f64>]) -> (Vec<f64>, Vec<Vec<f64>>) {
-    let (mut t, mut q) = (vec![0.0], vec![path[0].clone()]);
-    for e in path.windows(2) {
-        let len = ftarm_plan::planners::joint_length(e);
-        let n = (len / 0.01).ceil().max(1.0) as usize;
-        for k in 1..=n {
-            let s = k as f64 / n as f64;
-            q.push(
-                e[0].iter()
-                    .zip(&e[1])
-                    .map(|(a, b)| a + s * (b - a))
-                    .collect(),
-            );
-            t.push(t.last().unwrap() + len / n as f64 / 0.5);
-        }
-    }
-    (t, q)
-}
-
 /// The dose (Sv) summed over `points` along `path`.
 fn dose(w: &CollisionWorld, scene: &Scene, path: &[Vec<f64>], points: &ArmPoints) -> f64 {
     let (t, q) = timed(path);

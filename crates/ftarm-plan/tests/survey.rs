@@ -120,21 +120,7 @@ fn a_plan_on_the_map_avoids_the_dose_like_a_plan_on_the_source() {
     };
     // The dose of a path run at 0.5 rad/s along it, sampled every 0.01 rad, in the true field.
     let dose = |path: &[Vec<f64>]| {
-        let (mut t, mut dense) = (vec![0.0], vec![path[0].clone()]);
-        for e in path.windows(2) {
-            let len = ftarm_plan::planners::joint_length(e);
-            let n = (len / 0.01).ceil().max(1.0) as usize;
-            for k in 1..=n {
-                let s = k as f64 / n as f64;
-                dense.push(
-                    e[0].iter()
-                        .zip(&e[1])
-                        .map(|(a, b)| a + s * (b - a))
-                        .collect(),
-                );
-                t.push(t.last().unwrap() + len / n as f64 / 0.5);
-            }
-        }
+        let (t, dense) = timed(path);
         trajectory_dose(&w, &truth, &t, &dense, 0.0).unwrap()
     };
     let on_truth = plan(&w, &truth, &START, &GOAL, Variant::Improved, &opts).unwrap();
