@@ -1,6 +1,6 @@
 """The improved A* at every weight of Eq. 1: each triple (l1, l2, l3) of the simplex grid of
-step 0.1 (66 triples) on seed3boxes with a source at each of three places, and on the hot cell
-(shielding on). Per triple: solved or not, plan + joint-space smoothing time (from Python,
+step 0.1 (66 triples) on seed3boxes with a source at each of three places, on the shelf (a
+narrow passage, no source: l3 weighs nothing there) and on the hot cell (shielding on). Per triple: solved or not, plan + joint-space smoothing time (from Python,
 the collision world built once per scene), joint length, and the dose summed over the arm's
 dose points (each joint's actuator and the tool) along the smoothed path retimed at half the
 limits. Then, along l1 + l3 = 1 (l2 = 0), whether the dose falls as l3 grows.
@@ -11,7 +11,17 @@ beyond the large box's far side at the midpoint's height, the box then of steel
 (`material = "steel"`). Every planner option but the weights is the scene's default (the hot
 cell: its scenario's, inflation 3). These are evaluation cases: nothing was tuned on them.
 
-    python benches/plan_weights.py [--time-limit 1.0] [--scenes on_path,beside,behind_box,hotcell]
+On the hot cell the dose has a floor no path can go under: the shoulder-pan actuator does not
+move and the shoulder-lift one only turns about the base axis, both within 0.6 m of the drum's
+source, and no motion retimed at half the velocity limits takes less than max_j |goal_j -
+start_j| / (0.5 v_max_j). Their dose over that time (the shoulder lift at its best angle) is
+printed beside the dose-blind plan's: the largest reduction any plan could give.
+
+`--robot erd` plans with example-robot-data's UR5 and its collision meshes (convex hulls)
+instead of the built-in UR5's primitives.
+
+    python benches/plan_weights.py [--time-limit 1.0] [--robot builtin|erd]
+        [--scenes on_path,beside,behind_box,shelf,hotcell]
 """
 
 from __future__ import annotations
@@ -19,6 +29,8 @@ from __future__ import annotations
 import argparse
 import statistics
 import time
+from importlib import metadata
+from pathlib import Path
 
 import numpy as np
 
@@ -53,6 +65,30 @@ def seed3boxes_with_source(robot, where: str):
     return ftarm.Scene.from_dict(spec), {"iastar": {}}
 
 
+def erd_ur5() -> ftarm.Robot:
+    dist = metadata.distribution("example-robot-data")
+    for f in dist.files or []:
+        if str(f).replace("\\", "/").endswith("example-robot-data/robots/ur_description/urdf/ur5_robot.urdf"):
+            p = Path(dist.locate_file(f)).resolve()
+            return ftarm.Robot.from_urdf(str(p), package_dirs=[str(p.parents[4])])
+    raise SystemExit("example-robot-data's ur5_robot.urdf not found: pip install example-robot-data")
+
+
+def dose_floor(robot, world, scene, start, goal) -> float:
+    """The hot cell's floor (Sv): the two base actuators' dose over the shortest motion."""
+    start, goal = np.asarray(start, float), np.asarray(goal, float)
+    duration = float(np.max(np.abs(goal - start) / (0.5 * robot.limits["velocity"])))
+    t = np.array([0.0, duration])
+    floor = {}
+    for pan in np.linspace(-2 * np.pi, 2 * np.pi, 7201):
+        q = start.copy()
+        q[0] = pan
+        dose = ftarm.dose_per_point(world, scene, t, np.array([q, q]))
+        for name in robot.joint_names[:2]:
+            floor[name] = min(floor.get(name, np.inf), dose[name])
+    return sum(floor.values())
+
+
 def run_scene(name, robot, scene, start, goal, planner, time_limit):
     world = ftarm.CollisionWorld(robot, scene)
     kind, base = next(iter(planner.items()))
@@ -72,7 +108,7 @@ def run_scene(name, robot, scene, start, goal, planner, time_limit):
     return rows
 
 
-def summary(name, rows):
+def summary(name, rows, floor=None):
     times = [1e3 * r["time"] for r in rows if r["ok"]]
     solved = sum(r["ok"] for r in rows)
     line = [r for r in rows if r["w"][1] == 0.0]
@@ -92,6 +128,14 @@ def summary(name, rows):
     print("    l3:   " + "  ".join(f"{r['w'][2]:5.1f}" for r in line))
     print("    mSv:  " + "  ".join(f"{1e3 * r['dose']:5.1f}" if r["ok"] else "   --" for r in line))
     print("    rad:  " + "  ".join(f"{r['length']:5.2f}" if r["ok"] else "   --" for r in line))
+    if floor is not None:
+        blind = next(r for r in line if r["w"][2] == 0.0)
+        best = min(r["dose"] for r in rows if r["ok"])
+        print(
+            f"    dose floor (base actuators over the shortest motion): {1e3 * floor:.2f} mSv: at most "
+            f"{blind['dose'] / floor:.1f}x below the dose-blind {1e3 * blind['dose']:.2f} mSv; the least planned "
+            f"{1e3 * best:.2f} mSv ({blind['dose'] / best:.2f}x)"
+        )
     failed = {}
     for r in rows:
         if not r["ok"]:
@@ -103,20 +147,26 @@ def summary(name, rows):
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--time-limit", type=float, default=1.0, help="each plan's time limit (s; default 1)")
-    ap.add_argument("--scenes", default="on_path,beside,behind_box,hotcell")
+    ap.add_argument("--scenes", default="on_path,beside,behind_box,shelf,hotcell")
+    ap.add_argument("--robot", choices=["builtin", "erd"], default="builtin", help="the built-in UR5 or example-robot-data's (meshes)")
     args = ap.parse_args()
-    robot = ftarm.Robot.builtin("ur5")
-    print(f"ftarm {ftarm.__version__}: the improved A* over 66 weight triples, time limit {args.time_limit} s")
+    robot = ftarm.Robot.builtin("ur5") if args.robot == "builtin" else erd_ur5()
+    print(f"ftarm {ftarm.__version__}: the improved A* over 66 weight triples, {args.robot} UR5, time limit {args.time_limit} s")
     for name in args.scenes.split(","):
+        floor = None
         if name == "hotcell":
             s = ftarm.Scenario.builtin("hotcell")
             spec = s.to_dict()
             scene, planner = s.scene(), spec["planner"]
             start, goal = spec["task"]["start"], spec["task"]["goal"]
+            floor = dose_floor(robot, ftarm.CollisionWorld(robot, scene), scene, start, goal)
+        elif name == "shelf":
+            scene, planner = ftarm.Scene.builtin("shelf"), {"iastar": {}}
+            start, goal = scene.start, scene.goal
         else:
             scene, planner = seed3boxes_with_source(robot, name)
             start, goal = scene.start, scene.goal
-        summary(name, run_scene(name, robot, scene, start, goal, planner, args.time_limit))
+        summary(name, run_scene(name, robot, scene, start, goal, planner, args.time_limit), floor)
 
 
 if __name__ == "__main__":

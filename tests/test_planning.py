@@ -181,7 +181,7 @@ def test_sampling_planners_are_seeded(setup):
         ftarm.plan(robot, scene, planner="rrt", range=-1.0, world=world)
 
 
-@pytest.mark.parametrize("name", ["indoor_table", "outdoor_yard"])
+@pytest.mark.parametrize("name", ["indoor_table", "outdoor_yard", "shelf"])
 def test_the_papers_other_scenes_plan(name):
     robot = ftarm.Robot.builtin("ur5")
     scene = ftarm.Scene.builtin(name)
@@ -194,6 +194,25 @@ def test_the_papers_other_scenes_plan(name):
         assert _dense_free(world, res.path)
     if scene.sources:
         assert res.metrics(scene)["max_dose_rate"] > scene.background_dose_rate
+
+
+def test_the_improved_astar_falls_back_to_a_seeded_rrt_connect_in_the_shelf():
+    """The shelf's narrow passage: the lattice search gives up, a seeded RRT-Connect path,
+    shortcut and refined, stands in; the keyword `seed` and `IastarOptions(seed=...)` agree."""
+    robot = ftarm.Robot.builtin("ur5")
+    scene = ftarm.Scene.builtin("shelf")
+    world = ftarm.CollisionWorld(robot, scene)
+    assert not world.check_edge(scene.start, scene.goal).free
+    a = ftarm.plan(robot, scene, planner="iastar", seed=1, world=world)
+    b = ftarm.plan(robot, scene, planner=ftarm.IastarOptions(seed=1), world=world)
+    assert a.success and a.stats["nodes_expanded"] > ftarm.IastarOptions().to_dict()["search_expansions"]
+    np.testing.assert_array_equal(a.path, b.path)
+    np.testing.assert_array_equal(a.path[0], scene.start)
+    np.testing.assert_array_equal(a.path[-1], scene.goal)
+    assert _dense_free(world, a.path)
+    assert a.stats["joint_length"] < 2.5  # the best known: 1.687 rad; RRT-Connect as grown: 10-20
+    with pytest.raises(ftarm.Error, match="seed"):
+        ftarm.plan(robot, scene, planner="iastar", seed=-1, world=world)
 
 
 def test_start_equal_to_goal_gives_finite_results(setup):

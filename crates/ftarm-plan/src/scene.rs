@@ -595,11 +595,13 @@ const BUILTIN: &[(&str, &str)] = &[
         "outdoor_yard",
         include_str!("../assets/scenes/outdoor_yard.json"),
     ),
+    ("shelf", include_str!("../assets/scenes/shelf.json")),
 ];
 
 impl Scene {
     /// A scene shipped with ftarm: `"seed3boxes"` (the paper's Table 1 scene), `"indoor_table"`
-    /// and `"outdoor_yard"` (its Figs. 7-8, with a radiation source in the yard).
+    /// and `"outdoor_yard"` (its Figs. 7-8, with a radiation source in the yard), `"shelf"` (a
+    /// narrow passage: from one compartment of an open shelf into the one above).
     pub fn builtin(name: &str) -> Result<Scene> {
         let text = BUILTIN
             .iter()

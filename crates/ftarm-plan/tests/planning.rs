@@ -455,7 +455,7 @@ fn the_workspace_grid_search_reaches_the_goal_continuously() {
 }
 
 /// Every planner behind the one trait: each solves the paper's scene or says why with a
-/// status, and each names an invalid start the same way.
+/// status, names an invalid start the same way, and answers start == goal with that point.
 #[test]
 fn every_planner_answers_through_the_planner_trait() {
     use ftarm_plan::planners::{annealing, astar, rrt, teb, workspace};
@@ -499,6 +499,13 @@ fn every_planner_answers_through_the_planner_trait() {
         }
         let bad = p.plan(&w, &scene, &inside, &GOAL).unwrap();
         assert_eq!(bad.status, PlanStatus::InvalidStart, "{}", p.name());
+        // Already at the goal: the one-point path, not a detour (the sampling planners once
+        // returned a loop of about 1 rad).
+        for q in [START, GOAL] {
+            let there = p.plan(&w, &scene, &q, &q).unwrap();
+            assert!(there.success(), "{}: {}", p.name(), there.reason);
+            assert_eq!(there.path, vec![q.to_vec()], "{}", p.name());
+        }
     }
 }
 
@@ -558,5 +565,48 @@ fn a_free_straight_edge_is_taken_or_beaten_without_a_long_search() {
         );
         assert!(r.cost <= edge + 1e-12, "{} > {edge}", r.cost);
         assert_collision_free(&w, &r.path);
+    }
+}
+
+#[test]
+fn the_improved_astar_gets_through_the_shelfs_narrow_passage() {
+    // The lattice search alone needs about 190,000 expansions here (its length heuristic
+    // leads into the middle board); IASA gives up after `search_expansions` and RRT-Connect's
+    // path, shortcut and refined, stands in: at every weight, and the same on every run.
+    let scene = Scene::builtin("shelf").unwrap();
+    let w = ur5_world(&scene.obstacles);
+    let (start, goal) = (scene.start.clone().unwrap(), scene.goal.clone().unwrap());
+    assert!(
+        !CollisionData::new(&w)
+            .check_edge(&w, &start, &goal, EdgeMode::Certified)
+            .free
+    );
+    for weights in [[1.0, 0.0, 0.0], [0.6, 0.3, 0.1], [0.2, 0.8, 0.0]] {
+        for seed in 0..3 {
+            let opts = AStarOptions {
+                weights,
+                seed,
+                ..AStarOptions::default()
+            };
+            let r = plan(&w, &scene, &start, &goal, Variant::Improved, &opts).unwrap();
+            assert!(r.success(), "{weights:?} seed {seed}: {}", r.reason);
+            assert_eq!(r.path.first().unwrap(), &start);
+            assert_eq!(r.path.last().unwrap(), &goal);
+            assert_collision_free(&w, &r.path);
+            let len = ftarm_plan::planners::joint_length(&r.path);
+            eprintln!(
+                "shelf {weights:?} seed {seed}: {len:.3} rad, {} waypoints, {} expansions + samples, {:.1} ms",
+                r.path.len(),
+                r.nodes_expanded,
+                r.planning_time * 1e3
+            );
+            // The best known is 1.687 rad (benches/best_known.py: OMPL's AORRTC, 20 s); an
+            // RRT-Connect path as grown is 10 to 20 rad.
+            if weights[0] == 1.0 {
+                assert!(len < 2.2, "{len}");
+            }
+            let again = plan(&w, &scene, &start, &goal, Variant::Improved, &opts).unwrap();
+            assert_eq!(again.path, r.path, "{weights:?} seed {seed}");
+        }
     }
 }

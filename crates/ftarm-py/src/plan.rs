@@ -386,7 +386,8 @@ fn joint_vector(
 /// `range` rad; RRT's `goal_bias`) or "sa" (simulated annealing over 4 waypoints, seeded) or
 /// "teb" (a timed elastic band of 12 poses and their time intervals, optimised together;
 /// later bands through seeded random configurations; `PlanResult.times` holds its time
-/// stamps). The lattice planners are deterministic and ignore `seed`. `space`: the A*
+/// stamps). The improved A* passes `seed` to its RRT-Connect fallback (where its lattice
+/// search gives up, as in narrow passages); plain A* ignores it. `space`: the A*
 /// planners search the joint-space lattice (step `resolution` rad, "joint") or the tool
 /// point's 3-D grid ("workspace": step `workspace_resolution` m, each node an IK solution
 /// moving no joint more than `max_joint_step` from its parent; the whole arm checked); in the
@@ -647,6 +648,7 @@ fn keyword_planner(planner: &str, k: KeywordOptions<'_, '_>) -> PyResult<Planner
         edge_mode,
         shortcut: true,
         attenuation,
+        seed: seed.unwrap_or(lattice.seed),
         ..lattice.clone()
     };
     let grid = workspace::WorkspaceOptions {

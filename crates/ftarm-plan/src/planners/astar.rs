@@ -15,15 +15,21 @@
 //! the goal: when free, that edge is returned at once if Eq. 1 is the length alone (nothing is
 //! shorter), and otherwise it is the path to beat: the search queues only nodes whose cost so
 //! far plus l1 times their distance to the goal is below the edge's cost, and the edge is
-//! returned when the search ends without a cheaper path. With b or c in the cost the search
-//! gives up after `search_expansions` (its heuristic knows only the length term, so at strong
-//! b or c weights it would grow towards an exhaustive search of the 6-D lattice), and the
-//! length-only answer (the straight edge when free, else the search at l1 = 1) stands in,
-//! refined under Eq. 1 ([`refine`](super::refine)) and shortcut again. Plain A* (Table 1's baseline): uniform cost (a only), the same
-//! lattice and heuristic, no shortcuts.
+//! returned when the search ends without a cheaper path.
+//!
+//! IASA's searches give up after `search_expansions`, where a lattice search goes wrong: with
+//! b or c in the cost (its heuristic knows only the length term, so at strong b or c weights it
+//! would grow towards an exhaustive search of the 6-D lattice) the length-only answer (the
+//! straight edge when free, else the search at l1 = 1) stands in; in a narrow passage (the
+//! length heuristic leads into a wall, and the search fills the 6-D region in front of it
+//! before it backs out) the length-only search gives way to RRT-Connect (seeded by `seed`),
+//! its path shortcut. Either fallback's path is then refined under Eq. 1
+//! ([`refine`](super::refine)) and shortcut again. Plain A* (Table 1's baseline): uniform cost
+//! (a only), the same lattice and heuristic, no shortcuts, no fallback.
 
 use super::cost::{CostModel, PointCost, Weights};
-use super::refine::{RefineOptions, refine};
+use super::refine::{RefineOptions, refine, split};
+use super::rrt::{RrtOptions, Sampler};
 use super::search::{Graph, Popped, Search, astar};
 use super::shortcut::{segment_cost, shortcut};
 use super::{PlanResult, PlanStatus, StopCondition, distance};
@@ -58,12 +64,17 @@ pub struct AStarOptions {
     /// each joint's actuator (its frame) and the tool frame, weighted equally.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub dose_points: Option<Vec<DosePoint>>,
-    /// IASA with b or c in the cost: the expansions its Eq. 1 search may take before it falls
-    /// back to the length-only path (the search at l1 = 1), refined under Eq. 1.
+    /// IASA: the expansions each of its lattice searches may take before it falls back. With
+    /// b or c in the cost the Eq. 1 search falls back to the length-only search (l1 = 1); the
+    /// length-only search falls back to RRT-Connect (narrow passages, where the lattice's
+    /// length heuristic leads into a wall). Either fallback's path is refined under Eq. 1.
     pub search_expansions: usize,
-    /// IASA with b or c in the cost: the local refinement of the path under Eq. 1
+    /// IASA: the local refinement under Eq. 1 of a path that came from a fallback
     /// (`max_sweeps = 0` turns it off).
     pub refine: RefineOptions,
+    /// IASA: the seed of the RRT-Connect fallback (the same seed, the same path, unless
+    /// `time_limit` cuts the fallback short). Plain A* ignores it.
+    pub seed: u64,
 }
 
 impl Default for AStarOptions {
@@ -80,6 +91,7 @@ impl Default for AStarOptions {
             dose_points: None,
             search_expansions: 5_000,
             refine: RefineOptions::default(),
+            seed: 0,
         }
     }
 }
@@ -161,7 +173,7 @@ impl Lattice<'_> {
         n.evaluated = true;
         n.collides = cd.in_collision(world, &n.q);
         if !n.collides && self.uses_terms {
-            n.cost = costs.at(cd, &n.q);
+            n.cost = costs.weighed_at(cd, &n.q);
         }
     }
 }
@@ -277,9 +289,9 @@ pub fn plan(
     };
     options.refine.validate()?;
     let uses_terms = weights.0[1] > 0.0 || weights.0[2] > 0.0;
-    // With b or c in the cost, the search may give up early: the length-only path refined
-    // under Eq. 1 stands in.
-    let falls_back = variant == Variant::Improved && uses_terms;
+    // IASA's lattice search may give up early: a fallback's path, refined under Eq. 1,
+    // stands in.
+    let falls_back = variant == Variant::Improved;
     let stop = StopCondition {
         started: t0,
         ..StopCondition::new(
@@ -347,8 +359,8 @@ pub fn plan(
     }
     let mut expansions = 0;
     let mut result = PlanResult::default();
-    // Whether the Eq. 1 search gave up (its expansions spent): the length-only answer (the
-    // straight edge, or the search at l1 = 1) is then refined under Eq. 1.
+    // Whether a search gave up (its expansions spent): the fallback's path is then refined
+    // under Eq. 1.
     let mut gave_up = false;
     // Edges proven free, so a search that finds them again does not check them twice.
     let mut proven: HashSet<(usize, usize)> = HashSet::new();
@@ -430,28 +442,43 @@ pub fn plan(
         result.status = PlanStatus::Solved;
         break;
     }
-    if falls_back && result.status == PlanStatus::ExpansionLimit {
+    // A search that spent its expansions gives way: with b or c in the cost to the length-only
+    // search (itself giving way to RRT-Connect), at length only to RRT-Connect.
+    if falls_back
+        && result.status == PlanStatus::ExpansionLimit
+        && expansions < options.max_expansions
+    {
         gave_up = true;
-        let length_only = AStarOptions {
-            weights: [1.0, 0.0, 0.0],
-            max_expansions: options.max_expansions.saturating_sub(expansions),
-            time_limit: (options.time_limit - t0.elapsed().as_secs_f64()).max(1e-3),
-            ..options.clone()
+        let remaining = (options.time_limit - t0.elapsed().as_secs_f64()).max(1e-3);
+        let fallback = if uses_terms {
+            let length_only = AStarOptions {
+                weights: [1.0, 0.0, 0.0],
+                max_expansions: options.max_expansions - expansions,
+                time_limit: remaining,
+                // Refined here, under the full Eq. 1, not there.
+                refine: RefineOptions {
+                    max_sweeps: 0,
+                    ..options.refine
+                },
+                ..options.clone()
+            };
+            plan(world, scene, start, goal, Variant::Improved, &length_only)?
+        } else {
+            sampled_path(world, &mut cd, &mut costs, start, goal, remaining, options)?
         };
-        let r = plan(world, scene, start, goal, Variant::Improved, &length_only)?;
-        expansions += r.nodes_expanded;
-        if r.success() {
-            result.cost = r
+        expansions += fallback.nodes_expanded;
+        if fallback.success() {
+            result.cost = fallback
                 .path
                 .windows(2)
                 .map(|e| segment_cost(&mut costs, &mut cd, &e[0], &e[1], options.resolution))
                 .sum();
-            result.path = r.path;
+            result.path = fallback.path;
             result.status = PlanStatus::Solved;
             result.reason.clear();
         } else {
-            result.status = r.status;
-            result.reason = r.reason;
+            result.status = fallback.status;
+            result.reason = fallback.reason;
         }
     }
     if falls_back && gave_up && result.success() && options.refine.max_sweeps > 0 {
@@ -485,6 +512,127 @@ pub fn plan(
     result.nodes_expanded = expansions;
     result.planning_time = t0.elapsed().as_secs_f64();
     Ok(result)
+}
+
+/// The longest edge the RRT-Connect fallback grows by (rad): a tenth of a UR5 joint's range
+/// of 4 pi. Its path is shortcut and refined, so fewer, longer edges cost nothing in the end.
+const FALLBACK_RANGE: f64 = 1.0;
+/// How far beyond the endpoints' box the RRT-Connect fallback samples first (rad).
+const FALLBACK_MARGIN: f64 = std::f64::consts::FRAC_PI_2;
+/// The samples it draws in that box before it samples the whole range.
+const FALLBACK_BOX_SAMPLES: usize = 20_000;
+/// The trees it grows (each seeded from `seed`), keeping the cheapest path.
+const FALLBACK_TREES: usize = 4;
+/// The spacing of the waypoints its path is split into for the second round of shortcuts
+/// (rad): the lattice step.
+const FALLBACK_SPACING: f64 = 0.1;
+
+/// The length-only search's fallback: an RRT-Connect path (every edge certified as the
+/// options say), shortcut under Eq. 1. `nodes_expanded` counts its samples.
+fn sampled_path(
+    world: &CollisionWorld,
+    cd: &mut CollisionData,
+    costs: &mut CostModel<'_>,
+    start: &[f64],
+    goal: &[f64],
+    time_limit: f64,
+    options: &AStarOptions,
+) -> Result<PlanResult> {
+    let rrt = RrtOptions {
+        seed: options.seed,
+        range: FALLBACK_RANGE,
+        time_limit,
+        edge_mode: options.edge_mode,
+        ..RrtOptions::default()
+    };
+    // First within the box spanned by the endpoints, FALLBACK_MARGIN wider on every side: a
+    // path through the whole range (4 pi per joint on a UR5) winds its joints a full turn
+    // where no obstacle asks for it, and shortcuts and refinement keep its detour.
+    let (lower, upper) = (world.model.lower_limits(), world.model.upper_limits());
+    let (lo, hi): (Vec<f64>, Vec<f64>) = (0..start.len())
+        .map(|j| {
+            let (a, b) = (start[j].min(goal[j]), start[j].max(goal[j]));
+            (
+                (a - FALLBACK_MARGIN).max(lower[j]),
+                (b + FALLBACK_MARGIN).min(upper[j]),
+            )
+        })
+        .unzip();
+    // Pieces of certified edges are certified, so the shortcuts need check only their own.
+    let mut free = |_: &mut CollisionData, _: usize| true;
+    let t0 = Instant::now();
+    let mut best: Option<PlanResult> = None;
+    let mut samples = 0;
+    let mut last = PlanResult::default();
+    // A few trees, each shortcut over its waypoints as found; the cheapest goes on. Paths of
+    // different trees pass the obstacles on different sides, and shortcuts keep the side.
+    for k in 0..FALLBACK_TREES {
+        let left = time_limit - t0.elapsed().as_secs_f64();
+        if left <= 0.0 || (best.is_some() && left < 0.5 * time_limit) {
+            break;
+        }
+        let tree = RrtOptions {
+            seed: options
+                .seed
+                .wrapping_mul(FALLBACK_TREES as u64)
+                .wrapping_add(k as u64),
+            time_limit: left,
+            ..rrt.clone()
+        };
+        let boxed = RrtOptions {
+            max_samples: FALLBACK_BOX_SAMPLES,
+            ..tree.clone()
+        };
+        let mut r =
+            super::rrt::plan_within(world, start, goal, Sampler::RrtConnect, &boxed, &lo, &hi)?;
+        if r.status == PlanStatus::ExpansionLimit {
+            let rest = RrtOptions {
+                time_limit: (left - r.planning_time).max(1e-3),
+                ..tree
+            };
+            samples += r.nodes_expanded;
+            r = super::rrt::plan(world, start, goal, Sampler::RrtConnect, &rest)?;
+        }
+        samples += r.nodes_expanded;
+        if !r.success() {
+            last = r;
+            continue;
+        }
+        if let Some((p, c)) = shortcut(
+            world,
+            cd,
+            costs,
+            &r.path,
+            options.edge_mode,
+            options.resolution,
+            &mut free,
+        ) {
+            (r.path, r.cost) = (p, c);
+        }
+        if best.as_ref().is_none_or(|b| r.cost < b.cost) {
+            best = Some(r);
+        }
+    }
+    let Some(mut r) = best else {
+        last.nodes_expanded = samples;
+        return Ok(last);
+    };
+    r.nodes_expanded = samples;
+    // Again over the path split finely: a taut path where the first pass's few waypoints
+    // leave corners.
+    let dense = split(&r.path, FALLBACK_SPACING);
+    if let Some((p, c)) = shortcut(
+        world,
+        cd,
+        costs,
+        &dense,
+        options.edge_mode,
+        options.resolution,
+        &mut free,
+    ) {
+        (r.path, r.cost) = (p, c);
+    }
+    Ok(r)
 }
 
 /// The A* on the joint lattice as a [`Planner`](super::Planner): the improved one (Eq. 1's

@@ -163,6 +163,29 @@ impl<'a> CostModel<'a> {
 
     /// Every term at q; `cd` is used for the clearance.
     pub fn at(&mut self, cd: &mut CollisionData, q: &[f64]) -> PointCost {
+        let mut pc = self.motion_terms(cd, q);
+        pc.dose_rate = self.arm_rate(q);
+        pc
+    }
+
+    /// The terms at q that Eq. 1's weights use, the others left at 0: b's (clearance,
+    /// manipulability, penalty) only when l2 > 0, c's dose rate only when l3 > 0. What
+    /// [`edge`](Self::edge) needs, at the cost of the terms it weighs.
+    pub fn weighed_at(&mut self, cd: &mut CollisionData, q: &[f64]) -> PointCost {
+        let [_, l2, l3] = self.weights.0;
+        let mut pc = if l2 > 0.0 {
+            self.motion_terms(cd, q)
+        } else {
+            PointCost::default()
+        };
+        if l3 > 0.0 {
+            pc.dose_rate = self.arm_rate(q);
+        }
+        pc
+    }
+
+    /// b's terms at q (the dose rate left at 0).
+    fn motion_terms(&mut self, cd: &mut CollisionData, q: &[f64]) -> PointCost {
         let clearance = cd.clearance_capped(self.world, q, SAFE_CLEARANCE, true);
         let model = &*self.world.model;
         let w = manipulability(model, &mut self.data, q, self.tool, false, &mut self.jac);
@@ -182,12 +205,11 @@ impl<'a> CostModel<'a> {
                 p_limit = p_limit.max((1.0 - margin / (LIMIT_SHARE * range)).clamp(0.0, 1.0));
             }
         }
-        let dose_rate = self.arm_rate(q);
         PointCost {
             clearance,
             manipulability: w,
             penalty: (p_clear + p_manip + p_limit) / 3.0,
-            dose_rate,
+            dose_rate: 0.0,
             meets_mp: p_clear == 0.0 && p_manip == 0.0 && p_limit == 0.0,
         }
     }

@@ -59,12 +59,14 @@ impl RefineOptions {
     }
 }
 
-/// `path` split so that no edge is longer than `spacing`.
-fn split(path: &[Vec<f64>], spacing: f64) -> Vec<Vec<f64>> {
+/// `path` split so that no edge is longer than `spacing`; its waypoints are kept exactly.
+pub(crate) fn split(path: &[Vec<f64>], spacing: f64) -> Vec<Vec<f64>> {
     let mut out = vec![path[0].clone()];
     for e in path.windows(2) {
-        let n = (super::distance(&e[0], &e[1]) / spacing).ceil().max(1.0) as usize;
-        for k in 1..=n {
+        let n = (super::distance(&e[0], &e[1]) / spacing)
+            .ceil()
+            .clamp(1.0, 1e6) as usize;
+        for k in 1..n {
             let s = k as f64 / n as f64;
             out.push(
                 e[0].iter()
@@ -73,6 +75,8 @@ fn split(path: &[Vec<f64>], spacing: f64) -> Vec<Vec<f64>> {
                     .collect(),
             );
         }
+        // Not a + 1 (b - a), which may differ from b in the last bit.
+        out.push(e[1].clone());
     }
     out
 }

@@ -123,12 +123,36 @@ fn extend(
 /// The shortest edge a tree grows by (rad or m).
 pub const MIN_RANGE: f64 = 1e-4;
 
+/// Plan from `start` to `goal`, sampling uniformly within the joint limits.
 pub fn plan(
     world: &CollisionWorld,
     start: &[f64],
     goal: &[f64],
     sampler: Sampler,
     o: &RrtOptions,
+) -> Result<PlanResult> {
+    let model = &*world.model;
+    plan_within(
+        world,
+        start,
+        goal,
+        sampler,
+        o,
+        &model.lower_limits(),
+        &model.upper_limits(),
+    )
+}
+
+/// Plan from `start` to `goal`, sampling uniformly within [`lo`, `hi`] (which the caller keeps
+/// within the joint limits).
+pub(crate) fn plan_within(
+    world: &CollisionWorld,
+    start: &[f64],
+    goal: &[f64],
+    sampler: Sampler,
+    o: &RrtOptions,
+    lo: &[f64],
+    hi: &[f64],
 ) -> Result<PlanResult> {
     let t0 = Instant::now();
     if !(o.range.is_finite() && o.range >= MIN_RANGE) {
@@ -159,12 +183,10 @@ pub fn plan(
     if let Some(r) = super::already_there(start, goal, t0) {
         return Ok(r);
     }
-    let model = &*world.model;
-    let (lo, hi) = (model.lower_limits(), model.upper_limits());
     let mut rng = ChaCha8Rng::seed_from_u64(o.seed);
     let sample = |rng: &mut ChaCha8Rng| -> Vec<f64> {
         lo.iter()
-            .zip(&hi)
+            .zip(hi)
             .map(|(a, b)| {
                 let (a, b) = (a.max(-1e3), b.min(1e3));
                 if b > a { rng.random_range(a..b) } else { a }

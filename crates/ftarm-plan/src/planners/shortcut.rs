@@ -33,7 +33,7 @@ pub fn segment_cost(
         for ((x, p), r) in q.iter_mut().zip(a).zip(b) {
             *x = p + s * (r - p);
         }
-        let pc = costs.at(cd, &q);
+        let pc = costs.weighed_at(cd, &q);
         total += costs.edge(len / n as f64, &pc);
     }
     total

@@ -190,7 +190,7 @@ impl Graph for GridGraph<'_> {
                 continue;
             }
             let pc = if self.uses_terms {
-                self.costs.at(&mut self.cd, &sol.q)
+                self.costs.weighed_at(&mut self.cd, &sol.q)
             } else {
                 PointCost::default()
             };
@@ -261,7 +261,7 @@ pub fn plan(
     let (x0, xg) = (tool_at(start), tool_at(goal));
     let res = options.resolution;
     let goal_cost = if uses_terms {
-        costs.at(&mut cd, goal)
+        costs.weighed_at(&mut cd, goal)
     } else {
         PointCost::default()
     };
