@@ -8,13 +8,18 @@ objective) with ftarm's collision check as its state validity callback, states c
 `--resolution` rad along its motions. A path whose edges ftarm's certified check does not pass
 is reported and left out.
 
+`--robot erd`: example-robot-data's UR5 with its collision meshes instead of the built-in one.
+
     python benches/best_known.py [--scenes seed3boxes,shelf] [--seconds 20] [--seeds 3]
+        [--robot builtin|erd]
 """
 
 from __future__ import annotations
 
 import argparse
+import sys
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -69,9 +74,16 @@ def main() -> None:
     ap.add_argument("--seconds", type=float, default=20.0, help="each run's planning time (s; default 20)")
     ap.add_argument("--seeds", type=int, default=3, help="runs per planner (default 3)")
     ap.add_argument("--resolution", type=float, default=0.01, help="OMPL's state spacing along motions (rad; default 0.01)")
+    ap.add_argument("--robot", choices=["builtin", "erd"], default="builtin")
     args = ap.parse_args()
-    robot = ftarm.Robot.builtin("ur5")
-    print(f"ftarm {ftarm.__version__}, built-in UR5; OMPL AORRTC and BIT*, {args.seconds:g} s each, {args.seeds} seeds")
+    if args.robot == "erd":
+        sys.path.insert(0, str(Path(__file__).resolve().parent))
+        from plan_weights import erd_ur5
+
+        robot = erd_ur5()
+    else:
+        robot = ftarm.Robot.builtin("ur5")
+    print(f"ftarm {ftarm.__version__}, {args.robot} UR5; OMPL AORRTC and BIT*, {args.seconds:g} s each, {args.seeds} seeds")
     for name in args.scenes.split(","):
         scene = ftarm.Scene.builtin(name)
         world = ftarm.CollisionWorld(robot, scene)

@@ -570,7 +570,7 @@ fn a_free_straight_edge_is_taken_or_beaten_without_a_long_search() {
 
 #[test]
 fn the_improved_astar_gets_through_the_shelfs_narrow_passage() {
-    // The lattice search alone needs about 190,000 expansions here (its length heuristic
+    // The lattice search alone needs about 92,000 expansions here (its length heuristic
     // leads into the middle board); IASA gives up after `search_expansions` and RRT-Connect's
     // path, shortcut and refined, stands in: at every weight, and the same on every run.
     let scene = Scene::builtin("shelf").unwrap();
@@ -600,10 +600,10 @@ fn the_improved_astar_gets_through_the_shelfs_narrow_passage() {
                 r.nodes_expanded,
                 r.planning_time * 1e3
             );
-            // The best known is 1.687 rad (benches/best_known.py: OMPL's AORRTC, 20 s); an
+            // The best known is 2.030 rad (benches/best_known.py: OMPL's AORRTC, 20 s); an
             // RRT-Connect path as grown is 10 to 20 rad.
             if weights[0] == 1.0 {
-                assert!(len < 2.2, "{len}");
+                assert!(len < 2.6, "{len}");
             }
             let again = plan(&w, &scene, &start, &goal, Variant::Improved, &opts).unwrap();
             assert_eq!(again.path, r.path, "{weights:?} seed {seed}");
