@@ -136,3 +136,25 @@ def test_bad_dose_points_and_refinement_options_name_the_field():
         ftarm.plan(robot, scene, planner={"iastar": {"dose_points": [{"frame": "tool0", "weight": -1.0}]}})
     with pytest.raises(ValueError, match=r"refine\.step"):
         ftarm.plan(robot, scene, planner={"iastar": {"refine": {"step": float("nan")}}})
+
+
+def test_the_hot_cells_dose_has_a_floor_no_plan_goes_under():
+    """The premises of the floor in BENCHMARKS.md: the shoulder-pan actuator's frame does not
+    move (its dose is its rate times the motion's duration), and no motion retimed at half the
+    velocity limits is shorter than max_j |goal_j - start_j| / (0.5 v_max_j)."""
+    s = ftarm.Scenario.builtin("hotcell")
+    spec = s.to_dict()
+    scene, robot = s.scene(), ftarm.Robot.builtin("ur5")
+    world = ftarm.CollisionWorld(robot, scene)
+    start, goal = np.asarray(spec["task"]["start"]), np.asarray(spec["task"]["goal"])
+    shortest = np.max(np.abs(goal - start) / (0.5 * robot.limits["velocity"]))
+    pan = robot.joint_names[0]
+    base_rate = scene.dose_rate(robot.fk(start, pan)[:3, 3])
+    for l3 in [0.0, 0.5, 0.9]:
+        planner = dict(spec["planner"]["iastar"], weights=[1.0 - l3, 0.0, l3])
+        res = ftarm.plan(robot, scene, start, goal, planner={"iastar": planner}, world=world)
+        traj = res.smooth().retime(velocity_scale=0.5)
+        assert traj.t[-1] >= shortest - 1e-9
+        doses = ftarm.dose_per_point(world, scene, traj.t, traj.q)
+        assert doses[pan] == pytest.approx(base_rate * traj.t[-1] / 3600.0, rel=1e-9)
+        assert doses[pan] >= base_rate * shortest / 3600.0

@@ -31,20 +31,23 @@ def chromium() -> str:
 def render(
     page: Path,
     out: Path,
-    budget_ms: int,
+    budget_ms: int | None,
     net_log: Path | None = None,
     at: float | None = None,
     size: tuple[int, int] = (800, 600),
 ) -> np.ndarray:
     """A screenshot (H, W, 3) of `page` in a window of `size` after `budget_ms` of virtual
-    time; `at`: opened at `#t=at`, the run at that moment (s), paused."""
+    time (None: at the load event); `at`: opened at `#t=at`, the run at that moment (s),
+    paused."""
     from PIL import Image
 
     args = [
         chromium(), "--headless=new", "--no-sandbox", "--disable-gpu", "--enable-unsafe-swiftshader",
-        "--use-angle=swiftshader", f"--window-size={size[0]},{size[1]}", f"--virtual-time-budget={budget_ms}",
+        "--use-angle=swiftshader", f"--window-size={size[0]},{size[1]}",
         f"--user-data-dir={out.parent / 'profile'}", f"--screenshot={out}",
     ]
+    if budget_ms is not None:
+        args.append(f"--virtual-time-budget={budget_ms}")
     if net_log is not None:
         args.append(f"--log-net-log={net_log}")
     url = page.resolve().as_uri() + ("" if at is None else f"#t={at}")
@@ -147,7 +150,10 @@ def test_report_html_draws_its_plots_and_asks_nothing_of_the_network(hotcell_run
     from PIL import Image
 
     args_height = 4200
-    img = render(report, tmp_path / "report.png", 4000, net_log=log, size=(1100, args_height))
+    # At the load event: the plots are images inline, drawn by then. Virtual time is not asked
+    # for: with the 3-D pane's animation playing in its frame, Chromium 148 headless hangs in 2
+    # of 3 runs given 2 s or more of it.
+    img = render(report, tmp_path / "report.png", None, net_log=log, size=(1100, args_height))
     assert page_requests(log) == []
     # The plots are drawn: matplotlib's first two line colours (tab:blue, tab:orange) below
     # the 3-D pane.

@@ -37,7 +37,7 @@ use crate::collision::{CollisionData, CollisionWorld, EdgeMode};
 use crate::dose::DoseField;
 use crate::dose_points::{ArmPoints, DosePoint};
 use crate::error::{Result, input};
-use std::collections::{HashMap, HashSet};
+use rustc_hash::{FxHashMap, FxHashSet};
 use std::time::Instant;
 
 /// Options of the lattice A* planners.
@@ -119,8 +119,8 @@ struct Node {
 /// The lattice around the start: nodes by key, the goal as node 1, and the edges found blocked.
 struct Lattice<'a> {
     nodes: Vec<Node>,
-    index: HashMap<Vec<i32>, usize>,
-    blocked: HashSet<(usize, usize)>,
+    index: FxHashMap<Vec<i32>, usize>,
+    blocked: FxHashSet<(usize, usize)>,
     start: &'a [f64],
     goal: &'a [f64],
     res: f64,
@@ -134,18 +134,18 @@ const GOAL: usize = 1;
 
 impl Lattice<'_> {
     /// The node at `key`, created (not yet evaluated) when new.
-    fn node(&mut self, key: Vec<i32>, q: &[f64]) -> usize {
-        if let Some(&id) = self.index.get(&key) {
+    fn node(&mut self, key: &[i32], q: &[f64]) -> usize {
+        if let Some(&id) = self.index.get(key) {
             return id;
         }
         self.nodes.push(Node {
-            key: key.clone(),
+            key: key.to_vec(),
             q: q.to_vec(),
             evaluated: false,
             collides: false,
             cost: PointCost::default(),
         });
-        self.index.insert(key, self.nodes.len() - 1);
+        self.index.insert(key.to_vec(), self.nodes.len() - 1);
         self.nodes.len() - 1
     }
 
@@ -190,6 +190,9 @@ struct LatticeGraph<'s, 'a, 'w> {
     /// l1: every edge costs at least l1 times its length.
     l1: f64,
     scratch_q: Vec<f64>,
+    /// The expanded node's key and configuration, and a neighbour's key.
+    base_q: Vec<f64>,
+    scratch_key: Vec<i32>,
 }
 
 impl Graph for LatticeGraph<'_, '_, '_> {
@@ -231,9 +234,14 @@ impl Graph for LatticeGraph<'_, '_, '_> {
     fn expand(&mut self, node: usize, out: &mut Vec<(usize, f64)>) {
         let l = &mut *self.lattice;
         let dof = l.start.len();
-        let q = l.nodes[node].q.clone();
+        self.base_q.clear();
+        self.base_q.extend_from_slice(&l.nodes[node].q);
+        self.scratch_key.clear();
+        self.scratch_key.extend_from_slice(&l.nodes[node].key);
         // The goal, when within one step in every joint.
-        if q.iter()
+        if self
+            .base_q
+            .iter()
             .zip(l.goal)
             .all(|(a, b)| (a - b).abs() <= l.res + 1e-12)
         {
@@ -241,14 +249,13 @@ impl Graph for LatticeGraph<'_, '_, '_> {
         }
         for j in 0..dof {
             for step in [-1i32, 1] {
-                let mut key = l.nodes[node].key.clone();
-                key[j] += step;
-                self.scratch_q.copy_from_slice(&q);
-                self.scratch_q[j] = l.start[j] + key[j] as f64 * l.res;
-                if self.scratch_q[j] < l.lo[j] || self.scratch_q[j] > l.hi[j] {
-                    continue;
+                self.scratch_key[j] += step;
+                self.scratch_q.copy_from_slice(&self.base_q);
+                self.scratch_q[j] = l.start[j] + self.scratch_key[j] as f64 * l.res;
+                if (l.lo[j]..=l.hi[j]).contains(&self.scratch_q[j]) {
+                    out.push((l.node(&self.scratch_key, &self.scratch_q), 0.0));
                 }
-                out.push((l.node(key, &self.scratch_q), 0.0));
+                self.scratch_key[j] -= step;
             }
         }
         out.retain(|&(id, _)| {
@@ -319,8 +326,8 @@ pub fn plan(
     let dof = model.dof();
     let mut lattice = Lattice {
         nodes: Vec::new(),
-        index: HashMap::new(),
-        blocked: HashSet::new(),
+        index: FxHashMap::default(),
+        blocked: FxHashSet::default(),
         start,
         goal,
         res: options.resolution,
@@ -328,7 +335,7 @@ pub fn plan(
         hi: model.upper_limits().to_vec(),
         uses_terms,
     };
-    lattice.node(vec![0; dof], start);
+    lattice.node(&vec![0; dof], start);
     lattice.nodes.push(Node {
         key: Vec::new(),
         q: goal.to_vec(),
@@ -363,7 +370,7 @@ pub fn plan(
     // under Eq. 1.
     let mut gave_up = false;
     // Edges proven free, so a search that finds them again does not check them twice.
-    let mut proven: HashSet<(usize, usize)> = HashSet::new();
+    let mut proven: FxHashSet<(usize, usize)> = FxHashSet::default();
     loop {
         let mut graph = LatticeGraph {
             lattice: &mut lattice,
@@ -373,6 +380,8 @@ pub fn plan(
             h_scale: options.inflation * weights.0[0],
             l1: weights.0[0],
             scratch_q: vec![0.0; dof],
+            base_q: Vec::with_capacity(dof),
+            scratch_key: Vec::with_capacity(dof),
         };
         let found = astar(
             &mut graph,
