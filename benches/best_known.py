@@ -26,6 +26,10 @@ import numpy as np
 import ftarm
 
 
+# The other bench scripts, importable by name.
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+
 def joint_length(path) -> float:
     return float(np.linalg.norm(np.diff(np.asarray(path), axis=0), axis=1).sum())
 
@@ -35,22 +39,11 @@ def ompl_path(robot, world, start, goal, planner: str, seconds: float, seed: int
     from ompl import geometric as og
     from ompl import util as ou
 
-    ou.setLogLevel(ou.LogLevel.LOG_NONE)
-    lim = robot.limits
-    space = ob.RealVectorStateSpace(robot.dof)
-    bounds = ob.RealVectorBounds(robot.dof)
-    for i in range(robot.dof):
-        bounds.setLow(i, float(lim["lower"][i]))
-        bounds.setHigh(i, float(lim["upper"][i]))
-    space.setBounds(bounds)
-    ss = og.SimpleSetup(space)
-    ss.setStateValidityChecker(lambda s: not world.in_collision([s[i] for i in range(robot.dof)]))
+    from compare_ompl import ompl_joint_space
+
+    ss, space = ompl_joint_space(robot, world, start, goal)
     si = ss.getSpaceInformation()
     si.setStateValidityCheckingResolution(resolution / space.getMaximumExtent())
-    a, b = space.allocState(), space.allocState()
-    for i in range(robot.dof):
-        a[i], b[i] = float(start[i]), float(goal[i])
-    ss.setStartAndGoalStates(a, b)
     objective = ob.PathLengthOptimizationObjective(si)
     # Run the whole time: no cost is good enough to stop early.
     objective.setCostThreshold(ob.Cost(0.0))
@@ -77,7 +70,6 @@ def main() -> None:
     ap.add_argument("--robot", choices=["builtin", "erd"], default="builtin")
     args = ap.parse_args()
     if args.robot == "erd":
-        sys.path.insert(0, str(Path(__file__).resolve().parent))
         from plan_weights import erd_ur5
 
         robot = erd_ur5()

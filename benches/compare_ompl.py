@@ -50,7 +50,9 @@ def _path_metrics(robot, scene, world, path):
     return ftarm.path_metrics(world, scene, np.array(dense))
 
 
-def ompl_rrt_connect(robot, world, start, goal, seed, simplify, timeout=5.0):
+def ompl_joint_space(robot, world, start, goal):
+    """OMPL's SimpleSetup in the robot's joint space (the joint limits as bounds), ftarm's
+    whole-arm check as the state validity callback, from `start` to `goal`."""
     from ompl import base as ob
     from ompl import geometric as og
     from ompl import util as ou
@@ -69,6 +71,14 @@ def ompl_rrt_connect(robot, world, start, goal, seed, simplify, timeout=5.0):
     for i in range(robot.dof):
         a[i], b[i] = float(start[i]), float(goal[i])
     ss.setStartAndGoalStates(a, b)
+    return ss, space
+
+
+def ompl_rrt_connect(robot, world, start, goal, seed, simplify, timeout=5.0):
+    from ompl import geometric as og
+    from ompl import util as ou
+
+    ss, _ = ompl_joint_space(robot, world, start, goal)
     ss.setPlanner(og.RRTConnect(ss.getSpaceInformation()))
     ou.RNG.setSeed(seed + 1)
     t0 = time.perf_counter()
