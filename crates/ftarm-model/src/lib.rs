@@ -31,7 +31,7 @@ pub use algorithms::kinematics::{
     forward_kinematics, frame_forward_kinematics, frame_placement, geometry_placement,
 };
 pub use algorithms::ltdl::{ltdl, ltdl_solve};
-pub use algorithms::manipulability::manipulability;
+pub use algorithms::manipulability::{manipulability, manipulability_from_kinematics};
 pub use algorithms::minverse::minverse;
 pub use algorithms::rnea::{nonlinear_effects, rnea};
 pub use builtin::{builtin, builtin_urdf};

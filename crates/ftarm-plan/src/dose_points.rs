@@ -121,6 +121,16 @@ impl ArmPoints {
         out: &mut Vec<Vector3<f64>>,
     ) {
         forward_kinematics(model, data, q);
+        self.positions_from_kinematics(model, data, out);
+    }
+
+    /// As [`positions`](Self::positions), from the joint poses already in `data`.
+    pub fn positions_from_kinematics(
+        &self,
+        model: &Model,
+        data: &Data,
+        out: &mut Vec<Vector3<f64>>,
+    ) {
         out.clear();
         out.extend(
             self.frames

@@ -632,3 +632,66 @@ fn climbing_hull_support_points_are_the_scans_and_do_not_depend_on_the_start() {
         assert_eq!(climbing.support_vertex(*d), *a);
     }
 }
+
+#[test]
+fn the_pan_joint_cannot_bring_anything_nearer_the_base_cylinder_it_turns_inside() {
+    // The base's cylinder is coaxial with the pan axis: turning the pan rotates the rest of
+    // the arm about that axis, so the pan's share of a base pair's rate bound is 0, while the
+    // pairs of the arm with the boxes keep theirs. Edges that mostly turn the pan, certified
+    // on those bounds, have no collision between dense samples.
+    let w = ur5_world(&three_boxes());
+    let (mut base, mut boxes) = (0, 0);
+    for (p, &(a, b)) in w.pairs.iter().enumerate() {
+        let pan_rate = w.reach_of_pair(p)[0];
+        if w.objects[a].owner == "base_link" || w.objects[b].owner == "base_link" {
+            assert_eq!(
+                pan_rate, 0.0,
+                "{} - {}",
+                w.objects[a].name, w.objects[b].name
+            );
+            base += 1;
+        } else if !w.objects[b].is_robot && w.objects[a].owner == "upper_arm_link" {
+            assert!(
+                pan_rate > 0.1,
+                "{} - {}",
+                w.objects[a].name,
+                w.objects[b].name
+            );
+            boxes += 1;
+        }
+    }
+    assert!(
+        base >= 3 && boxes >= 3,
+        "{base} base pairs, {boxes} box pairs"
+    );
+    let mut cd = CollisionData::new(&w);
+    let configs = random_configs(600, 11);
+    let (mut proven, mut rejected) = (0, 0);
+    for (k, qa) in configs.iter().enumerate() {
+        if cd.in_collision(&w, qa) {
+            continue;
+        }
+        let other = &configs[(k + 1) % configs.len()];
+        let mut qb = *qa;
+        qb[0] += 0.5 * other[0];
+        for j in 1..6 {
+            qb[j] += 0.03 * other[j];
+        }
+        if cd.check_edge(&w, qa, &qb, EdgeMode::Certified).free {
+            proven += 1;
+            for s in 0..=1000 {
+                let q = lerp(qa, &qb, s as f64 / 1000.0);
+                assert!(
+                    !cd.in_collision(&w, &q),
+                    "certified edge {k} collides at {s}/1000"
+                );
+            }
+        } else {
+            rejected += 1;
+        }
+    }
+    assert!(
+        proven > 50 && rejected > 5,
+        "{proven} proven, {rejected} rejected"
+    );
+}

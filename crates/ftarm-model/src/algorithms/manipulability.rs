@@ -1,6 +1,7 @@
 //! Yoshikawa's manipulability `w = sqrt(det(J J^T))` of a frame (Yoshikawa, 1985).
 
-use super::jacobian::{ReferenceFrame, frame_jacobian};
+use super::jacobian::{ReferenceFrame, frame_jacobian_from_kinematics};
+use super::kinematics::forward_kinematics;
 use crate::{Data, Model};
 use nalgebra::{Matrix3, Matrix6};
 
@@ -14,14 +15,20 @@ pub fn manipulability(
     position_only: bool,
     jac: &mut [f64],
 ) -> f64 {
-    frame_jacobian(
-        model,
-        data,
-        q,
-        frame,
-        ReferenceFrame::LocalWorldAligned,
-        jac,
-    );
+    forward_kinematics(model, data, q);
+    manipulability_from_kinematics(model, data, frame, position_only, jac)
+}
+
+/// As [`manipulability`], from the joint poses already in `data` (a
+/// [`forward_kinematics`] call made for something else at the same q).
+pub fn manipulability_from_kinematics(
+    model: &Model,
+    data: &Data,
+    frame: usize,
+    position_only: bool,
+    jac: &mut [f64],
+) -> f64 {
+    frame_jacobian_from_kinematics(model, data, frame, ReferenceFrame::LocalWorldAligned, jac);
     let dof = model.dof();
     let det = if position_only {
         let mut jjt = Matrix3::zeros();

@@ -158,6 +158,25 @@ impl CollisionData {
                 evaluations: 0,
             };
         }
+        match self.probe_edge(world, qa, qb) {
+            Err(hit) => hit,
+            Ok(probes) => {
+                let mut check = self.certify_edge(world, qa, qb, tube);
+                check.evaluations += probes;
+                check
+            }
+        }
+    }
+
+    /// The plain checks a certified check starts with: up to seven configurations at eighths
+    /// of the edge (one per `PROBE_SPACING` of the largest joint's travel), the middle first.
+    /// The configurations checked when all are free, else the collision found.
+    pub(crate) fn probe_edge(
+        &mut self,
+        world: &CollisionWorld,
+        qa: &[f64],
+        qb: &[f64],
+    ) -> Result<usize, EdgeCheck> {
         // Most long edges that collide do so over a stretch: a few plain checks (cheaper than
         // the distance bounds) find those first. Short edges go straight to the bounds.
         let mut evaluations = 0;
@@ -175,14 +194,35 @@ impl CollisionData {
             self.q = q;
             evaluations += 1;
             if let Some(pair) = hit {
-                return EdgeCheck {
+                return Err(EdgeCheck {
                     free: false,
                     s,
                     pair,
                     evaluations,
-                };
+                });
             }
         }
+        Ok(evaluations)
+    }
+
+    /// A certified check after [`probe_edge`](Self::probe_edge) found nothing: the distance
+    /// bounds alone.
+    pub(crate) fn certify_edge(
+        &mut self,
+        world: &CollisionWorld,
+        qa: &[f64],
+        qb: &[f64],
+        tube: &[f64],
+    ) -> EdgeCheck {
+        if let Some(&pair) = world.static_collisions.first() {
+            return EdgeCheck {
+                free: false,
+                s: 0.0,
+                pair,
+                evaluations: 0,
+            };
+        }
+        let mut evaluations = 0;
         self.rate.clear();
         for p in 0..world.pairs.len() {
             let rate = world

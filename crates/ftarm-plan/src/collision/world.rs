@@ -564,9 +564,39 @@ fn reach_table(model: &Model, objects: &[Object]) -> Vec<f64> {
     reach
 }
 
+/// Whether object `o` is a solid of revolution about the axis of revolute joint `j` and sits on
+/// the body that joint turns against (its parent): turning the joint then rotates everything
+/// it carries about the object's own axis, which leaves their distance to it unchanged. A
+/// ball centred on the axis, or a capsule or cylinder whose axis is the joint's.
+fn symmetric_about(model: &Model, o: &Object, j: usize) -> bool {
+    const TOL: f64 = 1e-9;
+    let JointKind::Revolute(axis) = &model.kinds[j] else {
+        return false;
+    };
+    if o.joint != model.parents[j] {
+        return false;
+    }
+    let placement = &model.placements[j];
+    let dir = placement.rotation * axis.vector();
+    let off_axis = |p: Vector3<f64>| (p - placement.translation).cross(&dir).norm() <= TOL;
+    match o.prim {
+        Prim::Ball { .. } => off_axis(o.local.translation),
+        Prim::Capsule { a, b, .. } => {
+            let d = b - a;
+            d.norm() > 0.0 && d.normalize().cross(&dir).norm() <= TOL && off_axis(a)
+        }
+        Prim::Cylinder { .. } => {
+            let d = o.local.rotation * Vector3::y();
+            d.cross(&dir).norm() <= TOL && off_axis(o.local.translation)
+        }
+        Prim::Cuboid { .. } | Prim::Other => false,
+    }
+}
+
 /// For each pair and joint: a bound on how fast the joint changes the pair's distance, the sum
 /// of its reach over the pair's objects, except that a joint carrying both moves them as one
-/// rigid body and cannot change it.
+/// rigid body and cannot change it, and one carrying only one of them, about an axis the other
+/// is a solid of revolution around, cannot either (the base's cylinder and the pan joint).
 fn pair_reach_table(
     model: &Model,
     objects: &[Object],
@@ -580,7 +610,8 @@ fn pair_reach_table(
         for j in 1..=dof {
             let carries_a = ja != 0 && model.supports(j, ja);
             let carries_b = jb != 0 && model.supports(j, jb);
-            if carries_a != carries_b {
+            let still = if carries_a { b } else { a };
+            if carries_a != carries_b && !symmetric_about(model, &objects[still], j) {
                 out[p * dof + j - 1] = reach[a * dof + j - 1] + reach[b * dof + j - 1];
             }
         }

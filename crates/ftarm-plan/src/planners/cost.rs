@@ -18,7 +18,7 @@
 use crate::collision::{CollisionData, CollisionWorld};
 use crate::dose::DoseField;
 use crate::dose_points::ArmPoints;
-use ftarm_model::{Data, Model, manipulability};
+use ftarm_model::{Data, Model, manipulability, manipulability_from_kinematics};
 use rand::{Rng, SeedableRng};
 
 /// The clearance below which b's penalty starts (m): the MP threshold.
@@ -154,6 +154,20 @@ impl<'a> CostModel<'a> {
         }
         self.points
             .positions(&self.world.model, &mut self.data, q, &mut self.positions);
+        self.rate_at_positions()
+    }
+
+    /// [`arm_rate`](Self::arm_rate) from the joint poses in `kinematics` (at the q wanted).
+    fn arm_rate_from(&mut self, kinematics: &Data) -> f64 {
+        if self.dose.is_zero() {
+            return 0.0;
+        }
+        self.points
+            .positions_from_kinematics(&self.world.model, kinematics, &mut self.positions);
+        self.rate_at_positions()
+    }
+
+    fn rate_at_positions(&self) -> f64 {
         self.positions
             .iter()
             .zip(&self.points.weights)
@@ -164,7 +178,7 @@ impl<'a> CostModel<'a> {
     /// Every term at q; `cd` is used for the clearance.
     pub fn at(&mut self, cd: &mut CollisionData, q: &[f64]) -> PointCost {
         let mut pc = self.motion_terms(cd, q);
-        pc.dose_rate = self.arm_rate(q);
+        pc.dose_rate = self.arm_rate_from(&cd.fk);
         pc
     }
 
@@ -173,22 +187,29 @@ impl<'a> CostModel<'a> {
     /// [`edge`](Self::edge) needs, at the cost of the terms it weighs.
     pub fn weighed_at(&mut self, cd: &mut CollisionData, q: &[f64]) -> PointCost {
         let [_, l2, l3] = self.weights.0;
-        let mut pc = if l2 > 0.0 {
-            self.motion_terms(cd, q)
+        if l2 > 0.0 {
+            let mut pc = self.motion_terms(cd, q);
+            if l3 > 0.0 {
+                pc.dose_rate = self.arm_rate_from(&cd.fk);
+            }
+            pc
+        } else if l3 > 0.0 {
+            PointCost {
+                dose_rate: self.arm_rate(q),
+                ..PointCost::default()
+            }
         } else {
             PointCost::default()
-        };
-        if l3 > 0.0 {
-            pc.dose_rate = self.arm_rate(q);
         }
-        pc
     }
 
     /// b's terms at q (the dose rate left at 0).
+    /// It leaves `cd`'s joint poses at q (the clearance query places the arm there), which
+    /// the manipulability and the dose points then share.
     fn motion_terms(&mut self, cd: &mut CollisionData, q: &[f64]) -> PointCost {
         let clearance = cd.clearance_capped(self.world, q, SAFE_CLEARANCE, true);
         let model = &*self.world.model;
-        let w = manipulability(model, &mut self.data, q, self.tool, false, &mut self.jac);
+        let w = manipulability_from_kinematics(model, &cd.fk, self.tool, false, &mut self.jac);
         let p_clear = (1.0 - clearance / SAFE_CLEARANCE).clamp(0.0, 1.0);
         let w_ref = MANIPULABILITY_SHARE * self.w_max;
         let p_manip = if w_ref > 0.0 {

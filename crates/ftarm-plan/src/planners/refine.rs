@@ -7,12 +7,19 @@
 //! halves the step, down to `min_step`. Deterministic: no sampling, no clock (the sweeps are
 //! counted), so a query gives the same path on any machine.
 //!
-//! It finds a local optimum near the path it starts from: where a strong dose weight makes the
-//! lattice search give up, the length-only path refined under the full Eq. 1 bends away from
-//! the sources, but stays on its side of every obstacle.
+//! What keeps it cheap without changing what it finds: a waypoint whose steps all failed
+//! waits until a neighbour moves (a step's outcome depends on the waypoint, its neighbours and
+//! the step size alone, so its steps would fail again); the terms at each waypoint are measured
+//! once; and a step is costed only while the lower bound l1 times the edges' length leaves
+//! room for it to pay.
+//!
+//! It finds a local optimum near the path it starts from: the length-only path refined under
+//! the full Eq. 1 bends away from the sources and the obstacles, but stays on its side of every
+//! obstacle.
 
-use super::cost::CostModel;
-use super::shortcut::segment_cost;
+use super::cost::{CostModel, PointCost};
+use super::distance;
+use super::shortcut::pieces;
 use crate::collision::{CollisionData, CollisionWorld, EdgeMode};
 
 /// Options of the refinement.
@@ -92,9 +99,10 @@ pub fn refine(
     options: &RefineOptions,
 ) -> (Vec<Vec<f64>>, f64) {
     let mut p = split(path, options.spacing);
-    let mut edge: Vec<f64> = p
-        .windows(2)
-        .map(|e| segment_cost(costs, cd, &e[0], &e[1], sample))
+    // The terms at each waypoint, measured once: an edge's last sample is its end.
+    let mut at: Vec<PointCost> = p.iter().map(|q| costs.weighed_at(cd, q)).collect();
+    let mut edge: Vec<f64> = (0..p.len() - 1)
+        .map(|k| edge_cost(costs, cd, &p[k], &p[k + 1], &at[k + 1], sample))
         .collect();
     if p.len() < 3 {
         let total = edge.iter().sum();
@@ -104,11 +112,20 @@ pub fn refine(
         world.model.lower_limits().to_vec(),
         world.model.upper_limits().to_vec(),
     );
+    let l1 = costs.weights.0[0];
     let mut step = options.step;
     let mut trial = vec![0.0; p[0].len()];
+    // Waypoints all of whose steps failed at this step size with their neighbours where they
+    // are now: their steps would fail again, so they wait until a neighbour moves (a
+    // trial's outcome depends on the three waypoints and the step alone).
+    let mut settled = vec![false; p.len()];
     for _ in 0..options.max_sweeps {
         let mut kept = false;
         for i in 1..p.len() - 1 {
+            if settled[i] {
+                continue;
+            }
+            let mut moved = false;
             for j in 0..trial.len() {
                 for sign in [1.0, -1.0] {
                     trial.copy_from_slice(&p[i]);
@@ -117,29 +134,42 @@ pub fn refine(
                         continue;
                     }
                     let before = edge[i - 1] + edge[i];
-                    let c0 = segment_cost(costs, cd, &p[i - 1], &trial, sample);
-                    if c0 >= before {
+                    // Every edge costs at least l1 times its length.
+                    let (d0, d1) = (distance(&p[i - 1], &trial), distance(&trial, &p[i + 1]));
+                    if l1 * (d0 + d1) >= before {
                         continue;
                     }
-                    let c1 = segment_cost(costs, cd, &trial, &p[i + 1], sample);
-                    if c0 + c1 >= before - 1e-12 {
+                    let at_trial = costs.weighed_at(cd, &trial);
+                    let c0 = edge_cost(costs, cd, &p[i - 1], &trial, &at_trial, sample);
+                    if c0 + l1 * d1 >= before {
                         continue;
                     }
-                    if cd.in_collision(world, &trial)
+                    let c1 = edge_cost(costs, cd, &trial, &p[i + 1], &at[i + 1], sample);
+                    if c0 + c1 >= before - 1e-12
+                        || cd.in_collision(world, &trial)
                         || !cd.check_edge(world, &p[i - 1], &trial, mode).free
                         || !cd.check_edge(world, &trial, &p[i + 1], mode).free
                     {
                         continue;
                     }
                     p[i].copy_from_slice(&trial);
+                    at[i] = at_trial;
                     edge[i - 1] = c0;
                     edge[i] = c1;
                     kept = true;
+                    moved = true;
                     break;
                 }
             }
+            if moved {
+                settled[i - 1] = false;
+                settled[i + 1] = false;
+            } else {
+                settled[i] = true;
+            }
         }
         if !kept {
+            settled.fill(false);
             step /= 2.0;
             if step < options.min_step {
                 break;
@@ -148,4 +178,33 @@ pub fn refine(
     }
     let total = edge.iter().sum();
     (p, total)
+}
+
+/// Eq. 1 of the straight edge a -> b sampled as [`segment_cost`](super::shortcut::segment_cost)
+/// samples it, with the terms at b given (`at_b`).
+fn edge_cost(
+    costs: &mut CostModel<'_>,
+    cd: &mut CollisionData,
+    a: &[f64],
+    b: &[f64],
+    at_b: &PointCost,
+    sample: f64,
+) -> f64 {
+    let len = distance(a, b);
+    let uses_terms = costs.weights.0[1] > 0.0 || costs.weights.0[2] > 0.0;
+    if !uses_terms {
+        return costs.weights.0[0] * len;
+    }
+    let n = pieces(a, b, sample);
+    let mut q = a.to_vec();
+    let mut total = costs.edge(len / n as f64, at_b);
+    for k in 1..n {
+        let s = k as f64 / n as f64;
+        for ((x, p), r) in q.iter_mut().zip(a).zip(b) {
+            *x = p + s * (r - p);
+        }
+        let pc = costs.weighed_at(cd, &q);
+        total += costs.edge(len / n as f64, &pc);
+    }
+    total
 }

@@ -20,12 +20,7 @@ pub fn segment_cost(
     if !uses_terms {
         return costs.weights.0[0] * len;
     }
-    let span = a
-        .iter()
-        .zip(b)
-        .map(|(x, y)| (y - x).abs())
-        .fold(0.0, f64::max);
-    let n = ((span / step).ceil() as usize).max(1);
+    let n = pieces(a, b, step);
     let mut q = a.to_vec();
     let mut total = 0.0;
     for k in 1..=n {
@@ -37,6 +32,16 @@ pub fn segment_cost(
         total += costs.edge(len / n as f64, &pc);
     }
     total
+}
+
+/// The pieces [`segment_cost`] samples a -> b in: none longer than `step` in any joint.
+pub(crate) fn pieces(a: &[f64], b: &[f64], step: f64) -> usize {
+    let span = a
+        .iter()
+        .zip(b)
+        .map(|(x, y)| (y - x).abs())
+        .fold(0.0, f64::max);
+    ((span / step).ceil() as usize).max(1)
 }
 
 /// The shortcut path and its Eq. 1 cost; `None` as soon as `edge_free(cd, k)` finds that the
@@ -80,11 +85,20 @@ pub fn shortcut(
             if costs.weights.0[0] * distance(&path[i], &path[j]) > prefix[j] - prefix[i] + 1e-12 {
                 continue;
             }
-            if !cd.check_edge(world, &path[i], &path[j], mode).free {
+            // The cheapest test first: a certified check's plain probes, then the cost, then
+            // the certificate (a free long edge costs more to certify than to cost).
+            let free_so_far = match mode {
+                EdgeMode::Certified => cd.probe_edge(world, &path[i], &path[j]).is_ok(),
+                EdgeMode::Sampled { .. } => cd.check_edge(world, &path[i], &path[j], mode).free,
+            };
+            if !free_so_far {
                 continue;
             }
             let c = segment_cost(costs, cd, &path[i], &path[j], step);
-            if c <= prefix[j] - prefix[i] + 1e-12 {
+            if c <= prefix[j] - prefix[i] + 1e-12
+                && (mode != EdgeMode::Certified
+                    || cd.certify_edge(world, &path[i], &path[j], &[]).free)
+            {
                 next = j;
                 next_cost = c;
                 break;
