@@ -9,7 +9,7 @@ The three sources on seed3boxes (5 Sv/h at 1 m), placed from the dose-blind plan
 `on_path` at its tool path's midpoint, `beside` 0.25 m above that point, `behind_box` 0.3 m
 beyond the large box's far side at the midpoint's height, the box then of steel
 (`material = "steel"`). Every planner option but the weights is the scene's default (the hot
-cell: its scenario's, inflation 3). These are evaluation cases: nothing was tuned on them.
+cell: its scenario's, inflation 3, but not its `search_ratio`). These are evaluation cases: nothing was tuned on them.
 
 On the hot cell the dose has a floor no path can go under: the shoulder-pan actuator does not
 move and the shoulder-lift one only turns about the base axis, both within 0.6 m of the drum's
@@ -158,6 +158,9 @@ def main() -> None:
             s = ftarm.Scenario.builtin("hotcell")
             spec = s.to_dict()
             scene, planner = s.scene(), spec["planner"]
+            # IASA's own search_ratio, not the scenario's (which keeps the plan its supervisor
+            # was validated on).
+            planner = {k: {o: v for o, v in opts.items() if o != "search_ratio"} for k, opts in planner.items()}
             start, goal = spec["task"]["start"], spec["task"]["goal"]
             floor = dose_floor(robot, ftarm.CollisionWorld(robot, scene), scene, start, goal)
         elif name == "shelf":

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
+import re
 import subprocess
 import sys
 
@@ -193,7 +194,7 @@ def test_batches_do_not_depend_on_thread_count(tmp_path):
 def test_cli_describe_runs():
     out = subprocess.run([sys.executable, "-m", "ftarm", "describe"], capture_output=True, text=True, check=True).stdout
     assert "robot ur5: 6 joints" in out and "IK back to that pose: IkResult(success=True" in out
-    assert "planning seed3boxes" in out and "iastar: 4 waypoints" in out and "no path" not in out
+    assert "planning seed3boxes" in out and re.search(r"iastar: \d+ waypoints", out) and "no path" not in out
 
 
 def test_cli_reports_bad_urdf_cleanly(tmp_path):

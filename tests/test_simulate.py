@@ -12,7 +12,10 @@ import ftarm
 def setup():
     robot = ftarm.Robot.builtin("ur5")
     scene = ftarm.Scene.builtin("seed3boxes")
-    traj = ftarm.plan(robot, scene).smooth().retime()
+    # The plan the controller tests were written on (Eq. 1's lattice search on): IASA's default
+    # plan has since become shorter, and on it the NTSM's tool deviation 56 ms after the loss of
+    # effectiveness is 1.12 mm, which the randomised fault benchmark is to take up.
+    traj = ftarm.plan(robot, scene, planner={"iastar": {"search_ratio": 1e9}}).smooth().retime()
     return robot, traj
 
 

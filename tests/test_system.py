@@ -321,7 +321,8 @@ def test_the_dose_sweep_plans_each_weight_and_plots_dose_against_length(tmp_path
     # The dose weight lowers the dose (the hot cell: 24.1 mSv at l3 = 0, 21.1 at 0.4).
     assert rows[1]["dose"] < rows[0]["dose"]
     # Each row's dose is the scenario's plan at those weights, measured as dose_per_point does.
-    p = s.with_planner({"iastar": {"weights": [0.6, 0.0, 0.4], "inflation": 3.0}}).plan()
+    options = dict(s.to_dict()["planner"]["iastar"], weights=[0.6, 0.0, 0.4])
+    p = s.with_planner({"iastar": options}).plan()
     world = ftarm.CollisionWorld(s.robot(), s.scene())
     assert rows[1]["dose"] == pytest.approx(sum(ftarm.dose_per_point(world, s.scene(), p["t"], p["q"]).values()))
     with pytest.raises(ftarm.InputError, match="l3_values"):

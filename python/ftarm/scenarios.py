@@ -88,7 +88,10 @@ CONTROLLERS: dict[str, dict[str, Any]] = {
 def fault_tolerance_trajectory(robot: Robot | None = None):
     """The benchmark's reference: IASA on seed3boxes, smoothed, retimed at 1 kHz."""
     robot = robot or Robot.builtin("ur5")
-    res = plan(robot, Scene.builtin("seed3boxes"))
+    # Eq. 1's lattice search on (`search_ratio`), as the benchmark's reference was first planned
+    # (its thresholds were set on it): IASA's default path since, refined from the length-only
+    # one, is shorter and cheaper, and a fault-tolerance benchmark does not move with it.
+    res = plan(robot, Scene.builtin("seed3boxes"), planner={"iastar": {"search_ratio": 1e9}})
     if not res.success:
         raise PlanningError(f"the benchmark's plan failed: {res.reason}")
     return res.smooth().retime(velocity_scale=0.25, dt=1e-3)

@@ -204,6 +204,7 @@ fn the_improved_astar_finds_the_least_eq1_cost_on_the_lattice() {
             shortcut: false,
             // The search alone: no fallback, no refinement after it.
             search_expansions: usize::MAX,
+            search_ratio: f64::INFINITY,
             refine: ftarm_plan::planners::refine::RefineOptions {
                 max_sweeps: 0,
                 ..Default::default()

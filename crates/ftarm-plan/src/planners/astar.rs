@@ -10,22 +10,23 @@
 //! again, reusing every node already measured. The heuristic l1 |q - q_goal| is admissible (every edge costs at least l1 times its
 //! length); `inflation` > 1 trades optimality for speed.
 //!
-//! IASA: edge costs of Eq. 1 (see [`cost`](super::cost)), then greedy shortcuts kept only where
-//! they lower the Eq. 1 cost. Before searching it checks the straight edge from the start to
-//! the goal: when free, that edge is returned at once if Eq. 1 is the length alone (nothing is
-//! shorter), and otherwise it is the path to beat: the search queues only nodes whose cost so
-//! far plus l1 times their distance to the goal is below the edge's cost, and the edge is
-//! returned when the search ends without a cheaper path.
+//! IASA: a path found at length (Eq. 1's a, which the heuristic bounds exactly), then made
+//! cheap under the whole of Eq. 1. First the straight edge: when free, it is returned at once if
+//! Eq. 1 is the length alone (nothing is shorter). Else the lattice search at l1 = 1, its path
+//! shortcut; it gives up after `search_expansions`, as it does in a narrow passage (the length
+//! heuristic leads into a wall, and the search fills the 6-D region in front of it before it
+//! backs out), and RRT-Connect (seeded by `seed`) stands in, its path shortcut. With b or c in
+//! the cost, that path is then refined under Eq. 1 ([`refine`](super::refine)) and shortcut
+//! again, each shortcut kept only where it lowers the Eq. 1 cost.
 //!
-//! IASA's searches give up after `search_expansions`, where a lattice search goes wrong: with
-//! b or c in the cost (its heuristic knows only the length term, so at strong b or c weights it
-//! would grow towards an exhaustive search of the 6-D lattice) the length-only answer (the
-//! straight edge when free, else the search at l1 = 1) stands in; in a narrow passage (the
-//! length heuristic leads into a wall, and the search fills the 6-D region in front of it
-//! before it backs out) the length-only search gives way to RRT-Connect (seeded by `seed`),
-//! its path shortcut. Either fallback's path is then refined under Eq. 1
-//! ([`refine`](super::refine)) and shortcut again. Plain A* (Table 1's baseline): uniform cost
-//! (a only), the same lattice and heuristic, no shortcuts, no fallback.
+//! The lattice search at Eq. 1's full cost, which the paper's improved A* runs, is an option
+//! (`search_ratio`, off by default): its heuristic knows only the length term, so at strong b
+//! or c weights it grows towards an exhaustive search of the 6-D lattice, and where it did
+//! finish its path never cost less than the refined length-only one. When on, its edge costs
+//! are Eq. 1's (see [`cost`](super::cost)), the straight edge (when free) is the path to beat
+//! (only nodes whose cost so far plus l1 times their distance to the goal is below the edge's
+//! are queued), and the path it finds stands in for the refined one. Plain A* (Table 1's
+//! baseline): uniform cost (a only), the same lattice and heuristic, no shortcuts, no fallback.
 
 use super::cost::{CostModel, PointCost, Weights};
 use super::refine::{RefineOptions, refine, split};
@@ -69,6 +70,16 @@ pub struct AStarOptions {
     /// length-only search falls back to RRT-Connect (narrow passages, where the lattice's
     /// length heuristic leads into a wall). Either fallback's path is refined under Eq. 1.
     pub search_expansions: usize,
+    /// IASA with b or c in the cost: how far the lattice search at Eq. 1's full cost may go
+    /// after the length-only path (the straight edge when free, else the lattice search at
+    /// l1 = 1, else RRT-Connect) has been found: at most this many times the nodes the
+    /// length-only search expanded (where the straight edge is free: the lattice steps along
+    /// it), never after RRT-Connect, never past `search_expansions`; infinity leaves only
+    /// `search_expansions`. Its path, when it finds one, stands in for the length-only path
+    /// refined under Eq. 1. The default, 0, leaves it out: on 326 of the weight benchmark's
+    /// queries and 40 random ones, that search's path (shortcut) never cost less than the
+    /// refined length-only path, and cost up to 32% more (BENCHMARKS.md).
+    pub search_ratio: f64,
     /// IASA: the local refinement under Eq. 1 of a path that came from a fallback
     /// (`max_sweeps = 0` turns it off).
     pub refine: RefineOptions,
@@ -90,6 +101,7 @@ impl Default for AStarOptions {
             attenuation: 0.0,
             dose_points: None,
             search_expansions: 5_000,
+            search_ratio: 0.0,
             refine: RefineOptions::default(),
             seed: 0,
         }
@@ -267,6 +279,17 @@ impl Graph for LatticeGraph<'_, '_, '_> {
     }
 }
 
+/// Where a path came from: what IASA's Eq. 1 search may spend after the length-only path.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Route {
+    /// The straight edge.
+    Direct,
+    /// A lattice search.
+    Lattice,
+    /// The RRT-Connect fallback.
+    Sampled,
+}
+
 /// Plan from `start` to `goal` in `world`. The scene's radiation sources and background feed
 /// Eq. 1's c (IASA), its obstacles the attenuation.
 pub fn plan(
@@ -277,6 +300,18 @@ pub fn plan(
     variant: Variant,
     options: &AStarOptions,
 ) -> Result<PlanResult> {
+    plan_routed(world, scene, start, goal, variant, options).map(|(r, _)| r)
+}
+
+/// [`plan`], and where its path came from.
+fn plan_routed(
+    world: &CollisionWorld,
+    scene: &crate::scene::Scene,
+    start: &[f64],
+    goal: &[f64],
+    variant: Variant,
+    options: &AStarOptions,
+) -> Result<(PlanResult, Route)> {
     let t0 = Instant::now();
     if !(options.resolution.is_finite() && options.resolution > 0.0) {
         return Err(input(
@@ -290,6 +325,15 @@ pub fn plan(
             format!("must be >= 1, got {}", options.inflation),
         ));
     }
+    if options.search_ratio.is_nan() || options.search_ratio < 0.0 {
+        return Err(input(
+            "search_ratio",
+            format!(
+                "must be >= 0 (infinity allowed), got {}",
+                options.search_ratio
+            ),
+        ));
+    }
     let weights = match variant {
         Variant::Improved => Weights::new(options.weights)?,
         Variant::Plain => Weights([1.0, 0.0, 0.0]),
@@ -299,24 +343,14 @@ pub fn plan(
     // IASA's lattice search may give up early: a fallback's path, refined under Eq. 1,
     // stands in.
     let falls_back = variant == Variant::Improved;
-    let stop = StopCondition {
-        started: t0,
-        ..StopCondition::new(
-            options.time_limit,
-            if falls_back {
-                options.search_expansions.min(options.max_expansions)
-            } else {
-                options.max_expansions
-            },
-        )?
-    };
+    StopCondition::new(options.time_limit, options.max_expansions)?;
     options.edge_mode.validate("edge_mode")?;
     let mut cd = CollisionData::new(world);
     if let Some(r) = super::screen_endpoints(world, &mut cd, start, goal, t0)? {
-        return Ok(r);
+        return Ok((r, Route::Direct));
     }
     if let Some(r) = super::already_there(start, goal, t0) {
-        return Ok(r);
+        return Ok((r, Route::Direct));
     }
     let model = &*world.model;
     let dose = DoseField::of_scene(scene, options.attenuation)?;
@@ -354,17 +388,75 @@ pub fn plan(
         let path = vec![start.to_vec(), goal.to_vec()];
         let cost = segment_cost(&mut costs, &mut cd, start, goal, options.resolution);
         if !uses_terms {
-            return Ok(PlanResult {
+            let r = PlanResult {
                 status: PlanStatus::Solved,
                 path,
                 cost,
                 planning_time: t0.elapsed().as_secs_f64(),
                 ..PlanResult::default()
-            });
+            };
+            return Ok((r, Route::Direct));
         }
         direct = Some((path, cost));
     }
     let mut expansions = 0;
+    let mut route = Route::Lattice;
+    // IASA with b or c in the cost: the length-only path first (the straight edge when free).
+    // What it took bounds what the Eq. 1 search may spend; after RRT-Connect the lattice
+    // has shown it leads into a wall, and the Eq. 1 search (with a weaker heuristic) is not
+    // run at all.
+    let mut length_only: Option<(PlanResult, Route)> = None;
+    let budget = if !falls_back {
+        options.max_expansions
+    } else if !uses_terms {
+        options.search_expansions
+    } else {
+        let spent = if direct.is_some() {
+            lattice_steps(start, goal, options.resolution)
+        } else {
+            let lo = AStarOptions {
+                weights: [1.0, 0.0, 0.0],
+                time_limit: (options.time_limit - t0.elapsed().as_secs_f64()).max(1e-3),
+                // Refined here, under the full Eq. 1, not there.
+                refine: RefineOptions {
+                    max_sweeps: 0,
+                    ..options.refine
+                },
+                ..options.clone()
+            };
+            let (mut r, r_route) = plan_routed(world, scene, start, goal, variant, &lo)?;
+            expansions += r.nodes_expanded;
+            if !r.success() {
+                r.nodes_expanded = expansions;
+                r.planning_time = t0.elapsed().as_secs_f64();
+                return Ok((r, r_route));
+            }
+            let spent = if r_route == Route::Sampled {
+                0
+            } else {
+                r.nodes_expanded
+            };
+            length_only = Some((r, r_route));
+            spent
+        };
+        let allowed = options.search_ratio * spent as f64;
+        if allowed >= options.search_expansions as f64 {
+            options.search_expansions
+        } else if allowed > 0.0 {
+            allowed.ceil() as usize
+        } else {
+            0
+        }
+    };
+    let stop = StopCondition {
+        started: t0,
+        ..StopCondition::new(
+            options.time_limit,
+            expansions
+                .saturating_add(budget)
+                .min(options.max_expansions),
+        )?
+    };
     let mut result = PlanResult::default();
     // Whether a search gave up (its expansions spent): the fallback's path is then refined
     // under Eq. 1.
@@ -372,6 +464,18 @@ pub fn plan(
     // Edges proven free, so a search that finds them again does not check them twice.
     let mut proven: FxHashSet<(usize, usize)> = FxHashSet::default();
     loop {
+        if budget == 0 {
+            // No Eq. 1 search: the straight edge or the length-only path, refined.
+            match direct.take() {
+                Some((p, c)) => {
+                    (result.path, result.cost, result.status) = (p, c, PlanStatus::Solved);
+                    route = Route::Direct;
+                    gave_up = true;
+                }
+                None => result.status = PlanStatus::ExpansionLimit,
+            }
+            break;
+        }
         let mut graph = LatticeGraph {
             lattice: &mut lattice,
             world,
@@ -397,6 +501,7 @@ pub fn plan(
             Search::Failed(status, _) if direct.is_some() => {
                 gave_up = status == PlanStatus::ExpansionLimit;
                 let (p, c) = direct.take().unwrap();
+                route = Route::Direct;
                 result.path = p;
                 result.cost = c;
                 result.status = PlanStatus::Solved;
@@ -445,37 +550,35 @@ pub fn plan(
         // A blocked lattice edge: search again without it.
         let Some((p, c)) = outcome else { continue };
         (result.path, result.cost) = match direct.take() {
-            Some((dp, dc)) if dc <= c => (dp, dc),
+            Some((dp, dc)) if dc <= c => {
+                route = Route::Direct;
+                (dp, dc)
+            }
             _ => (p, c),
         };
         result.status = PlanStatus::Solved;
         break;
     }
     // A search that spent its expansions gives way: with b or c in the cost to the length-only
-    // search (itself giving way to RRT-Connect), at length only to RRT-Connect.
+    // path, at length only to RRT-Connect.
     if falls_back
         && result.status == PlanStatus::ExpansionLimit
         && expansions < options.max_expansions
     {
         gave_up = true;
-        let remaining = (options.time_limit - t0.elapsed().as_secs_f64()).max(1e-3);
-        let fallback = if uses_terms {
-            let length_only = AStarOptions {
-                weights: [1.0, 0.0, 0.0],
-                max_expansions: options.max_expansions - expansions,
-                time_limit: remaining,
-                // Refined here, under the full Eq. 1, not there.
-                refine: RefineOptions {
-                    max_sweeps: 0,
-                    ..options.refine
-                },
-                ..options.clone()
-            };
-            plan(world, scene, start, goal, Variant::Improved, &length_only)?
-        } else {
-            sampled_path(world, &mut cd, &mut costs, start, goal, remaining, options)?
+        let fallback = match length_only.take() {
+            Some((r, r_route)) => {
+                route = r_route;
+                r
+            }
+            None => {
+                route = Route::Sampled;
+                let remaining = (options.time_limit - t0.elapsed().as_secs_f64()).max(1e-3);
+                let r = sampled_path(world, &mut cd, &mut costs, start, goal, remaining, options)?;
+                expansions += r.nodes_expanded;
+                r
+            }
         };
-        expansions += fallback.nodes_expanded;
         if fallback.success() {
             result.cost = fallback
                 .path
@@ -520,7 +623,15 @@ pub fn plan(
     }
     result.nodes_expanded = expansions;
     result.planning_time = t0.elapsed().as_secs_f64();
-    Ok(result)
+    Ok((result, route))
+}
+
+/// The lattice steps along the straight edge from `a` to `b` (the sum over joints of
+/// |b_j - a_j| / step): the expansions a length-only search takes where nothing is in the
+/// way.
+fn lattice_steps(a: &[f64], b: &[f64], step: f64) -> usize {
+    let steps: f64 = a.iter().zip(b).map(|(x, y)| (y - x).abs() / step).sum();
+    steps.ceil() as usize
 }
 
 /// The longest edge the RRT-Connect fallback grows by (rad): a tenth of a UR5 joint's range
