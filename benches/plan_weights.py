@@ -152,6 +152,7 @@ def main() -> None:
     args = ap.parse_args()
     robot = ftarm.Robot.builtin("ur5") if args.robot == "builtin" else erd_ur5()
     print(f"ftarm {ftarm.__version__}: the improved A* over 66 weight triples, {args.robot} UR5, time limit {args.time_limit} s")
+    every = []
     for name in args.scenes.split(","):
         floor = None
         if name == "hotcell":
@@ -169,7 +170,14 @@ def main() -> None:
         else:
             scene, planner = seed3boxes_with_source(robot, name)
             start, goal = scene.start, scene.goal
-        summary(name, run_scene(name, robot, scene, start, goal, planner, args.time_limit), floor)
+        rows = run_scene(name, robot, scene, start, goal, planner, args.time_limit)
+        summary(name, rows, floor)
+        every.extend(rows)
+    times = [1e3 * r["time"] for r in every if r["ok"]]
+    print(
+        f"every scene: solved {sum(r['ok'] for r in every)}/{len(every)}, plan + smoothing median "
+        f"{statistics.median(times):.1f} ms, worst solved {max(times):.1f} ms"
+    )
 
 
 if __name__ == "__main__":
