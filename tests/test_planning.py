@@ -213,6 +213,10 @@ def test_the_improved_astar_falls_back_to_a_seeded_rrt_connect_in_the_shelf():
     assert a.stats["joint_length"] < 2.6  # the best known: 2.030 rad; RRT-Connect as grown: 10-20
     with pytest.raises(ftarm.Error, match="seed"):
         ftarm.plan(robot, scene, planner="iastar", seed=-1, world=world)
+    # The lattice search at Eq. 1's full cost is an option, off by default.
+    assert ftarm.IastarOptions().to_dict()["search_ratio"] == 0.0
+    with pytest.raises(ftarm.InputError, match="search_ratio"):
+        ftarm.plan(robot, scene, planner={"iastar": {"search_ratio": -1.0}}, world=world)
 
 
 def test_start_equal_to_goal_gives_finite_results(setup):

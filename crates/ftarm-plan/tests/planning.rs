@@ -610,3 +610,56 @@ fn the_improved_astar_gets_through_the_shelfs_narrow_passage() {
         }
     }
 }
+
+#[test]
+fn the_refined_length_only_path_costs_no_more_than_the_eq1_lattice_search() {
+    // IASA's default leaves out the lattice search at Eq. 1's full cost (`search_ratio` 0) and
+    // refines the length-only path: on the paper's scene with a source of our own, at weights
+    // where that search finishes, the refined path costs no more than the search's, and the
+    // search is what `search_ratio` turns on (it expands more).
+    let mut scene = Scene::builtin("seed3boxes").unwrap();
+    scene.sources.push(ftarm_plan::scene::Source {
+        name: "hot".into(),
+        position: nalgebra::Vector3::new(0.3, -0.2, 0.45),
+        dose_rate_at_1m: 5.0,
+    });
+    let w = ur5_world(&scene.obstacles);
+    let (start, goal) = (scene.start.clone().unwrap(), scene.goal.clone().unwrap());
+    for weights in [[0.6, 0.3, 0.1], [0.8, 0.1, 0.1], [0.9, 0.0, 0.1]] {
+        let refined = AStarOptions {
+            weights,
+            ..AStarOptions::default()
+        };
+        let searched = AStarOptions {
+            search_ratio: f64::INFINITY,
+            ..refined.clone()
+        };
+        let a = plan(&w, &scene, &start, &goal, Variant::Improved, &refined).unwrap();
+        let b = plan(&w, &scene, &start, &goal, Variant::Improved, &searched).unwrap();
+        assert!(
+            a.success() && b.success(),
+            "{weights:?}: {} / {}",
+            a.reason,
+            b.reason
+        );
+        assert!(b.nodes_expanded > a.nodes_expanded, "{weights:?}");
+        // The search finished (its path, not the refined one it falls back to).
+        assert!(b.nodes_expanded < searched.search_expansions, "{weights:?}");
+        assert_ne!(a.path, b.path, "{weights:?}");
+        assert!(
+            a.cost <= b.cost + 1e-9,
+            "{weights:?}: refined {} > searched {}",
+            a.cost,
+            b.cost
+        );
+        assert_collision_free(&w, &a.path);
+    }
+    for bad in [-1.0, f64::NAN] {
+        let opts = AStarOptions {
+            search_ratio: bad,
+            ..AStarOptions::default()
+        };
+        let e = plan(&w, &scene, &start, &goal, Variant::Improved, &opts).unwrap_err();
+        assert!(e.to_string().contains("search_ratio"), "{e}");
+    }
+}
