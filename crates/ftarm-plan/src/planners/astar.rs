@@ -65,10 +65,10 @@ pub struct AStarOptions {
     /// each joint's actuator (its frame) and the tool frame, weighted equally.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub dose_points: Option<Vec<DosePoint>>,
-    /// IASA: the expansions each of its lattice searches may take before it falls back. With
-    /// b or c in the cost the Eq. 1 search falls back to the length-only search (l1 = 1); the
-    /// length-only search falls back to RRT-Connect (narrow passages, where the lattice's
-    /// length heuristic leads into a wall). Either fallback's path is refined under Eq. 1.
+    /// IASA: the expansions each of its lattice searches may take before it gives up: the
+    /// length-only search (l1 = 1) then gives way to RRT-Connect (narrow passages, where the
+    /// lattice's length heuristic leads into a wall), the search at Eq. 1's full cost (when
+    /// `search_ratio` turns it on) to the refined length-only path.
     pub search_expansions: usize,
     /// IASA with b or c in the cost: how far the lattice search at Eq. 1's full cost may go
     /// after the length-only path (the straight edge when free, else the lattice search at
