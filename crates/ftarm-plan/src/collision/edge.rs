@@ -150,14 +150,6 @@ impl CollisionData {
         qb: &[f64],
         tube: &[f64],
     ) -> EdgeCheck {
-        if let Some(&pair) = world.static_collisions.first() {
-            return EdgeCheck {
-                free: false,
-                s: 0.0,
-                pair,
-                evaluations: 0,
-            };
-        }
         match self.probe_edge(world, qa, qb) {
             Err(hit) => hit,
             Ok(probes) => {
@@ -170,13 +162,22 @@ impl CollisionData {
 
     /// The plain checks a certified check starts with: up to seven configurations at eighths
     /// of the edge (one per `PROBE_SPACING` of the largest joint's travel), the middle first.
-    /// The configurations checked when all are free, else the collision found.
+    /// The configurations checked when all are free, else the collision found (at once,
+    /// before any probe, when two fixed objects collide).
     pub(crate) fn probe_edge(
         &mut self,
         world: &CollisionWorld,
         qa: &[f64],
         qb: &[f64],
     ) -> Result<usize, EdgeCheck> {
+        if let Some(&pair) = world.static_collisions.first() {
+            return Err(EdgeCheck {
+                free: false,
+                s: 0.0,
+                pair,
+                evaluations: 0,
+            });
+        }
         // Most long edges that collide do so over a stretch: a few plain checks (cheaper than
         // the distance bounds) find those first. Short edges go straight to the bounds.
         let mut evaluations = 0;
@@ -214,14 +215,6 @@ impl CollisionData {
         qb: &[f64],
         tube: &[f64],
     ) -> EdgeCheck {
-        if let Some(&pair) = world.static_collisions.first() {
-            return EdgeCheck {
-                free: false,
-                s: 0.0,
-                pair,
-                evaluations: 0,
-            };
-        }
         let mut evaluations = 0;
         self.rate.clear();
         for p in 0..world.pairs.len() {
