@@ -8,10 +8,15 @@ objective) with ftarm's collision check as its state validity callback, states c
 `--resolution` rad along its motions. A path whose edges ftarm's certified check does not pass
 is reported and left out.
 
+`--iastar-seeds N` adds ftarm's own improved A* at length only (l1 = 1) with seeds 0 to N - 1
+(its RRT-Connect fallback in a narrow passage is seeded, so seeds give different paths): the
+best known is the shortest certified path any of them found. The IASA figures of the planning
+targets are its default seed's (0), not this minimum.
+
 `--robot erd`: example-robot-data's UR5 with its collision meshes instead of the built-in one.
 
     python benches/best_known.py [--scenes seed3boxes,shelf] [--seconds 20] [--seeds 3]
-        [--robot builtin|erd]
+        [--iastar-seeds 0] [--robot builtin|erd]
 """
 
 from __future__ import annotations
@@ -67,6 +72,7 @@ def main() -> None:
     ap.add_argument("--seconds", type=float, default=20.0, help="each run's planning time (s; default 20)")
     ap.add_argument("--seeds", type=int, default=3, help="runs per planner (default 3)")
     ap.add_argument("--resolution", type=float, default=0.01, help="OMPL's state spacing along motions (rad; default 0.01)")
+    ap.add_argument("--iastar-seeds", type=int, default=0, help="IASA runs at l1 = 1, seeds 0 to N - 1 (default 0)")
     ap.add_argument("--robot", choices=["builtin", "erd"], default="builtin")
     args = ap.parse_args()
     if args.robot == "erd":
@@ -93,6 +99,16 @@ def main() -> None:
                 print(f"  {name} {planner} seed {seed}: {length:.4f} rad, {len(path)} waypoints, certified {'yes' if ok else 'NO'}")
                 if ok and (best is None or length < best[0]):
                     best = (length, planner, seed)
+        iastar = []
+        for seed in range(args.iastar_seeds):
+            res = ftarm.plan(robot, scene, planner={"iastar": {"weights": [1.0, 0.0, 0.0], "seed": seed}}, world=world)
+            if res.success and certified(world, res.path):
+                iastar.append((joint_length(res.path), seed))
+        if iastar:
+            length, seed = min(iastar)
+            print(f"  {name} iastar seeds 0-{args.iastar_seeds - 1}: shortest {length:.4f} rad (seed {seed}), seed 0 {dict((k, x) for x, k in iastar).get(0, float('nan')):.4f}, median {np.median([x for x, _ in iastar]):.4f}")
+            if best is None or length < best[0]:
+                best = (length, "iastar", seed)
         if best is None:
             print(f"{name}: no certified path")
         else:

@@ -3,7 +3,10 @@ step 0.1 (66 triples) on seed3boxes with a source at each of three places, on th
 narrow passage, no source: l3 weighs nothing there) and on the hot cell (shielding on). Per triple: solved or not, plan + joint-space smoothing time (from Python,
 the collision world built once per scene), joint length, and the dose summed over the arm's
 dose points (each joint's actuator and the tool) along the smoothed path retimed at half the
-limits. Then, along l1 + l3 = 1 (l2 = 0), whether the dose falls as l3 grows.
+limits. Then, along l1 + l3 = 1 (l2 = 0), whether the dose falls as l3 grows: that dose, the
+retimed duration, and the dose along the planned path itself at a constant 0.5 rad/s (what
+Eq. 1's c measures; the first differs from it by the time smoothing and retiming spend at the
+path's corners).
 
 The three sources on seed3boxes (5 Sv/h at 1 m), placed from the dose-blind plan (l1 = 1):
 `on_path` at its tool path's midpoint, `beside` 0.25 m above that point, `behind_box` 0.3 m
@@ -89,6 +92,29 @@ def dose_floor(robot, world, scene, start, goal) -> float:
     return sum(floor.values())
 
 
+def path_dose(world, scene, path, speed: float = 0.5, pieces: int = 60) -> float:
+    """The dose along the planned path itself at a constant joint-space speed (rad/s): what
+    Eq. 1's c measures (the rate times the joint-space length), before smoothing and
+    retiming."""
+    q, t = [path[0]], [0.0]
+    for a, b in zip(path[:-1], path[1:]):
+        dt = float(np.linalg.norm(b - a)) / speed / pieces
+        for s in np.linspace(0.0, 1.0, pieces + 1)[1:]:
+            q.append(a + s * (b - a))
+            t.append(t[-1] + dt)
+    return sum(ftarm.dose_per_point(world, scene, np.asarray(t), np.asarray(q)).values())
+
+
+def falls(values) -> bool:
+    """Whether each value is at most 5% above the least of those before it."""
+    least = np.inf
+    for v in values:
+        if v > 1.05 * least:
+            return False
+        least = min(least, v)
+    return True
+
+
 def run_scene(name, robot, scene, start, goal, planner, time_limit):
     world = ftarm.CollisionWorld(robot, scene)
     kind, base = next(iter(planner.items()))
@@ -104,6 +130,8 @@ def run_scene(name, robot, scene, start, goal, planner, time_limit):
             traj = sm.retime(velocity_scale=0.5)
             row["length"] = res.stats["joint_length"]
             row["dose"] = sum(ftarm.dose_per_point(world, scene, traj.t, traj.q).values())
+            row["duration"] = float(traj.t[-1])
+            row["path_dose"] = path_dose(world, scene, np.asarray(res.path))
         rows.append(row)
     return rows
 
@@ -113,21 +141,19 @@ def summary(name, rows, floor=None):
     solved = sum(r["ok"] for r in rows)
     line = [r for r in rows if r["w"][1] == 0.0]
     line.sort(key=lambda r: r["w"][2])
-    falls, prev = True, None
-    for r in line:
-        if not r["ok"]:
-            continue
-        if prev is not None and r["dose"] > 1.05 * prev:
-            falls = False
-        prev = r["dose"] if prev is None else min(prev, r["dose"])
+    solved_line = [r for r in line if r["ok"]]
+    dose_falls = falls([r["dose"] for r in solved_line])
+    path_falls = falls([r["path_dose"] for r in solved_line])
     print(
         f"{name:11s} solved {solved}/{len(rows)} ({100 * solved / len(rows):.0f}%), plan + smoothing median "
         f"{statistics.median(times):.1f} ms, worst solved {max(times):.1f} ms; dose falls along l1 + l3 = 1: "
-        f"{'yes' if falls else 'no'} (within 5%)"
+        f"{'yes' if dose_falls else 'no'} (within 5%); along the path at 0.5 rad/s: {'yes' if path_falls else 'no'}"
     )
     print("    l3:   " + "  ".join(f"{r['w'][2]:5.1f}" for r in line))
     print("    mSv:  " + "  ".join(f"{1e3 * r['dose']:5.1f}" if r["ok"] else "   --" for r in line))
     print("    rad:  " + "  ".join(f"{r['length']:5.2f}" if r["ok"] else "   --" for r in line))
+    print("    s:    " + "  ".join(f"{r['duration']:5.2f}" if r["ok"] else "   --" for r in line))
+    print("    path: " + "  ".join(f"{1e3 * r['path_dose']:5.1f}" if r["ok"] else "   --" for r in line))
     if floor is not None:
         blind = next(r for r in line if r["w"][2] == 0.0)
         best = min(r["dose"] for r in rows if r["ok"])
