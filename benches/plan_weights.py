@@ -21,10 +21,11 @@ start_j| / (0.5 v_max_j). Their dose over that time (the shoulder lift at its be
 printed beside the dose-blind plan's: the largest reduction any plan could give.
 
 `--robot erd` plans with example-robot-data's UR5 and its collision meshes (convex hulls)
-instead of the built-in UR5's primitives.
+instead of the built-in UR5's primitives. `--partial-shortcuts K` sets IASA's `partial_shortcuts`
+(off by default) in every plan.
 
     python benches/plan_weights.py [--time-limit 1.0] [--robot builtin|erd]
-        [--scenes on_path,beside,behind_box,shelf,hotcell]
+        [--scenes on_path,beside,behind_box,shelf,hotcell] [--partial-shortcuts 0]
 """
 
 from __future__ import annotations
@@ -115,12 +116,14 @@ def falls(values) -> bool:
     return True
 
 
-def run_scene(name, robot, scene, start, goal, planner, time_limit):
+def run_scene(name, robot, scene, start, goal, planner, time_limit, partial_shortcuts=0):
     world = ftarm.CollisionWorld(robot, scene)
     kind, base = next(iter(planner.items()))
     rows = []
     for w in simplex():
         options = dict(base, weights=list(w), time_limit=time_limit)
+        if partial_shortcuts:
+            options["partial_shortcuts"] = partial_shortcuts
         t0 = time.perf_counter()
         res = ftarm.plan(robot, scene, start, goal, planner={kind: options}, world=world)
         sm = res.smooth() if res.success else None
@@ -174,6 +177,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--time-limit", type=float, default=1.0, help="each plan's time limit (s; default 1)")
     ap.add_argument("--scenes", default="on_path,beside,behind_box,shelf,hotcell")
+    ap.add_argument("--partial-shortcuts", type=int, default=0, help="IASA's partial_shortcuts (default 0, off)")
     ap.add_argument("--robot", choices=["builtin", "erd"], default="builtin", help="the built-in UR5 or example-robot-data's (meshes)")
     args = ap.parse_args()
     robot = ftarm.Robot.builtin("ur5") if args.robot == "builtin" else erd_ur5()
@@ -196,7 +200,7 @@ def main() -> None:
         else:
             scene, planner = seed3boxes_with_source(robot, name)
             start, goal = scene.start, scene.goal
-        rows = run_scene(name, robot, scene, start, goal, planner, args.time_limit)
+        rows = run_scene(name, robot, scene, start, goal, planner, args.time_limit, args.partial_shortcuts)
         summary(name, rows, floor)
         every.extend(rows)
     times = [1e3 * r["time"] for r in every if r["ok"]]

@@ -219,6 +219,20 @@ def test_the_improved_astar_falls_back_to_a_seeded_rrt_connect_in_the_shelf():
         ftarm.plan(robot, scene, planner={"iastar": {"search_ratio": -1.0}}, world=world)
 
 
+def test_partial_shortcuts_shorten_the_length_only_path(setup):
+    robot, scene, world = setup
+    assert ftarm.IastarOptions().to_dict()["partial_shortcuts"] == 0
+    length = {}
+    for tries in [0, 300]:
+        res = ftarm.plan(robot, scene, planner={"iastar": {"weights": [1.0, 0.0, 0.0], "partial_shortcuts": tries}}, world=world)
+        assert res.success
+        assert all(world.check_edge(a, b).free for a, b in zip(res.path[:-1], res.path[1:]))
+        length[tries] = res.stats["joint_length"]
+    assert length[300] < length[0] - 0.03, length
+    with pytest.raises(ftarm.Error, match="partial_shortcuts"):
+        ftarm.plan(robot, scene, planner={"iastar": {"partial_shortcuts": -1}}, world=world)
+
+
 def test_start_equal_to_goal_gives_finite_results(setup):
     robot, scene, world = setup
     res = ftarm.plan(robot, scene, goal=scene.start, world=world)

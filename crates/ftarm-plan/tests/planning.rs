@@ -663,3 +663,80 @@ fn the_refined_length_only_path_costs_no_more_than_the_eq1_lattice_search() {
         assert!(e.to_string().contains("search_ratio"), "{e}");
     }
 }
+
+#[test]
+fn partial_shortcuts_tighten_the_path_and_keep_it_free() {
+    // On the paper's scene the lattice path, shortcut, is 2.4999 rad; straightening one joint
+    // at a time between two waypoints takes it below 2.45 (OMPL's AORRTC, 20 s: 2.4345). With
+    // b and c in the cost (a source of our own) they never make it dearer under Eq. 1. The
+    // same seed gives the same path.
+    let mut scene = Scene::builtin("seed3boxes").unwrap();
+    let w = ur5_world(&scene.obstacles);
+    let (start, goal) = (scene.start.clone().unwrap(), scene.goal.clone().unwrap());
+    let plain = AStarOptions {
+        weights: [1.0, 0.0, 0.0],
+        ..AStarOptions::default()
+    };
+    let partial = AStarOptions {
+        partial_shortcuts: 300,
+        ..plain.clone()
+    };
+    let a = plan(&w, &scene, &start, &goal, Variant::Improved, &plain).unwrap();
+    let b = plan(&w, &scene, &start, &goal, Variant::Improved, &partial).unwrap();
+    let (la, lb) = (
+        ftarm_plan::planners::joint_length(&a.path),
+        ftarm_plan::planners::joint_length(&b.path),
+    );
+    eprintln!("seed3boxes at length: {la:.4} -> {lb:.4} rad");
+    assert!(lb < 2.45 && lb < la - 0.03, "{la} -> {lb}");
+    assert!(
+        (b.cost - lb).abs() < 1e-9,
+        "cost {} is the length {lb}",
+        b.cost
+    );
+    assert_eq!((b.path.first(), b.path.last()), (Some(&start), Some(&goal)));
+    assert_collision_free(&w, &b.path);
+    let again = plan(&w, &scene, &start, &goal, Variant::Improved, &partial).unwrap();
+    assert_eq!(again.path, b.path);
+
+    scene.sources.push(ftarm_plan::scene::Source {
+        name: "hot".into(),
+        position: nalgebra::Vector3::new(0.3, -0.2, 0.45),
+        dose_rate_at_1m: 5.0,
+    });
+    let w = ur5_world(&scene.obstacles);
+    for weights in [[0.6, 0.3, 0.1], [0.3, 0.0, 0.7]] {
+        let a = plan(
+            &w,
+            &scene,
+            &start,
+            &goal,
+            Variant::Improved,
+            &AStarOptions {
+                weights,
+                ..plain.clone()
+            },
+        )
+        .unwrap();
+        let b = plan(
+            &w,
+            &scene,
+            &start,
+            &goal,
+            Variant::Improved,
+            &AStarOptions {
+                weights,
+                ..partial.clone()
+            },
+        )
+        .unwrap();
+        eprintln!("{weights:?}: cost {:.4} -> {:.4}", a.cost, b.cost);
+        assert!(
+            b.success() && b.cost <= a.cost + 1e-9,
+            "{weights:?}: {} > {}",
+            b.cost,
+            a.cost
+        );
+        assert_collision_free(&w, &b.path);
+    }
+}

@@ -29,6 +29,7 @@
 //! baseline): uniform cost (a only), the same lattice and heuristic, no shortcuts, no fallback.
 
 use super::cost::{CostModel, PointCost, Weights};
+use super::partial_shortcut::partial_shortcut;
 use super::refine::{RefineOptions, refine, split};
 use super::rrt::{RrtOptions, Sampler};
 use super::search::{Graph, Popped, Search, astar};
@@ -83,7 +84,14 @@ pub struct AStarOptions {
     /// IASA: the local refinement under Eq. 1 of a path that came from a fallback
     /// (`max_sweeps = 0` turns it off).
     pub refine: RefineOptions,
-    /// IASA: the seed of the RRT-Connect fallback (the same seed, the same path, unless
+    /// IASA: partial shortcuts tried on the final path ([`partial_shortcut`](super::partial_shortcut):
+    /// one joint at a time straightened between two waypoints, kept where Eq. 1 costs less and
+    /// the changed edges pass `edge_mode`'s check), seeded by `seed`. 0 (the default) leaves
+    /// them out. They tighten paths through narrow passages that plain shortcuts and the
+    /// refinement leave loose, at a price: on the built-in shelf scene at l1 = 1, 300 tries
+    /// cut the median path over 20 seeds by 5% and took 13 to 150 ms (BENCHMARKS.md).
+    pub partial_shortcuts: usize,
+    /// IASA: the seed of the RRT-Connect fallback and of the partial shortcuts (the same seed, the same path, unless
     /// `time_limit` cuts the fallback short). Plain A* ignores it.
     pub seed: u64,
 }
@@ -103,6 +111,7 @@ impl Default for AStarOptions {
             search_expansions: 5_000,
             search_ratio: 0.0,
             refine: RefineOptions::default(),
+            partial_shortcuts: 0,
             seed: 0,
         }
     }
@@ -422,6 +431,7 @@ fn plan_routed(
                     max_sweeps: 0,
                     ..options.refine
                 },
+                partial_shortcuts: 0,
                 ..options.clone()
             };
             let (mut r, r_route) = plan_routed(world, scene, start, goal, variant, &lo)?;
@@ -619,6 +629,29 @@ fn plan_routed(
                 Some((q, cq)) if cq <= c => (q, cq),
                 _ => (p, c),
             };
+        }
+    }
+    if falls_back && options.partial_shortcuts > 0 && result.success() && result.path.len() > 2 {
+        let deadline = t0 + std::time::Duration::from_secs_f64(options.time_limit);
+        let (p, c) = partial_shortcut(
+            world,
+            &mut cd,
+            &mut costs,
+            &result.path,
+            options.edge_mode,
+            options.resolution,
+            options.partial_shortcuts,
+            options.seed,
+            deadline,
+        );
+        // Compared as partial_shortcut measures it (the lattice's own cost samples differ).
+        let before: f64 = result
+            .path
+            .windows(2)
+            .map(|e| segment_cost(&mut costs, &mut cd, &e[0], &e[1], options.resolution))
+            .sum();
+        if c < before {
+            (result.path, result.cost) = (p, c);
         }
     }
     result.nodes_expanded = expansions;

@@ -9,6 +9,7 @@ pub mod annealing;
 pub mod astar;
 pub mod cost;
 pub mod metrics;
+pub mod partial_shortcut;
 pub mod refine;
 pub mod rrt;
 mod search;
