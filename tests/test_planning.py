@@ -229,6 +229,9 @@ def test_partial_shortcuts_shorten_the_length_only_path(setup):
         assert all(world.check_edge(a, b).free for a, b in zip(res.path[:-1], res.path[1:]))
         length[tries] = res.stats["joint_length"]
     assert length[300] < length[0] - 0.03, length
+    # A time limit longer than the clock can hold does not overflow it.
+    res = ftarm.plan(robot, scene, planner={"iastar": {"weights": [1.0, 0.0, 0.0], "partial_shortcuts": 10, "time_limit": 1e300}}, world=world)
+    assert res.success
     with pytest.raises(ftarm.Error, match="partial_shortcuts"):
         ftarm.plan(robot, scene, planner={"iastar": {"partial_shortcuts": -1}}, world=world)
 

@@ -89,7 +89,8 @@ pub struct AStarOptions {
     /// the changed edges pass `edge_mode`'s check), seeded by `seed`. 0 (the default) leaves
     /// them out. They tighten paths through narrow passages that plain shortcuts and the
     /// refinement leave loose, at a price: on the built-in shelf scene at l1 = 1, 300 tries
-    /// cut the median path over 20 seeds by 5% and took 13 to 150 ms (BENCHMARKS.md).
+    /// cut the median path over 20 seeds by 5% and raised the median planning time from 54
+    /// to 86 ms (`benches/partial_shortcuts.py`).
     pub partial_shortcuts: usize,
     /// IASA: the seed of the RRT-Connect fallback and of the partial shortcuts (the same seed, the same path, unless
     /// `time_limit` cuts the fallback short). Plain A* ignores it.
@@ -632,7 +633,10 @@ fn plan_routed(
         }
     }
     if falls_back && options.partial_shortcuts > 0 && result.success() && result.path.len() > 2 {
-        let deadline = t0 + std::time::Duration::from_secs_f64(options.time_limit);
+        // A time limit too long for the clock to hold is no deadline at all.
+        let deadline = std::time::Duration::try_from_secs_f64(options.time_limit)
+            .ok()
+            .and_then(|d| t0.checked_add(d));
         let (p, c) = partial_shortcut(
             world,
             &mut cd,

@@ -24,7 +24,7 @@ use std::time::Instant;
 pub const PARTIAL_SHORTCUT_SPACING: f64 = 0.05;
 
 /// `path` after `tries` partial shortcuts, then plain shortcuts over the waypoints left, and
-/// its Eq. 1 cost. Stops early once `deadline` has passed. `path`'s own edges must be free
+/// its Eq. 1 cost. Stops early once `deadline` (if any) has passed. `path`'s own edges must be free
 /// under `mode` (they are not checked again).
 #[allow(clippy::too_many_arguments)]
 pub fn partial_shortcut(
@@ -36,7 +36,7 @@ pub fn partial_shortcut(
     step: f64,
     tries: usize,
     seed: u64,
-    deadline: Instant,
+    deadline: Option<Instant>,
 ) -> (Vec<Vec<f64>>, f64) {
     let mut p = split(path, PARTIAL_SHORTCUT_SPACING);
     let mut edge: Vec<f64> = p
@@ -49,7 +49,7 @@ pub fn partial_shortcut(
     let mut trial_edge: Vec<f64> = Vec::new();
     for _ in 0..tries {
         let n = p.len();
-        if n < 3 || Instant::now() > deadline {
+        if n < 3 || deadline.is_some_and(|d| Instant::now() > d) {
             break;
         }
         let i = rng.random_range(0..n - 2);
