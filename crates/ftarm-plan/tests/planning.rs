@@ -699,6 +699,21 @@ fn partial_shortcuts_tighten_the_path_and_keep_it_free() {
     let again = plan(&w, &scene, &start, &goal, Variant::Improved, &partial).unwrap();
     assert_eq!(again.path, b.path);
 
+    // Through the shelf's narrow passage each RRT-Connect tree's path is tightened before the
+    // cheapest is chosen (seed 0: 2.254 rad without; the best known is 1.965).
+    let shelf = Scene::builtin("shelf").unwrap();
+    let ws = ur5_world(&shelf.obstacles);
+    let (s0, s1) = (shelf.start.clone().unwrap(), shelf.goal.clone().unwrap());
+    let a = plan(&ws, &shelf, &s0, &s1, Variant::Improved, &plain).unwrap();
+    let b = plan(&ws, &shelf, &s0, &s1, Variant::Improved, &partial).unwrap();
+    let (la, lb) = (
+        ftarm_plan::planners::joint_length(&a.path),
+        ftarm_plan::planners::joint_length(&b.path),
+    );
+    eprintln!("shelf at length: {la:.4} -> {lb:.4} rad");
+    assert!(lb < 2.1 && lb < la - 0.1, "{la} -> {lb}");
+    assert_collision_free(&ws, &b.path);
+
     scene.sources.push(ftarm_plan::scene::Source {
         name: "hot".into(),
         position: nalgebra::Vector3::new(0.3, -0.2, 0.45),

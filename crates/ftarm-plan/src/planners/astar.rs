@@ -86,11 +86,13 @@ pub struct AStarOptions {
     pub refine: RefineOptions,
     /// IASA: partial shortcuts tried on the final path ([`partial_shortcut`](super::partial_shortcut):
     /// one joint at a time straightened between two waypoints, kept where Eq. 1 costs less and
-    /// the changed edges pass `edge_mode`'s check), seeded by `seed`. 0 (the default) leaves
-    /// them out. They tighten paths through narrow passages that plain shortcuts and the
-    /// refinement leave loose, at a price: on the built-in shelf scene at l1 = 1, 300 tries
-    /// cut the median path over 20 seeds by 5% and raised the median planning time from 54
-    /// to 86 ms (`benches/partial_shortcuts.py`).
+    /// the changed edges pass `edge_mode`'s check), seeded by `seed`; in a narrow passage
+    /// also on each RRT-Connect tree's path before the cheapest is chosen, so that the route
+    /// is chosen on tightened paths. 0 (the default) leaves them out. They tighten what plain
+    /// shortcuts and the refinement leave loose, at a price: at l1 = 1 with 300 tries, the
+    /// built-in seed3boxes path falls from 2.500 to 2.433 rad and its planning time rises
+    /// from 0.5 to 14 ms; the shelf's median path over 20 seeds from 2.212 to 2.006 rad, its
+    /// planning time from 60 to 253 ms (`benches/partial_shortcuts.py`).
     pub partial_shortcuts: usize,
     /// IASA: the seed of the RRT-Connect fallback and of the partial shortcuts (the same seed, the same path, unless
     /// `time_limit` cuts the fallback short). Plain A* ignores it.
@@ -633,10 +635,7 @@ fn plan_routed(
         }
     }
     if falls_back && options.partial_shortcuts > 0 && result.success() && result.path.len() > 2 {
-        // A time limit too long for the clock to hold is no deadline at all.
-        let deadline = std::time::Duration::try_from_secs_f64(options.time_limit)
-            .ok()
-            .and_then(|d| t0.checked_add(d));
+        let deadline = deadline_of(t0, options.time_limit);
         let (p, c) = partial_shortcut(
             world,
             &mut cd,
@@ -723,6 +722,7 @@ fn sampled_path(
     let mut last = PlanResult::default();
     // A few trees, each shortcut over its waypoints as found; the cheapest goes on. Paths of
     // different trees pass the obstacles on different sides, and shortcuts keep the side.
+    let deadline = deadline_of(t0, time_limit);
     for k in 0..FALLBACK_TREES {
         let left = time_limit - t0.elapsed().as_secs_f64();
         if left <= 0.0 || (best.is_some() && left < 0.5 * time_limit) {
@@ -766,6 +766,11 @@ fn sampled_path(
         ) {
             (r.path, r.cost) = (p, c);
         }
+        if options.partial_shortcuts > 0 {
+            // Each tree's path tightened before the choice: its route, not how taut the
+            // first shortcuts left it, then decides.
+            (r.path, r.cost) = tightened(world, cd, costs, &r.path, options, tree.seed, deadline);
+        }
         if best.as_ref().is_none_or(|b| r.cost < b.cost) {
             best = Some(r);
         }
@@ -775,10 +780,39 @@ fn sampled_path(
         return Ok(last);
     };
     r.nodes_expanded = samples;
-    // Again over the path split finely: a taut path where the first pass's few waypoints
-    // leave corners.
-    let dense = split(&r.path, FALLBACK_SPACING);
-    if let Some((p, c)) = shortcut(
+    if options.partial_shortcuts == 0 {
+        // Again over the path split finely: a taut path where the first pass's few waypoints
+        // leave corners.
+        let dense = split(&r.path, FALLBACK_SPACING);
+        if let Some((p, c)) = shortcut(
+            world,
+            cd,
+            costs,
+            &dense,
+            options.edge_mode,
+            options.resolution,
+            &mut free,
+        ) {
+            (r.path, r.cost) = (p, c);
+        }
+    }
+    Ok(r)
+}
+
+/// `path` shortcut again split finely, then given `options.partial_shortcuts` partial
+/// shortcuts drawn from `seed`, and its Eq. 1 cost.
+fn tightened(
+    world: &CollisionWorld,
+    cd: &mut CollisionData,
+    costs: &mut CostModel<'_>,
+    path: &[Vec<f64>],
+    options: &AStarOptions,
+    seed: u64,
+    deadline: Option<Instant>,
+) -> (Vec<Vec<f64>>, f64) {
+    let mut free = |_: &mut CollisionData, _: usize| true;
+    let dense = split(path, FALLBACK_SPACING);
+    let p = match shortcut(
         world,
         cd,
         costs,
@@ -787,9 +821,27 @@ fn sampled_path(
         options.resolution,
         &mut free,
     ) {
-        (r.path, r.cost) = (p, c);
-    }
-    Ok(r)
+        Some((p, _)) => p,
+        None => dense,
+    };
+    partial_shortcut(
+        world,
+        cd,
+        costs,
+        &p,
+        options.edge_mode,
+        options.resolution,
+        options.partial_shortcuts,
+        seed,
+        deadline,
+    )
+}
+
+/// `time_limit` s after `t0`; none when the clock cannot hold it.
+fn deadline_of(t0: Instant, time_limit: f64) -> Option<Instant> {
+    std::time::Duration::try_from_secs_f64(time_limit)
+        .ok()
+        .and_then(|d| t0.checked_add(d))
 }
 
 /// The A* on the joint lattice as a [`Planner`](super::Planner): the improved one (Eq. 1's

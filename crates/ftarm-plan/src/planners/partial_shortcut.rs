@@ -4,8 +4,8 @@
 //! as they were. A plain shortcut replaces the stretch by one straight edge and fails as soon
 //! as any joint's straight motion hits something; moving one joint at a time straightens the
 //! joints that can be straightened and keeps the detour of those that cannot, so a path through
-//! a narrow passage tightens where plain shortcuts leave it (on the built-in shelf scene: 5%
-//! shorter in the median over 20 seeds, BENCHMARKS.md).
+//! a narrow passage tightens where plain shortcuts leave it (on the built-in shelf scene, 300
+//! tries on each RRT-Connect tree: 9% shorter in the median over 20 seeds, BENCHMARKS.md).
 //!
 //! A move is kept when the stretch it changes costs less under Eq. 1 (sampled as
 //! [`segment_cost`] samples it) and every changed edge passes the collision check of the given
