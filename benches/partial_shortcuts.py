@@ -4,8 +4,13 @@ and the planning time (IASA's own, from its stats: the collision world built onc
 UR5 unless `--robot erd`. The seeds drive both the RRT-Connect fallback (in a narrow passage)
 and the tries; nothing was tuned on them.
 
+`--random N`: instead, N random queries per scene (start and goal drawn uniformly in [-pi, pi]
+per joint within the limits, both free, the straight edge between them blocked; stream seeded
+by `--random-seed`), each planned at seed 0 without partial shortcuts and with the largest of
+`--tries`: the length ratio (with / without) and both planning times.
+
     python benches/partial_shortcuts.py [--scenes seed3boxes,shelf] [--tries 0,50,100,300,1000]
-        [--seeds 20] [--robot builtin|erd]
+        [--seeds 20] [--robot builtin|erd] [--random N --random-seed 20261222]
 """
 
 from __future__ import annotations
@@ -15,9 +20,51 @@ import statistics
 import sys
 from pathlib import Path
 
+import numpy as np
+
 import ftarm
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+
+def plan_length(robot, scene, world, start, goal, seed, tries):
+    options = {"weights": [1.0, 0.0, 0.0], "seed": seed, "partial_shortcuts": tries}
+    res = ftarm.plan(robot, scene, start, goal, planner={"iastar": options}, world=world)
+    if not res.success:
+        return None
+    if not all(world.check_edge(a, b).free for a, b in zip(res.path[:-1], res.path[1:])):
+        raise SystemExit(f"tries {tries} seed {seed}: an edge fails the certified check")
+    return res.stats["joint_length"], 1e3 * res.stats["planning_time"]
+
+
+def random_queries(robot, names, n, seed, tries) -> None:
+    rng = np.random.default_rng(seed)
+    lim = robot.limits
+    lo, hi = np.maximum(lim["lower"], -np.pi), np.minimum(lim["upper"], np.pi)
+    print(f"random queries: {n} per scene, stream seed {seed}, IASA seed 0, without and with {tries} partial shortcuts")
+    print("scene          solved  ratio median / worst / best  shorter by > 1%  time median without / with (ms)")
+    for name in names:
+        scene = ftarm.Scene.builtin(name)
+        world = ftarm.CollisionWorld(robot, scene)
+        ratios, t0s, t1s, solved = [], [], [], 0
+        while solved < n:
+            a, b = rng.uniform(lo, hi), rng.uniform(lo, hi)
+            if world.in_collision(a) or world.in_collision(b) or world.check_edge(a, b).free:
+                continue
+            without = plan_length(robot, scene, world, a, b, 0, 0)
+            with_ = plan_length(robot, scene, world, a, b, 0, tries)
+            solved += 1
+            if without is None or with_ is None:
+                print(f"  {name}: unsolved query ({'without' if without is None else 'with'})")
+                continue
+            ratios.append(with_[0] / without[0])
+            t0s.append(without[1])
+            t1s.append(with_[1])
+        r = np.array(ratios)
+        print(
+            f"{name:14s} {len(r):3d}/{n}  {np.median(r):.3f} / {r.max():.3f} / {r.min():.3f}  "
+            f"{(r < 0.99).sum():3d}  {statistics.median(t0s):6.1f} / {statistics.median(t1s):.1f}"
+        )
 
 
 def main() -> None:
@@ -26,6 +73,8 @@ def main() -> None:
     ap.add_argument("--tries", default="0,50,100,300,1000")
     ap.add_argument("--seeds", type=int, default=20)
     ap.add_argument("--robot", choices=["builtin", "erd"], default="builtin")
+    ap.add_argument("--random", type=int, default=0, help="random queries per scene instead (default 0: off)")
+    ap.add_argument("--random-seed", type=int, default=20261222)
     args = ap.parse_args()
     if args.robot == "erd":
         from plan_weights import erd_ur5
@@ -33,6 +82,10 @@ def main() -> None:
         robot = erd_ur5()
     else:
         robot = ftarm.Robot.builtin("ur5")
+    if args.random:
+        tries = max(map(int, args.tries.split(",")))
+        random_queries(robot, args.scenes.split(","), args.random, args.random_seed, tries)
+        return
     print(f"ftarm {ftarm.__version__}, {args.robot} UR5, IASA at l1 = 1, seeds 0-{args.seeds - 1}")
     print("scene        tries  seed 0 (rad)  median  shortest  time median / worst (ms)")
     for name in args.scenes.split(","):
