@@ -333,3 +333,12 @@ def test_the_dose_sweep_plans_each_weight_and_plots_dose_against_length(tmp_path
     assert r.returncode == 0, r.stderr
     assert "dose (mSv)" in r.stdout and (tmp_path / "sweep.png").stat().st_size > 10_000
     assert len((tmp_path / "sweep.csv").read_text().splitlines()) == 3
+
+
+def test_a_failed_scenario_plan_still_reports_what_the_planner_spent():
+    # Plain A* on the shelf's narrow passage, stopped after 300 expansions.
+    spec = ftarm.Scenario.builtin("seed3boxes").with_planner({"astar": {"max_expansions": 300}}).to_dict()
+    spec["scene"] = {"builtin": "shelf"}
+    p = ftarm.Scenario.from_dict(spec).plan()
+    assert not p["success"] and "expansion" in p["reason"].lower()
+    assert p["nodes_expanded"] > 300 and p["planning_time"] > 0.0

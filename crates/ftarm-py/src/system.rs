@@ -172,7 +172,7 @@ impl Scenario {
 
     /// Plan, smooth and retime the scenario's task, without running it: a dict with success,
     /// reason, waypoints (K, dof), t (N,), q (N, dof), planning_time (s), nodes_expanded,
-    /// cost.
+    /// cost (on failure: success, reason, planning_time and nodes_expanded).
     fn plan<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let (setup, motion) = py
             .detach(|| {
@@ -207,9 +207,11 @@ impl Scenario {
                 d.set_item("nodes_expanded", m.plan.nodes_expanded)?;
                 d.set_item("cost", m.plan.cost)?;
             }
-            Err(reason) => {
+            Err(why) => {
                 d.set_item("success", false)?;
-                d.set_item("reason", reason)?;
+                d.set_item("reason", why.reason)?;
+                d.set_item("planning_time", why.planning_time)?;
+                d.set_item("nodes_expanded", why.nodes_expanded)?;
             }
         }
         Ok(d)

@@ -18,6 +18,23 @@ pub struct Motion {
     pub trajectory: Trajectory,
 }
 
+/// Why no motion was made, and what the planner spent.
+#[derive(Clone, Debug)]
+pub struct NoMotion {
+    /// What failed: the planner's status and reason, or the smoothing's.
+    pub reason: String,
+    /// The planner's time (s), whether or not it found a path.
+    pub planning_time: f64,
+    /// The planner's expansions or samples.
+    pub nodes_expanded: usize,
+}
+
+impl std::fmt::Display for NoMotion {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.reason)
+    }
+}
+
 /// Plan from `start` to `goal` in `world` with `planner` (a result without a path is a
 /// status, not an error; an error is a bad option or input).
 pub fn plan(
@@ -120,7 +137,7 @@ pub fn retime_options(
     })
 }
 
-/// Plan, smooth and retime; `Ok(Err(reason))` when there is no motion to make.
+/// Plan, smooth and retime; `Ok(Err(why))` when there is no motion to make.
 #[allow(clippy::too_many_arguments)]
 pub fn make_motion(
     source: &str,
@@ -133,24 +150,29 @@ pub fn make_motion(
     planner: &PlannerSpec,
     smoothing: &SmoothingSpec,
     retiming: &RetimingSpec,
-) -> Result<std::result::Result<Motion, String>> {
+) -> Result<std::result::Result<Motion, NoMotion>> {
     use crate::error::in_section;
     let retime = retime_options(source, world, kept, full_dof, retiming)?;
     let p = plan(world, scene, start, goal, planner)
         .map_err(|e| in_section(e, source, planner.section()))?;
+    let no_motion = |reason: String| NoMotion {
+        reason,
+        planning_time: p.planning_time,
+        nodes_expanded: p.nodes_expanded,
+    };
     if !p.success() {
-        return Ok(Err(format!(
+        return Ok(Err(no_motion(format!(
             "{} ({}): {}",
             planner.name(),
             p.status.name(),
             p.reason
-        )));
+        ))));
     }
     let path = match smooth(world, &p.path, smoothing)
         .map_err(|e| in_section(e, source, smoothing.section()))?
     {
         Ok(path) => path,
-        Err(reason) => return Ok(Err(format!("tool-path smoothing: {reason}"))),
+        Err(reason) => return Ok(Err(no_motion(format!("tool-path smoothing: {reason}")))),
     };
     let trajectory =
         ftarm_plan::retime(&path, &retime).map_err(|e| in_section(e.into(), source, "retiming"))?;

@@ -195,7 +195,8 @@ pub fn run_with_progress(
             replans.motions.push(record);
             (phase, Pending::Nothing)
         }
-        Err(reason) => {
+        Err(why) => {
+            let reason = why.reason;
             events.push(0.0, EventKind::Infeasible, None, reason.clone());
             (
                 Phase::Hold {
