@@ -382,3 +382,29 @@ def test_the_new_array_entry_points_refuse_bad_input_by_name():
     for bad in (np.zeros(5), np.full(6, np.inf), np.zeros((3, 7))):
         with pytest.raises(ftarm.InputError, match="q"):
             robot.geometry_poses(bad)
+
+
+def test_survey_readings_are_drawn_coloured_by_their_dose_rate():
+    import umsgpack
+
+    meshcat, _ = viewer._meshcat()
+    scene = ftarm.Scene.builtin("seed3boxes")
+    points = np.array([[0.3, 0.0, 0.5], [0.4, 0.1, 0.5], [0.5, 0.2, 0.6]])
+    scene.set_survey(points, np.array([0.01, 1.0, 0.1]))
+    rec = viewer.Recording()
+    viewer.draw_scene(meshcat.Visualizer(window=rec), scene)
+    drawn = [umsgpack.unpackb(c) for c in rec.commands()]
+    survey = [d for d in drawn if d.get("path", "").endswith("/survey")]
+    assert len(survey) == 1
+    attributes = survey[0]["object"]["geometries"][0]["data"]["attributes"]
+    xyz = np.frombuffer(attributes["position"]["array"].data, dtype=np.float32).reshape(-1, 3)
+    rgb = np.frombuffer(attributes["color"]["array"].data, dtype=np.float32).reshape(-1, 3)
+    np.testing.assert_allclose(xyz, points, atol=1e-6)
+    # Weakest yellow, strongest red, the middle one (by log rate) between.
+    np.testing.assert_allclose(rgb[0], [1.0, 220 / 255, 0.0], atol=1e-6)
+    np.testing.assert_allclose(rgb[1], [1.0, 0.0, 0.0], atol=1e-6)
+    assert 0.0 < rgb[2][1] < 220 / 255
+    # No survey, nothing drawn for it.
+    rec = viewer.Recording()
+    viewer.draw_scene(meshcat.Visualizer(window=rec), ftarm.Scene.builtin("seed3boxes"))
+    assert not any(umsgpack.unpackb(c).get("path", "").endswith("/survey") for c in rec.commands())

@@ -260,8 +260,9 @@ def _dose_color(rate: float, lo: float, hi: float) -> int:
 
 
 def draw_scene(vis, scene) -> None:
-    """The scene's obstacles (translucent grey) and radiation sources (spheres coloured and
-    sized by their dose rate at 1 m)."""
+    """The scene's obstacles (translucent grey), radiation sources (spheres coloured and sized
+    by their dose rate at 1 m) and survey readings (points coloured by their dose rate, yellow
+    to red over the readings' range)."""
     meshcat, _ = _meshcat()
     for k, o in enumerate(scene.obstacles()):
         node = vis["obstacles"][o.get("name") or f"obstacle_{k}"]
@@ -276,6 +277,14 @@ def draw_scene(vis, scene) -> None:
             node = vis["sources"][s.get("name") or f"source_{k}"]
             node.set_object(meshcat.geometry.Sphere(radius), _material(_dose_color(rate, lo, hi), 0.9))
             node.set_transform(_translation(s["position"]))
+    survey = scene.survey
+    if survey is not None:
+        points, rates = np.asarray(survey["points"], dtype=float), np.asarray(survey["dose_rates"], dtype=float)
+        lo, hi = float(rates.min()), float(rates.max())
+        rgb = np.array([[(c >> 16) & 255, (c >> 8) & 255, c & 255] for c in (_dose_color(r, lo, hi) for r in rates)])
+        # One point cloud: a survey may hold thousands of readings.
+        cloud = meshcat.geometry.PointCloud(points.T, (rgb / 255.0).T, size=0.025)
+        vis["survey"].set_object(cloud)
 
 
 def draw_polyline(vis, points, color: int, radius: float = 0.004, max_segments: int = 150) -> None:
