@@ -2,6 +2,10 @@
 
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 
@@ -360,3 +364,21 @@ def test_plans_say_how_they_ended(setup):
     # Annealing reads its clock before its first move: with no time at all, no path.
     timed = ftarm.plan(robot, scene, world=world, planner="sa", time_limit=1e-9)
     assert timed.status == "time_limit" and not timed.success, (timed.status, timed.reason)
+
+
+def test_the_narrow_passage_fallback_does_not_depend_on_thread_count():
+    # Its RRT-Connect trees grow in parallel (and are tightened there with partial shortcuts).
+    script = (
+        "import numpy as np, ftarm, sys\n"
+        "r, s = ftarm.Robot.builtin('ur5'), ftarm.Scene.builtin('shelf')\n"
+        "w = ftarm.CollisionWorld(r, s)\n"
+        "for tries in (0, 50):\n"
+        "    res = ftarm.plan(r, s, planner={'iastar': {'weights': [1, 0, 0], 'partial_shortcuts': tries, 'seed': 3}}, world=w)\n"
+        "    assert res.success\n"
+        "    sys.stdout.buffer.write(np.asarray(res.path).tobytes())\n"
+    )
+    outs = []
+    for threads in ("1", "2"):
+        env = dict(os.environ, RAYON_NUM_THREADS=threads)
+        outs.append(subprocess.run([sys.executable, "-c", script], env=env, capture_output=True, check=True).stdout)
+    assert len(outs[0]) > 8 * 6 * 4 and outs[0] == outs[1]

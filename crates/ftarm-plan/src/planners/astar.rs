@@ -39,6 +39,7 @@ use crate::collision::{CollisionData, CollisionWorld, EdgeMode};
 use crate::dose::DoseField;
 use crate::dose_points::{ArmPoints, DosePoint};
 use crate::error::{Result, input};
+use rayon::prelude::*;
 use rustc_hash::{FxHashMap, FxHashSet};
 use std::time::Instant;
 
@@ -717,61 +718,76 @@ fn sampled_path(
     // Pieces of certified edges are certified, so the shortcuts need check only their own.
     let mut free = |_: &mut CollisionData, _: usize| true;
     let t0 = Instant::now();
+    // A few trees, each shortcut over its waypoints as found; the cheapest goes on. Paths of
+    // different trees pass the obstacles on different sides, and shortcuts keep the side.
+    // They grow in parallel, each with its own workspaces; the choice runs in tree order, so
+    // the thread count changes nothing.
+    let deadline = deadline_of(t0, time_limit);
+    let shared: &CostModel<'_> = costs;
+    let trees: Vec<Result<(PlanResult, usize)>> = (0..FALLBACK_TREES)
+        .into_par_iter()
+        .map(|k| {
+            let mut cd = CollisionData::new(world);
+            let mut costs = shared.clone();
+            let seed = options
+                .seed
+                .wrapping_mul(FALLBACK_TREES as u64)
+                .wrapping_add(k as u64);
+            let left = (time_limit - t0.elapsed().as_secs_f64()).max(1e-3);
+            let tree = RrtOptions {
+                seed,
+                time_limit: left,
+                ..rrt.clone()
+            };
+            let boxed = RrtOptions {
+                max_samples: FALLBACK_BOX_SAMPLES,
+                ..tree.clone()
+            };
+            let mut samples = 0;
+            let mut r =
+                super::rrt::plan_within(world, start, goal, Sampler::RrtConnect, &boxed, &lo, &hi)?;
+            if r.status == PlanStatus::ExpansionLimit {
+                let rest = RrtOptions {
+                    time_limit: (left - r.planning_time).max(1e-3),
+                    ..tree
+                };
+                samples += r.nodes_expanded;
+                r = super::rrt::plan(world, start, goal, Sampler::RrtConnect, &rest)?;
+            }
+            samples += r.nodes_expanded;
+            if !r.success() {
+                return Ok((r, samples));
+            }
+            let mut free = |_: &mut CollisionData, _: usize| true;
+            if let Some((p, c)) = shortcut(
+                world,
+                &mut cd,
+                &mut costs,
+                &r.path,
+                options.edge_mode,
+                options.resolution,
+                &mut free,
+            ) {
+                (r.path, r.cost) = (p, c);
+            }
+            if options.partial_shortcuts > 0 {
+                // Each tree's path tightened before the choice: its route, not how taut the
+                // first shortcuts left it, then decides.
+                (r.path, r.cost) =
+                    tightened(world, &mut cd, &mut costs, &r.path, options, seed, deadline);
+            }
+            Ok((r, samples))
+        })
+        .collect();
     let mut best: Option<PlanResult> = None;
     let mut samples = 0;
     let mut last = PlanResult::default();
-    // A few trees, each shortcut over its waypoints as found; the cheapest goes on. Paths of
-    // different trees pass the obstacles on different sides, and shortcuts keep the side.
-    let deadline = deadline_of(t0, time_limit);
-    for k in 0..FALLBACK_TREES {
-        let left = time_limit - t0.elapsed().as_secs_f64();
-        if left <= 0.0 || (best.is_some() && left < 0.5 * time_limit) {
-            break;
-        }
-        let tree = RrtOptions {
-            seed: options
-                .seed
-                .wrapping_mul(FALLBACK_TREES as u64)
-                .wrapping_add(k as u64),
-            time_limit: left,
-            ..rrt.clone()
-        };
-        let boxed = RrtOptions {
-            max_samples: FALLBACK_BOX_SAMPLES,
-            ..tree.clone()
-        };
-        let mut r =
-            super::rrt::plan_within(world, start, goal, Sampler::RrtConnect, &boxed, &lo, &hi)?;
-        if r.status == PlanStatus::ExpansionLimit {
-            let rest = RrtOptions {
-                time_limit: (left - r.planning_time).max(1e-3),
-                ..tree
-            };
-            samples += r.nodes_expanded;
-            r = super::rrt::plan(world, start, goal, Sampler::RrtConnect, &rest)?;
-        }
-        samples += r.nodes_expanded;
+    for tree in trees {
+        let (r, n) = tree?;
+        samples += n;
         if !r.success() {
             last = r;
-            continue;
-        }
-        if let Some((p, c)) = shortcut(
-            world,
-            cd,
-            costs,
-            &r.path,
-            options.edge_mode,
-            options.resolution,
-            &mut free,
-        ) {
-            (r.path, r.cost) = (p, c);
-        }
-        if options.partial_shortcuts > 0 {
-            // Each tree's path tightened before the choice: its route, not how taut the
-            // first shortcuts left it, then decides.
-            (r.path, r.cost) = tightened(world, cd, costs, &r.path, options, tree.seed, deadline);
-        }
-        if best.as_ref().is_none_or(|b| r.cost < b.cost) {
+        } else if best.as_ref().is_none_or(|b| r.cost < b.cost) {
             best = Some(r);
         }
     }

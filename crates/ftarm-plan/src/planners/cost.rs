@@ -79,6 +79,7 @@ pub fn max_manipulability(
 }
 
 /// Evaluates b and c at configurations (with its own workspaces).
+#[derive(Clone)]
 pub struct CostModel<'a> {
     pub world: &'a CollisionWorld,
     pub weights: Weights,
