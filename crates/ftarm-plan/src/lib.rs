@@ -15,7 +15,7 @@ pub mod smoothing;
 pub mod survey;
 
 pub use collision::{
-    Clearance, CollisionData, CollisionWorld, EdgeCheck, EdgeMode, Obstacle, ShapeSpec,
+    Clearance, CollisionData, CollisionWorld, EdgeCheck, EdgeMode, Obstacle, PathCheck, ShapeSpec,
     WorldOptions,
 };
 pub use error::{PlanError, Result};

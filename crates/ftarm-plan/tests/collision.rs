@@ -695,3 +695,73 @@ fn the_pan_joint_cannot_bring_anything_nearer_the_base_cylinder_it_turns_inside(
         "{proven} proven, {rejected} rejected"
     );
 }
+
+#[test]
+fn a_paths_free_balls_prove_only_free_edges() {
+    // Random walks of 0.05 rad steps from free configurations among the three boxes: many run
+    // into a box, many stay clear, and most edges lie in the ball of an earlier one.
+    use rand::{Rng, SeedableRng};
+    let w = ur5_world(&three_boxes());
+    let mut cd = CollisionData::new(&w);
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(31);
+    let (mut blocked, mut clear, mut fewer) = (0, 0, 0);
+    let mut total = (0, 0);
+    for q0 in random_configs(300, 32) {
+        if cd.in_collision(&w, &q0) {
+            continue;
+        }
+        let dir: Vec<f64> = (0..6).map(|_| rng.random_range(-1.0..1.0)).collect();
+        let norm = dir.iter().map(|d| d * d).sum::<f64>().sqrt();
+        let mut path = vec![q0.to_vec()];
+        for _ in 0..30 {
+            let last = path.last().unwrap();
+            let next: Vec<f64> = last
+                .iter()
+                .zip(&dir)
+                .map(|(q, d)| q + 0.05 * d / norm + rng.random_range(-0.01..0.01))
+                .collect();
+            path.push(next);
+        }
+        let along = cd.first_blocked_edge(&w, &path, EdgeMode::Certified);
+        let (mut each, mut each_evaluations) = (None, 0);
+        for (k, e) in path.windows(2).enumerate() {
+            let check = cd.check_edge(&w, &e[0], &e[1], EdgeMode::Certified);
+            each_evaluations += check.evaluations;
+            if !check.free {
+                each = Some(k);
+                break;
+            }
+        }
+        // Never earlier than edge by edge, and everything before the block really is free.
+        let end = along.blocked.unwrap_or(path.len() - 1);
+        assert!(each.unwrap_or(path.len() - 1) <= end);
+        for e in &path.windows(2).collect::<Vec<_>>()[..end] {
+            for k in 0..=40 {
+                assert!(
+                    !cd.in_collision(&w, &lerp(&e[0], &e[1], k as f64 / 40.0)),
+                    "an edge the balls passed collides"
+                );
+            }
+        }
+        if along.blocked.is_some() {
+            blocked += 1;
+        } else {
+            clear += 1;
+        }
+        fewer += usize::from(along.evaluations < each_evaluations);
+        assert!(along.evaluations <= each_evaluations);
+        total.0 += along.evaluations;
+        total.1 += each_evaluations;
+    }
+    assert!(
+        blocked > 20 && clear > 20,
+        "{blocked} blocked, {clear} clear"
+    );
+    // Balls that were never used would pass everything above.
+    assert!(
+        fewer > clear / 3 && total.0 * 20 < total.1 * 19,
+        "the balls saved work on {fewer} paths, {} of {} evaluations",
+        total.1 - total.0,
+        total.1
+    );
+}

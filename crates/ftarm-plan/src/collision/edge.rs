@@ -251,12 +251,22 @@ impl CollisionData {
         let mut active: Vec<u32> = (0..world.pairs.len() as u32).collect();
         let mut queue = VecDeque::from([(0.0f64, 1.0f64, 0usize, active.len())]);
         let mut radii: Vec<(u32, f64)> = Vec::with_capacity(world.pairs.len());
+        // The first measurement (the midpoint, every pair) is kept as a free ball for the next
+        // edges of a path; a tube's margins are not a plain segment's, so not then.
+        self.ball.valid = false;
+        let record = tube.is_empty();
+        if record {
+            self.ball.slack.resize(world.pairs.len(), f64::NEG_INFINITY);
+        }
         while let Some((lo, hi, from, to)) = queue.pop_front() {
             let s = 0.5 * (lo + hi);
             let half = 0.5 * (hi - lo);
             self.set_q(qa, qb, s);
             let q = std::mem::take(&mut self.q);
             self.update(world, &q);
+            if record && evaluations == 0 {
+                self.ball.centre.clone_from(&q);
+            }
             self.q = q;
             evaluations += 1;
             // The free radius around s: the smallest over pairs of (d - margin) / rate.
@@ -267,6 +277,9 @@ impl CollisionData {
                 let p = p as usize;
                 let (r, m) = (pair_rate[p], margin[p]);
                 let slack = self.pair_bound(world, p, m + r * half) - m;
+                if record && evaluations == 1 {
+                    self.ball.slack[p] = slack;
+                }
                 let t = if slack <= 0.0 {
                     -1.0
                 } else if r > 0.0 {
@@ -313,6 +326,7 @@ impl CollisionData {
         }
         self.rate = pair_rate;
         self.gjk_warm = false;
+        self.ball.valid = record;
         EdgeCheck {
             free: true,
             s: 1.0,

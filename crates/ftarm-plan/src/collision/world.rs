@@ -649,6 +649,9 @@ pub struct CollisionData {
     pub(crate) gjk_warm: bool,
     /// The pair `in_collision` found colliding last (index into the world's pairs).
     pub(crate) last_hit: usize,
+    /// The free ball of the last certified edge, carried along a path by
+    /// [`first_blocked_edge`](CollisionData::first_blocked_edge).
+    pub(crate) ball: super::path::FreeBall,
 }
 
 impl CollisionData {
@@ -669,6 +672,7 @@ impl CollisionData {
             gjk_dir: vec![parry3d_f64::math::Vector::ZERO; robot_objects(world) * n],
             gjk_warm: false,
             last_hit: usize::MAX,
+            ball: super::path::FreeBall::default(),
         };
         for k in 0..n {
             cd.place(world, k);

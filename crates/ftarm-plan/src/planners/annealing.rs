@@ -151,9 +151,10 @@ pub fn plan(
     let mut energy: f64 = edge_energy.iter().sum();
     let mut best: Option<(f64, Vec<Vec<f64>>)> = None;
     if edge_hit.iter().all(|h| *h == 0.0)
-        && path
-            .windows(2)
-            .all(|w| cd.check_edge(world, &w[0], &w[1], o.edge_mode).free)
+        && cd
+            .first_blocked_edge(world, &path, o.edge_mode)
+            .blocked
+            .is_none()
     {
         best = Some((energy, path.clone()));
     }
@@ -210,9 +211,10 @@ pub fn plan(
             // A better state free at the samples is kept only once its edges are proven.
             if free
                 && best.as_ref().is_none_or(|(e, _)| energy < *e)
-                && path
-                    .windows(2)
-                    .all(|w| cd.check_edge(world, &w[0], &w[1], o.edge_mode).free)
+                && cd
+                    .first_blocked_edge(world, &path, o.edge_mode)
+                    .blocked
+                    .is_none()
             {
                 best = Some((energy, path.clone()));
             }
@@ -228,10 +230,7 @@ pub fn plan(
     match best {
         Some((_, p)) => {
             // The energy sampled the edges; the result must be proven free.
-            if let Some(e) = p
-                .windows(2)
-                .position(|w| !cd.check_edge(world, &w[0], &w[1], o.edge_mode).free)
-            {
+            if let Some(e) = cd.first_blocked_edge(world, &p, o.edge_mode).blocked {
                 result.reason = format!(
                     "the best sampled-free path has an edge ({e}) that cannot be certified"
                 );

@@ -79,9 +79,7 @@ pub fn partial_shortcut(
         }
         // Plain probes first: most failed moves hit something at a waypoint.
         if trial[1..k - i].iter().any(|q| cd.in_collision(world, q))
-            || !trial
-                .windows(2)
-                .all(|e| cd.check_edge(world, &e[0], &e[1], mode).free)
+            || cd.first_blocked_edge(world, &trial, mode).blocked.is_some()
         {
             continue;
         }

@@ -511,9 +511,7 @@ pub fn plan(
             let (b, report) = lm.minimize(band);
             band = b;
             let path = band_path(&band, &lo, &hi);
-            let blocked = path
-                .windows(2)
-                .position(|w| !cd.check_edge(world, &w[0], &w[1], o.edge_mode).free);
+            let blocked = cd.first_blocked_edge(world, &path, o.edge_mode).blocked;
             let Some(e) = blocked else {
                 outcome = Some(path);
                 break;
