@@ -420,6 +420,38 @@ fn manipulability_vanishes_at_a_singularity() {
     assert!(w_ok > 1e-3, "{w_ok}");
 }
 
+#[test]
+fn manipulability_is_the_product_of_the_jacobians_singular_values() {
+    // The UR5 (square Jacobian: |det J|), its linear rows and the five-joint tree (det(J J^T))
+    // against an SVD of the same Jacobian.
+    for (name, model) in models() {
+        let mut data = Data::new(&model);
+        let dof = model.dof();
+        let frame = model.frames.len() - 1;
+        let mut jac = vec![0.0; 6 * dof];
+        let mut r = rng(7);
+        for _ in 0..50 {
+            let (q, _, _) = random_state(&model, &mut r);
+            for position_only in [false, true] {
+                let w = manipulability(&model, &mut data, &q, frame, position_only, &mut jac);
+                let full = DMatrix::from_column_slice(6, dof, &jac);
+                let rows = if position_only { 3 } else { 6 };
+                let j = full.rows(0, rows).into_owned();
+                let sv = j.svd(false, false).singular_values;
+                let expected: f64 = if dof >= rows {
+                    sv.iter().product()
+                } else {
+                    0.0
+                };
+                assert!(
+                    (w - expected).abs() <= 1e-9 * (1.0 + expected),
+                    "{name}, position only {position_only}: {w} vs {expected}"
+                );
+            }
+        }
+    }
+}
+
 /// With a free axis, IK points the tool's z axis along the target's and reaches the position,
 /// while the rotation about that axis stays free: a five-joint arm (the UR5 with its last
 /// joint locked) reaches five-dimensional goals that a six-dimensional pose would refuse.

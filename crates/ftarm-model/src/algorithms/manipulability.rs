@@ -30,6 +30,16 @@ pub fn manipulability_from_kinematics(
 ) -> f64 {
     frame_jacobian_from_kinematics(model, data, frame, ReferenceFrame::LocalWorldAligned, jac);
     let dof = model.dof();
+    // A square Jacobian: det(J J^T) = det(J)^2, one determinant instead of a product and one.
+    let rows = if position_only { 3 } else { 6 };
+    if dof == rows {
+        let det = if position_only {
+            Matrix3::from_fn(|r, c| jac[6 * c + r]).determinant()
+        } else {
+            Matrix6::from_column_slice(&jac[..36]).determinant()
+        };
+        return det.abs();
+    }
     let det = if position_only {
         let mut jjt = Matrix3::zeros();
         for c in 0..dof {
