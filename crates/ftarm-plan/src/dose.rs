@@ -11,11 +11,10 @@
 //! chord through a non-convex mesh is not one interval). r_min (1 cm) keeps the rate finite at
 //! a source.
 
+use crate::collision::chord::ChordShape;
 use crate::collision::{Obstacle, ShapeSpec};
 use crate::scene::{Scene, Source};
 use nalgebra::Vector3;
-use parry3d_f64::query::Ray;
-use parry3d_f64::shape::SharedShape;
 
 const MIN_RANGE: f64 = 0.01;
 
@@ -56,7 +55,7 @@ pub struct DoseField {
     /// The map from the scene's survey readings, added to the sources' rates.
     survey: Option<crate::survey::Survey>,
     /// The convex obstacles that shield, each with its coefficient (1/m).
-    shields: Vec<(parry3d_f64::math::Pose, SharedShape, f64)>,
+    shields: Vec<(ChordShape, f64)>,
 }
 
 impl DoseField {
@@ -85,7 +84,7 @@ impl DoseField {
                 let (shape, offset) = o.shape.build(&o.name).ok()?;
                 let pose = crate::collision::convert::se3_to_pose(&o.pose.compose(&offset));
                 shape.as_support_map()?;
-                Some((pose, shape, mu))
+                Some((ChordShape::new(pose, shape), mu))
             })
             .collect();
         Ok(DoseField {
@@ -139,22 +138,12 @@ impl DoseField {
     /// The sum over the shields of mu times the length of the segment a -> b (length `len`)
     /// inside it.
     fn optical_depth(&self, a: &Vector3<f64>, b: &Vector3<f64>, len: f64) -> f64 {
-        let dir = (b - a) / len;
         let v = |p: &Vector3<f64>| parry3d_f64::math::Vector::new(p.x, p.y, p.z);
-        let forward = Ray::new(v(a), v(&dir));
-        let backward = Ray::new(v(b), v(&(-dir)));
-        let mut total = 0.0;
-        for (pose, shape, mu) in &self.shields {
-            // Entry from each end (0 when that end is inside): the chord is what lies between.
-            let (Some(t0), Some(t1)) = (
-                shape.cast_ray(pose, &forward, len, true),
-                shape.cast_ray(pose, &backward, len, true),
-            ) else {
-                continue;
-            };
-            total += mu * (len - t0 - t1).max(0.0);
-        }
-        total
+        let (a, dir) = (v(a), v(&((b - a) / len)));
+        self.shields
+            .iter()
+            .map(|(shape, mu)| mu * shape.chord(a, dir, len))
+            .sum()
     }
 }
 

@@ -1,6 +1,7 @@
 //! The collision world of a robot and a scene, on parry: configuration queries and edge
 //! validity (sampled or certified).
 
+pub(crate) mod chord;
 pub mod convert;
 pub mod edge;
 pub mod hull;
