@@ -64,6 +64,20 @@ const PROBE_SPACING: f64 = 0.15;
 /// Pieces shorter than this motion (m) that still cannot be proven free count as touching.
 const TOUCH: f64 = 1e-9;
 
+/// The certified check's working lists, kept between checks so that a check allocates
+/// nothing once they have grown.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct CertifyScratch {
+    /// Per pair: its padding plus what a tube adds (m).
+    margin: Vec<f64>,
+    /// Pairs still unproven, each piece's a range of it.
+    active: Vec<u32>,
+    /// Pieces still to prove: (lo, hi, range of `active`).
+    queue: VecDeque<(f64, f64, usize, usize)>,
+    /// Per measured pair: its free radius.
+    radii: Vec<(u32, f64)>,
+}
+
 impl CollisionData {
     /// Check the segment from `qa` to `qb` (both of the model's length).
     pub fn check_edge(
@@ -228,13 +242,18 @@ impl CollisionData {
         }
         let pair_rate = std::mem::take(&mut self.rate);
         // A tube widens every pair's motion by a fixed amount.
-        let margin: Vec<f64> = (0..world.pairs.len())
-            .map(|p| {
-                let r = world.reach_of_pair(p);
-                tube.iter().zip(r).map(|(t, r)| t * r).sum::<f64>()
-                    + world.pair_padding(world.pairs[p].1)
-            })
-            .collect();
+        let CertifyScratch {
+            mut margin,
+            mut active,
+            mut queue,
+            mut radii,
+        } = std::mem::take(&mut self.certify);
+        margin.clear();
+        margin.extend((0..world.pairs.len()).map(|p| {
+            let r = world.reach_of_pair(p);
+            tube.iter().zip(r).map(|(t, r)| t * r).sum::<f64>()
+                + world.pair_padding(world.pairs[p].1)
+        }));
         let max_rate = pair_rate.iter().copied().fold(0.0, f64::max);
         let min_piece = if max_rate > 0.0 {
             TOUCH / max_rate
@@ -243,14 +262,15 @@ impl CollisionData {
         };
         // Leftovers thinner than a thousandth of the touching piece are rounding, not gaps.
         let sliver = 1e-3 * min_piece;
-        self.gjk_dir.fill(parry3d_f64::math::Vector::ZERO);
+        self.gjk_check += 1;
         self.gjk_warm = true;
         // Pieces still to prove, each with the pairs not yet proven free over all of it (a
         // range of `active`): a pair whose free interval around a piece's midpoint covers a
         // child piece is not measured again there.
-        let mut active: Vec<u32> = (0..world.pairs.len() as u32).collect();
-        let mut queue = VecDeque::from([(0.0f64, 1.0f64, 0usize, active.len())]);
-        let mut radii: Vec<(u32, f64)> = Vec::with_capacity(world.pairs.len());
+        active.clear();
+        active.extend(0..world.pairs.len() as u32);
+        queue.clear();
+        queue.push_back((0.0f64, 1.0f64, 0usize, active.len()));
         // The first measurement (the midpoint, every pair) is kept as a free ball for the next
         // edges of a path; a tube's margins are not a plain segment's, so not then.
         self.ball.valid = false;
@@ -296,6 +316,12 @@ impl CollisionData {
             if radius < 0.0 || (radius < half && half < min_piece) {
                 self.rate = pair_rate;
                 self.gjk_warm = false;
+                self.certify = CertifyScratch {
+                    margin,
+                    active,
+                    queue,
+                    radii,
+                };
                 return EdgeCheck {
                     free: false,
                     s,
@@ -326,6 +352,12 @@ impl CollisionData {
         }
         self.rate = pair_rate;
         self.gjk_warm = false;
+        self.certify = CertifyScratch {
+            margin,
+            active,
+            queue,
+            radii,
+        };
         self.ball.valid = record;
         EdgeCheck {
             free: true,

@@ -111,11 +111,12 @@ impl CollisionData {
                     return narrow::gjk_lower_bound(&pa.inv_mul(&pb), ga, gb, threshold);
                 }
                 let k = i * world.objects.len() + j;
-                let last = self.gjk_dir[k];
-                let start = (last != parry3d_f64::math::Vector::ZERO).then_some(last);
+                let (last, check) = self.gjk_dir[k];
+                let start = (check == self.gjk_check && last != parry3d_f64::math::Vector::ZERO)
+                    .then_some(last);
                 let (d, dir) =
                     narrow::gjk_lower_bound_from(&pa.inv_mul(&pb), ga, gb, threshold, start);
-                self.gjk_dir[k] = dir;
+                self.gjk_dir[k] = (dir, self.gjk_check);
                 d
             }
             _ => narrow::distance(&pa, a, &pb, b),

@@ -642,11 +642,16 @@ pub struct CollisionData {
     pub(crate) rate: Vec<f64>,
     /// Scratch: the configuration being checked.
     pub(crate) q: Vec<f64>,
-    /// GJK's last separating direction per object pair (`i * n + j`, zero: none), reused as the
-    /// next start within one edge check (nearby configurations), so that every check's outcome
-    /// depends on its own inputs only.
-    pub(crate) gjk_dir: Vec<parry3d_f64::math::Vector>,
+    /// GJK's last separating direction per object pair (`i * n + j`), reused as the next start
+    /// within one edge check (nearby configurations) only, so that every check's outcome
+    /// depends on its own inputs: an entry counts only when stamped with the current check's
+    /// `gjk_check` (no clearing of the whole table per check).
+    pub(crate) gjk_dir: Vec<(parry3d_f64::math::Vector, u64)>,
+    /// The current edge check's stamp for `gjk_dir`.
+    pub(crate) gjk_check: u64,
     pub(crate) gjk_warm: bool,
+    /// Scratch of the certified check.
+    pub(crate) certify: super::edge::CertifyScratch,
     /// The pair `in_collision` found colliding last (index into the world's pairs).
     pub(crate) last_hit: usize,
     /// The free ball of the last certified edge, carried along a path by
@@ -669,8 +674,10 @@ impl CollisionData {
             rate: vec![0.0; n],
             q: vec![0.0; world.dof()],
             // Indexed by i * n + j with i a robot object (pairs list robot objects first).
-            gjk_dir: vec![parry3d_f64::math::Vector::ZERO; robot_objects(world) * n],
+            gjk_dir: vec![(parry3d_f64::math::Vector::ZERO, 0); robot_objects(world) * n],
+            gjk_check: 0,
             gjk_warm: false,
+            certify: Default::default(),
             last_hit: usize::MAX,
             ball: super::path::FreeBall::default(),
         };
