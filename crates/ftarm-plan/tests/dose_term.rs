@@ -143,3 +143,65 @@ fn the_default_dose_term_counts_the_actuators_and_the_tool() {
         assert!((at(&mut wrist, &mut cd) - rates[4]).abs() <= 1e-12 * rates[4]);
     }
 }
+
+#[test]
+fn the_refined_cost_is_the_paths_own_eq1_cost() {
+    // The refinement keeps the costs it has measured (edges and points, by their coordinates)
+    // and gives a trial up once its pieces are sure to cost too much: the cost it reports must
+    // still be the returned path's, measured afresh, and below the path it started from.
+    use ftarm_plan::dose::DoseField;
+    use ftarm_plan::planners::cost::{CostModel, Weights};
+    use ftarm_plan::planners::refine::{RefineOptions, refine};
+    use ftarm_plan::planners::shortcut::segment_cost;
+    let scene0 = Scene::builtin("seed3boxes").unwrap();
+    let w = ur5_world(&scene0.obstacles);
+    let scene = scene_with_source_by_the_blind_path(&w, [0.0, 0.0, 0.0]);
+    let blind = plan(
+        &w,
+        &scene,
+        &START,
+        &GOAL,
+        Variant::Improved,
+        &weights([1.0, 0.0, 0.0]),
+    )
+    .unwrap();
+    let mut cd = ftarm_plan::CollisionData::new(&w);
+    for l in [
+        [0.6, 0.3, 0.1],
+        [0.2, 0.2, 0.6],
+        [0.1, 0.9, 0.0],
+        [0.3, 0.0, 0.7],
+    ] {
+        let mut costs = CostModel::new(
+            &w,
+            Weights(l),
+            DoseField::of_scene(&scene, 0.0).unwrap(),
+            w.model.default_frame(),
+            ArmPoints::resolve(&w.model, None).unwrap(),
+            &START,
+            &GOAL,
+        );
+        let mut path_cost = |costs: &mut CostModel<'_>, p: &[Vec<f64>]| -> f64 {
+            p.windows(2)
+                .map(|e| segment_cost(costs, &mut cd, &e[0], &e[1], 0.1))
+                .sum()
+        };
+        let before = path_cost(&mut costs, &blind.path);
+        let mut cd2 = ftarm_plan::CollisionData::new(&w);
+        let (p, c) = refine(
+            &w,
+            &mut cd2,
+            &mut costs,
+            &blind.path,
+            ftarm_plan::EdgeMode::Certified,
+            0.1,
+            &RefineOptions::default(),
+        );
+        let fresh = path_cost(&mut costs, &p);
+        assert!(
+            (c - fresh).abs() < 1e-9 * fresh,
+            "{l:?}: reported {c}, measured {fresh}"
+        );
+        assert!(fresh < 0.98 * before, "{l:?}: {fresh} from {before}");
+    }
+}

@@ -10,8 +10,10 @@
 //! What keeps it cheap without changing what it finds: a waypoint whose steps all failed
 //! waits until a neighbour moves (a step's outcome depends on the waypoint, its neighbours and
 //! the step size alone, so its steps would fail again); the terms at each waypoint are measured
-//! once; and a step is costed only while the lower bound l1 times the edges' length leaves
-//! room for it to pay.
+//! once, and so are those at each trial point and the cost of each trial edge (a waypoint
+//! retried after one neighbour moved tries the same edges towards the other); and a step is
+//! costed only while the lower bound l1 times the length not yet measured leaves room for it
+//! to pay, piece by piece.
 //!
 //! It finds a local optimum near the path it starts from: the length-only path refined under
 //! the full Eq. 1 bends away from the sources and the obstacles, but stays on its side of every
@@ -21,6 +23,7 @@ use super::cost::{CostModel, PointCost};
 use super::distance;
 use super::shortcut::pieces;
 use crate::collision::{CollisionData, CollisionWorld, EdgeMode};
+use rustc_hash::FxHashMap;
 
 /// Options of the refinement.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -102,7 +105,18 @@ pub fn refine(
     // The terms at each waypoint, measured once: an edge's last sample is its end.
     let mut at: Vec<PointCost> = p.iter().map(|q| costs.weighed_at(cd, q)).collect();
     let mut edge: Vec<f64> = (0..p.len() - 1)
-        .map(|k| edge_cost(costs, cd, &p[k], &p[k + 1], &at[k + 1], sample))
+        .map(|k| {
+            edge_cost(
+                costs,
+                cd,
+                &p[k],
+                &p[k + 1],
+                &at[k + 1],
+                sample,
+                f64::INFINITY,
+            )
+            .expect("no bound to exceed")
+        })
         .collect();
     if p.len() < 3 {
         let total = edge.iter().sum();
@@ -119,6 +133,12 @@ pub fn refine(
     // are now: their steps would fail again, so they wait until a neighbour moves (a
     // trial's outcome depends on the three waypoints and the step alone).
     let mut settled = vec![false; p.len()];
+    let mut memo = Memo {
+        sample,
+        points: FxHashMap::default(),
+        edges: FxHashMap::default(),
+        key: Vec::new(),
+    };
     for _ in 0..options.max_sweeps {
         let mut kept = false;
         for i in 1..p.len() - 1 {
@@ -139,12 +159,19 @@ pub fn refine(
                     if l1 * (d0 + d1) >= before {
                         continue;
                     }
-                    let at_trial = costs.weighed_at(cd, &trial);
-                    let c0 = edge_cost(costs, cd, &p[i - 1], &trial, &at_trial, sample);
+                    let at_trial = memo.point(costs, cd, &trial);
+                    let bound = before - l1 * d1;
+                    let Some(c0) = memo.edge(costs, cd, &p[i - 1], &trial, &at_trial, bound) else {
+                        continue;
+                    };
                     if c0 + l1 * d1 >= before {
                         continue;
                     }
-                    let c1 = edge_cost(costs, cd, &trial, &p[i + 1], &at[i + 1], sample);
+                    let bound = before - 1e-12 - c0;
+                    let Some(c1) = memo.edge(costs, cd, &trial, &p[i + 1], &at[i + 1], bound)
+                    else {
+                        continue;
+                    };
                     if c0 + c1 >= before - 1e-12
                         || cd.in_collision(world, &trial)
                         || !cd.check_edge(world, &p[i - 1], &trial, mode).free
@@ -180,8 +207,54 @@ pub fn refine(
     (p, total)
 }
 
+/// The terms at the trial points and the costs of the trial edges measured so far, by their
+/// exact coordinates: a waypoint retried after one neighbour moved tries the same points and
+/// the same edges towards the other (both are functions of their coordinates alone, so the
+/// path found is the same).
+struct Memo {
+    /// The edges' sampling step (rad).
+    sample: f64,
+    points: FxHashMap<Vec<u64>, PointCost>,
+    edges: FxHashMap<Vec<u64>, f64>,
+    key: Vec<u64>,
+}
+
+impl Memo {
+    fn point(&mut self, costs: &mut CostModel<'_>, cd: &mut CollisionData, q: &[f64]) -> PointCost {
+        self.key.clear();
+        self.key.extend(q.iter().map(|x| x.to_bits()));
+        if let Some(pc) = self.points.get(&self.key[..]) {
+            return *pc;
+        }
+        let pc = costs.weighed_at(cd, q);
+        self.points.insert(self.key.clone(), pc);
+        pc
+    }
+
+    fn edge(
+        &mut self,
+        costs: &mut CostModel<'_>,
+        cd: &mut CollisionData,
+        a: &[f64],
+        b: &[f64],
+        at_b: &PointCost,
+        give_up_above: f64,
+    ) -> Option<f64> {
+        self.key.clear();
+        self.key.extend(a.iter().chain(b).map(|x| x.to_bits()));
+        if let Some(c) = self.edges.get(&self.key[..]) {
+            return Some(*c);
+        }
+        // Only costs measured in full are kept.
+        let c = edge_cost(costs, cd, a, b, at_b, self.sample, give_up_above)?;
+        self.edges.insert(self.key.clone(), c);
+        Some(c)
+    }
+}
+
 /// Eq. 1 of the straight edge a -> b sampled as [`segment_cost`](super::shortcut::segment_cost)
-/// samples it, with the terms at b given (`at_b`).
+/// samples it, with the terms at b given (`at_b`); `None` as soon as it is sure to exceed
+/// `give_up_above` (the pieces not yet measured cost at least l1 times their length).
 fn edge_cost(
     costs: &mut CostModel<'_>,
     cd: &mut CollisionData,
@@ -189,22 +262,30 @@ fn edge_cost(
     b: &[f64],
     at_b: &PointCost,
     sample: f64,
-) -> f64 {
+    give_up_above: f64,
+) -> Option<f64> {
     let len = distance(a, b);
+    let l1 = costs.weights.0[0];
     let uses_terms = costs.weights.0[1] > 0.0 || costs.weights.0[2] > 0.0;
     if !uses_terms {
-        return costs.weights.0[0] * len;
+        return Some(l1 * len);
     }
     let n = pieces(a, b, sample);
+    let piece = len / n as f64;
+    // Clear of rounding: a trial given up here fails its test on the full cost too.
+    let give_up_above = give_up_above + 1e-9 * give_up_above.abs();
     let mut q = a.to_vec();
-    let mut total = costs.edge(len / n as f64, at_b);
+    let mut total = costs.edge(piece, at_b);
     for k in 1..n {
+        if total + l1 * piece * (n - k) as f64 > give_up_above {
+            return None;
+        }
         let s = k as f64 / n as f64;
         for ((x, p), r) in q.iter_mut().zip(a).zip(b) {
             *x = p + s * (r - p);
         }
         let pc = costs.weighed_at(cd, &q);
-        total += costs.edge(len / n as f64, &pc);
+        total += costs.edge(piece, &pc);
     }
-    total
+    Some(total)
 }
