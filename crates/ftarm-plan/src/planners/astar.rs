@@ -39,8 +39,10 @@ use crate::collision::{CollisionData, CollisionWorld, EdgeMode};
 use crate::dose::DoseField;
 use crate::dose_points::{ArmPoints, DosePoint};
 use crate::error::{Result, input};
+use hashbrown::HashTable;
 use rayon::prelude::*;
-use rustc_hash::{FxHashMap, FxHashSet};
+use rustc_hash::{FxHashSet, FxHasher};
+use std::hash::{Hash, Hasher};
 use std::time::Instant;
 
 /// Options of the lattice A* planners.
@@ -132,7 +134,6 @@ pub enum Variant {
 
 /// What is known of a lattice node, kept across searches.
 struct Node {
-    key: Vec<i32>,
     q: Vec<f64>,
     /// Checked for collision and `cost` measured (lazily, when first popped).
     evaluated: bool,
@@ -144,7 +145,11 @@ struct Node {
 /// The lattice around the start: nodes by key, the goal as node 1, and the edges found blocked.
 struct Lattice<'a> {
     nodes: Vec<Node>,
-    index: FxHashMap<Vec<i32>, usize>,
+    /// Each node's lattice coordinates, `dof` per node in node order (the goal's unused).
+    keys: Vec<i32>,
+    /// The lattice nodes by their coordinates (ids, hashed and compared through `keys`: no
+    /// key is allocated).
+    index: HashTable<usize>,
     blocked: FxHashSet<(usize, usize)>,
     start: &'a [f64],
     goal: &'a [f64],
@@ -157,21 +162,40 @@ struct Lattice<'a> {
 const START: usize = 0;
 const GOAL: usize = 1;
 
+/// The hash of a node's lattice coordinates.
+fn key_hash(key: &[i32]) -> u64 {
+    let mut h = FxHasher::default();
+    key.hash(&mut h);
+    h.finish()
+}
+
 impl Lattice<'_> {
     /// The node at `key`, created (not yet evaluated) when new.
     fn node(&mut self, key: &[i32], q: &[f64]) -> usize {
-        if let Some(&id) = self.index.get(key) {
+        let dof = key.len();
+        let hash = key_hash(key);
+        let keys = &mut self.keys;
+        let at = |id: usize| id * dof..(id + 1) * dof;
+        if let Some(&id) = self.index.find(hash, |&id| keys[at(id)] == *key) {
             return id;
         }
+        let id = self.nodes.len();
         self.nodes.push(Node {
-            key: key.to_vec(),
             q: q.to_vec(),
             evaluated: false,
             collides: false,
             cost: PointCost::default(),
         });
-        self.index.insert(key.to_vec(), self.nodes.len() - 1);
-        self.nodes.len() - 1
+        keys.extend_from_slice(key);
+        self.index
+            .insert_unique(hash, id, |&id| key_hash(&keys[at(id)]));
+        id
+    }
+
+    /// Node `id`'s lattice coordinates.
+    fn key(&self, id: usize) -> &[i32] {
+        let dof = self.start.len();
+        &self.keys[id * dof..(id + 1) * dof]
     }
 
     fn is_blocked(&self, a: usize, b: usize) -> bool {
@@ -262,7 +286,7 @@ impl Graph for LatticeGraph<'_, '_, '_> {
         self.base_q.clear();
         self.base_q.extend_from_slice(&l.nodes[node].q);
         self.scratch_key.clear();
-        self.scratch_key.extend_from_slice(&l.nodes[node].key);
+        self.scratch_key.extend_from_slice(l.key(node));
         // The goal, when within one step in every joint.
         if self
             .base_q
@@ -373,7 +397,8 @@ fn plan_routed(
     let dof = model.dof();
     let mut lattice = Lattice {
         nodes: Vec::new(),
-        index: FxHashMap::default(),
+        keys: Vec::new(),
+        index: HashTable::new(),
         blocked: FxHashSet::default(),
         start,
         goal,
@@ -383,8 +408,9 @@ fn plan_routed(
         uses_terms,
     };
     lattice.node(&vec![0; dof], start);
+    // The goal is not on the lattice: its coordinates are never looked up.
+    lattice.keys.extend(std::iter::repeat_n(i32::MIN, dof));
     lattice.nodes.push(Node {
-        key: Vec::new(),
         q: goal.to_vec(),
         evaluated: false,
         collides: false,
