@@ -55,48 +55,49 @@ impl ChordShape {
     /// The length of the segment from `a` along the unit vector `dir` for `len` that lies
     /// inside the solid (m).
     pub fn chord(&self, a: Vector, dir: Vector, len: f64) -> f64 {
+        let local = || {
+            (
+                self.to_local.transform_point(a),
+                self.to_local.rotation * dir,
+            )
+        };
         let (lo, hi) = match &self.kind {
+            Kind::Cuboid(h) => {
+                let (o, d) = local();
+                (0..3).fold((0.0, len), |span, i| slab(span, o[i], d[i], h[i]))
+            }
+            Kind::Ball(r) => {
+                let (o, d) = local();
+                round(
+                    (0.0, len),
+                    o.dot(d),
+                    o.length_squared() - r * r,
+                    d.length_squared(),
+                )
+            }
+            Kind::Cylinder {
+                half_height,
+                radius,
+            } => {
+                let (o, d) = local();
+                let span = slab((0.0, len), o.y, d.y, *half_height);
+                round(
+                    span,
+                    o.x * d.x + o.z * d.z,
+                    o.x * o.x + o.z * o.z - radius * radius,
+                    d.x * d.x + d.z * d.z,
+                )
+            }
             Kind::Other(shape, pose) => {
+                // Entry from each end (0 when that end is inside): the chord lies between.
                 let forward = Ray::new(a, dir);
                 let backward = Ray::new(a + dir * len, -dir);
-                return match (
+                match (
                     shape.cast_ray(pose, &forward, len, true),
                     shape.cast_ray(pose, &backward, len, true),
                 ) {
-                    (Some(t0), Some(t1)) => (len - t0 - t1).max(0.0),
-                    _ => 0.0,
-                };
-            }
-            kind => {
-                let o = self.to_local.transform_point(a);
-                let d = self.to_local.rotation * dir;
-                match kind {
-                    Kind::Cuboid(h) => {
-                        let mut span = (0.0, len);
-                        for i in 0..3 {
-                            span = slab(span, o[i], d[i], h[i]);
-                        }
-                        span
-                    }
-                    Kind::Ball(r) => round(
-                        (0.0, len),
-                        o.dot(d),
-                        o.length_squared() - r * r,
-                        d.length_squared(),
-                    ),
-                    Kind::Cylinder {
-                        half_height,
-                        radius,
-                    } => {
-                        let span = slab((0.0, len), o.y, d.y, *half_height);
-                        round(
-                            span,
-                            o.x * d.x + o.z * d.z,
-                            o.x * o.x + o.z * o.z - radius * radius,
-                            d.x * d.x + d.z * d.z,
-                        )
-                    }
-                    Kind::Other(..) => unreachable!("handled above"),
+                    (Some(t0), Some(t1)) => (t0, len - t1),
+                    _ => EMPTY,
                 }
             }
         };
