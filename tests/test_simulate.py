@@ -14,8 +14,10 @@ def setup():
     scene = ftarm.Scene.builtin("seed3boxes")
     # The plan the controller tests were written on (Eq. 1's lattice search on): IASA's default
     # plan has since become shorter, and on it the NTSM's tool deviation 56 ms after the loss of
-    # effectiveness is 1.12 mm, which the randomised fault benchmark is to take up.
-    traj = ftarm.plan(robot, scene, planner={"iastar": {"search_ratio": 1e9}}).smooth().retime()
+    # effectiveness is 1.12 mm, which the randomised fault benchmark is to take up. Accelerations
+    # at half the default, as they were: with the time-optimal retiming's full default, 1.004 mm.
+    res = ftarm.plan(robot, scene, planner={"iastar": {"search_ratio": 1e9}})
+    traj = res.smooth().retime(acceleration_limits=robot.limits["velocity"])
     return robot, traj
 
 

@@ -94,7 +94,10 @@ def fault_tolerance_trajectory(robot: Robot | None = None):
     res = plan(robot, Scene.builtin("seed3boxes"), planner={"iastar": {"search_ratio": 1e9}})
     if not res.success:
         raise PlanningError(f"the benchmark's plan failed: {res.reason}")
-    return res.smooth().retime(velocity_scale=0.25, dt=1e-3)
+    # Accelerations at half the default (the velocity limits per second): the time-optimal
+    # retiming then gives the trajectory its figures were measured on (the profile before it
+    # gave each joint half its acceleration limit along the path).
+    return res.smooth().retime(velocity_scale=0.25, acceleration_limits=robot.limits["velocity"], dt=1e-3)
 
 
 def run_metrics(r) -> dict[str, Any]:

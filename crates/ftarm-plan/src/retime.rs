@@ -2,15 +2,18 @@
 //! acceleration limits, sampled at the control rate.
 //!
 //! Along the path's arc length s (joint space), with q' = dq/ds and q'' = d2q/ds2 from the
-//! path, qd = q' sd and qdd = q'' sd^2 + q' sdd. Half of each joint's acceleration limit a_j is
-//! given to each term: sd <= sqrt(a_j / (2 |q''_j|)) and |sdd| <= a_j / (2 |q'_j|); with the
-//! velocity limits sd <= v_j / |q'_j|, that bounds sd(s) from above (the velocity limit
-//! curve; 0 at the ends and at any corner where the tangent jumps). A forward pass (accelerate
-//! as hard as allowed) and a backward pass (brake as hard as allowed) then give the fastest
-//! profile under that curve: time-optimal for the split acceleration budget.
+//! path, qd = q' sd and qdd = q'' sd^2 + q' sdd. With x = sd^2 and u = sdd, every limit is
+//! linear in (x, u): |q'_j| x^(1/2) <= v_j and -a_j <= q''_j x + q'_j u <= a_j. On a grid s_0 ..
+//! s_N with u constant between grid points (x_{k+1} = x_k + 2 ds_k u_k), this is TOPP-RA's
+//! reachability analysis (Pham and Pham, IEEE T-RO 2018): a backward pass gives, at each grid
+//! point, the largest x from which the arm can still come to rest at the goal within the
+//! limits (each an exact two-variable linear program); a forward pass from rest then takes the
+//! largest u that stays in those sets. The result is the time-optimal profile on the grid,
+//! each joint's whole acceleration limit in use (not split between the path's curvature and
+//! its tangential acceleration). x is 0 at the ends and at any corner where the tangent jumps.
 
 use crate::error::{Result, input};
-use crate::smoothing::SmoothPath;
+use crate::smoothing::{PathSample, SmoothPath};
 
 /// Limits and rates of the time parameterisation.
 #[derive(Clone, Debug)]
@@ -77,50 +80,7 @@ pub fn retime(path: &SmoothPath, o: &RetimeOptions) -> Result<Trajectory> {
             qdd: vec![vec![0.0; dof]],
         });
     }
-    // The velocity limit curve and the tangential acceleration bound, per sample.
-    let mut cap = vec![f64::INFINITY; n];
-    let mut acc = vec![f64::INFINITY; n];
-    for (k, p) in samples.iter().enumerate() {
-        for j in 0..dof {
-            let (v, a) = (o.velocity_limits[j], o.acceleration_limits[j]);
-            let (d1, d2) = (p.dq[j].abs(), p.ddq[j].abs());
-            if d1 > 0.0 {
-                cap[k] = cap[k].min(v / d1);
-                acc[k] = acc[k].min(0.5 * a / d1);
-            }
-            if d2 > 0.0 {
-                cap[k] = cap[k].min((0.5 * a / d2).sqrt());
-            }
-        }
-    }
-    cap[0] = 0.0;
-    cap[n - 1] = 0.0;
-    // A tangent that jumps (an unblended corner) must be passed at rest.
-    for k in 1..n - 1 {
-        let jump = samples[k]
-            .dq
-            .iter()
-            .zip(&samples[k + 1].dq)
-            .map(|(a, b)| (a - b).abs())
-            .fold(0.0, f64::max);
-        if jump > 1e-6
-            && samples[k + 1].ddq.iter().all(|x| *x == 0.0)
-            && samples[k].ddq.iter().all(|x| *x == 0.0)
-        {
-            cap[k] = 0.0;
-        }
-    }
-    let mut sd = cap.clone();
-    for k in 0..n - 1 {
-        let ds = samples[k + 1].s - samples[k].s;
-        let a = acc[k].min(acc[k + 1]);
-        sd[k + 1] = sd[k + 1].min((sd[k] * sd[k] + 2.0 * a * ds).sqrt());
-    }
-    for k in (0..n - 1).rev() {
-        let ds = samples[k + 1].s - samples[k].s;
-        let a = acc[k].min(acc[k + 1]);
-        sd[k] = sd[k].min((sd[k + 1] * sd[k + 1] + 2.0 * a * ds).sqrt());
-    }
+    let sd = time_optimal_speeds(&samples, o);
     // Times at the samples.
     let mut times = vec![0.0; n];
     for k in 0..n - 1 {
@@ -184,4 +144,127 @@ pub fn retime(path: &SmoothPath, o: &RetimeOptions) -> Result<Trajectory> {
         *q = samples[n - 1].q.clone();
     }
     Ok(traj)
+}
+
+/// u <= slope x + offset (an upper bound on sdd) or u >= slope x + offset (a lower one).
+#[derive(Clone, Copy)]
+struct Line {
+    slope: f64,
+    offset: f64,
+}
+
+impl Line {
+    fn at(self, x: f64) -> f64 {
+        self.slope * x + self.offset
+    }
+}
+
+/// The limits at one grid point: the bounds on u as lines in x, and x's own cap.
+struct Stage {
+    upper: Vec<Line>,
+    lower: Vec<Line>,
+    cap: f64,
+}
+
+impl Stage {
+    fn new(p: &PathSample, o: &RetimeOptions) -> Stage {
+        let mut st = Stage {
+            upper: Vec::with_capacity(p.dq.len() + 1),
+            lower: Vec::with_capacity(p.dq.len() + 1),
+            cap: f64::INFINITY,
+        };
+        for j in 0..p.dq.len() {
+            let (v, a) = (o.velocity_limits[j], o.acceleration_limits[j]);
+            let (d1, d2) = (p.dq[j], p.ddq[j]);
+            if d1.abs() > 1e-12 {
+                st.cap = st.cap.min((v / d1).powi(2));
+                let slope = -d2 / d1;
+                st.upper.push(Line {
+                    slope,
+                    offset: a / d1.abs(),
+                });
+                st.lower.push(Line {
+                    slope,
+                    offset: -a / d1.abs(),
+                });
+            } else if d2 != 0.0 {
+                st.cap = st.cap.min(a / d2.abs());
+            }
+        }
+        st
+    }
+
+    /// The largest x in [0, cap] at which some u meets every bound: upper(x) >= lower(x) for
+    /// each pair, a bound on x wherever the pair's lines close (x = 0, at rest, always works).
+    fn largest_feasible(&self) -> f64 {
+        let mut best = self.cap;
+        for up in &self.upper {
+            for lo in &self.lower {
+                let closing = up.slope - lo.slope;
+                if closing < 0.0 {
+                    best = best.min((lo.offset - up.offset) / closing);
+                }
+            }
+        }
+        best.max(0.0)
+    }
+}
+
+/// sd at each sample: the time-optimal profile from rest to rest (see the module's doc).
+fn time_optimal_speeds(samples: &[PathSample], o: &RetimeOptions) -> Vec<f64> {
+    let n = samples.len();
+    let mut stages: Vec<Stage> = samples.iter().map(|p| Stage::new(p, o)).collect();
+    stages[0].cap = 0.0;
+    stages[n - 1].cap = 0.0;
+    // A tangent that jumps (an unblended corner) must be passed at rest.
+    for k in 1..n - 1 {
+        let jump = samples[k]
+            .dq
+            .iter()
+            .zip(&samples[k + 1].dq)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        if jump > 1e-6
+            && samples[k + 1].ddq.iter().all(|x| *x == 0.0)
+            && samples[k].ddq.iter().all(|x| *x == 0.0)
+        {
+            stages[k].cap = 0.0;
+        }
+    }
+    // Backward: reach[k], the largest x at k from which rest at the goal stays reachable.
+    let mut reach = vec![0.0f64; n];
+    for k in (0..n - 1).rev() {
+        let ds = samples[k + 1].s - samples[k].s;
+        let st = &mut stages[k];
+        if ds <= 0.0 {
+            reach[k] = st.cap.min(reach[k + 1]);
+            continue;
+        }
+        // x + 2 ds u must land in [0, reach[k + 1]].
+        st.upper.push(Line {
+            slope: -0.5 / ds,
+            offset: 0.5 * reach[k + 1] / ds,
+        });
+        st.lower.push(Line {
+            slope: -0.5 / ds,
+            offset: 0.0,
+        });
+        reach[k] = st.largest_feasible();
+    }
+    // Forward: from rest, the largest u that keeps the next point reachable.
+    let mut x = vec![0.0f64; n];
+    for k in 0..n - 1 {
+        let ds = samples[k + 1].s - samples[k].s;
+        if ds <= 0.0 {
+            x[k + 1] = x[k].min(reach[k + 1]);
+            continue;
+        }
+        let u = stages[k]
+            .upper
+            .iter()
+            .map(|l| l.at(x[k]))
+            .fold(f64::INFINITY, f64::min);
+        x[k + 1] = (x[k] + 2.0 * ds * u).clamp(0.0, reach[k + 1]);
+    }
+    x.iter().map(|v| v.sqrt()).collect()
 }

@@ -128,8 +128,9 @@ fn retimed_trajectories_respect_the_limits_and_follow_the_path() {
         .flat_map(|k| (0..6).map(move |j| (k, j)))
         .map(|(k, j)| traj.qdd[k][j].abs() / a[j])
         .fold(0.0, f64::max);
+    // Time-optimal: a joint's whole acceleration limit is used somewhere, not half of it.
     assert!(
-        peak_v > 0.95 || peak_a > 0.45,
+        peak_a > 0.95,
         "peak velocity share {peak_v}, acceleration share {peak_a}"
     );
     // Every sample of the trajectory is collision-free.
@@ -143,6 +144,56 @@ fn retimed_trajectories_respect_the_limits_and_follow_the_path() {
     };
     let e = retime(&smoothed, &bad).unwrap_err().to_string();
     assert!(e.contains("acceleration_limits[2]"), "{e}");
+}
+
+/// Rest to rest along a straight line, the slowest joint moving `dist` at limits v and a:
+/// a trapezoid (dist / v + v / a) where it reaches v, else a triangle (2 sqrt(dist / a)).
+fn bang_bang(dist: f64, v: f64, a: f64) -> f64 {
+    if dist >= v * v / a {
+        dist / v + v / a
+    } else {
+        2.0 * (dist / a).sqrt()
+    }
+}
+
+#[test]
+fn a_straight_line_is_retimed_in_the_bang_bang_time() {
+    let o = RetimeOptions {
+        velocity_limits: vec![1.0, 2.0, 3.0],
+        acceleration_limits: vec![2.0, 1.0, 4.0],
+        dt: 1e-3,
+        ds: 0.002,
+    };
+    // Each joint in turn is the one that limits: time = max_j bang_bang(|dq_j|, v_j, a_j) as
+    // the joints move in proportion (trapezoids reaching the limit and triangles that do not).
+    for (a, b) in [
+        (vec![0.0, 0.0, 0.0], vec![1.5, 0.3, -0.2]),
+        (vec![0.0, 0.0, 0.0], vec![0.1, 2.5, 0.4]),
+        (vec![0.2, -0.1, 0.0], vec![0.3, 0.0, 0.3]),
+        (vec![0.0, 0.0, 0.0], vec![0.2, 0.1, 6.0]),
+    ] {
+        let line = ftarm_plan::SmoothPath::polyline(&[a.clone(), b.clone()]);
+        let traj = retime(&line, &o).unwrap();
+        let l: f64 = a
+            .iter()
+            .zip(&b)
+            .map(|(x, y)| (x - y).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        // Along the path, s-limits are v_j / |u_j| and a_j / |u_j|.
+        let expected = (0..3)
+            .filter(|&j| b[j] != a[j])
+            .map(|j| {
+                let u = (b[j] - a[j]).abs() / l;
+                bang_bang(l, o.velocity_limits[j] / u, o.acceleration_limits[j] / u)
+            })
+            .fold(0.0, f64::max);
+        assert!(
+            (traj.duration() - expected).abs() <= o.dt + 1e-3 * expected,
+            "{a:?} -> {b:?}: {} s, bang-bang {expected} s",
+            traj.duration()
+        );
+    }
 }
 
 #[test]
