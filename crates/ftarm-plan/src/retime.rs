@@ -8,7 +8,9 @@
 //! reachability analysis (Pham and Pham, IEEE T-RO 2018): a backward pass gives, at each grid
 //! point, the largest x from which the arm can still come to rest at the goal within the
 //! limits (each an exact two-variable linear program); a forward pass from rest then takes the
-//! largest u that stays in those sets. The result is the time-optimal profile on the grid,
+//! largest u that stays in those sets. Each step's accelerations are bounded at both of its
+//! ends (TOPP-RA's interpolation scheme), so that a curvature that starts between two grid
+//! points is not passed too fast. The result is the time-optimal profile on the grid,
 //! each joint's whole acceleration limit in use (not split between the path's curvature and
 //! its tangential acceleration). x is 0 at the ends and at any corner where the tangent jumps.
 
@@ -167,31 +169,44 @@ struct Stage {
 }
 
 impl Stage {
-    fn new(p: &PathSample, o: &RetimeOptions) -> Stage {
+    /// The limits on the step from `p` to `next` (`ds` further along): velocities at `p`, and
+    /// each joint's acceleration at both ends, where x is x_k and x_k + 2 ds u (so the limits
+    /// hold where the path's curvature starts or ends between two samples too).
+    fn new(p: &PathSample, next: Option<(&PathSample, f64)>, o: &RetimeOptions) -> Stage {
+        let dof = p.dq.len();
         let mut st = Stage {
-            upper: Vec::with_capacity(p.dq.len() + 1),
-            lower: Vec::with_capacity(p.dq.len() + 1),
+            upper: Vec::with_capacity(2 * dof + 1),
+            lower: Vec::with_capacity(2 * dof + 1),
             cap: f64::INFINITY,
         };
-        for j in 0..p.dq.len() {
+        for j in 0..dof {
             let (v, a) = (o.velocity_limits[j], o.acceleration_limits[j]);
-            let (d1, d2) = (p.dq[j], p.ddq[j]);
-            if d1.abs() > 1e-12 {
-                st.cap = st.cap.min((v / d1).powi(2));
-                let slope = -d2 / d1;
-                st.upper.push(Line {
-                    slope,
-                    offset: a / d1.abs(),
-                });
-                st.lower.push(Line {
-                    slope,
-                    offset: -a / d1.abs(),
-                });
-            } else if d2 != 0.0 {
-                st.cap = st.cap.min(a / d2.abs());
+            if p.dq[j].abs() > 1e-12 {
+                st.cap = st.cap.min((v / p.dq[j]).powi(2));
+            }
+            st.bound(p.ddq[j], p.dq[j], a);
+            if let Some((q, ds)) = next {
+                st.bound(q.ddq[j], q.dq[j] + 2.0 * ds * q.ddq[j], a);
             }
         }
         st
+    }
+
+    /// -a <= cx x + cu u <= a: two bounds on u, or one on x where u has no part in it.
+    fn bound(&mut self, cx: f64, cu: f64, a: f64) {
+        if cu.abs() > 1e-12 {
+            let slope = -cx / cu;
+            self.upper.push(Line {
+                slope,
+                offset: a / cu.abs(),
+            });
+            self.lower.push(Line {
+                slope,
+                offset: -a / cu.abs(),
+            });
+        } else if cx != 0.0 {
+            self.cap = self.cap.min(a / cx.abs());
+        }
     }
 
     /// The largest x in [0, cap] at which some u meets every bound: upper(x) >= lower(x) for
@@ -213,7 +228,15 @@ impl Stage {
 /// sd at each sample: the time-optimal profile from rest to rest (see the module's doc).
 fn time_optimal_speeds(samples: &[PathSample], o: &RetimeOptions) -> Vec<f64> {
     let n = samples.len();
-    let mut stages: Vec<Stage> = samples.iter().map(|p| Stage::new(p, o)).collect();
+    let mut stages: Vec<Stage> = (0..n)
+        .map(|k| {
+            let next = samples
+                .get(k + 1)
+                .map(|q| (q, q.s - samples[k].s))
+                .filter(|(_, ds)| *ds > 0.0);
+            Stage::new(&samples[k], next, o)
+        })
+        .collect();
     stages[0].cap = 0.0;
     stages[n - 1].cap = 0.0;
     // A tangent that jumps (an unblended corner) must be passed at rest.

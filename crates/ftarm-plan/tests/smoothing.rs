@@ -105,7 +105,7 @@ fn retimed_trajectories_respect_the_limits_and_follow_the_path() {
                 traj.qd[k][j]
             );
             assert!(
-                traj.qdd[k][j].abs() <= a[j] * 1.05,
+                traj.qdd[k][j].abs() <= a[j] * (1.0 + 1e-6),
                 "qdd[{k}][{j}] = {}",
                 traj.qdd[k][j]
             );
