@@ -765,3 +765,45 @@ fn a_paths_free_balls_prove_only_free_edges() {
         total.1
     );
 }
+
+#[test]
+fn hull_obstacles_collide_exactly_where_their_distance_is_zero() {
+    // Two convex hulls in the arm's reach (an elongated rock and a flat slab, each a random
+    // cloud): the enclosing-capsule test that runs before GJK never calls a colliding
+    // configuration free, nor a free one colliding.
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+    let mut cloud = |scale: [f64; 3]| -> Vec<[f64; 3]> {
+        (0..60)
+            .map(|_| std::array::from_fn(|k| scale[k] * rng.random_range(-1.0..1.0)))
+            .collect()
+    };
+    let hull = |name: &str, points: Vec<[f64; 3]>, at: [f64; 3], yaw: f64| Obstacle {
+        name: name.into(),
+        shape: ShapeSpec::ConvexMesh { points },
+        pose: Se3::new(
+            *nalgebra::Rotation3::from_euler_angles(0.3, 0.0, yaw).matrix(),
+            Vector3::from(at),
+        ),
+        attenuation: None,
+    };
+    let obstacles = vec![
+        hull("rock", cloud([0.25, 0.06, 0.08]), [0.45, 0.15, 0.3], 0.7),
+        hull("slab", cloud([0.2, 0.2, 0.03]), [-0.1, -0.45, 0.2], -0.4),
+    ];
+    let w = ur5_world(&obstacles);
+    let mut cd = CollisionData::new(&w);
+    let (mut hits, mut free) = (0, 0);
+    for q in random_configs(3000, 23) {
+        let colliding = cd.in_collision(&w, &q);
+        let c = cd.clearance(&w, &q);
+        // Padding 0: colliding exactly where the closest pair's signed distance is <= 0.
+        assert_eq!(colliding, c.distance <= 0.0, "{q:?}: clearance {c:?}");
+        if colliding {
+            hits += 1;
+        } else {
+            free += 1;
+        }
+    }
+    assert!(hits > 100 && free > 100, "{hits} colliding, {free} free");
+}

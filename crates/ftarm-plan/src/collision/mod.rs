@@ -4,6 +4,7 @@
 pub(crate) mod chord;
 pub mod convert;
 pub mod edge;
+pub mod enclosing;
 pub mod hull;
 pub mod mesh_io;
 pub mod narrow;

@@ -240,6 +240,43 @@ pub(crate) fn cylinder_lower_bound(
     Some(capsuled.max(boxed).max(0.0))
 }
 
+/// A lower bound on the distance of a pair with a convex hull in it (None for other pairs,
+/// and for pairs with a shape that has no enclosing capsule or box form): each hull replaced
+/// by its enclosing capsule (see `enclosing`), a cylinder by the capsule on its axis, and the
+/// closed forms then applied. Enclosing shapes are never closer than the shapes they hold.
+#[inline]
+pub(crate) fn hull_lower_bound(
+    cd: &CollisionData,
+    world: &CollisionWorld,
+    i: usize,
+    j: usize,
+) -> Option<f64> {
+    let (oi, oj) = (&world.objects[i], &world.objects[j]);
+    if oi.enclosing.is_none() && oj.enclosing.is_none() {
+        return None;
+    }
+    let round = |k: usize| -> Option<f64> {
+        let o = &world.objects[k];
+        match o.prim {
+            Prim::Capsule { radius, .. }
+            | Prim::Ball { radius }
+            | Prim::Cylinder { radius, .. } => Some(radius),
+            Prim::Other => o.enclosing.map(|e| e.radius),
+            Prim::Cuboid { .. } => None,
+        }
+    };
+    let seg = |k: usize| Segment::new(pv(&cd.seg[k][0]), pv(&cd.seg[k][1]));
+    let d = match (round(i), round(j)) {
+        (Some(ri), Some(rj)) => {
+            query::details::distance_segment_segment(&Pose::IDENTITY, &seg(i), &seg(j)) - ri - rj
+        }
+        (Some(r), None) => round_against_box(cd, j, oj.prim, &cd.seg[i], r)?,
+        (None, Some(r)) => round_against_box(cd, i, oi.prim, &cd.seg[j], r)?,
+        (None, None) => return None,
+    };
+    Some(d.max(0.0))
+}
+
 fn round_against_cylinder_box(
     cd: &CollisionData,
     k: usize,

@@ -65,6 +65,9 @@ impl CollisionData {
         if narrow::cylinder_lower_bound(self, world, i, j, padding).is_some_and(|lb| lb > padding) {
             return false;
         }
+        if narrow::hull_lower_bound(self, world, i, j).is_some_and(|lb| lb > padding) {
+            return false;
+        }
         let costly = world.objects[i].costly || world.objects[j].costly;
         if costly && !self.obbs_overlap(world, i, j, padding) {
             return false;
@@ -195,6 +198,7 @@ impl CollisionData {
             if self.box_gap(i, j) < best {
                 if narrow::cylinder_lower_bound(self, world, i, j, best)
                     .is_some_and(|lb| lb >= best)
+                    || narrow::hull_lower_bound(self, world, i, j).is_some_and(|lb| lb >= best)
                 {
                     continue;
                 }

@@ -44,6 +44,9 @@ pub struct Object {
     pub(crate) prim: Prim,
     /// Convex hulls: support points by hill climbing (see `hull`), for GJK.
     pub(crate) climb: Option<Arc<super::hull::ClimbingHull>>,
+    /// Convex hulls: an enclosing capsule (ends in the joint frame), whose closed-form
+    /// distances bound the hull's from below before GJK runs.
+    pub(crate) enclosing: Option<super::enclosing::Capsule>,
 }
 
 impl Object {
@@ -517,6 +520,14 @@ impl Object {
             .as_convex_polyhedron()
             .map(|h| Arc::new(super::hull::ClimbingHull::new(h)));
         let center = local.act_point(&vec_from_parry(sphere.center));
+        let enclosing = shape.as_convex_polyhedron().and_then(|h| {
+            let points: Vec<Vector3<f64>> = h.points().iter().map(|p| vec_from_parry(*p)).collect();
+            super::enclosing::enclosing_capsule(&points).map(|c| super::enclosing::Capsule {
+                a: local.act_point(&c.a),
+                b: local.act_point(&c.b),
+                radius: c.radius,
+            })
+        });
         Object {
             name,
             owner,
@@ -533,6 +544,7 @@ impl Object {
             costly,
             prim,
             climb,
+            enclosing,
         }
     }
 }
@@ -712,6 +724,9 @@ impl CollisionData {
             self.seg[k] = [wa, wb];
             self.world_ready[k] = false;
             return;
+        }
+        if let Some(e) = &o.enclosing {
+            self.seg[k] = [m.act_point(&e.a), m.act_point(&e.b)];
         }
         let x = m.compose(&o.local);
         let c = x.act_point(&o.box_center);
