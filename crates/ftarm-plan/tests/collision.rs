@@ -807,3 +807,38 @@ fn hull_obstacles_collide_exactly_where_their_distance_is_zero() {
     }
     assert!(hits > 100 && free > 100, "{hits} colliding, {free} free");
 }
+
+#[test]
+fn a_one_joint_move_from_a_free_configuration_is_checked_as_in_full() {
+    // `in_collision_after_move` checks only the pairs the moved joint moves relative to each
+    // other; from a free configuration its answer must be `in_collision`'s, for every joint
+    // (the base's pan moves all the arm against the boxes, the last wrist only the tool end).
+    let w = ur5_world(&three_boxes());
+    let mut cd = CollisionData::new(&w);
+    let configs = random_configs(1500, 31);
+    let (mut agree_hit, mut agree_free) = (0, 0);
+    for (k, qa) in configs.iter().enumerate() {
+        if cd.in_collision(&w, qa) {
+            continue;
+        }
+        for j in 0..6 {
+            let mut qb = *qa;
+            qb[j] += 0.4 * configs[(k + 7 * j + 1) % configs.len()][j];
+            let full = cd.in_collision(&w, &qb);
+            assert_eq!(
+                cd.in_collision_after_move(&w, &qb, j),
+                full,
+                "config {k}, joint {j}"
+            );
+            if full {
+                agree_hit += 1;
+            } else {
+                agree_free += 1;
+            }
+        }
+    }
+    assert!(
+        agree_hit > 100 && agree_free > 100,
+        "{agree_hit} colliding, {agree_free} free"
+    );
+}

@@ -53,6 +53,35 @@ impl CollisionData {
         }
     }
 
+    /// Whether the arm collides at q, given that it is free (every pair apart) at a
+    /// configuration that differs from q in joint `moved` (0-based) alone, as a lattice
+    /// neighbour does. Only the pairs that joint moves relative to each other (one object
+    /// carried by it, the other not) are checked: the others keep their relative poses, and so
+    /// stay apart. The answer is `in_collision`'s.
+    pub fn in_collision_after_move(
+        &mut self,
+        world: &CollisionWorld,
+        q: &[f64],
+        moved: usize,
+    ) -> bool {
+        if !world.static_collisions.is_empty() {
+            return true;
+        }
+        self.update(world, q);
+        let (model, joint) = (&world.model, moved + 1);
+        let carried = |k: usize| model.supports(joint, world.objects[k].joint);
+        match (0..world.pairs.len()).find(|&p| {
+            let (i, j) = world.pairs[p];
+            carried(i) != carried(j) && self.pair_collides(world, i, j)
+        }) {
+            Some(p) => {
+                self.last_hit = p;
+                true
+            }
+            None => false,
+        }
+    }
+
     #[inline]
     pub(crate) fn pair_collides(&mut self, world: &CollisionWorld, i: usize, j: usize) -> bool {
         let padding = world.pair_padding(j);

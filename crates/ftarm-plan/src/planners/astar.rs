@@ -32,7 +32,7 @@ use super::cost::{CostModel, PointCost, Weights};
 use super::partial_shortcut::partial_shortcut;
 use super::refine::{RefineOptions, refine, split};
 use super::rrt::{RrtOptions, Sampler};
-use super::search::{Graph, Popped, Search, astar};
+use super::search::{Graph, NO_PARENT, Popped, Search, astar};
 use super::shortcut::{segment_cost, shortcut};
 use super::{PlanResult, PlanStatus, StopCondition, distance};
 use crate::collision::{CollisionData, CollisionWorld, EdgeMode};
@@ -217,10 +217,27 @@ impl Lattice<'_> {
         cd: &mut CollisionData,
         costs: &mut CostModel<'_>,
         id: usize,
+        free_neighbour: Option<usize>,
     ) {
+        // A lattice neighbour of a free node differs from it in one joint: only the pairs that
+        // joint moves need checking.
+        let dof = self.start.len();
+        let moved = free_neighbour
+            .filter(|&f| f != GOAL && id != GOAL)
+            .and_then(|f| {
+                let (a, b) = (self.key(f), self.key(id));
+                let mut differ = (0..dof).filter(|&j| a[j] != b[j]);
+                match (differ.next(), differ.next()) {
+                    (Some(j), None) => Some(j),
+                    _ => None,
+                }
+            });
         let n = &mut self.nodes[id];
         n.evaluated = true;
-        n.collides = cd.in_collision(world, &n.q);
+        n.collides = match moved {
+            Some(j) => cd.in_collision_after_move(world, &n.q, j),
+            None => cd.in_collision(world, &n.q),
+        };
         if !n.collides && self.uses_terms {
             n.cost = costs.weighed_at(cd, &n.q);
         }
@@ -270,7 +287,8 @@ impl Graph for LatticeGraph<'_, '_, '_> {
         if l.nodes[node].evaluated {
             return Popped::Accept;
         }
-        l.evaluate(self.world, self.cd, self.costs, node);
+        let free_parent = (parent != NO_PARENT).then_some(parent);
+        l.evaluate(self.world, self.cd, self.costs, node, free_parent);
         if l.nodes[node].collides {
             return Popped::Reject;
         }
@@ -418,7 +436,7 @@ fn plan_routed(
     });
     // The endpoints are known free; their terms are measured now.
     for id in [START, GOAL] {
-        lattice.evaluate(world, &mut cd, &mut costs, id);
+        lattice.evaluate(world, &mut cd, &mut costs, id, None);
     }
     // The straight edge, when free, is the path to beat (IASA): the shortest outright when
     // Eq. 1 is the length alone, else the search queues only what could cost less.
