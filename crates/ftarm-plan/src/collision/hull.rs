@@ -3,8 +3,9 @@
 //! parry's `ConvexPolyhedron` finds a support point by scanning every vertex; the UR5's link
 //! hulls have 170-220. On a convex polytope, a linear function has no local maximum on the
 //! vertex-edge graph that is not global (the simplex method's argument), so walking to a better
-//! neighbour until none is better finds the support point; starting from the previous answer
-//! (GJK asks in slowly turning directions) takes a few steps. Ties (a face or an edge
+//! neighbour until none is better finds the support point. A walk starts from the previous
+//! answer (GJK asks in slowly turning directions) or from the support vertex stored for the
+//! direction's cell of a cube map (384 cells), whichever is higher: a few steps. Ties (a face or an edge
 //! perpendicular to the direction) end at the lowest-index vertex of the tied plateau, so the
 //! answer does not depend on where the walk started.
 
@@ -19,9 +20,44 @@ pub struct ClimbingHull {
     neighbours: Vec<u32>,
     /// The last support vertex (any thread's): where the next walk may start.
     hint: AtomicU32,
-    /// The support vertex of each octant's diagonal direction (index: the signs of x, y, z as
-    /// bits): the other place a walk may start, whichever of the two is higher.
-    octant: [u32; 8],
+    /// The support vertex of the centre direction of each cell of a cube map (6 faces of
+    /// `CUBE` x `CUBE` cells; see `cube_cell`): the other place a walk may start, whichever of
+    /// the two is higher. A cell's vertex is at most a few steps from any of its directions'.
+    cube: Vec<u32>,
+}
+
+/// Cells per side of each face of the start table's cube map.
+const CUBE: usize = 8;
+
+/// The cube-map cell of a direction: the face of its largest coordinate (and that sign), and
+/// the cell of the other two coordinates divided by it, each in [-1, 1].
+fn cube_cell(d: Vector) -> usize {
+    let a = [d.x.abs(), d.y.abs(), d.z.abs()];
+    let axis = if a[0] >= a[1] && a[0] >= a[2] {
+        0
+    } else if a[1] >= a[2] {
+        1
+    } else {
+        2
+    };
+    let c = [d.x, d.y, d.z];
+    let (u, v) = (c[(axis + 1) % 3] / a[axis], c[(axis + 2) % 3] / a[axis]);
+    let bin = |x: f64| (((x + 1.0) * 0.5 * CUBE as f64) as usize).min(CUBE - 1);
+    let face = 2 * axis + (c[axis] < 0.0) as usize;
+    (face * CUBE + bin(u)) * CUBE + bin(v)
+}
+
+/// The centre direction of cube-map cell `k` (the inverse of `cube_cell` at the cell's middle).
+fn cube_centre(k: usize) -> Vector {
+    let (face, rest) = (k / (CUBE * CUBE), k % (CUBE * CUBE));
+    let centre = |i: usize| (i as f64 + 0.5) / CUBE as f64 * 2.0 - 1.0;
+    let (u, v) = (centre(rest / CUBE), centre(rest % CUBE));
+    let axis = face / 2;
+    let mut c = [0.0; 3];
+    c[axis] = if face % 2 == 1 { -1.0 } else { 1.0 };
+    c[(axis + 1) % 3] = u;
+    c[(axis + 2) % 3] = v;
+    Vector::new(c[0], c[1], c[2])
 }
 
 impl ClimbingHull {
@@ -42,28 +78,23 @@ impl ClimbingHull {
             neighbours.extend_from_slice(adj);
             offsets.push(neighbours.len() as u32);
         }
-        let octant = std::array::from_fn(|k| {
-            let d = Vector::new(
-                if k & 1 != 0 { -1.0 } else { 1.0 },
-                if k & 2 != 0 { -1.0 } else { 1.0 },
-                if k & 4 != 0 { -1.0 } else { 1.0 },
-            );
-            let scan = |best: (u32, f64), (i, p): (usize, &Vector)| {
-                let v = p.dot(d);
-                if v > best.1 { (i as u32, v) } else { best }
-            };
+        let scan = |d: Vector| {
             points
                 .iter()
                 .enumerate()
-                .fold((0, f64::NEG_INFINITY), scan)
+                .fold((0u32, f64::NEG_INFINITY), |best, (i, p)| {
+                    let v = p.dot(d);
+                    if v > best.1 { (i as u32, v) } else { best }
+                })
                 .0
-        });
+        };
+        let cube = (0..6 * CUBE * CUBE).map(|k| scan(cube_centre(k))).collect();
         ClimbingHull {
             points,
             offsets,
             neighbours,
             hint: AtomicU32::new(0),
-            octant,
+            cube,
         }
     }
 
@@ -73,32 +104,33 @@ impl ClimbingHull {
 
     /// The index of a support vertex in direction `dir`.
     pub fn support_vertex(&self, dir: Vector) -> u32 {
-        let k =
-            (dir.x < 0.0) as usize | ((dir.y < 0.0) as usize) << 1 | ((dir.z < 0.0) as usize) << 2;
-        let (a, b) = (self.hint.load(Ordering::Relaxed), self.octant[k]);
+        let (a, b) = (self.hint.load(Ordering::Relaxed), self.cube[cube_cell(dir)]);
         let (da, db) = (
             self.points[a as usize].dot(dir),
             self.points[b as usize].dot(dir),
         );
         let (mut v, mut best) = if da >= db { (a, da) } else { (b, db) };
-        loop {
-            let mut next = v;
+        // The last pass over v's neighbours (none better) also tells whether one ties.
+        let tie = loop {
+            let (mut next, mut tie) = (v, false);
             for &n in self.adjacent(v) {
                 let d = self.points[n as usize].dot(dir);
                 if d > best {
                     best = d;
                     next = n;
+                } else if d == best {
+                    tie = true;
                 }
             }
             if next == v {
-                break;
+                break tie;
             }
             v = next;
-        }
+        };
         // The lowest index among the vertices tied at the maximum (connected on a face); the
         // usual case, no tie, allocates nothing.
         let tied = |u: u32| self.points[u as usize].dot(dir) == best;
-        if !self.adjacent(v).iter().any(|&n| tied(n)) {
+        if !tie {
             self.hint.store(v, Ordering::Relaxed);
             return v;
         }
