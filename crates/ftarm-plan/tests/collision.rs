@@ -770,7 +770,7 @@ fn a_paths_free_balls_prove_only_free_edges() {
 fn hull_obstacles_collide_exactly_where_their_distance_is_zero() {
     // Two convex hulls in the arm's reach (an elongated rock and a flat slab, each a random
     // cloud): the enclosing-capsule test that runs before GJK never calls a colliding
-    // configuration free, nor a free one colliding.
+    // configuration free, nor a free one colliding, and the clearance it orders is exact.
     use rand::{Rng, SeedableRng};
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
     let mut cloud = |scale: [f64; 3]| -> Vec<[f64; 3]> {
@@ -799,6 +799,14 @@ fn hull_obstacles_collide_exactly_where_their_distance_is_zero() {
         let c = cd.clearance(&w, &q);
         // Padding 0: colliding exactly where the closest pair's signed distance is <= 0.
         assert_eq!(colliding, c.distance <= 0.0, "{q:?}: clearance {c:?}");
+        // The capped clearance (pairs by their bounds, GJK within 0.1% from below) is the
+        // exact one, capped.
+        let capped = cd.clearance_capped(&w, &q, 0.2, false);
+        let exact = c.distance.clamp(0.0, 0.2);
+        assert!(
+            capped <= exact + 1e-12 && capped >= exact * (1.0 - 1e-3) - 1e-9,
+            "{q:?}: capped {capped}, exact {exact}"
+        );
         if colliding {
             hits += 1;
         } else {

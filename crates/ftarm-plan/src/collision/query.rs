@@ -219,24 +219,39 @@ impl CollisionData {
         obstacles_only: bool,
     ) -> f64 {
         self.update(world, q);
-        let mut best = cap;
-        for &(i, j) in &world.pairs {
+        // The pairs that may be nearer than the cap, nearest lower bound first, so that the
+        // cap falls fast and the far pairs are ruled out by their bounds alone.
+        let mut order = std::mem::take(&mut self.clearance_order);
+        order.clear();
+        for (p, &(i, j)) in world.pairs.iter().enumerate() {
             if obstacles_only && world.objects[j].is_robot {
                 continue;
             }
-            if self.box_gap(i, j) < best {
-                if narrow::cylinder_lower_bound(self, world, i, j, best)
-                    .is_some_and(|lb| lb >= best)
-                    || narrow::hull_lower_bound(self, world, i, j).is_some_and(|lb| lb >= best)
-                {
-                    continue;
-                }
-                best = best.min(self.distance_or_above(world, i, j, best));
-                if best <= 0.0 {
-                    return 0.0;
+            let gap = self.box_gap(i, j);
+            if gap < cap {
+                let lb = narrow::hull_lower_bound(self, world, i, j).map_or(gap, |h| h.max(gap));
+                if lb < cap {
+                    order.push((lb, p));
                 }
             }
         }
+        order.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let mut best = cap;
+        for &(lb, p) in &order {
+            if lb >= best {
+                break;
+            }
+            let (i, j) = world.pairs[p];
+            if narrow::cylinder_lower_bound(self, world, i, j, best).is_some_and(|lb| lb >= best) {
+                continue;
+            }
+            best = best.min(self.distance_or_above(world, i, j, best));
+            if best <= 0.0 {
+                best = 0.0;
+                break;
+            }
+        }
+        self.clearance_order = order;
         best
     }
 

@@ -664,6 +664,8 @@ pub struct CollisionData {
     pub(crate) gjk_warm: bool,
     /// Scratch of the certified check.
     pub(crate) certify: super::edge::CertifyScratch,
+    /// Scratch of `clearance_capped`: (lower bound, pair) of the pairs it measures.
+    pub(crate) clearance_order: Vec<(f64, usize)>,
     /// The pair `in_collision` found colliding last (index into the world's pairs).
     pub(crate) last_hit: usize,
     /// The free ball of the last certified edge, carried along a path by
@@ -690,6 +692,7 @@ impl CollisionData {
             gjk_check: 0,
             gjk_warm: false,
             certify: Default::default(),
+            clearance_order: Vec::new(),
             last_hit: usize::MAX,
             ball: super::path::FreeBall::default(),
         };
