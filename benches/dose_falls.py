@@ -68,6 +68,8 @@ def main() -> None:
     ap.add_argument("--scenes", default="seed3boxes,indoor_table")
     ap.add_argument("--stream-seed", type=int, default=20261223)
     args = ap.parse_args()
+    if args.queries < 1:
+        ap.error(f"--queries must be at least 1, got {args.queries}")
     robot = ftarm.Robot.builtin("ur5")
     rng = np.random.default_rng(args.stream_seed)
     print(f"ftarm {ftarm.__version__}: {args.queries} random dose queries per scene, stream seed {args.stream_seed}")

@@ -849,4 +849,8 @@ fn a_one_joint_move_from_a_free_configuration_is_checked_as_in_full() {
         agree_hit > 100 && agree_free > 100,
         "{agree_hit} colliding, {agree_free} free"
     );
+    // A joint index past the arm's is no promise: the whole check runs.
+    let q = configs.iter().find(|q| cd.in_collision(&w, *q)).unwrap();
+    assert!(cd.in_collision_after_move(&w, q, 6));
+    assert!(cd.in_collision_after_move(&w, q, usize::MAX));
 }

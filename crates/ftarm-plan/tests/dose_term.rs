@@ -20,19 +20,24 @@ fn dose(w: &CollisionWorld, scene: &Scene, path: &[Vec<f64>], points: &ArmPoints
         .sum()
 }
 
-/// seed3boxes with a 5 Sv/h-at-1-m source at `offset` (m) from the point halfway along the
-/// dose-blind plan's tool path.
-fn scene_with_source_by_the_blind_path(w: &CollisionWorld, offset: [f64; 3]) -> Scene {
-    let mut scene = Scene::builtin("seed3boxes").unwrap();
-    let blind = plan(
+/// The length-only plan (l1 = 1) from START to GOAL.
+fn dose_blind_plan(w: &CollisionWorld, scene: &Scene) -> ftarm_plan::PlanResult {
+    plan(
         w,
-        &scene,
+        scene,
         &START,
         &GOAL,
         Variant::Improved,
         &weights([1.0, 0.0, 0.0]),
     )
-    .unwrap();
+    .unwrap()
+}
+
+/// seed3boxes with a 5 Sv/h-at-1-m source at `offset` (m) from the point halfway along the
+/// dose-blind plan's tool path.
+fn scene_with_source_by_the_blind_path(w: &CollisionWorld, offset: [f64; 3]) -> Scene {
+    let mut scene = Scene::builtin("seed3boxes").unwrap();
+    let blind = dose_blind_plan(w, &scene);
     let (_, q) = timed(&blind.path);
     let mid = &q[q.len() / 2];
     let mut data = ftarm_model::Data::new(&w.model);
@@ -156,15 +161,7 @@ fn the_refined_cost_is_the_paths_own_eq1_cost() {
     let scene0 = Scene::builtin("seed3boxes").unwrap();
     let w = ur5_world(&scene0.obstacles);
     let scene = scene_with_source_by_the_blind_path(&w, [0.0, 0.0, 0.0]);
-    let blind = plan(
-        &w,
-        &scene,
-        &START,
-        &GOAL,
-        Variant::Improved,
-        &weights([1.0, 0.0, 0.0]),
-    )
-    .unwrap();
+    let blind = dose_blind_plan(&w, &scene);
     let mut cd = ftarm_plan::CollisionData::new(&w);
     for l in [
         [0.6, 0.3, 0.1],

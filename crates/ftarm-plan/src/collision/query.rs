@@ -57,13 +57,17 @@ impl CollisionData {
     /// configuration that differs from q in joint `moved` (0-based) alone, as a lattice
     /// neighbour does. Only the pairs that joint moves relative to each other (one object
     /// carried by it, the other not) are checked: the others keep their relative poses, and so
-    /// stay apart. The answer is `in_collision`'s.
+    /// stay apart. The answer is `in_collision`'s (which it is, in full, for a `moved` that
+    /// names no joint).
     pub fn in_collision_after_move(
         &mut self,
         world: &CollisionWorld,
         q: &[f64],
         moved: usize,
     ) -> bool {
+        if moved >= world.dof() {
+            return self.in_collision(world, q);
+        }
         if !world.static_collisions.is_empty() {
             return true;
         }
