@@ -854,3 +854,57 @@ fn a_one_joint_move_from_a_free_configuration_is_checked_as_in_full() {
     assert!(cd.in_collision_after_move(&w, q, 6));
     assert!(cd.in_collision_after_move(&w, q, usize::MAX));
 }
+
+#[test]
+fn an_edge_with_one_joint_changed_is_certified_only_where_it_is_free() {
+    // `check_edge_after_move` certifies only the pairs the changed joint moves, on the promise
+    // that the edge differs from a free one in that joint alone. Two such edges per case: a
+    // free edge with one joint's motion replaced (as partial shortcuts and the refinement make
+    // them), and a one-joint step from a free configuration (a lattice edge). Wherever it says
+    // free, no configuration along the edge collides (dense samples); it finds a real
+    // collision wherever the samples do; and it agrees with the full check almost always.
+    let w = ur5_world(&three_boxes());
+    let mut cd = CollisionData::new(&w);
+    let configs: Vec<_> = random_configs(3000, 41)
+        .into_iter()
+        .filter(|q| !cd.in_collision(&w, q))
+        .collect();
+    let (mut free, mut blocked, mut disagree) = (0, 0, 0);
+    let mut check = |cd: &mut CollisionData, qa: &[f64], qb: &[f64], j: usize| {
+        let moved = cd.check_edge_after_move(&w, qa, qb, EdgeMode::Certified, j);
+        let hit = (0..=200).any(|k| cd.in_collision(&w, &lerp(qa, qb, k as f64 / 200.0)));
+        assert!(
+            !(moved.free && hit),
+            "{qa:?} -> {qb:?}, joint {j}: free but collides"
+        );
+        if cd.check_edge(&w, qa, qb, EdgeMode::Certified).free != moved.free {
+            disagree += 1;
+        }
+        if moved.free {
+            free += 1;
+        } else {
+            blocked += 1;
+        }
+    };
+    for (k, pair) in configs.chunks(2).filter(|p| p.len() == 2).enumerate() {
+        let (qa, qb) = (pair[0].to_vec(), lerp(&pair[0], &pair[1], 0.1));
+        let j = k % 6;
+        if cd.check_edge(&w, &qa, &qb, EdgeMode::Certified).free {
+            let (mut ra, mut rb) = (qa.clone(), qb.clone());
+            ra[j] += 1.2 * (pair[1][j] - pair[0][j]).sin();
+            rb[j] -= 1.2 * (pair[1][(j + 1) % 6]).cos();
+            check(&mut cd, &ra, &rb, j);
+        }
+        let mut step = qa.clone();
+        step[j] += 0.8 * (pair[1][j] - qa[j]);
+        check(&mut cd, &qa, &step, j);
+    }
+    assert!(
+        free > 200 && blocked > 100,
+        "{free} free, {blocked} blocked"
+    );
+    assert!(
+        disagree * 50 < free + blocked,
+        "{disagree} disagree with the full check"
+    );
+}

@@ -93,6 +93,35 @@ impl CollisionData {
         }
     }
 
+    /// [`check_edge`](Self::check_edge) for an edge that differs from a free one in joint
+    /// `moved` (0-based) alone: the joint's own motion replaced, every other joint's as it
+    /// was, as when one joint of a stretch of path is straightened. A configuration held
+    /// still is such an edge too, so a one-joint step from a free configuration qualifies.
+    /// Under [`EdgeMode::Certified`] only the pairs `moved` moves relative to each other are
+    /// checked (see [`in_collision_after_move`](Self::in_collision_after_move)): the others
+    /// move exactly as along the free edge. A sampled check, whose samples need not fall
+    /// where the free edge's did, runs in full, as does a `moved` that names no joint.
+    pub fn check_edge_after_move(
+        &mut self,
+        world: &CollisionWorld,
+        qa: &[f64],
+        qb: &[f64],
+        mode: EdgeMode,
+        moved: usize,
+    ) -> EdgeCheck {
+        match mode {
+            EdgeMode::Sampled { resolution } => self.check_sampled(world, qa, qb, resolution),
+            EdgeMode::Certified => match self.probe_pairs(world, qa, qb, moved) {
+                Err(hit) => hit,
+                Ok(probes) => {
+                    let mut check = self.certify_pairs(world, qa, qb, &[], moved);
+                    check.evaluations += probes;
+                    check
+                }
+            },
+        }
+    }
+
     /// Certify a tube around the segment qa -> qb: every configuration within `tube[j]` of the
     /// segment in joint j (for instance a curve that stays that close to its chord). `free`
     /// is false when that cannot be proven (not necessarily a collision: a thinner tube may
@@ -184,6 +213,18 @@ impl CollisionData {
         qa: &[f64],
         qb: &[f64],
     ) -> Result<usize, EdgeCheck> {
+        self.probe_pairs(world, qa, qb, usize::MAX)
+    }
+
+    /// [`probe_edge`](Self::probe_edge) on the pairs joint `moved` moves (all pairs for a
+    /// `moved` that names no joint).
+    fn probe_pairs(
+        &mut self,
+        world: &CollisionWorld,
+        qa: &[f64],
+        qb: &[f64],
+        moved: usize,
+    ) -> Result<usize, EdgeCheck> {
         if let Some(&pair) = world.static_collisions.first() {
             return Err(EdgeCheck {
                 free: false,
@@ -205,7 +246,7 @@ impl CollisionData {
             let s = k as f64 / 8.0;
             self.set_q(qa, qb, s);
             let q = std::mem::take(&mut self.q);
-            let hit = self.first_collision(world, &q);
+            let hit = self.first_collision_after_move(world, &q, moved);
             self.q = q;
             evaluations += 1;
             if let Some(pair) = hit {
@@ -229,15 +270,33 @@ impl CollisionData {
         qb: &[f64],
         tube: &[f64],
     ) -> EdgeCheck {
+        self.certify_pairs(world, qa, qb, tube, usize::MAX)
+    }
+
+    /// [`certify_edge`](Self::certify_edge) on the pairs joint `moved` moves (all pairs for
+    /// a `moved` that names no joint). The free ball it leaves counts the other pairs as
+    /// apart everywhere: it holds only for edges under the same promise.
+    fn certify_pairs(
+        &mut self,
+        world: &CollisionWorld,
+        qa: &[f64],
+        qb: &[f64],
+        tube: &[f64],
+        moved: usize,
+    ) -> EdgeCheck {
         let mut evaluations = 0;
+        // |qb - qa| per joint, once (in the configuration scratch, set again below).
+        for (x, (a, b)) in self.q.iter_mut().zip(qa.iter().zip(qb)) {
+            *x = (b - a).abs();
+        }
         self.rate.clear();
         for p in 0..world.pairs.len() {
-            let rate = world
-                .reach_of_pair(p)
-                .iter()
-                .zip(qa.iter().zip(qb))
-                .map(|(r, (a, b))| r * (b - a).abs())
-                .sum();
+            let rate = if world.pair_moved_by(p, moved) {
+                let r = world.reach_of_pair(p);
+                r.iter().zip(&self.q).map(|(r, d)| r * d).sum()
+            } else {
+                0.0
+            };
             self.rate.push(rate);
         }
         let pair_rate = std::mem::take(&mut self.rate);
@@ -268,7 +327,9 @@ impl CollisionData {
         // range of `active`): a pair whose free interval around a piece's midpoint covers a
         // child piece is not measured again there.
         active.clear();
-        active.extend(0..world.pairs.len() as u32);
+        active.extend(
+            (0..world.pairs.len() as u32).filter(|&p| world.pair_moved_by(p as usize, moved)),
+        );
         queue.clear();
         queue.push_back((0.0f64, 1.0f64, 0usize, active.len()));
         // The first measurement (the midpoint, every pair) is kept as a free ball for the next
@@ -276,7 +337,9 @@ impl CollisionData {
         self.ball.valid = false;
         let record = tube.is_empty();
         if record {
-            self.ball.slack.resize(world.pairs.len(), f64::NEG_INFINITY);
+            // Pairs left out are apart along the whole edge by the caller's promise.
+            self.ball.slack.clear();
+            self.ball.slack.resize(world.pairs.len(), f64::INFINITY);
         }
         while let Some((lo, hi, from, to)) = queue.pop_front() {
             let s = 0.5 * (lo + hi);

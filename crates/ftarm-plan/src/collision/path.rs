@@ -20,21 +20,31 @@ pub(crate) struct FreeBall {
     pub slack: Vec<f64>,
     /// Whether `centre` and `slack` belong to the last edge checked, and it was free.
     pub valid: bool,
+    /// Scratch: |q - centre| per joint.
+    delta: Vec<f64>,
 }
 
 impl FreeBall {
     /// Whether every pair is proven apart at q.
-    fn holds(&self, world: &CollisionWorld, q: &[f64]) -> bool {
-        self.valid
-            && self.slack.iter().enumerate().all(|(p, &slack)| {
+    fn holds(&mut self, world: &CollisionWorld, q: &[f64]) -> bool {
+        if !self.valid {
+            return false;
+        }
+        self.delta.clear();
+        self.delta
+            .extend(q.iter().zip(&self.centre).map(|(a, c)| (a - c).abs()));
+        let delta = &self.delta;
+        self.slack.iter().enumerate().all(|(p, &slack)| {
+            slack == f64::INFINITY || {
                 let motion: f64 = world
                     .reach_of_pair(p)
                     .iter()
-                    .zip(q.iter().zip(&self.centre))
-                    .map(|(r, (a, c))| r * (a - c).abs())
+                    .zip(delta)
+                    .map(|(r, d)| r * d)
                     .sum();
                 motion < slack
-            })
+            }
+        })
     }
 }
 
@@ -61,6 +71,19 @@ impl CollisionData {
         path: &[Q],
         mode: EdgeMode,
     ) -> PathCheck {
+        self.first_blocked_edge_after_move(world, path, mode, usize::MAX)
+    }
+
+    /// [`first_blocked_edge`](Self::first_blocked_edge) for a path each of whose edges
+    /// differs from a free edge in joint `moved` alone, each checked as by
+    /// [`check_edge_after_move`](Self::check_edge_after_move).
+    pub fn first_blocked_edge_after_move<Q: AsRef<[f64]>>(
+        &mut self,
+        world: &CollisionWorld,
+        path: &[Q],
+        mode: EdgeMode,
+        moved: usize,
+    ) -> PathCheck {
         self.ball.valid = false;
         let mut evaluations = 0;
         let mut blocked = None;
@@ -70,7 +93,7 @@ impl CollisionData {
             {
                 continue;
             }
-            let check = self.check_edge(world, a, b, mode);
+            let check = self.check_edge_after_move(world, a, b, mode, moved);
             evaluations += check.evaluations;
             if !check.free {
                 blocked = Some(k);

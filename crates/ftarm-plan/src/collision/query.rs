@@ -55,9 +55,9 @@ impl CollisionData {
 
     /// Whether the arm collides at q, given that it is free (every pair apart) at a
     /// configuration that differs from q in joint `moved` (0-based) alone, as a lattice
-    /// neighbour does. Only the pairs that joint moves relative to each other (one object
-    /// carried by it, the other not) are checked: the others keep their relative poses, and so
-    /// stay apart. The answer is `in_collision`'s (which it is, in full, for a `moved` that
+    /// neighbour does. Only the pairs whose distance that joint can change are checked (one
+    /// object carried by it, the other not, and not a solid of revolution about its axis): the
+    /// others keep their distances, and so stay apart. The answer is `in_collision`'s (which it is, in full, for a `moved` that
     /// names no joint).
     pub fn in_collision_after_move(
         &mut self,
@@ -68,22 +68,28 @@ impl CollisionData {
         if moved >= world.dof() {
             return self.in_collision(world, q);
         }
-        if !world.static_collisions.is_empty() {
-            return true;
+        self.first_collision_after_move(world, q, moved).is_some()
+    }
+
+    /// [`first_collision`](Self::first_collision) under the promise of
+    /// [`in_collision_after_move`](Self::in_collision_after_move): only the pairs joint
+    /// `moved` moves are checked (all of them for a `moved` that names no joint).
+    pub(crate) fn first_collision_after_move(
+        &mut self,
+        world: &CollisionWorld,
+        q: &[f64],
+        moved: usize,
+    ) -> Option<(usize, usize)> {
+        if let Some(&p) = world.static_collisions.first() {
+            return Some(p);
         }
         self.update(world, q);
-        let (model, joint) = (&world.model, moved + 1);
-        let carried = |k: usize| model.supports(joint, world.objects[k].joint);
-        match (0..world.pairs.len()).find(|&p| {
+        let p = (0..world.pairs.len()).find(|&p| {
             let (i, j) = world.pairs[p];
-            carried(i) != carried(j) && self.pair_collides(world, i, j)
-        }) {
-            Some(p) => {
-                self.last_hit = p;
-                true
-            }
-            None => false,
-        }
+            world.pair_moved_by(p, moved) && self.pair_collides(world, i, j)
+        })?;
+        self.last_hit = p;
+        Some(world.pairs[p])
     }
 
     #[inline]

@@ -481,6 +481,15 @@ impl CollisionWorld {
         let d = self.dof();
         &self.pair_reach[p * d..(p + 1) * d]
     }
+
+    /// Whether joint `moved` (0-based) can change pair p's distance: it carries one of the
+    /// objects and not the other, which is not a solid of revolution about its axis (the
+    /// pair's rate bound for it is not 0). A `moved` that names no joint moves every pair.
+    #[inline]
+    pub(crate) fn pair_moved_by(&self, p: usize, moved: usize) -> bool {
+        let d = self.dof();
+        moved >= d || self.pair_reach[p * d + moved] > 0.0
+    }
 }
 
 impl Object {

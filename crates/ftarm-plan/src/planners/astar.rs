@@ -34,7 +34,7 @@ use super::refine::{RefineOptions, refine, split};
 use super::rrt::{RrtOptions, Sampler};
 use super::search::{Graph, NO_PARENT, Popped, Search, astar};
 use super::shortcut::{segment_cost, shortcut};
-use super::{PlanResult, PlanStatus, StopCondition, distance};
+use super::{PlanResult, PlanStatus, StopCondition, distance, sole_moved_joint};
 use crate::collision::{CollisionData, CollisionWorld, EdgeMode};
 use crate::dose::DoseField;
 use crate::dose_points::{ArmPoints, DosePoint};
@@ -578,8 +578,11 @@ fn plan_routed(
             if proven.contains(&e) {
                 return true;
             }
+            // A lattice edge moves one joint from a free node: path[k] held still is the
+            // free edge it differs from in that joint alone.
+            let moved = sole_moved_joint(&path[k], &path[k + 1]);
             if cd
-                .check_edge(world, &path[k], &path[k + 1], options.edge_mode)
+                .check_edge_after_move(world, &path[k], &path[k + 1], options.edge_mode, moved)
                 .free
             {
                 proven.insert(e);

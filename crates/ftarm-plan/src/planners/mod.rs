@@ -239,6 +239,21 @@ pub fn joint_length(path: &[Vec<f64>]) -> f64 {
         .fold(0.0, |a, b| a + b)
 }
 
+/// The one joint (0-based) in which a and b differ, or `usize::MAX` when they differ in none
+/// or several: the `moved` of the collision checks that need only the pairs one joint moves.
+pub(crate) fn sole_moved_joint(a: &[f64], b: &[f64]) -> usize {
+    let mut moved = usize::MAX;
+    for (j, (x, y)) in a.iter().zip(b).enumerate() {
+        if x != y {
+            if moved != usize::MAX {
+                return usize::MAX;
+            }
+            moved = j;
+        }
+    }
+    moved
+}
+
 pub(crate) fn distance(a: &[f64], b: &[f64]) -> f64 {
     a.iter()
         .zip(b)

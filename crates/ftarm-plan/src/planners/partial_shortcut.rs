@@ -77,9 +77,15 @@ pub fn partial_shortcut(
         if trial_edge.iter().sum::<f64>() >= before - 1e-12 {
             continue;
         }
-        // Plain probes first: most failed moves hit something at a waypoint.
-        if trial[1..k - i].iter().any(|q| cd.in_collision(world, q))
-            || cd.first_blocked_edge(world, &trial, mode).blocked.is_some()
+        // Plain probes first: most failed moves hit something at a waypoint. The stretch
+        // differs from its free self in joint j alone, so only the pairs j moves are checked.
+        if trial[1..k - i]
+            .iter()
+            .any(|q| cd.in_collision_after_move(world, q, j))
+            || cd
+                .first_blocked_edge_after_move(world, &trial, mode, j)
+                .blocked
+                .is_some()
         {
             continue;
         }

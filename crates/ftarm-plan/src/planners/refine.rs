@@ -91,7 +91,8 @@ pub(crate) fn split(path: &[Vec<f64>], spacing: f64) -> Vec<Vec<f64>> {
     out
 }
 
-/// The refined path and its Eq. 1 cost (sampled every `sample` rad per joint).
+/// The refined path and its Eq. 1 cost (sampled every `sample` rad per joint). `path`'s own
+/// edges must be free under `mode`: a step is checked only where it differs from them.
 pub fn refine(
     world: &CollisionWorld,
     cd: &mut CollisionData,
@@ -172,10 +173,16 @@ pub fn refine(
                     else {
                         continue;
                     };
+                    // The trial point and its edges differ from the free waypoint and its
+                    // free edges in joint j alone.
                     if c0 + c1 >= before - 1e-12
-                        || cd.in_collision(world, &trial)
-                        || !cd.check_edge(world, &p[i - 1], &trial, mode).free
-                        || !cd.check_edge(world, &trial, &p[i + 1], mode).free
+                        || cd.in_collision_after_move(world, &trial, j)
+                        || !cd
+                            .check_edge_after_move(world, &p[i - 1], &trial, mode, j)
+                            .free
+                        || !cd
+                            .check_edge_after_move(world, &trial, &p[i + 1], mode, j)
+                            .free
                     {
                         continue;
                     }
