@@ -191,7 +191,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
 def cmd_reproduce(args: argparse.Namespace) -> int:
     from . import reproduce
 
-    paths = reproduce.reproduce(args.what, args.output, args.seeds)
+    paths = reproduce.reproduce(args.what, args.output, args.seeds, args.first_seed)
     for p in paths:
         if p.suffix == ".md":
             print(p.read_text())
@@ -246,9 +246,14 @@ def parser() -> argparse.ArgumentParser:
         "reproduce",
         help="the paper's experiments (tables as markdown and CSV beside the paper's numbers, figures as PNG)",
     )
-    c.add_argument("what", nargs="?", default="all", choices=["table1", "table2", "fig7", "fig8", "fig9", "fig10", "all"])
+    c.add_argument(
+        "what", nargs="?", default="all", choices=["table1", "table2", "fig7", "fig8", "fig9", "fig10", "random_faults", "all"]
+    )
     c.add_argument("-o", "--output", metavar="DIR", default="reproduced", help="folder for the files (default: reproduced)")
-    c.add_argument("--seeds", type=int, help="seeds per setting (default: 10 for table1, fig7 and fig8 (tasks per scene), 30 for table2)")
+    c.add_argument(
+        "--seeds", type=int, help="seeds per setting (default: 10 for table1, fig7 and fig8 (tasks per scene), 30 for table2, 200 for random_faults)"
+    )
+    c.add_argument("--first-seed", type=int, default=10000, help="random_faults: the first seed (default 10000, the evaluation seeds)")
     c.set_defaults(func=cmd_reproduce)
     c = sub.add_parser(
         "view",

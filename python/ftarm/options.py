@@ -188,13 +188,19 @@ class CollisionOptions(Options):
     section = "collision"
 
 
+class FaultDrawOptions(Options):
+    """The ranges the randomised fault benchmark draws its runs from (`Scenario.random_faults`)."""
+
+    section = "random_faults"
+
+
 def _document(cls: type[Options]) -> None:
     # The defaults as the Rust option struct gives them, appended to the docstring.
     fields = "\n".join(f"    {k} = {v!r}" for k, v in _core.option_values(cls.section).items())
     cls.__doc__ = f"{cls.__doc__}\n\nThe scenario's [{cls.section}]; its options and defaults:\n\n{fields}\n"
 
 
-OPTIONS: list[type[Options]] = [CtOptions, PidOptions, SmcOptions, NtsmOptions, MpcOptions, IastarOptions, AstarOptions, IastarWorkspaceOptions, AstarWorkspaceOptions, RrtOptions, RrtConnectOptions, SaOptions, TebOptions, JointSmoothingOptions, ToolSmoothingOptions, RetimingOptions, SimulationOptions, MonitorOptions, SupervisorOptions, CollisionOptions]
+OPTIONS: list[type[Options]] = [CtOptions, PidOptions, SmcOptions, NtsmOptions, MpcOptions, IastarOptions, AstarOptions, IastarWorkspaceOptions, AstarWorkspaceOptions, RrtOptions, RrtConnectOptions, SaOptions, TebOptions, JointSmoothingOptions, ToolSmoothingOptions, RetimingOptions, SimulationOptions, MonitorOptions, SupervisorOptions, CollisionOptions, FaultDrawOptions]
 for _cls in OPTIONS:
     _document(_cls)
 

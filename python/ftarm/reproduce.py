@@ -40,6 +40,7 @@ from typing import Any
 import numpy as np
 
 from . import CollisionWorld, Robot, Scene, plan, plots, scenarios
+from . import random_faults as rf
 from .errors import InputError
 from .progress import ProgressBar
 from .report import files_report
@@ -70,6 +71,8 @@ PATH_SCENES = ("indoor_table", "outdoor_yard")
 PATH_PLANNERS = ("astar", "rrt", "sa", "teb", "iastar")
 
 EXPERIMENTS = ("table1", "table2", "fig7", "fig8", "fig9", "fig10")
+#: ftarm's own experiments, run only when named.
+OWN = ("random_faults",)
 
 
 _bars: dict[str, ProgressBar] = {}
@@ -260,11 +263,28 @@ def table2_markdown(table: dict[str, dict]) -> str:
     return "\n".join(lines)
 
 
-def reproduce(what: str, out: str | Path, seeds: int | None = None) -> list[Path]:
-    """Run one experiment (or "all") and write its files into `out`, with out/report.html
-holding its tables and figures in one page; returns their paths."""
-    if what != "all" and what not in EXPERIMENTS:
-        raise InputError(f"what: expected one of {', '.join(EXPERIMENTS)} or all, got {what!r}")
+def random_faults_markdown(records: list[dict[str, Any]], first_seed: int) -> str:
+    """The randomised fault benchmark's summary and its worst runs, with their commands."""
+    lines = [
+        f"Seeds {first_seed}-{first_seed + len(records) - 1} (definitions: `ftarm.random_faults`).",
+        "",
+        "```",
+        rf.format_summary(rf.summary(records)),
+        "```",
+        "",
+        "Worst runs:",
+        "",
+    ]
+    lines += [f"- seed {seed}: {what} (`{rf.rerun_command(seed)}`)" for seed, what in rf.worst_runs(records)]
+    return "\n".join(lines)
+
+
+def reproduce(what: str, out: str | Path, seeds: int | None = None, first_seed: int = 10000) -> list[Path]:
+    """Run one experiment (or "all": the paper's) and write its files into `out`, with
+out/report.html holding its tables and figures in one page; returns their paths.
+`first_seed` is the first seed of `random_faults` (evaluation seeds from 10,000 on)."""
+    if what != "all" and what not in EXPERIMENTS + OWN:
+        raise InputError(f"what: expected one of {', '.join(EXPERIMENTS + OWN)} or all, got {what!r}")
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     todo = EXPERIMENTS if what == "all" else (what,)
@@ -301,6 +321,11 @@ holding its tables and figures in one page; returns their paths."""
                 written.append(p)
             else:
                 p.unlink()
+    if what == "random_faults":
+        records = rf.run(seeds if seeds is not None else 200, first_seed)
+        _write_csv(out / "random_faults.csv", [{k: v for k, v in r.items() if k != "faults"} | f for r in records for f in r["faults"]])
+        (out / "random_faults.md").write_text("# The randomised fault benchmark\n\n" + random_faults_markdown(records, first_seed) + "\n")
+        written += [out / "random_faults.md", out / "random_faults.csv"]
     report_path = out / "report.html"
     files_report(f"ftarm reproduce {what}", written, report_path)
     written.append(report_path)

@@ -94,6 +94,32 @@ impl Scenario {
         })
     }
 
+    /// The run of the randomised fault benchmark drawn from `seed`: a scene, a start and a
+    /// goal, a speed, a payload and one to three faults drawn within `options`' ranges
+    /// (`ftarm.FaultDrawOptions` or a dict with its keys; default: its defaults).
+    #[staticmethod]
+    #[pyo3(signature = (seed, options = None))]
+    fn random_faults(
+        py: Python<'_>,
+        seed: i128,
+        options: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Scenario> {
+        let seed = crate::whole::seed(seed, "seed")?;
+        let options: ftarm_system::scenario::FaultDrawOptions = match options {
+            Some(o) => {
+                crate::options::section_from_py(o, "options", "random_faults", "random_faults")?
+            }
+            None => Default::default(),
+        };
+        let inner = py
+            .detach(|| ftarm_system::scenario::random_fault_scenario(seed, &options))
+            .map_err(system_to_py)?;
+        Ok(Scenario {
+            inner,
+            source: format!("random_faults:{seed}"),
+        })
+    }
+
     /// The names of the scenarios shipped with ftarm.
     #[staticmethod]
     fn builtin_names() -> Vec<&'static str> {

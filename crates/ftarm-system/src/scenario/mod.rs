@@ -27,6 +27,7 @@
 mod controller;
 mod fault;
 mod planner;
+pub mod random;
 mod robot;
 mod scene;
 pub mod sections;
@@ -39,6 +40,7 @@ pub use fault::{FaultKindName, FaultSpec, JointRef, ProfileName};
 pub use ftarm_control::MonitorOptions;
 pub use ftarm_plan::WorldOptions;
 pub use planner::{PlannerSpec, SmoothingSpec};
+pub use random::{DrawnKind, FaultDrawOptions, random_fault_scenario};
 pub use robot::RobotSpec;
 pub use scene::SceneSpec;
 pub use simulation::{RetimingSpec, SimulationSpec};

@@ -4,7 +4,7 @@
 //! values with the same errors as a scenario file.
 
 use crate::error::{Result, field};
-use crate::scenario::{RetimingSpec, SimulationSpec, SupervisorOptions};
+use crate::scenario::{FaultDrawOptions, RetimingSpec, SimulationSpec, SupervisorOptions};
 use ftarm_control::{
     ComputedTorqueOptions, MonitorOptions, MpcOptions, NtsmOptions, PidOptions, SmcOptions,
 };
@@ -38,6 +38,7 @@ pub const SECTIONS: &[&str] = &[
     "monitor",
     "supervisor",
     "collision",
+    "random_faults",
 ];
 
 /// `value` read as the schema's `T` at `section` (a scenario's table, or an options argument
@@ -94,6 +95,7 @@ pub fn section_values(section: &str, value: Option<Value>, source: &str) -> Resu
         "monitor" => through::<MonitorOptions>(value, s, section),
         "supervisor" => through::<SupervisorOptions>(value, s, section),
         "collision" => through::<WorldOptions>(value, s, section),
+        "random_faults" => through::<FaultDrawOptions>(value, s, section),
         other => Err(field(
             source,
             "section",

@@ -1,0 +1,131 @@
+"""The randomised fault benchmark: the generator's runs hold its stated ranges over many seeds,
+the same seed gives the same run, bad options are errors naming the field, and the scoring
+gives the fixed benchmark's known figures."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import ftarm
+from ftarm import random_faults as rf
+
+SEEDS = range(40)  # tuning seeds (below 10,000): none of the reported figures comes from them
+
+
+@pytest.fixture(scope="module")
+def drawn():
+    return [(seed, ftarm.Scenario.random_faults(seed)) for seed in SEEDS]
+
+
+def test_every_run_holds_the_stated_ranges(drawn):
+    o = ftarm.FaultDrawOptions()
+    robot = ftarm.Robot.builtin("ur5")
+    effort = robot.limits["effort"]
+    kinds = set()
+    for seed, s in drawn:
+        d = s.to_dict()
+        assert d["scene"]["builtin"] in o.scenes
+        assert o.velocity_scale[0] <= d["retiming"]["velocity_scale"] <= o.velocity_scale[1]
+        assert o.payload[0] <= d["simulation"]["payload"] <= o.payload[1]
+        start, goal = np.array(d["task"]["start"]), np.array(d["task"]["goal"])
+        assert np.linalg.norm(goal - start) >= o.min_travel
+        assert np.all(np.abs(start) <= np.pi) and np.all(np.abs(goal) <= np.pi)
+        duration = s.plan()["t"][-1]
+        faults = d["faults"]
+        assert o.faults[0] <= len(faults) <= o.faults[1], seed
+        joints = [f["joint"] for f in faults]
+        assert len(set(joints)) == len(joints), f"seed {seed}: two faults on one joint"
+        onsets = [f["onset"] for f in faults]
+        assert onsets == sorted(onsets)
+        assert all(b - a >= o.separation for a, b in zip(onsets, onsets[1:])), seed
+        for f in faults:
+            kinds.add(rf.drawn_kind(f))
+            assert o.onset[0] * duration <= f["onset"] <= o.onset[1] * duration, (seed, f)
+            share = effort[robot.joint_names.index(f["joint"])] / effort.max()
+            if f["kind"] == "additive":
+                assert o.additive[0] * share - 1e-9 <= abs(f["magnitude"]) <= o.additive[1] * share + 1e-9, (seed, f)
+            if f.get("profile") == "ramp":
+                assert o.ramp_duration[0] <= f["duration"] <= o.ramp_duration[1]
+            if f.get("profile") == "intermittent":
+                assert o.intermittent_period[0] <= f["period"] <= o.intermittent_period[1]
+                assert o.intermittent_duty[0] <= f["duty"] <= o.intermittent_duty[1]
+            if f["kind"] == "effectiveness":
+                assert o.rho[0] <= f["rho"] <= o.rho[1]
+            if f["kind"] == "sensor":
+                assert (f.get("alpha") is None) != (f.get("beta") is None), f
+                if f.get("beta") is not None:
+                    assert o.sensor_offset[0] <= abs(f["beta"]) <= o.sensor_offset[1]
+                else:
+                    assert o.sensor_gain[0] <= f["alpha"] <= o.sensor_gain[1]
+    # Every kind the generator models turns up in 40 runs of up to three faults.
+    assert kinds == set(o.kinds), kinds
+
+
+def test_the_same_seed_gives_the_same_run_and_the_run_is_a_plain_scenario(drawn):
+    seed, s = drawn[5]
+    again = ftarm.Scenario.random_faults(seed)
+    assert again.to_toml() == s.to_toml()
+    assert ftarm.Scenario.from_toml(s.to_toml()).to_dict() == s.to_dict()
+    assert len({s.to_toml() for _, s in drawn}) == len(drawn)
+
+
+def test_fault_free_runs_are_drawn_the_same_way():
+    free = ftarm.Scenario.random_faults(7, ftarm.FaultDrawOptions(faults=[0, 0])).to_dict()
+    faulty = ftarm.Scenario.random_faults(7).to_dict()
+    assert "faults" not in free or free["faults"] == []
+    assert free["task"] == faulty["task"] and free["scene"] == faulty["scene"]
+
+
+@pytest.mark.parametrize(
+    "options, field",
+    [
+        ({"faults": [3, 1]}, "faults"),
+        ({"rho": [0.5, 1.5]}, "rho"),
+        ({"payload": [-1.0, 1.0]}, "payload"),
+        ({"scenes": []}, "scenes"),
+        ({"kinds": ["additive_step", "meteor"]}, "kinds"),
+        ({"no_such_option": 1}, "no_such_option"),
+    ],
+)
+def test_bad_options_are_errors_naming_the_field(options, field):
+    with pytest.raises(ftarm.ScenarioError, match=field):
+        ftarm.Scenario.random_faults(0, options)
+
+
+def test_bad_seeds_are_refused():
+    for seed in (-1, 2**64):
+        with pytest.raises(ftarm.InputError, match="seed"):
+            ftarm.Scenario.random_faults(seed)
+
+
+def test_the_scoring_gives_the_fixed_benchmarks_figures():
+    # The fixed profile: +20 N m step on shoulder_lift at 1.0 s (detected 13 ms later), 40%
+    # effectiveness on the elbow at 1.5 s (16 ms after its onset, where it is visible at
+    # once: the elbow holds its load), a sensor fault at 2.0 s (at once); each named right.
+    s = ftarm.Scenario.builtin("fault_tolerance")
+    r = rf.score_run(0, s, s.run())
+    assert [f["kind"] for f in r["faults"]] == ["additive_step", "effectiveness", "sensor_gain"]
+    assert all(f["typed"] for f in r["faults"])
+    assert [f["visible_onset"] for f in r["faults"]][:1] == [1.0]
+    delays = [f["detection_delay"] for f in r["faults"]]
+    assert 0.0 <= delays[0] <= 0.020 and delays[1] <= 0.020 and delays[2] <= 0.005, delays
+    assert r["false_alarms"] == 0
+    assert r["joint_error"] is not None and r["joint_error"] < 0.004
+    summary = rf.summary([r])
+    assert summary["all"]["faults"] == 3 and summary["all"]["within_20ms"] == 3 and summary["all"]["typed"] == 3
+    assert rf.worst_runs([r]) == []
+
+
+def test_reproduce_writes_the_summary_and_one_row_per_fault(tmp_path):
+    from ftarm import reproduce
+
+    paths = reproduce.reproduce("random_faults", tmp_path, seeds=2, first_seed=3)
+    text = (tmp_path / "random_faults.md").read_text()
+    assert "Seeds 3-4" in text and "all" in text
+    rows = (tmp_path / "random_faults.csv").read_text().splitlines()
+    expected = sum(len(ftarm.Scenario.random_faults(s).to_dict()["faults"]) for s in (3, 4))
+    assert len(rows) == 1 + expected
+    assert tmp_path / "report.html" in paths
+    with pytest.raises(ftarm.InputError, match="first_seed"):
+        reproduce.reproduce("random_faults", tmp_path, seeds=1, first_seed=-1)
