@@ -342,3 +342,16 @@ def test_a_failed_scenario_plan_still_reports_what_the_planner_spent():
     p = ftarm.Scenario.from_dict(spec).plan()
     assert not p["success"] and "expansion" in p["reason"].lower()
     assert p["nodes_expanded"] > 300 and p["planning_time"] > 0.0
+
+
+def test_a_scenarios_seed_fits_its_file():
+    # TOML's integers are 64-bit signed: a scenario holds seeds up to 2^63 - 1, and one that
+    # holds the largest reads back from the file it writes.
+    s = ftarm.Scenario.builtin("seed3boxes").with_seed(2**63 - 1)
+    assert ftarm.Scenario.from_toml(s.to_toml()).to_dict() == s.to_dict()
+    with pytest.raises(ftarm.InputError, match="seed"):
+        ftarm.Scenario.builtin("seed3boxes").with_seed(2**63)
+    d = ftarm.Scenario.builtin("seed3boxes").to_dict()
+    d["simulation"]["seed"] = 2**64 - 1
+    with pytest.raises(ftarm.ScenarioError, match="simulation.seed"):
+        ftarm.Scenario.from_dict(d)

@@ -154,6 +154,12 @@ impl Scenario {
     fn with_seed(&self, seed: i128) -> PyResult<Scenario> {
         let mut inner = self.inner.clone();
         inner.simulation.seed = crate::whole::seed(seed, "seed")?;
+        if inner.simulation.seed > ftarm_system::scenario::MAX_SEED {
+            return Err(crate::errors::input_error(format!(
+                "seed: a scenario's seed must be at most 2^63 - 1 (its file's integers are \
+                 64-bit signed), got {seed}"
+            )));
+        }
         Ok(Scenario {
             inner,
             source: self.source.clone(),

@@ -51,6 +51,10 @@ use crate::error::{Result, SystemError, field};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
+/// The largest seed a scenario holds: TOML's integers are i64, and a scenario must read back
+/// from the file it writes.
+pub const MAX_SEED: u64 = i64::MAX as u64;
+
 /// The scenarios shipped with ftarm: name and TOML text.
 const BUILTIN: &[(&str, &str)] = &[
     (
@@ -223,6 +227,16 @@ impl Scenario {
 
     /// The checks that span fields (each section checks its own values where it is used).
     fn validate(&self, source_name: &str) -> Result<()> {
+        if self.simulation.seed > MAX_SEED {
+            return Err(field(
+                source_name,
+                "simulation.seed",
+                format!(
+                    "must be at most 2^63 - 1 (a scenario file's integers are 64-bit signed), got {}",
+                    self.simulation.seed
+                ),
+            ));
+        }
         self.robot.validate(source_name)?;
         self.scene.validate(source_name)?;
         if self.task.goal.is_some() && self.task.goal_pose.is_some() {

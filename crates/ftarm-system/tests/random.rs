@@ -1,0 +1,92 @@
+//! The randomised fault benchmark's generator: the same seed gives the same run on one thread
+//! or two, every run it draws is a valid scenario, and bad ranges are errors naming the field.
+
+use ftarm_system::Scenario;
+use ftarm_system::run::Setup;
+use ftarm_system::scenario::{FaultDrawOptions, random_fault_scenario};
+
+fn draw_in_pool(threads: usize, seeds: std::ops::Range<u64>) -> Vec<String> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    pool.install(|| {
+        seeds
+            .map(|s| {
+                random_fault_scenario(s, &FaultDrawOptions::default())
+                    .unwrap()
+                    .to_toml_string()
+            })
+            .collect()
+    })
+}
+
+#[test]
+fn the_same_seed_draws_the_same_run_on_one_thread_or_two() {
+    let one = draw_in_pool(1, 100..112);
+    let two = draw_in_pool(2, 100..112);
+    assert_eq!(one, two);
+    // And the draws differ from seed to seed.
+    let distinct: std::collections::HashSet<_> = one.iter().collect();
+    assert_eq!(distinct.len(), one.len());
+}
+
+#[test]
+fn every_drawn_run_is_a_valid_scenario_that_reads_back_equal() {
+    for seed in 200..212 {
+        let s = random_fault_scenario(seed, &FaultDrawOptions::default()).unwrap();
+        let text = s.to_toml_string();
+        let back = Scenario::from_toml_str(&text, "drawn", std::path::Path::new(".")).unwrap();
+        assert_eq!(back.to_toml_string(), text, "seed {seed}");
+        let setup = Setup::new(&s, "drawn").unwrap();
+        assert!(!setup.faults.is_empty() && setup.faults.len() <= 3, "seed {seed}");
+        let mut joints: Vec<usize> = setup.faults.iter().map(|f| f.joint).collect();
+        joints.dedup();
+        assert_eq!(joints.len(), setup.faults.len(), "seed {seed}: one joint twice");
+    }
+}
+
+#[test]
+fn bad_ranges_are_errors_naming_the_field() {
+    let cases = [
+        (
+            FaultDrawOptions {
+                rho: [0.9, 0.1],
+                ..Default::default()
+            },
+            "rho",
+        ),
+        (
+            FaultDrawOptions {
+                velocity_scale: [0.1, 1.5],
+                ..Default::default()
+            },
+            "velocity_scale",
+        ),
+        (
+            FaultDrawOptions {
+                additive: [f64::NAN, 1.0],
+                ..Default::default()
+            },
+            "additive",
+        ),
+        (
+            FaultDrawOptions {
+                attempts: 0,
+                ..Default::default()
+            },
+            "attempts",
+        ),
+        (
+            FaultDrawOptions {
+                base: "no_such_scenario".into(),
+                ..Default::default()
+            },
+            "no_such_scenario",
+        ),
+    ];
+    for (options, name) in cases {
+        let e = random_fault_scenario(0, &options).unwrap_err().to_string();
+        assert!(e.contains(name), "{name}: {e}");
+    }
+}
