@@ -65,6 +65,13 @@ CONTROLLERS: dict[str, dict[str, Any]] = {
         "elm_hidden": 32,
         "elm_forgetting": 0.98,
     },
+    # The baselines on the monitor's state estimate and corrected measurements (the
+    # sliding-mode one also compensates its fault estimate, as the NTSM rows do), so that a
+    # ratio between these rows and the NTSM ones compares controllers alone.
+    "pid + monitor": {"controller": "pid", "diagnosis": True},
+    "ct + monitor": {"controller": "ct", "diagnosis": True},
+    "mpc + monitor": {"controller": "mpc", "diagnosis": True},
+    "smc + monitor": {"controller": "smc", "diagnosis": True},
     "ntsm + monitor": {
         "controller": "ntsm",
         "eta1": [60.0] * 6,

@@ -2,7 +2,7 @@
 //! built-in hot cell.
 
 use ftarm_system::run::{EventKind, RunStatus};
-use ftarm_system::scenario::{FaultKindName, FaultSpec, JointRef, ProfileName};
+use ftarm_system::scenario::{FaultKindName, FaultSpec, JointRef};
 use ftarm_system::{Scenario, run};
 
 fn hotcell_with(faults: Vec<FaultSpec>) -> Scenario {
@@ -12,19 +12,7 @@ fn hotcell_with(faults: Vec<FaultSpec>) -> Scenario {
 }
 
 fn fault(kind: FaultKindName, joint: &str, onset: f64) -> FaultSpec {
-    FaultSpec {
-        kind,
-        joint: JointRef::Name(joint.into()),
-        onset,
-        profile: ProfileName::default(),
-        duration: None,
-        period: None,
-        duty: None,
-        magnitude: None,
-        rho: None,
-        alpha: None,
-        beta: None,
-    }
+    FaultSpec::new(kind, JointRef::Name(joint.into()), onset)
 }
 
 fn kinds(r: &ftarm_system::RunResult) -> Vec<EventKind> {

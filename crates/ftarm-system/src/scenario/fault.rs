@@ -110,6 +110,23 @@ pub struct FaultSpec {
 }
 
 impl FaultSpec {
+    /// A step fault of `kind` on `joint` from `onset` (s), none of its values set yet.
+    pub fn new(kind: FaultKindName, joint: JointRef, onset: f64) -> FaultSpec {
+        FaultSpec {
+            kind,
+            joint,
+            onset,
+            profile: ProfileName::Step,
+            duration: None,
+            period: None,
+            duty: None,
+            magnitude: None,
+            rho: None,
+            alpha: None,
+            beta: None,
+        }
+    }
+
     /// The values this kind and profile take; any other that is given is an error.
     fn check_used(&self, source_name: &str, at: &str) -> Result<()> {
         let profile_uses = |name: &str| match self.profile {

@@ -304,19 +304,11 @@ pub fn random_fault_scenario(seed: u64, options: &FaultDrawOptions) -> Result<Sc
         } else {
             1.0
         };
-        let mut f = FaultSpec {
-            kind: FaultKindName::Additive,
-            joint: JointRef::Name(model.joint_names[joint + 1].clone()),
+        let mut f = FaultSpec::new(
+            FaultKindName::Additive,
+            JointRef::Name(model.joint_names[joint + 1].clone()),
             onset,
-            profile: ProfileName::Step,
-            duration: None,
-            period: None,
-            duty: None,
-            magnitude: None,
-            rho: None,
-            alpha: None,
-            beta: None,
-        };
+        );
         match kind {
             DrawnKind::AdditiveStep | DrawnKind::AdditiveRamp | DrawnKind::AdditiveIntermittent => {
                 f.magnitude = Some(sign(&mut rng) * share * draw(&mut rng, options.additive));
