@@ -39,10 +39,18 @@ fn every_drawn_run_is_a_valid_scenario_that_reads_back_equal() {
         let back = Scenario::from_toml_str(&text, "drawn", std::path::Path::new(".")).unwrap();
         assert_eq!(back.to_toml_string(), text, "seed {seed}");
         let setup = Setup::new(&s, "drawn").unwrap();
-        assert!(!setup.faults.is_empty() && setup.faults.len() <= 3, "seed {seed}");
+        assert!(
+            !setup.faults.is_empty() && setup.faults.len() <= 3,
+            "seed {seed}"
+        );
         let mut joints: Vec<usize> = setup.faults.iter().map(|f| f.joint).collect();
+        joints.sort_unstable();
         joints.dedup();
-        assert_eq!(joints.len(), setup.faults.len(), "seed {seed}: one joint twice");
+        assert_eq!(
+            joints.len(),
+            setup.faults.len(),
+            "seed {seed}: one joint twice"
+        );
     }
 }
 
