@@ -129,3 +129,27 @@ def test_reproduce_writes_the_summary_and_one_row_per_fault(tmp_path):
     assert tmp_path / "report.html" in paths
     with pytest.raises(ftarm.InputError, match="first_seed"):
         reproduce.reproduce("random_faults", tmp_path, seeds=1, first_seed=-1)
+
+
+def test_the_monitor_told_the_largest_payload_raises_no_false_alarm_for_it():
+    # Fault-free runs carrying 2 kg the controller does not know (tuning seeds 0-9): with the
+    # monitor told payload_max = 2 kg (the generator tells it the top of its payload range),
+    # at most one run raises an alarm; told nothing, most do (the residual's baseline cannot
+    # follow the payload's gravity torque as the arm moves).
+    opts = {"faults": [0, 0], "payload": [2.0, 2.0], "velocity_scale": [0.15, 0.15]}
+    told, untold = [], []
+    for seed in range(10):
+        d = ftarm.Scenario.random_faults(seed, opts).to_dict()
+        assert d["monitor"]["payload_max"] == 2.0
+        told.append(ftarm.Scenario.from_dict(d).run().metrics["false_alarms"])
+        d["monitor"]["payload_max"] = 0.0
+        untold.append(ftarm.Scenario.from_dict(d).run().metrics["false_alarms"])
+    assert sum(n > 0 for n in told) <= 1, told
+    assert sum(n > 0 for n in untold) >= 6, untold
+
+
+def test_a_negative_payload_max_is_an_error_naming_it():
+    robot = ftarm.Robot.builtin("ur5")
+    traj = ftarm.scenarios.fault_tolerance_trajectory(robot)
+    with pytest.raises(ftarm.Error, match="payload_max"):
+        ftarm.simulate(robot, traj, controller="ntsm", diagnosis={"payload_max": -1.0})

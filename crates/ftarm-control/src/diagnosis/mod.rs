@@ -14,7 +14,9 @@
 //!    maps it to torques by M(q) and subtracts a slow baseline (the payload, friction and
 //!    whatever else the model misses before any fault): the residual r. A joint whose |r|
 //!    exceeds `threshold_sigma` of its noise plus `threshold_floor` N m, plus what an inertia
-//!    error of `inertia_uncertainty` M can do while the reference's acceleration changes, for
+//!    error of `inertia_uncertainty` M can do while the reference's acceleration changes and
+//!    what an unknown payload of up to `payload_max` at the tool can do as its gravity torque
+//!    changes, for
 //!    `persistence` ticks is in alarm; the joint with the largest r over its threshold is isolated (an
 //!    actuator fault puts its torque on its own joint's row);
 //! 4. `classify_after` ticks later, names the fault: locked (the joint holds still while its
@@ -77,6 +79,12 @@ pub struct MonitorOptions {
     /// constant), the thresholds rise by inertia_uncertainty sum_k |M_ik| D_k (times the
     /// kernel's largest step response), the most such a model error can move the residual.
     pub inertia_uncertainty: f64,
+    /// The largest payload at the tool (the model's default frame) the model does not know
+    /// (kg; 0: none). Its gravity torque m u(q) (u: a 1 kg point mass's there) changes as the
+    /// arm moves, faster than the residual's baseline follows; the thresholds rise by
+    /// payload_max |u - baseline(u)| (times the kernel's largest step response), the most such
+    /// a payload moves the residual.
+    pub payload_max: f64,
     /// Time constant of the residual's baseline (s).
     pub baseline_time: f64,
     pub persistence: usize,
@@ -100,6 +108,7 @@ impl Default for MonitorOptions {
             threshold_sigma: 5.0,
             threshold_floor: vec![1.0],
             inertia_uncertainty: 1.0,
+            payload_max: 0.0,
             baseline_time: 0.2,
             persistence: 1,
             classify_after: 60,
@@ -248,6 +257,13 @@ pub struct Monitor {
     diagnoses: Vec<Diagnosis>,
     /// For each joint with a sensor diagnosis, its index in `diagnoses`.
     sensor_event: Vec<Option<usize>>,
+    /// The tool frame, where an unknown payload sits.
+    tool: usize,
+    /// Scratch: the tool's Jacobian (6 x dof, column-major).
+    jac: Vec<f64>,
+    /// The gravity torque of 1 kg at the tool, and its baseline (the residual's filter).
+    unit_payload: Vec<f64>,
+    unit_payload_baseline: Vec<f64>,
 }
 
 impl Monitor {
@@ -269,6 +285,12 @@ impl Monitor {
             return Err(input(
                 "diagnosis.inertia_uncertainty",
                 format!("must be >= 0, got {}", o.inertia_uncertainty),
+            ));
+        }
+        if !(o.payload_max.is_finite() && o.payload_max >= 0.0) {
+            return Err(input(
+                "diagnosis.payload_max",
+                format!("must be >= 0 (kg), got {}", o.payload_max),
             ));
         }
         positive("diagnosis.jump_sigma", o.jump_sigma)?;
@@ -388,6 +410,10 @@ impl Monitor {
             alarm: None,
             diagnoses: Vec::new(),
             sensor_event: vec![None; dof],
+            tool: model.default_frame(),
+            jac: vec![0.0; 6 * dof],
+            unit_payload: vec![0.0; dof],
+            unit_payload_baseline: vec![0.0; dof],
             o: o.clone(),
             dt,
             model,
@@ -424,6 +450,8 @@ impl Monitor {
             &mut self.disturbance,
             &mut self.baseline,
             &mut self.residual,
+            &mut self.unit_payload,
+            &mut self.unit_payload_baseline,
         ] {
             v.iter_mut().for_each(|x| *x = 0.0);
         }
@@ -599,6 +627,21 @@ impl Monitor {
 
         let sigma_c2 = self.detector.noise_gain * self.o.noise.max(ENCODER_RESOLUTION);
         let mut worst: Option<(usize, f64)> = None;
+        if self.o.payload_max > 0.0 {
+            ftarm_model::frame_jacobian(
+                &self.model,
+                &mut self.data,
+                &self.q,
+                self.tool,
+                ftarm_model::ReferenceFrame::LocalWorldAligned,
+                &mut self.jac,
+            );
+            let g = self.model.gravity;
+            for (i, u) in self.unit_payload.iter_mut().enumerate() {
+                let col = &self.jac[6 * i..6 * i + 3];
+                *u = -(col[0] * g.x + col[1] * g.y + col[2] * g.z);
+            }
+        }
         for i in 0..n {
             let torque: f64 = (0..n).map(|k| self.m[(i, k)] * self.c2[k]).sum();
             let frozen = self.alarm.as_ref().is_some_and(|a| a.joint == i);
@@ -612,6 +655,8 @@ impl Monitor {
                 self.reference_baseline[i] += wb * (self.qdd_ref[i] - self.reference_baseline[i]);
                 if !frozen {
                     self.baseline[i] += wb * (torque - self.baseline[i]);
+                    self.unit_payload_baseline[i] +=
+                        wb * (self.unit_payload[i] - self.unit_payload_baseline[i]);
                 }
             }
             self.residual[i] = torque - self.baseline[i];
@@ -639,7 +684,11 @@ impl Monitor {
                         self.m[(i, k)].abs() * (self.qdd_ref[k] - self.reference_baseline[k]).abs()
                     })
                     .sum::<f64>();
-            let threshold = self.o.threshold_sigma * noise + self.floor[i] + model_error;
+            let payload_error = self.o.payload_max
+                * self.detector.step_gain
+                * (self.unit_payload[i] - self.unit_payload_baseline[i]).abs();
+            let threshold =
+                self.o.threshold_sigma * noise + self.floor[i] + model_error + payload_error;
             // No alarms until the baseline has seen a window's worth of residuals.
             let ready = self.baseline_count[i] > 2 * self.span;
             if ready && !self.actuator_done[i] && self.kalman.sensor[i].is_none() {

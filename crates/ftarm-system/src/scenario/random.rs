@@ -218,6 +218,8 @@ pub fn random_fault_scenario(seed: u64, options: &FaultDrawOptions) -> Result<Sc
     s.task = TaskSpec::default();
     s.retiming.velocity_scale = draw(&mut rng, options.velocity_scale);
     s.simulation.payload = draw(&mut rng, options.payload);
+    // The monitor is told the largest payload a run may carry, not the one it carries.
+    s.monitor.payload_max = options.payload[1];
     // Within a scenario's seeds (MAX_SEED = 2^63 - 1).
     s.simulation.seed = rng.random::<u64>() >> 1;
     let model = std::sync::Arc::new(s.robot.load(&s.base_dir)?);
