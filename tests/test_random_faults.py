@@ -85,6 +85,9 @@ def test_fault_free_runs_are_drawn_the_same_way():
         ({"payload": [-1.0, 1.0]}, "payload"),
         ({"scenes": []}, "scenes"),
         ({"kinds": ["additive_step", "meteor"]}, "kinds"),
+        ({"scenes": ["seed3boxes", "nowhere"]}, r"scenes\[1\]"),
+        ({"attempts": 10**9}, "attempts"),
+        ({"sensor_offset": [0.01, float("nan")]}, "sensor_offset"),
         ({"no_such_option": 1}, "no_such_option"),
     ],
 )

@@ -127,6 +127,9 @@ impl Default for FaultDrawOptions {
 
 const SOURCE: &str = "random faults";
 
+/// The most start and goal draws one run may take (each may plan): a bound on its time.
+pub const MAX_ATTEMPTS: usize = 10_000;
+
 impl FaultDrawOptions {
     /// Checks the values; errors name the field.
     pub fn validate(&self) -> Result<()> {
@@ -168,6 +171,21 @@ impl FaultDrawOptions {
         if self.scenes.is_empty() {
             return bad("scenes", "no scene to draw from".into());
         }
+        let known = ftarm_plan::Scene::builtin_names();
+        if let Some(k) = self
+            .scenes
+            .iter()
+            .position(|n| !known.contains(&n.as_str()))
+        {
+            return bad(
+                &format!("scenes[{k}]"),
+                format!(
+                    "unknown built-in scene '{}' (available: {})",
+                    self.scenes[k],
+                    known.join(", ")
+                ),
+            );
+        }
         if !(self.separation.is_finite() && self.separation >= 0.0) {
             return bad(
                 "separation",
@@ -180,8 +198,11 @@ impl FaultDrawOptions {
                 format!("must be >= 0 (rad), got {}", self.min_travel),
             );
         }
-        if self.attempts == 0 {
-            return bad("attempts", "must be at least 1".into());
+        if !(1..=MAX_ATTEMPTS).contains(&self.attempts) {
+            return bad(
+                "attempts",
+                format!("must be 1 to {MAX_ATTEMPTS}, got {}", self.attempts),
+            );
         }
         Ok(())
     }
