@@ -27,6 +27,6 @@ print(f"fault-free runs of 'ntsm + monitor': {scenarios.false_alarms(args.seeds)
 if args.plots:
     from ftarm import plots
 
-    shown = {k: scenarios.CONTROLLERS[k] for k in ["pid", "mpc", "ntsm + observer", "ntsm + monitor + OS-ELM"]}
+    shown = {k: scenarios.CONTROLLERS[k] for k in ["pid", "mpc", "ntsm + observer", "ntsm + monitor"]}
     for p in plots.save_fault_tolerance_figures(scenarios.fault_tolerance_runs(0, shown), args.plots, scenarios.FAULTS):
         print(f"wrote {p}")

@@ -10,12 +10,14 @@ Definitions (stated once here; nothing in them was tuned on a seed):
   it), or its full size if that is smaller. An intermittent fault: the onset (it starts in its on phase). A loss of effectiveness: the
   first tick from the onset at which the torque it takes, rho |tau_command|, reaches 2% of the
   joint's effort limit. A sensor gain error alpha: the first tick at which |alpha q| reaches
-  0.005 rad (the smallest offset drawn). A fault that never becomes visible in the run is
+  0.005 rad (the smallest offset drawn). A gear or friction fault (state-dependent, drawn when
+  asked for): the first tick at which its torque (what the joint got less the saturated
+  command) reaches 2% of the joint's effort limit. A fault that never becomes visible in the run is
   counted apart, not as missed.
 - **detection delay**: the first diagnosis on the fault's joint of the fault's class
   (actuator or sensor) after the onset, less the visible onset (negative when the monitor
   caught it earlier); **typed**: that diagnosis, or a later one on the joint, names the right
-  kind (additive of any profile, effectiveness, sensor, locked, free); **type delay**: from the
+  kind (additive of any profile, and gear and friction faults, which add a torque of their own: additive; effectiveness, sensor, locked, free); **type delay**: from the
   onset to the diagnosis that names it.
 - **false alarm**: a diagnosis that matches no injected fault (the run's own count).
 - **joint error**: the largest |q - q_ref| over the joints and the run, leaving out the 50 ms
@@ -37,7 +39,15 @@ from .options import FaultDrawOptions
 from .errors import InputError
 
 #: The diagnosis names of each injected kind.
-TYPE = {"additive": "additive", "effectiveness": "effectiveness", "sensor": "sensor", "locked": "locked", "free": "free"}
+TYPE = {
+    "additive": "additive",
+    "gear": "additive",
+    "friction": "additive",
+    "effectiveness": "effectiveness",
+    "sensor": "sensor",
+    "locked": "locked",
+    "free": "free",
+}
 
 
 def drawn_kind(fault: dict[str, Any]) -> str:
@@ -60,6 +70,10 @@ def visible_onset(fault: dict[str, Any], joint: int, sim, effort: float, smalles
     if kind == "effectiveness":
         taken = fault["rho"] * np.abs(sim.tau_command[:, joint])
         hit = np.flatnonzero(after & (taken >= 0.02 * effort))
+        return float(t[hit[0]]) if hit.size else None
+    if kind in ("gear", "friction"):
+        added = sim.tau_actual[:, joint] - np.clip(sim.tau_command[:, joint], -effort, effort)
+        hit = np.flatnonzero(after & (np.abs(added) >= 0.02 * effort))
         return float(t[hit[0]]) if hit.size else None
     if kind == "sensor" and fault.get("alpha"):
         hit = np.flatnonzero(after & (np.abs(fault["alpha"] * sim.q[:, joint]) >= 0.005))

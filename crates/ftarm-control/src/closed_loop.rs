@@ -264,7 +264,7 @@ impl<'a> ClosedLoop<'a> {
         }
         self.plant.saturate(&mut self.tau);
         self.sent.copy_from_slice(&self.tau);
-        actuate(&self.faults, t, &mut self.tau);
+        actuate(&self.faults, t, &self.q, &self.qd, &mut self.tau);
         r.t.push(t);
         r.q.push(&self.q);
         r.qd.push(&self.qd);

@@ -4,7 +4,12 @@
 //! - loss of effectiveness: tau_actual = (1 - level(t) rho) tau_command;
 //! - locked joint: the joint stops at its position when the fault begins and stays there;
 //! - free-swinging joint: the actuator gives no torque;
-//! - sensor fault, Eq. 22: y_measured = (1 - level(t) alpha) y_true + level(t) beta.
+//! - sensor fault, Eq. 22: y_measured = (1 - level(t) alpha) y_true + level(t) beta;
+//! - state-dependent additive faults, whose torque a learner of (q, qd) can predict and a
+//!   random-walk estimate can only follow: a damaged gear tooth's torque, periodic in the
+//!   joint's position, level(t) amplitude sin(2 pi q / pitch + phase), and friction grown by
+//!   degraded lubricant, -level(t) (viscous qd + coulomb tanh(qd / v_c)) on top of the plant's
+//!   own (v_c as in the plant).
 //!
 //! The profile gives level(t) in [0, 1]: a step (1 from the onset), a ramp (incipient: rising
 //! linearly to 1 over `duration` s), or intermittent (1 for the first `duty` share of every
@@ -36,7 +41,23 @@ pub enum FaultKind {
         alpha: f64,
         beta: f64,
     },
+    /// A torque periodic in the joint's position (a damaged gear tooth): amplitude (N m) times
+    /// sin(2 pi q / pitch + phase), pitch (rad or m) > 0, phase (rad).
+    Gear {
+        amplitude: f64,
+        pitch: f64,
+        phase: f64,
+    },
+    /// Extra friction against the joint's motion: viscous (N m s/rad) times qd plus coulomb
+    /// (N m) times tanh(qd / v_c), both >= 0.
+    Friction {
+        viscous: f64,
+        coulomb: f64,
+    },
 }
+
+/// The speed below which Coulomb friction fades (tanh(qd / v_c)): 1 mrad/s, as in the plant.
+pub const COULOMB_SPEED: f64 = 1e-3;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Fault {
@@ -91,6 +112,21 @@ impl Fault {
                     format!("alpha must be in [0, 1) and beta finite, got {alpha} and {beta}"),
                 )
             }
+            FaultKind::Gear { amplitude, .. } if !amplitude.is_finite() => {
+                bad("amplitude", format!("must be finite, got {amplitude}"))
+            }
+            FaultKind::Gear { pitch, .. } if !(pitch.is_finite() && pitch > 0.0) => {
+                bad("pitch", format!("must be positive, got {pitch}"))
+            }
+            FaultKind::Gear { phase, .. } if !phase.is_finite() => {
+                bad("phase", format!("must be finite, got {phase}"))
+            }
+            FaultKind::Friction { viscous, .. } if !(viscous.is_finite() && viscous >= 0.0) => {
+                bad("viscous", format!("must be >= 0, got {viscous}"))
+            }
+            FaultKind::Friction { coulomb, .. } if !(coulomb.is_finite() && coulomb >= 0.0) => {
+                bad("coulomb", format!("must be >= 0, got {coulomb}"))
+            }
             _ => Ok(()),
         }
     }
@@ -121,8 +157,8 @@ impl Fault {
 }
 
 /// The torque the actuators give for the (saturated) command `tau`, under the actuator faults
-/// at time t (locked joints are held by the plant).
-pub fn actuate(faults: &[Fault], t: f64, tau: &mut [f64]) {
+/// at time t with the joints at (q, qd) (locked joints are held by the plant).
+pub fn actuate(faults: &[Fault], t: f64, q: &[f64], qd: &[f64], tau: &mut [f64]) {
     for f in faults {
         let l = f.level(t);
         if l == 0.0 {
@@ -133,6 +169,14 @@ pub fn actuate(faults: &[Fault], t: f64, tau: &mut [f64]) {
             FaultKind::Additive { magnitude } => tau[j] += l * magnitude,
             FaultKind::LossOfEffectiveness { rho } => tau[j] *= 1.0 - l * rho,
             FaultKind::FreeSwinging => tau[j] = 0.0,
+            FaultKind::Gear {
+                amplitude,
+                pitch,
+                phase,
+            } => tau[j] += l * amplitude * (std::f64::consts::TAU * q[j] / pitch + phase).sin(),
+            FaultKind::Friction { viscous, coulomb } => {
+                tau[j] -= l * (viscous * qd[j] + coulomb * (qd[j] / COULOMB_SPEED).tanh())
+            }
             FaultKind::Locked | FaultKind::Sensor { .. } => {}
         }
     }

@@ -14,8 +14,8 @@ use ftarm_model::spatial::Inertia;
 use ftarm_model::{Data, Model, aba, crba, rnea};
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 
-/// Smoothing speed of the Coulomb friction (rad/s or m/s).
-const COULOMB_SPEED: f64 = 1e-3;
+// The Coulomb friction's smoothing speed is the faults' too.
+use crate::fault::COULOMB_SPEED;
 
 /// How the plant's state is advanced over one control period (the torque held constant).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]

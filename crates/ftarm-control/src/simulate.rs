@@ -101,7 +101,10 @@ pub struct DiagnosisReport {
 /// The diagnosed kind a fault should be reported as.
 fn kind_name(k: &FaultKind) -> &'static str {
     match k {
-        FaultKind::Additive { .. } => "additive",
+        // A state-dependent torque adds to the command, whatever its size.
+        FaultKind::Additive { .. } | FaultKind::Gear { .. } | FaultKind::Friction { .. } => {
+            "additive"
+        }
         FaultKind::LossOfEffectiveness { .. } => "effectiveness",
         FaultKind::Locked => "locked",
         FaultKind::FreeSwinging => "free",

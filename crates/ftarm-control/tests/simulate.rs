@@ -201,6 +201,101 @@ fn actuator_faults_act_from_their_onset() {
 }
 
 #[test]
+fn gear_and_friction_faults_add_a_torque_of_the_joints_state() {
+    let model = ur5();
+    let tool = model.default_frame();
+    let reference = sine(2.0, 1e-3);
+    let (amplitude, pitch, phase) = (8.0, 0.3, 0.7);
+    let (viscous, coulomb) = (12.0, 3.0);
+    let faults = [
+        Fault {
+            kind: FaultKind::Gear {
+                amplitude,
+                pitch,
+                phase,
+            },
+            joint: 0,
+            onset: 0.5,
+            profile: Profile::Step,
+        },
+        Fault {
+            kind: FaultKind::Friction { viscous, coulomb },
+            joint: 2,
+            onset: 0.2,
+            profile: Profile::Ramp { duration: 0.5 },
+        },
+    ];
+    let mut plant = Plant::new(&model, tool, &PlantOptions::default()).unwrap();
+    let r = simulate(
+        &model,
+        &mut plant,
+        &mut ct(&model),
+        &reference,
+        &faults,
+        tool,
+        &SimOptions::default(),
+    )
+    .unwrap();
+    let mut against_motion = 0;
+    for (k, &t) in r.t.iter().enumerate() {
+        let (cmd, act, q, qd) = (&r.tau_command[k], &r.tau_actual[k], &r.q[k], &r.qd[k]);
+        let sat = |j: usize| cmd[j].clamp(-150.0, 150.0);
+        let gear = if t >= 0.5 {
+            amplitude * (std::f64::consts::TAU * q[0] / pitch + phase).sin()
+        } else {
+            0.0
+        };
+        assert!((act[0] - sat(0) - gear).abs() < 1e-9, "t = {t}");
+        let level = ((t - 0.2) / 0.5).clamp(0.0, 1.0);
+        let friction = level * (viscous * qd[2] + coulomb * (qd[2] / 1e-3).tanh());
+        assert!((act[2] - sat(2) + friction).abs() < 1e-9, "t = {t}");
+        // Friction takes torque from the motion, never gives it.
+        if level > 0.0 && qd[2].abs() > 0.01 {
+            assert!((act[2] - sat(2)) * qd[2] < 0.0, "t = {t}");
+            against_motion += 1;
+        }
+    }
+    assert!(against_motion > 500, "{against_motion}");
+    // A bad pitch or a negative friction is an error naming the value.
+    for (kind, name) in [
+        (
+            FaultKind::Gear {
+                amplitude: 1.0,
+                pitch: 0.0,
+                phase: 0.0,
+            },
+            "faults[0].pitch",
+        ),
+        (
+            FaultKind::Friction {
+                viscous: -1.0,
+                coulomb: 0.0,
+            },
+            "faults[0].viscous",
+        ),
+        (
+            FaultKind::Friction {
+                viscous: 0.0,
+                coulomb: f64::NAN,
+            },
+            "faults[0].coulomb",
+        ),
+    ] {
+        let f = Fault {
+            kind,
+            joint: 1,
+            onset: 0.0,
+            profile: Profile::Step,
+        };
+        let e = f.validate(6, "faults[0]").unwrap_err();
+        assert!(
+            matches!(&e, ControlError::Input { arg, .. } if arg == name),
+            "{e:?}"
+        );
+    }
+}
+
+#[test]
 fn locked_joints_stay_put_and_sensor_faults_bias_the_measurement() {
     let model = ur5();
     let tool = model.default_frame();

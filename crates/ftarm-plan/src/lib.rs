@@ -10,6 +10,7 @@ pub mod dose_points;
 pub mod error;
 pub mod planners;
 pub mod retime;
+pub mod round_trips;
 pub mod scene;
 pub mod smoothing;
 pub mod survey;

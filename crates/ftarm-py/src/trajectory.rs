@@ -299,6 +299,17 @@ impl Trajectory {
         })
         .map_err(plan_to_py)
     }
+    /// A repeated task: `cycles` round trips along this trajectory, out to its end and back
+    /// to its start (the way back is the way out reversed in time), as a pick-and-place cycle
+    /// runs; 2 `cycles` times the duration.
+    fn round_trips(&self, cycles: i128) -> PyResult<Trajectory> {
+        let cycles = crate::whole::count(cycles, "cycles")?;
+        let inner = self.inner.round_trips(cycles).map_err(plan_to_py)?;
+        Ok(Trajectory {
+            inner,
+            dof: self.dof,
+        })
+    }
     fn __len__(&self) -> usize {
         self.inner.t.len()
     }

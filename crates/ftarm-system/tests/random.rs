@@ -98,3 +98,54 @@ fn bad_ranges_are_errors_naming_the_field() {
         assert!(e.contains(name), "{name}: {e}");
     }
 }
+
+/// Asked for, the generator draws the state-dependent faults within their ranges and repeats
+/// the task; the default draws neither, and too many round trips are an error.
+#[test]
+fn state_dependent_faults_and_round_trips_are_drawn_when_asked_for() {
+    use ftarm_system::scenario::{DrawnKind, FaultKindName};
+    let o = FaultDrawOptions {
+        kinds: DrawnKind::STATE_DEPENDENT.to_vec(),
+        faults: [1, 1],
+        cycles: 3,
+        ..Default::default()
+    };
+    let mut seen = std::collections::HashSet::new();
+    for seed in 300..312 {
+        let s = random_fault_scenario(seed, &o).unwrap();
+        assert_eq!(s.task.cycles, Some(3));
+        let f = &s.faults[0];
+        seen.insert(format!("{:?}", f.kind));
+        match f.kind {
+            FaultKindName::Gear => {
+                // Scaled by the joint's effort share (at most 1).
+                assert!(f.amplitude.unwrap() <= o.gear_amplitude[1]);
+                let p = f.pitch.unwrap();
+                assert!((o.gear_pitch[0]..=o.gear_pitch[1]).contains(&p));
+                assert!((0.0..=std::f64::consts::TAU).contains(&f.phase.unwrap()));
+            }
+            FaultKindName::Friction => {
+                assert!(f.viscous.unwrap() <= o.friction_viscous[1]);
+                assert!(f.coulomb.unwrap() <= o.friction_coulomb[1]);
+            }
+            other => panic!("seed {seed}: {other:?} drawn"),
+        }
+        assert!(Setup::new(&s, "drawn").is_ok());
+    }
+    assert_eq!(seen.len(), 2, "{seen:?}");
+    for seed in 300..320 {
+        let s = random_fault_scenario(seed, &FaultDrawOptions::default()).unwrap();
+        assert!(s.task.cycles.is_none());
+        assert!(
+            s.faults
+                .iter()
+                .all(|f| !matches!(f.kind, FaultKindName::Gear | FaultKindName::Friction))
+        );
+    }
+    let too_many = FaultDrawOptions {
+        cycles: 101,
+        ..Default::default()
+    };
+    let e = random_fault_scenario(0, &too_many).unwrap_err().to_string();
+    assert!(e.contains("cycles"), "{e}");
+}

@@ -185,3 +185,69 @@ fn a_lagging_controller_is_not_taken_for_a_lost_joint() {
     assert!(lag.fold(0.0f64, f64::max) > 0.02);
     assert_eq!(r.status, RunStatus::GoalReached, "{}", r.reason);
 }
+
+/// A repeated task (`task.cycles`): the reference goes out to the goal and back twice along
+/// the one planned motion, the arm ends at the start, and the goal checked is the start's
+/// pose; a gear fault on the way is compensated. No cycles, or 0, is an error naming the field.
+#[test]
+fn round_trips_end_at_the_start_and_a_gear_fault_is_compensated() {
+    let mut f = fault(FaultKindName::Gear, "elbow_joint", 0.5);
+    f.amplitude = Some(10.0);
+    f.pitch = Some(0.4);
+    let mut s = hotcell_with(vec![f]);
+    s.task.cycles = Some(2);
+    let once = run(&hotcell_with(Vec::new()), "hotcell").unwrap();
+    let r = run(&s, "hotcell").unwrap();
+    assert_eq!(r.status, RunStatus::GoalReached, "{}", r.reason);
+    assert_eq!(r.motions.len(), 1);
+    let (leg, trips) = (&once.motions[0].reference, &r.motions[0].reference);
+    assert!((trips.duration() - 4.0 * leg.duration()).abs() < 1e-9);
+    let start = &trips.q[0];
+    for (a, b) in trips.q.last().unwrap().iter().zip(start) {
+        assert!((a - b).abs() < 1e-12);
+    }
+    // After the first leg (and the third), the reference is at the goal.
+    let mid = trips
+        .t
+        .iter()
+        .position(|&t| t >= 3.0 * leg.duration() - 1e-9)
+        .unwrap();
+    for (a, b) in trips.q[mid].iter().zip(leg.q.last().unwrap()) {
+        assert!((a - b).abs() < 1e-9);
+    }
+    let x = r.goal_pose.translation;
+    let x0 = once.goal_pose.translation;
+    assert!((x - x0).norm() > 0.1, "the start's pose, not the goal's");
+    let detected = r.events.iter().any(|e| e.kind == EventKind::Detected);
+    assert!(detected, "{:?}", kinds(&r));
+    s.task.cycles = Some(0);
+    let e = err(run(&s, "hotcell"));
+    assert!(e.contains("task.cycles"), "{e}");
+}
+
+/// A gear fault needs its amplitude and pitch; a friction fault takes no rho.
+#[test]
+fn state_dependent_faults_name_what_they_miss_or_do_not_take() {
+    let mut gear = fault(FaultKindName::Gear, "elbow_joint", 0.5);
+    gear.amplitude = Some(1.0);
+    let e = err(run(&hotcell_with(vec![gear]), "hotcell"));
+    assert!(
+        e.contains("faults[0].pitch") && e.contains("missing"),
+        "{e}"
+    );
+    let mut friction = fault(FaultKindName::Friction, "elbow_joint", 0.5);
+    friction.viscous = Some(2.0);
+    friction.rho = Some(0.5);
+    let e = err(run(&hotcell_with(vec![friction]), "hotcell"));
+    assert!(e.contains("faults[0].rho"), "{e}");
+    let bare = fault(FaultKindName::Friction, "elbow_joint", 0.5);
+    let e = err(run(&hotcell_with(vec![bare]), "hotcell"));
+    assert!(e.contains("faults[0].viscous"), "{e}");
+}
+
+fn err(r: ftarm_system::Result<ftarm_system::RunResult>) -> String {
+    match r {
+        Ok(_) => panic!("expected an error"),
+        Err(e) => e.to_string(),
+    }
+}

@@ -27,6 +27,8 @@ pub struct Setup {
     pub goal: Vec<f64>,
     /// The tool's pose at the goal.
     pub goal_pose: Se3,
+    /// Where the tool ends the task: the goal's pose, or the start's after round trips.
+    pub end_pose: Se3,
     /// The faults the run injects.
     pub faults: Vec<Fault>,
 }
@@ -91,6 +93,12 @@ impl Setup {
         };
         ftarm_plan::planners::check_endpoint(&world, &mut cd, &goal, "goal")
             .map_err(|e| at("goal", e))?;
+        let end_pose = match s.task.cycles {
+            None => goal_pose,
+            Some(0) => return Err(field(source, "task.cycles", "must be at least 1")),
+            // Round trips end where they began.
+            Some(_) => frame_forward_kinematics(&model, &mut data, &start, tool),
+        };
         let faults = s
             .faults
             .iter()
@@ -105,6 +113,7 @@ impl Setup {
             start,
             goal,
             goal_pose,
+            end_pose,
             faults,
         })
     }

@@ -21,7 +21,7 @@ use super::control::{Friction, compensates, controller, plant, sim_options};
 use super::events::{Event, EventKind, EventLog};
 use super::motion::{Motion, make_motion, retime_options};
 use super::setup::{IkFree, Setup, solve_goal};
-use crate::error::{Result, in_section};
+use crate::error::{Result, field, in_section};
 use crate::scenario::{ReplanGoal, Scenario};
 use ftarm_control::{ClosedLoop, Diagnosed, Reference, SimResult};
 use ftarm_model::spatial::Se3;
@@ -81,7 +81,7 @@ pub struct RunResult {
     pub sim: SimResult,
     /// The motions planned.
     pub motions: Vec<MotionRecord>,
-    /// The goal's tool pose.
+    /// The tool pose the task ends at (the goal's, or the start's after round trips).
     pub goal_pose: Se3,
     /// Tool position error to the goal at the end (m).
     pub position_error: f64,
@@ -157,7 +157,7 @@ pub fn run_with_progress(
     }
     let mut replans = Replans::default();
     let clock = Instant::now();
-    let first = make_motion(
+    let mut first = make_motion(
         source,
         &setup.world,
         &setup.scene,
@@ -169,6 +169,12 @@ pub fn run_with_progress(
         &s.smoothing,
         &s.retiming,
     )?;
+    if let (Ok(m), Some(cycles)) = (&mut first, s.task.cycles) {
+        m.trajectory = m
+            .trajectory
+            .round_trips(cycles)
+            .map_err(|e| field(source, "task.cycles", e.to_string()))?;
+    }
     let mut plant = plant(&model, setup.tool, &s.simulation, Friction::default())
         .map_err(|e| in_section(e, source, "simulation"))?;
     let mut ctl = controller(&model, &s.controller, o.enabled)
@@ -587,16 +593,16 @@ pub fn run_with_progress(
     let (q_end, _) = run.true_state();
     let mut data = Data::new(&model);
     let x = frame_forward_kinematics(&model, &mut data, q_end, setup.tool);
-    let position_error = (x.translation - setup.goal_pose.translation).norm();
+    let position_error = (x.translation - setup.end_pose.translation).norm();
     let rotation_error = match (lost, o.replan_goal) {
         (true, ReplanGoal::PositionAxis) | (true, ReplanGoal::Position) => {
             let (a, b) = (
                 x.rotation * Vector3::z(),
-                setup.goal_pose.rotation * Vector3::z(),
+                setup.end_pose.rotation * Vector3::z(),
             );
             a.cross(&b).norm().atan2(a.dot(&b))
         }
-        _ => rotation_angle(&x, &setup.goal_pose),
+        _ => rotation_angle(&x, &setup.end_pose),
     };
     let rotation_checked = !(lost && o.replan_goal == ReplanGoal::Position);
     let t_end = run.time();
@@ -627,7 +633,7 @@ pub fn run_with_progress(
         events: events.into_sorted(),
         sim: run.finish(),
         motions: replans.motions,
-        goal_pose: setup.goal_pose,
+        goal_pose: setup.end_pose,
         position_error,
         rotation_error,
         decision_times: replans.decision_times,
@@ -830,7 +836,7 @@ fn replan(
         &world,
         &mut cd,
         &mut data,
-        &setup.goal_pose,
+        &setup.end_pose,
         tool,
         &start,
         free,
@@ -963,6 +969,12 @@ fn injected(k: &ftarm_control::FaultKind) -> String {
     match k {
         FaultKind::Additive { magnitude } => format!("additive fault of {magnitude} N m"),
         FaultKind::LossOfEffectiveness { rho } => format!("loss of effectiveness, rho = {rho}"),
+        FaultKind::Gear {
+            amplitude, pitch, ..
+        } => format!("gear torque of {amplitude} N m every {pitch} rad"),
+        FaultKind::Friction { viscous, coulomb } => {
+            format!("extra friction, {viscous} N m s/rad and {coulomb} N m")
+        }
         FaultKind::Locked => "the joint locks".into(),
         FaultKind::FreeSwinging => "the joint swings free (no torque)".into(),
         FaultKind::Sensor { alpha, beta } => {

@@ -20,6 +20,11 @@ pub enum FaultKindName {
     Free,
     /// Eq. 22: the encoder reads (1 - alpha) q + beta.
     Sensor,
+    /// A damaged gear tooth: `amplitude` (N m) sin(2 pi q / `pitch` + `phase`).
+    Gear,
+    /// Extra friction: `viscous` (N m s/rad) qd + `coulomb` (N m) tanh(qd / 1 mrad/s), against
+    /// the motion.
+    Friction,
 }
 
 /// The fault's time profile.
@@ -107,6 +112,21 @@ pub struct FaultSpec {
     /// Sensor: the offset (rad or m, default 0).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub beta: Option<f64>,
+    /// Gear: the torque's amplitude (N m, or N).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub amplitude: Option<f64>,
+    /// Gear: the joint travel over which the torque repeats (rad, or m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pitch: Option<f64>,
+    /// Gear: the phase at q = 0 (rad, default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub phase: Option<f64>,
+    /// Friction: the viscous coefficient (N m s/rad, or N s/m; default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub viscous: Option<f64>,
+    /// Friction: the Coulomb level (N m, or N; default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub coulomb: Option<f64>,
 }
 
 impl FaultSpec {
@@ -124,6 +144,11 @@ impl FaultSpec {
             rho: None,
             alpha: None,
             beta: None,
+            amplitude: None,
+            pitch: None,
+            phase: None,
+            viscous: None,
+            coulomb: None,
         }
     }
 
@@ -138,6 +163,8 @@ impl FaultSpec {
             FaultKindName::Additive => name == "magnitude",
             FaultKindName::Effectiveness => name == "rho",
             FaultKindName::Sensor => name == "alpha" || name == "beta",
+            FaultKindName::Gear => ["amplitude", "pitch", "phase"].contains(&name),
+            FaultKindName::Friction => name == "viscous" || name == "coulomb",
             FaultKindName::Locked | FaultKindName::Free => false,
         };
         let given = [
@@ -148,6 +175,11 @@ impl FaultSpec {
             ("rho", self.rho),
             ("alpha", self.alpha),
             ("beta", self.beta),
+            ("amplitude", self.amplitude),
+            ("pitch", self.pitch),
+            ("phase", self.phase),
+            ("viscous", self.viscous),
+            ("coulomb", self.coulomb),
         ];
         for (name, v) in given {
             if v.is_some() && !profile_uses(name) && !kind_uses(name) {
@@ -186,6 +218,19 @@ impl FaultSpec {
             FaultKindName::Effectiveness => {
                 needed("rho", self.rho)?;
             }
+            FaultKindName::Gear => {
+                needed("amplitude", self.amplitude)?;
+                needed("pitch", self.pitch)?;
+            }
+            FaultKindName::Friction => {
+                if self.viscous.is_none() && self.coulomb.is_none() {
+                    return Err(field(
+                        source_name,
+                        &format!("{at}.viscous"),
+                        "missing: a friction fault needs viscous, coulomb or both",
+                    ));
+                }
+            }
             FaultKindName::Sensor | FaultKindName::Locked | FaultKindName::Free => {}
         }
         Ok(())
@@ -221,6 +266,15 @@ impl FaultSpec {
             },
             FaultKindName::Effectiveness => FaultKind::LossOfEffectiveness {
                 rho: self.rho.unwrap_or_default(),
+            },
+            FaultKindName::Gear => FaultKind::Gear {
+                amplitude: self.amplitude.unwrap_or_default(),
+                pitch: self.pitch.unwrap_or_default(),
+                phase: self.phase.unwrap_or(0.0),
+            },
+            FaultKindName::Friction => FaultKind::Friction {
+                viscous: self.viscous.unwrap_or(0.0),
+                coulomb: self.coulomb.unwrap_or(0.0),
             },
             FaultKindName::Locked => FaultKind::Locked,
             FaultKindName::Free => FaultKind::FreeSwinging,

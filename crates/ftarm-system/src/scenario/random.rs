@@ -5,8 +5,10 @@
 //! supervisor and sensing), each seed draws a whole run: a scene, a start and a goal (free,
 //! at least `min_travel` apart, the motion planned), a speed, a payload the controller does not
 //! know, the noise seed, and one to three faults on distinct joints, each of a kind drawn from
-//! every kind ftarm models with its size drawn within the ranges below, its onset while the arm
-//! moves. Fault-free runs are drawn the same way with `faults = [0, 0]`. The same seed and
+//! `kinds` with its size drawn within the ranges below, its onset while the arm
+//! moves (the kinds of `kinds`: by default every time profile of every fault type; the
+//! state-dependent gear and friction faults, and round trips of the task, when asked for).
+//! Fault-free runs are drawn the same way with `faults = [0, 0]`. The same seed and
 //! options give the same scenario on every machine (a ChaCha8 stream; the planners are
 //! deterministic), and the scenario is a plain one: it can be saved as TOML and rerun alone.
 
@@ -37,11 +39,17 @@ pub enum DrawnKind {
     Locked,
     /// The actuator gives no torque.
     Free,
+    /// A torque periodic in the joint's position (a damaged gear tooth): a state-dependent
+    /// fault, drawn only when asked for.
+    Gear,
+    /// Extra viscous and Coulomb friction (degraded lubricant): state-dependent, drawn only
+    /// when asked for.
+    Friction,
 }
 
 impl DrawnKind {
-    /// Every kind.
-    pub const ALL: [DrawnKind; 8] = [
+    /// The kinds drawn by default: every time profile of every fault type.
+    pub const DEFAULT: [DrawnKind; 8] = [
         DrawnKind::AdditiveStep,
         DrawnKind::AdditiveRamp,
         DrawnKind::AdditiveIntermittent,
@@ -51,6 +59,9 @@ impl DrawnKind {
         DrawnKind::Locked,
         DrawnKind::Free,
     ];
+    /// The faults whose torque depends on the joint's state, which a learner of (q, qd) can
+    /// predict (see the ELM benchmark).
+    pub const STATE_DEPENDENT: [DrawnKind; 2] = [DrawnKind::Gear, DrawnKind::Friction];
 }
 
 /// What the generator draws from; every range is `[low, high]`, drawn uniformly.
@@ -82,6 +93,18 @@ pub struct FaultDrawOptions {
     pub sensor_offset: [f64; 2],
     /// Encoder gain error alpha.
     pub sensor_gain: [f64; 2],
+    /// A gear fault's amplitude (N m), scaled by the effort limit as `additive` is; its phase
+    /// is drawn in [0, 2 pi).
+    pub gear_amplitude: [f64; 2],
+    /// The joint travel over which a gear fault's torque repeats (rad).
+    pub gear_pitch: [f64; 2],
+    /// Extra viscous friction (N m s/rad), scaled by the effort limit as `additive` is.
+    pub friction_viscous: [f64; 2],
+    /// Extra Coulomb friction (N m), scaled the same way.
+    pub friction_coulomb: [f64; 2],
+    /// Round trips of the task (`task.cycles`; 0: out to the goal once). Onsets are shares of
+    /// the whole repeated motion.
+    pub cycles: usize,
     /// The retiming's share of the velocity limits.
     pub velocity_scale: [f64; 2],
     /// Payload at the tool, unknown to the controller (kg).
@@ -107,7 +130,7 @@ impl Default for FaultDrawOptions {
                 "outdoor_yard".into(),
             ],
             faults: [1, 3],
-            kinds: DrawnKind::ALL.to_vec(),
+            kinds: DrawnKind::DEFAULT.to_vec(),
             additive: [5.0, 40.0],
             ramp_duration: [0.1, 0.5],
             intermittent_period: [0.05, 0.3],
@@ -115,6 +138,11 @@ impl Default for FaultDrawOptions {
             rho: [0.2, 0.8],
             sensor_offset: [0.005, 0.05],
             sensor_gain: [0.02, 0.2],
+            gear_amplitude: [5.0, 20.0],
+            gear_pitch: [0.2, 1.0],
+            friction_viscous: [5.0, 30.0],
+            friction_coulomb: [2.0, 10.0],
+            cycles: 0,
             velocity_scale: [0.15, 0.4],
             payload: [0.0, 2.0],
             onset: [0.15, 0.75],
@@ -129,6 +157,9 @@ const SOURCE: &str = "random faults";
 
 /// The most start and goal draws one run may take (each may plan): a bound on its time.
 pub const MAX_ATTEMPTS: usize = 10_000;
+
+/// The most round trips a drawn run may repeat its task (a bound on its length).
+pub const MAX_CYCLES: usize = 100;
 
 impl FaultDrawOptions {
     /// Checks the values; errors name the field.
@@ -147,6 +178,20 @@ impl FaultDrawOptions {
             ("rho", self.rho, 0.0, 1.0),
             ("sensor_offset", self.sensor_offset, 0.0, f64::INFINITY),
             ("sensor_gain", self.sensor_gain, 0.0, 0.999),
+            ("gear_amplitude", self.gear_amplitude, 0.0, f64::INFINITY),
+            ("gear_pitch", self.gear_pitch, 1e-6, f64::INFINITY),
+            (
+                "friction_viscous",
+                self.friction_viscous,
+                0.0,
+                f64::INFINITY,
+            ),
+            (
+                "friction_coulomb",
+                self.friction_coulomb,
+                0.0,
+                f64::INFINITY,
+            ),
             ("velocity_scale", self.velocity_scale, 1e-6, 1.0),
             ("payload", self.payload, 0.0, f64::INFINITY),
             ("onset", self.onset, 0.0, 1.0),
@@ -196,6 +241,12 @@ impl FaultDrawOptions {
             return bad(
                 "min_travel",
                 format!("must be >= 0 (rad), got {}", self.min_travel),
+            );
+        }
+        if self.cycles > MAX_CYCLES {
+            return bad(
+                "cycles",
+                format!("at most {MAX_CYCLES} round trips, got {}", self.cycles),
             );
         }
         if !(1..=MAX_ATTEMPTS).contains(&self.attempts) {
@@ -284,7 +335,13 @@ pub fn random_fault_scenario(seed: u64, options: &FaultDrawOptions) -> Result<Sc
             &s.retiming,
         )?;
         if let Ok(m) = made {
-            motion = Some((start, goal, *m.trajectory.t.last().unwrap_or(&0.0)));
+            let once = *m.trajectory.t.last().unwrap_or(&0.0);
+            let legs = if options.cycles > 0 {
+                2 * options.cycles
+            } else {
+                1
+            };
+            motion = Some((start, goal, once * legs as f64));
             break;
         }
     }
@@ -300,6 +357,7 @@ pub fn random_fault_scenario(seed: u64, options: &FaultDrawOptions) -> Result<Sc
     };
     s.task.start = Some(start);
     s.task.goal = Some(goal);
+    s.task.cycles = (options.cycles > 0).then_some(options.cycles);
     let count = rng
         .random_range(options.faults[0]..=options.faults[1])
         .min(dof);
@@ -358,6 +416,17 @@ pub fn random_fault_scenario(seed: u64, options: &FaultDrawOptions) -> Result<Sc
             }
             DrawnKind::Locked => f.kind = FaultKindName::Locked,
             DrawnKind::Free => f.kind = FaultKindName::Free,
+            DrawnKind::Gear => {
+                f.kind = FaultKindName::Gear;
+                f.amplitude = Some(share * draw(&mut rng, options.gear_amplitude));
+                f.pitch = Some(draw(&mut rng, options.gear_pitch));
+                f.phase = Some(draw(&mut rng, [0.0, std::f64::consts::TAU]));
+            }
+            DrawnKind::Friction => {
+                f.kind = FaultKindName::Friction;
+                f.viscous = Some(share * draw(&mut rng, options.friction_viscous));
+                f.coulomb = Some(share * draw(&mut rng, options.friction_coulomb));
+            }
         }
         s.faults.push(f);
     }

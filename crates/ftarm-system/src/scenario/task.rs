@@ -16,6 +16,11 @@ pub struct TaskSpec {
     /// The goal as a tool pose instead (`goal` and `goal_pose` exclude each other).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub goal_pose: Option<PoseSpec>,
+    /// A repeated task (a pick-and-place cycle): this many round trips, out to the goal and back
+    /// to the start along the same planned motion, ending at the start; left out, the arm goes
+    /// to the goal once. A replan after a locked joint takes the arm to where the task ends.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cycles: Option<usize>,
 }
 
 /// A pose of the tool frame in the base frame, as a URDF origin writes one.
