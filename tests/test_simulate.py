@@ -175,8 +175,10 @@ def test_the_fault_tolerance_scenario_runs_and_ranks_the_controllers():
     assert set(pid) == names | {"worst_" + n for n in names}
     assert pid["worst_rms_error"] >= pid["rms_error"]
     assert len(pid["tool_max_deviation"]) == 3
+    # Both on the raw measurements, both with the gain rule's gains: the observer's
+    # compensation halves the error the biased wrist-1 reading leaves.
     assert ntsm["rms_error"] < 0.7 * pid["rms_error"]
-    assert ntsm["mean_moving_deviation"] < 0.2 * pid["mean_moving_deviation"]
+    assert ntsm["mean_moving_deviation"] < 0.7 * pid["mean_moving_deviation"]
     assert "ntsm + observer" in scenarios.format_fault_tolerance(table)
 
 

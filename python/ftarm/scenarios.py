@@ -33,7 +33,7 @@ from typing import Any
 
 import numpy as np
 
-from . import Robot, Scene, plan, simulate
+from . import Robot, Scene, gain_rule, plan, simulate
 from .errors import InputError, PlanningError
 
 #: The benchmark's faults, 0-based joint indices.
@@ -43,8 +43,9 @@ FAULTS: list[dict[str, Any]] = [
     {"kind": "sensor", "joint": 3, "onset": 2.0, "alpha": 0.05, "beta": 0.01},
 ]
 
-#: Each controller's settings in the benchmark (ftarm.simulate's arguments).
-CONTROLLERS: dict[str, dict[str, Any]] = {
+#: Each row's settings before the gain rule (ftarm.simulate's arguments): the controllers'
+#: documented defaults, or the row's own gains as first written.
+BASE_CONTROLLERS: dict[str, dict[str, Any]] = {
     "pid": {"controller": "pid"},
     "ct": {"controller": "ct"},
     "mpc": {"controller": "mpc"},
@@ -89,6 +90,33 @@ CONTROLLERS: dict[str, dict[str, Any]] = {
         "elm_ridge": 1.0,
         "elm_forgetting": 0.999,
     },
+}
+
+
+#: The time-scale factor the gain rule (`ftarm.gain_rule`) kept for each row on its tuning runs
+#: (the generator's seeds 0-15, not this benchmark's profile): `python benches/gain_rule.py`,
+#: 2026-12-24. Four rows keep the grid's top (32); MPC's effort weight cannot go lower.
+GAIN_SCALES: dict[str, float] = {
+    "pid": 16.0,
+    "ct": 8.0,
+    "mpc": 32.0,
+    "smc": 16.0,
+    "smc + observer": 2.0,
+    "smc super-twisting": 4.0,
+    "ntsm + observer": 1.0,
+    "ntsm + observer + OS-ELM": 1.0,
+    "pid + monitor": 32.0,
+    "ct + monitor": 16.0,
+    "mpc + monitor": 32.0,
+    "smc + monitor": 32.0,
+    "ntsm + monitor": 2.0,
+    "ntsm + monitor + OS-ELM": 2.0,
+}
+
+#: Each controller's settings in the benchmark (ftarm.simulate's arguments): every row's gains
+#: by the same rule, its base row's loop time scale times its `GAIN_SCALES` factor.
+CONTROLLERS: dict[str, dict[str, Any]] = {
+    name: gain_rule.scaled(row, GAIN_SCALES[name]) for name, row in BASE_CONTROLLERS.items()
 }
 
 
