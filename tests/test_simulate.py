@@ -310,3 +310,27 @@ def test_the_monitor_names_every_benchmark_fault_with_its_type_over_seeds():
         rep = r.diagnosis_report()
         assert [f["diagnosed_as"] for f in rep["faults"]] == ["additive", "effectiveness", "sensor"], (seed, rep)
         assert rep["false_alarms"] == [], (seed, rep)
+
+
+def test_the_type_is_named_as_soon_as_the_fit_is_decisive():
+    """A fit that wins by five sigma names the fault before `classify_after`; with
+    `classify_min = classify_after` the call waits the full 60 ticks; the same types either way."""
+    from ftarm import scenarios
+
+    robot = ftarm.Robot.builtin("ur5")
+    traj = scenarios.fault_tolerance_trajectory(robot)
+    kw = dict(scenarios.CONTROLLERS["ntsm + monitor"])
+    for seed in range(4):
+        args = dict(faults=scenarios.FAULTS, payload=1.0, encoder_noise=1e-4, settle=0.5, seed=seed)
+        soon = ftarm.simulate(robot, traj, **args, **kw).diagnosis_report()["faults"]
+        late = ftarm.simulate(robot, traj, **args, **{**kw, "diagnosis": {"classify_min": 60}})
+        late = late.diagnosis_report()["faults"]
+        assert [f["diagnosed_as"] for f in soon] == [f["diagnosed_as"] for f in late] == ["additive", "effectiveness", "sensor"]
+        # The loss of effectiveness, whose command chatters, is named within 45 ms of its onset.
+        assert soon[1]["isolation_delay"] < 0.045 < late[1]["isolation_delay"], (seed, soon, late)
+        for s, w in zip(soon[:2], late[:2]):
+            assert s["isolation_delay"] <= w["isolation_delay"]
+            assert w["isolation_delay"] - w["detection_delay"] >= 0.060 - 1e-9
+    for bad, name in [({"classify_min": 0}, "classify_min"), ({"classify_min": 61}, "classify_min"), ({"type_margin": -1.0}, "type_margin")]:
+        with pytest.raises(ftarm.InputError, match=f"diagnosis.{name}"):
+            ftarm.simulate(robot, traj, **kw | {"diagnosis": bad})

@@ -43,6 +43,10 @@ pub struct Fit {
     pub onset: usize,
     /// The residual sum of squares relative to z's own (both after the nuisance columns).
     pub relative_rss: f64,
+    /// How much worse the other hypothesis fits at its best onset (its value unconstrained):
+    /// the F statistic (rss_other - rss) / (rss / (samples - columns)), one degree of freedom;
+    /// negative when the other fits better with a value this one may not take.
+    pub margin: f64,
 }
 
 /// `u` integrated twice from rest at sample `from`: out[s] = sum_{from < m <= s} u_m dt^2
@@ -137,6 +141,8 @@ pub fn classify(
     let neg_tau: Vec<f64> = tau.iter().map(|t| -t).collect();
     let ones = vec![1.0; tau.len()];
     let mut best: Option<Fit> = None;
+    // Each hypothesis' least residual over the onsets, whatever its value.
+    let mut least = [f64::INFINITY; 2];
     for onset in onsets {
         for hypothesis in [Hypothesis::Additive, Hypothesis::Effectiveness] {
             let u = match hypothesis {
@@ -153,23 +159,32 @@ pub fn classify(
                 continue;
             }
             let value = pr / pp;
+            let rss = (total - value * pr).max(0.0);
+            let h = hypothesis as usize;
+            least[h] = least[h].min(rss);
             // A loss of effectiveness loses between none and all of the command.
             if hypothesis == Hypothesis::Effectiveness && !(0.0..=1.0).contains(&value) {
                 continue;
             }
-            let rss = (total - value * pr).max(0.0);
             let fit = Fit {
                 hypothesis,
                 value,
                 onset,
                 relative_rss: rss / total.max(f64::MIN_POSITIVE),
+                margin: 0.0,
             };
             if best.is_none_or(|b| fit.relative_rss < b.relative_rss) {
                 best = Some(fit);
             }
         }
     }
-    best
+    let dof = rows.saturating_sub(q.ncols() + 2).max(1) as f64;
+    best.map(|mut b| {
+        let rss = b.relative_rss * total;
+        let other = least[1 - b.hypothesis as usize];
+        b.margin = (other - rss) / (rss / dof).max(f64::MIN_POSITIVE);
+        b
+    })
 }
 
 #[cfg(test)]
@@ -263,5 +278,32 @@ mod tests {
                 assert!((fit.value - v).abs() < 0.1 * v, "seed {seed}: {fit:?}");
             }
         }
+    }
+
+    #[test]
+    fn the_margin_is_large_where_the_command_tells_them_apart_and_small_where_it_cannot() {
+        let (len, onset, from) = (220, 160, 60);
+        let x = nuisance(len - from);
+        let noise = chatter(len, 0.0, 1e-4 * 12f64.sqrt(), 7);
+        // A chattering command: each hypothesis wins by far more than five sigma.
+        let tau = chatter(len, -55.0, 70.0, 3);
+        for (h, v) in [
+            (Hypothesis::Additive, 20.0),
+            (Hypothesis::Effectiveness, 0.4),
+        ] {
+            let z = motion(&fault(h, v, onset, &tau), from, &noise);
+            let fit = classify(&z, &tau, &x, onset - 20..onset + 5, from, DT).unwrap();
+            assert_eq!(fit.hypothesis, h);
+            assert!(fit.margin > 25.0, "{fit:?}");
+        }
+        // A constant command: -rho tau is a constant torque too, so neither can win.
+        let flat = vec![-50.0; len];
+        let z = motion(
+            &fault(Hypothesis::Additive, 20.0, onset, &flat),
+            from,
+            &noise,
+        );
+        let fit = classify(&z, &flat, &x, onset - 20..onset + 5, from, DT).unwrap();
+        assert!(fit.margin.abs() < 1.0, "{fit:?}");
     }
 }

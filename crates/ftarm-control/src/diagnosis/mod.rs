@@ -19,7 +19,8 @@
 //!    changes, for
 //!    `persistence` ticks is in alarm; the joint with the largest r over its threshold is isolated (an
 //!    actuator fault puts its torque on its own joint's row);
-//! 4. `classify_after` ticks later, names the fault: locked (the joint holds still while its
+//! 4. from `classify_min` ticks after the alarm, names the fault as soon as one type wins the fit
+//!    by `type_margin` (and at `classify_after` ticks whatever the fit says): locked (the joint holds still while its
 //!    reference moves), otherwise additive or loss of effectiveness (see `classify`), rho above
 //!    0.9 being reported as free swinging.
 //!
@@ -88,7 +89,18 @@ pub struct MonitorOptions {
     /// Time constant of the residual's baseline (s).
     pub baseline_time: f64,
     pub persistence: usize,
+    /// Ticks after the alarm at which the type is named, whatever the fit says (see
+    /// `type_margin` for sooner).
     pub classify_after: usize,
+    /// From this many ticks after the alarm, the type is named as soon as the fit is decisive:
+    /// the other hypothesis fits worse by an F statistic of at least `type_margin`, and the
+    /// joint has moved since the alarm (a joint that holds still may be locked, which only the
+    /// full `classify_after` ticks tell).
+    pub classify_min: usize,
+    /// The F statistic (one degree of freedom) a fit must win by to be named before
+    /// `classify_after`: 25 is a five-sigma difference (`classify_min = classify_after`: never
+    /// before).
+    pub type_margin: f64,
     pub jump_sigma: f64,
     /// An OS-ELM learning the fault torque from (q, qd) (see the module's docs).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -112,6 +124,8 @@ impl Default for MonitorOptions {
             baseline_time: 0.2,
             persistence: 1,
             classify_after: 60,
+            classify_min: 20,
+            type_margin: 25.0,
             jump_sigma: 8.0,
             learner: None,
         }
@@ -213,6 +227,9 @@ struct Alarm {
     tick: usize,
     /// Ticks since the alarm.
     age: usize,
+    /// Named before `classify_after`: the alarm stays until then, so that the fault's pull on
+    /// the other joints' residuals raises no alarm of theirs sooner than it did before.
+    named: bool,
 }
 
 pub struct Monitor {
@@ -331,6 +348,21 @@ impl Monitor {
             return Err(input(
                 "diagnosis.persistence",
                 "persistence and classify_after must be at least 1 tick",
+            ));
+        }
+        if o.classify_min == 0 || o.classify_min > o.classify_after {
+            return Err(input(
+                "diagnosis.classify_min",
+                format!(
+                    "must be 1 to classify_after ({}) ticks, got {}",
+                    o.classify_after, o.classify_min
+                ),
+            ));
+        }
+        if o.type_margin.is_nan() || o.type_margin < 0.0 {
+            return Err(input(
+                "diagnosis.type_margin",
+                format!("must be >= 0, got {}", o.type_margin),
             ));
         }
         // Added in u128 so that no value (2^64 - 1 included) can wrap the sum.
@@ -711,31 +743,47 @@ impl Monitor {
                         detected: t,
                         tick: self.tick,
                         age: 0,
+                        named: false,
                     });
                 }
             }
             Some(a) => {
                 a.age += 1;
-                if a.age >= self.o.classify_after {
-                    let (joint, detected, alarm_tick) = (a.joint, a.detected, a.tick);
-                    self.alarm = None;
-                    self.over[joint] = 0;
-                    self.actuator_done[joint] = true;
-                    if let Some(fault) = self.identify(joint, alarm_tick) {
-                        self.diagnoses.push(Diagnosis {
-                            detected,
-                            isolated: t,
-                            joint,
-                            fault,
-                        });
+                let (joint, detected, alarm_tick, age) = (a.joint, a.detected, a.tick, a.age);
+                let last = age >= self.o.classify_after;
+                if a.named {
+                    if last {
+                        self.alarm = None;
+                    }
+                } else if last || age >= self.o.classify_min {
+                    let need = (!last).then_some(self.o.type_margin);
+                    let fault = self.identify(joint, alarm_tick, need);
+                    if last || fault.is_some() {
+                        self.over[joint] = 0;
+                        self.actuator_done[joint] = true;
+                        if last {
+                            self.alarm = None;
+                        } else if let Some(a) = &mut self.alarm {
+                            a.named = true;
+                        }
+                        if let Some(fault) = fault {
+                            self.diagnoses.push(Diagnosis {
+                                detected,
+                                isolated: t,
+                                joint,
+                                fault,
+                            });
+                        }
                     }
                 }
             }
         }
     }
 
-    /// The type and size of the actuator fault on `joint`, alarmed at tick `alarm_tick`.
-    fn identify(&self, joint: usize, alarm_tick: usize) -> Option<Diagnosed> {
+    /// The type and size of the actuator fault on `joint`, alarmed at tick `alarm_tick`; with
+    /// `need`, only a fit that wins by that F statistic on a joint that moved since the alarm
+    /// (None otherwise: not yet decisive).
+    fn identify(&self, joint: usize, alarm_tick: usize, need: Option<f64>) -> Option<Diagnosed> {
         let h = &self.history[joint];
         let len = h.tau.len();
         // History index of the alarm's tick.
@@ -756,6 +804,9 @@ impl Monitor {
         let moved = (h.q_ref[len - 1] - h.q_ref[settled]).abs() > 3.0 * band;
         if still && moved {
             return Some(Diagnosed::Locked);
+        }
+        if need.is_some() && h.y.range(alarm..).all(|y| (y - h.y[len - 1]).abs() <= band) {
+            return None;
         }
         // The fit's span: `identify_span` samples before the earliest onset, then to now.
         let from = earliest.saturating_sub(self.o.identify_span);
@@ -799,6 +850,9 @@ impl Monitor {
             from,
             self.dt,
         )?;
+        if need.is_some_and(|m| fit.margin.is_nan() || fit.margin < m) {
+            return None;
+        }
         Some(match fit.hypothesis {
             Hypothesis::Additive => Diagnosed::Additive {
                 magnitude: fit.value,

@@ -308,7 +308,9 @@ pub fn run_with_progress(
         }
         let t = run.time();
         // The joints seen lost this tick: (joint, free-swinging).
-        let mut lost: Vec<(usize, bool)> = Vec::new();
+        // Each lost joint, whether it swings free, and how long it has been still (s): the
+        // span its held position is averaged over.
+        let mut lost: Vec<(usize, bool, f64)> = Vec::new();
         // The monitor's new diagnoses.
         let fresh: Vec<_> = run.diagnoses()[seen..].to_vec();
         seen += fresh.len();
@@ -349,7 +351,11 @@ pub fn run_with_progress(
                     Some(j),
                     "the controller uses the monitor's corrected measurement of this joint".into(),
                 ),
-                Diagnosed::Locked => lost.push((j, false)),
+                // The monitor names a lock once the joint held still over the later half of
+                // the ticks since its alarm, which may be shorter than rest_time.
+                Diagnosed::Locked => {
+                    lost.push((j, false, (0.5 * (d.isolated - d.detected)).min(o.rest_time)))
+                }
                 Diagnosed::FreeSwinging => {
                     // An actuator that gives no torque cannot keep its joint on the
                     // reference: while the joint follows, the diagnosis is taken as a loss
@@ -367,7 +373,7 @@ pub fn run_with_progress(
                             ),
                         );
                     } else {
-                        lost.push((j, true));
+                        lost.push((j, true, o.rest_time));
                     }
                 }
             }
@@ -410,7 +416,7 @@ pub fn run_with_progress(
                             "free-swinging joint: {off:.4} from its reference, as the monitor named it (the following-error check)"
                         ),
                     );
-                    lost.push((j, true));
+                    lost.push((j, true, o.rest_time));
                     continue;
                 }
                 // Still while its reference moved on, ten times as far as "still" allows
@@ -436,12 +442,12 @@ pub fn run_with_progress(
                         "locked joint: still while its reference is {off:.4} away (the following-error check)"
                     ),
                 );
-                lost.push((j, false));
+                lost.push((j, false, o.rest_time));
             }
         } else {
             off_since.iter_mut().for_each(|x| *x = None);
         }
-        for (j, free) in lost {
+        for (j, free, still_for) in lost {
             if held[j].is_some() {
                 continue;
             }
@@ -468,7 +474,7 @@ pub fn run_with_progress(
                 continue;
             }
             // Held by its brake from now on, whatever the fault (a stalled actuator too).
-            let at = clamp_to_limits(&model, j, held_position(&run, j, o.rest_time));
+            let at = clamp_to_limits(&model, j, held_position(&run, j, still_for));
             run.apply_brake(j);
             held[j] = Some(at);
             pending = replans.replan(&setup, s, &stop_end, &held, t, &mut events)?;
@@ -997,7 +1003,8 @@ fn describe(d: &Diagnosed) -> String {
 }
 
 /// Where a held joint is: the mean of its last `span` s of measurements (it has been still
-/// that long when the monitor names it locked, or when it came to rest).
+/// that long: the later half of the ticks since the monitor's alarm when it names it locked,
+/// `rest_time` when the following-error check does, or when it came to rest).
 fn held_position(run: &ClosedLoop<'_>, j: usize, span: f64) -> f64 {
     let m = &run.record().q_measured;
     let n = ((span / run.dt()).round() as usize).clamp(1, m.len().max(1));
