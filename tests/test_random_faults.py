@@ -156,3 +156,23 @@ def test_a_negative_payload_max_is_an_error_naming_it():
     traj = ftarm.scenarios.fault_tolerance_trajectory(robot)
     with pytest.raises(ftarm.Error, match="payload_max"):
         ftarm.simulate(robot, traj, controller="ntsm", diagnosis={"payload_max": -1.0})
+
+
+def test_the_monitor_over_many_drawn_runs():
+    """Properties of the monitor over the generator's tuning seeds 0-39 rather than one pinned
+    seed of the fixed profile: every sensor fault is caught within 2 ms of its onset and named
+    a sensor fault; every fault named is on its own joint's class; no fault-free run raises an
+    alarm."""
+    records = rf.run(40, 0)
+    sensors = [f for r in records for f in r["faults"] if f["kind"].startswith("sensor") and f["visible_onset"] is not None]
+    assert len(sensors) >= 10
+    for f in sensors:
+        assert f["detection_delay"] is not None and f["detection_delay"] <= 0.002, f
+        assert f["typed"] and f["diagnosed_as"] == "sensor", f
+    # Step faults of every kind are mostly caught: a bound well below today's figure, which a
+    # monitor that stopped seeing actuator faults would break.
+    steps = [f for r in records for f in r["faults"] if f["kind"] in ("additive_step", "additive_intermittent", "free")]
+    caught = sum(f["detection_delay"] is not None and f["detection_delay"] <= 0.03 for f in steps)
+    assert caught >= 0.7 * len(steps), (caught, len(steps))
+    free = rf.run(40, 0, fault_free=True)
+    assert sum(r["false_alarms"] for r in free) == 0
