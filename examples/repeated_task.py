@@ -24,7 +24,7 @@ ntsm = scenarios.CONTROLLERS["ntsm + monitor"]
 rows = {
     "no fault": dict(ntsm, faults=[]),
     "monitor": dict(ntsm, faults=[gear]),
-    "monitor + OS-ELM": dict(ntsm, faults=[gear], elm_hidden=32, elm_ridge=1.0, elm_forgetting=0.999),
+    "monitor + OS-ELM": dict(ntsm, faults=[gear], elm_hidden=32, elm_ridge=100.0, elm_forgetting=0.999),
 }
 period = task.duration / cycles
 for name, args in rows.items():

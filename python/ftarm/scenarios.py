@@ -87,7 +87,7 @@ BASE_CONTROLLERS: dict[str, dict[str, Any]] = {
         "k": [20.0] * 6,
         "diagnosis": True,
         "elm_hidden": 32,
-        "elm_ridge": 1.0,
+        "elm_ridge": 100.0,
         "elm_forgetting": 0.999,
     },
 }

@@ -41,7 +41,7 @@ OPTIONS: dict[str, Any] = {
 }
 
 #: The monitor's learner of the ``ntsm + monitor + OS-ELM`` row.
-LEARNER: dict[str, Any] = {"hidden": 32, "ridge": 1.0, "forgetting": 0.999}
+LEARNER: dict[str, Any] = {"hidden": 32, "ridge": 100.0, "forgetting": 0.999}
 
 
 def _rms_from_third_cycle(result, cycles: int) -> float | None:

@@ -267,11 +267,14 @@ pub struct OsElmOptions {
 }
 
 impl Default for OsElmOptions {
-    /// The learner of the fault-tolerance benchmark's "ntsm + monitor + OS-ELM" row.
+    /// The learner of the fault-tolerance benchmark's "ntsm + monitor + OS-ELM" row. Its ridge
+    /// (P = I / ridge at the start: how fast the first samples move the weights) is 100: at 1,
+    /// 10 of 60 long repeated-task runs on tuning seeds diverged, at 100 none did
+    /// (`benches/state_faults.py`, BENCHMARKS).
     fn default() -> Self {
         OsElmOptions {
             hidden: 32,
-            ridge: 1.0,
+            ridge: 100.0,
             forgetting: 0.999,
             seed: 0,
         }

@@ -24,6 +24,7 @@ pub use algorithms::aba::aba;
 pub use algorithms::coriolis::coriolis_matrix;
 pub use algorithms::crba::crba;
 pub use algorithms::energy::{kinetic_energy, potential_energy};
+pub use algorithms::frame_acceleration::frame_classical_acceleration;
 pub use algorithms::gravity::gravity;
 pub use algorithms::ik::{IkOptions, IkResult, ik, sample_in_limits};
 pub use algorithms::jacobian::{ReferenceFrame, frame_jacobian};

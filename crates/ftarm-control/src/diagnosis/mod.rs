@@ -81,10 +81,11 @@ pub struct MonitorOptions {
     /// kernel's largest step response), the most such a model error can move the residual.
     pub inertia_uncertainty: f64,
     /// The largest payload at the tool (the model's default frame) the model does not know
-    /// (kg; 0: none). Its gravity torque m u(q) (u: a 1 kg point mass's there) changes as the
-    /// arm moves, faster than the residual's baseline follows; the thresholds rise by
-    /// payload_max |u - baseline(u)| (times the kernel's largest step response), the most such
-    /// a payload moves the residual.
+    /// (kg; 0: none). The torque m u(q, qd) it takes (u: a 1 kg point mass's there, its weight
+    /// and the centripetal and Coriolis force of the arm's motion, J^T (a_tool - g) at qdd = 0)
+    /// changes as the arm moves, faster than the residual's baseline follows; the thresholds
+    /// rise by payload_max |u - baseline(u)| (times the kernel's largest step response), the
+    /// most such a payload moves the residual (its inertia is `inertia_uncertainty`'s).
     pub payload_max: f64,
     /// Time constant of the residual's baseline (s).
     pub baseline_time: f64,
@@ -668,10 +669,15 @@ impl Monitor {
                 ftarm_model::ReferenceFrame::LocalWorldAligned,
                 &mut self.jac,
             );
-            let g = self.model.gravity;
+            // The tool point's acceleration with qdd = 0 less gravity, from the nonlinear
+            // effects at this estimate (the bodies' velocities and accelerations are still in
+            // the workspace): a point mass there needs m times it, its weight and the
+            // centripetal and Coriolis force of the arm's own motion (on a vertical base axis,
+            // all of it).
+            let acc = ftarm_model::frame_classical_acceleration(&self.model, &self.data, self.tool);
             for (i, u) in self.unit_payload.iter_mut().enumerate() {
                 let col = &self.jac[6 * i..6 * i + 3];
-                *u = -(col[0] * g.x + col[1] * g.y + col[2] * g.z);
+                *u = col[0] * acc.x + col[1] * acc.y + col[2] * acc.z;
             }
         }
         for i in 0..n {

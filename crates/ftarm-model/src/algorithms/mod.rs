@@ -8,6 +8,7 @@ pub mod crba;
 #[cfg(target_arch = "x86_64")]
 mod crba_avx2;
 pub mod energy;
+pub mod frame_acceleration;
 pub mod gravity;
 pub mod ik;
 pub mod jacobian;
