@@ -100,3 +100,20 @@ def test_the_elm_benchmark_records_what_its_definitions_say():
         sf.run_seed(3, options={"cycles": 2})
     with pytest.raises(ftarm.InputError, match="seeds"):
         sf.run(0, 3)
+
+
+def test_reproduce_writes_the_elm_benchmark(tmp_path):
+    import csv
+
+    from ftarm import reproduce
+
+    # Seeds 4 and 5 (tuning seeds) draw a friction and a gear fault: their rows' columns differ.
+    paths = reproduce.reproduce("state_faults", tmp_path, seeds=2, first_seed=4)
+    assert "Seeds 4-5" in (tmp_path / "state_faults.md").read_text()
+    with (tmp_path / "state_faults.csv").open() as f:
+        rows = list(csv.DictReader(f))
+    assert [int(r["seed"]) for r in rows] == [4, 5]
+    assert [r["fault_kind"] for r in rows] == ["friction", "gear"]
+    assert rows[0]["fault_viscous"] and not rows[0]["fault_pitch"] and rows[1]["fault_pitch"]
+    assert all(float(r["monitor"]) > 0 for r in rows)
+    assert tmp_path / "report.html" in paths

@@ -247,13 +247,13 @@ def parser() -> argparse.ArgumentParser:
         help="the paper's experiments (tables as markdown and CSV beside the paper's numbers, figures as PNG)",
     )
     c.add_argument(
-        "what", nargs="?", default="all", choices=["table1", "table2", "fig7", "fig8", "fig9", "fig10", "random_faults", "all"]
+        "what", nargs="?", default="all", choices=["table1", "table2", "fig7", "fig8", "fig9", "fig10", "random_faults", "state_faults", "all"]
     )
     c.add_argument("-o", "--output", metavar="DIR", default="reproduced", help="folder for the files (default: reproduced)")
     c.add_argument(
-        "--seeds", type=int, help="seeds per setting (default: 10 for table1, fig7 and fig8 (tasks per scene), 30 for table2, 200 for random_faults)"
+        "--seeds", type=int, help="seeds per setting (default: 10 for table1, fig7 and fig8 (tasks per scene), 30 for table2, 200 for random_faults, 100 for state_faults)"
     )
-    c.add_argument("--first-seed", type=int, default=10000, help="random_faults: the first seed (default 10000, the evaluation seeds)")
+    c.add_argument("--first-seed", type=int, default=10000, help="random_faults, state_faults: the first seed (default 10000, the evaluation seeds)")
     c.set_defaults(func=cmd_reproduce)
     c = sub.add_parser(
         "view",

@@ -41,6 +41,7 @@ import numpy as np
 
 from . import CollisionWorld, Robot, Scene, plan, plots, scenarios
 from . import random_faults as rf
+from . import state_faults as sf
 from .errors import InputError
 from .progress import ProgressBar
 from .report import files_report
@@ -72,7 +73,7 @@ PATH_PLANNERS = ("astar", "rrt", "sa", "teb", "iastar")
 
 EXPERIMENTS = ("table1", "table2", "fig7", "fig8", "fig9", "fig10")
 #: ftarm's own experiments, run only when named.
-OWN = ("random_faults",)
+OWN = ("random_faults", "state_faults")
 
 
 _bars: dict[str, ProgressBar] = {}
@@ -226,8 +227,10 @@ def scene_paths_markdown(rows: list[dict[str, Any]], figure: str) -> str:
 
 
 def _write_csv(path: Path, rows: list[dict[str, Any]]) -> None:
+    # Every key any row has, in the order first seen (rows of different fault kinds differ).
+    fields = list(dict.fromkeys(k for r in rows for k in r))
     with path.open("w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0]))
+        w = csv.DictWriter(f, fieldnames=fields, restval="")
         w.writeheader()
         w.writerows(rows)
 
@@ -282,7 +285,8 @@ def random_faults_markdown(records: list[dict[str, Any]], first_seed: int) -> st
 def reproduce(what: str, out: str | Path, seeds: int | None = None, first_seed: int = 10000) -> list[Path]:
     """Run one experiment (or "all": the paper's) and write its files into `out`, with
 out/report.html holding its tables and figures in one page; returns their paths.
-`first_seed` is the first seed of `random_faults` (evaluation seeds from 10,000 on)."""
+`first_seed` is the first seed of `random_faults` and `state_faults` (evaluation seeds from
+10,000 on)."""
     if what != "all" and what not in EXPERIMENTS + OWN:
         raise InputError(f"what: expected one of {', '.join(EXPERIMENTS + OWN)} or all, got {what!r}")
     out = Path(out)
@@ -326,6 +330,19 @@ out/report.html holding its tables and figures in one page; returns their paths.
         _write_csv(out / "random_faults.csv", [{k: v for k, v in r.items() if k != "faults"} | f for r in records for f in r["faults"]])
         (out / "random_faults.md").write_text("# The randomised fault benchmark\n\n" + random_faults_markdown(records, first_seed) + "\n")
         written += [out / "random_faults.md", out / "random_faults.csv"]
+    if what == "state_faults":
+        records = sf.run(seeds if seeds is not None else 100, first_seed)
+        flat = [
+            {k: v for k, v in r.items() if k != "fault"} | {f"fault_{k}": v for k, v in r["fault"].items()} for r in records
+        ]
+        _write_csv(out / "state_faults.csv", flat)
+        text = (
+            "# The ELM benchmark: state-dependent faults on a repeated task\n\n"
+            f"Seeds {first_seed}-{first_seed + len(records) - 1} (definitions: `ftarm.state_faults`).\n\n"
+            f"```\n{sf.format_summary(sf.summary(records))}\n```\n"
+        )
+        (out / "state_faults.md").write_text(text)
+        written += [out / "state_faults.md", out / "state_faults.csv"]
     report_path = out / "report.html"
     files_report(f"ftarm reproduce {what}", written, report_path)
     written.append(report_path)
