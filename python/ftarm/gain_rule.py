@@ -56,14 +56,15 @@ def scaled(row: dict[str, Any], s: float, dof: int = 6) -> dict[str, Any]:
     controller = row.get("controller", "ct")
     if controller not in _POWERS:
         raise InputError(f"row.controller: unknown {controller!r} (known: {', '.join(_POWERS)})")
-    defaults = _core.option_values(f"controller.{controller}")
+    twisting = row.get("switching") == "super_twisting"
+    defaults = _core.option_values(f"controller.{controller}", {"switching": {"super_twisting": {}}} if twisting else None)
+    if twisting:
+        defaults |= {f"st_{k}": v for k, v in defaults["switching"]["super_twisting"].items()}
     out = dict(row)
     for name, power in _POWERS[controller].items():
-        if name.startswith("st_") and row.get("switching") != "super_twisting":
+        if name.startswith("st_") and not twisting:
             continue
         base = row.get(name, defaults.get(_DEFAULT_NAMES.get(name, name)))
-        if name.startswith("st_") and base is None:
-            base = {"st_k1": 20.0, "st_k2": 400.0}[name]  # SmcOptions::super_twisting()
         gain = np.full(dof, float(base)) if np.ndim(base) == 0 else np.asarray(base, float)
         out[name] = (gain * s**power).tolist()
     if controller == "mpc":

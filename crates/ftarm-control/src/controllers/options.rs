@@ -88,11 +88,21 @@ pub enum SwitchingOptions {
     Boundary,
     /// The super-twisting term (continuous, finite time), gains k1 and k2 per joint.
     SuperTwisting {
-        /// Gain of the |s|^(1/2) term.
+        /// Gain of the |s|^(1/2) term (default 20).
+        #[serde(default = "super_twisting_k1")]
         k1: Gains,
-        /// Gain of the integral term.
+        /// Gain of the integral term (default 400).
+        #[serde(default = "super_twisting_k2")]
         k2: Gains,
     },
+}
+
+fn super_twisting_k1() -> Gains {
+    Gains::All(20.0)
+}
+
+fn super_twisting_k2() -> Gains {
+    Gains::All(400.0)
 }
 
 /// Sliding mode (Eqs. 16-20).
@@ -124,8 +134,8 @@ impl SmcOptions {
     /// The super-twisting term with its default gains (k1 = 20, k2 = 400 per joint).
     pub fn super_twisting() -> SwitchingOptions {
         SwitchingOptions::SuperTwisting {
-            k1: Gains::All(20.0),
-            k2: Gains::All(400.0),
+            k1: super_twisting_k1(),
+            k2: super_twisting_k2(),
         }
     }
 }
