@@ -18,7 +18,8 @@ Definitions (stated once here; nothing in them was tuned on a seed):
   (actuator or sensor) after the onset, less the visible onset (negative when the monitor
   caught it earlier); **typed**: that diagnosis, or a later one on the joint, names the right
   kind (additive of any profile, and gear and friction faults, which add a torque of their own: additive; effectiveness, sensor, locked, free); **type delay**: from the
-  onset to the diagnosis that names it.
+  visible onset to the diagnosis that names it (the onset itself for every kind but the
+  four above, whose drawn onset changes nothing that a monitor could see).
 - **false alarm**: a diagnosis that matches no injected fault (the run's own count).
 - **joint error**: the largest |q - q_ref| over the joints and the run, leaving out the 50 ms
   after each actuator fault's onset and the 250 ms after each sensor fault's, in runs whose
@@ -94,7 +95,7 @@ def score_run(seed: int, scenario: Scenario, result, options: Any = None) -> dic
     for f, m in zip(spec.get("faults", []), metrics["faults"]):
         j = names.index(f["joint"])
         vis = visible_onset(f, j, sim, float(effort[j]), low * float(effort[j] / effort.max()))
-        detected = m["detection_delay"]
+        detected, named = m["detection_delay"], m["isolation_delay"]
         faults.append(
             {
                 "seed": seed,
@@ -105,7 +106,7 @@ def score_run(seed: int, scenario: Scenario, result, options: Any = None) -> dic
                 "detection_delay": None if detected is None or vis is None else f["onset"] + detected - vis,
                 "diagnosed_as": m["diagnosed_as"],
                 "typed": m["diagnosed_as"] == TYPE[f["kind"]],
-                "type_delay": m["isolation_delay"],
+                "type_delay": None if named is None or vis is None else f["onset"] + named - vis,
             }
         )
     record = {

@@ -224,3 +224,45 @@ fn an_online_elm_in_the_monitor_keeps_detection_and_tracking() {
     assert!((mean(1) + 25.0).abs() < 3.0, "{}", mean(1));
     assert!(mean(2).abs() < 3.0, "{}", mean(2));
 }
+
+/// A torque step on the lightest joint moves it within a period by more than any healthy
+/// joint could, as a sensor's jump does; the next period tells them apart (the torque's
+/// deviation grows), so it is named an actuator fault, not a sensor's.
+#[test]
+fn a_torque_step_on_a_light_joint_is_not_taken_for_a_sensor_fault() {
+    for (seed, onset) in [(0u64, 0.8), (1, 1.0004), (2, 1.2007)] {
+        let r = run(
+            &[step(FaultKind::Additive { magnitude: -7.0 }, 5, onset)],
+            seed,
+        );
+        let first = r.diagnoses.first().expect("diagnosed");
+        assert_eq!(
+            (first.joint, first.fault.name()),
+            (5, "additive"),
+            "seed {seed}: {:?}",
+            r.diagnoses
+        );
+        assert!(first.detected - onset < 0.02, "seed {seed}: {first:?}");
+    }
+}
+
+/// Once a loss of effectiveness is named, the model applies 1 - rho of the command and the
+/// fault-torque estimate carries the share lost, so the controller goes on compensating it:
+/// the joint keeps to its reference after the fault as before it.
+#[test]
+fn a_named_loss_of_effectiveness_stays_compensated() {
+    for seed in 0..3 {
+        let r = run(
+            &[step(FaultKind::LossOfEffectiveness { rho: 0.6 }, 1, 0.8)],
+            seed,
+        );
+        assert_eq!(
+            r.diagnoses[0].fault.name(),
+            "effectiveness",
+            "{:?}",
+            r.diagnoses
+        );
+        let after = r.max_error(r.diagnoses[0].isolated + 0.05);
+        assert!(after[1] < 2e-3, "seed {seed}: {after:?}");
+    }
+}

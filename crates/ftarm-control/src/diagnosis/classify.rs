@@ -1,7 +1,9 @@
 //! The type of an actuator fault, from the measured motion it leaves after it is detected.
 //!
-//! Two hypotheses, each with one unknown, for the fault torque d on joint i from an onset c:
-//! additive (Eq. 21), d(t) = F; loss of effectiveness, d(t) = -rho tau_sent(t). The test is a
+//! Three hypotheses, each with one unknown, for the fault torque d on joint i from an onset c:
+//! additive (Eq. 21), d(t) = F; an additive fault that grows (an incipient fault, such as a
+//! drift), d(t) = s (t - c); loss of effectiveness, d(t) = -rho tau_sent(t). The two additive
+//! ones are one class, whose name the diagnosis gives. The test is a
 //! generalised likelihood ratio on the measured positions themselves, whose noise is white
 //! (a fit to overlapping windows' estimates would see the same noise many times over):
 //!
@@ -12,7 +14,7 @@
 //!   integrated twice against d;
 //! - the joints are combined along M^-1 e_i (z = w . z_k with w = M^-1 e_i / |M^-1 e_i|^2, the
 //!   least-squares projection for a torque on joint i), so z = polynomial + theta phi + noise
-//!   with phi(s) = sum_{m >= c} u_m dt^2 (s - m + 1/2), u = 1 or -tau_sent;
+//!   with phi(s) = sum_{m >= c} u_m dt^2 (s - m + 1/2), u = 1, (m - c) dt or -tau_sent;
 //! - theta by least squares after the polynomial is projected out; the hypothesis and onset with
 //!   the smaller residual sum of squares win, rho outside [0, 1] being no loss of effectiveness.
 //!
@@ -30,20 +32,33 @@ use nalgebra::{DMatrix, DVector};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Hypothesis {
+    /// A constant torque F from the onset.
     Additive,
+    /// A torque growing at s N m/s from the onset (its value: s).
+    AdditiveRamp,
     Effectiveness,
+}
+
+impl Hypothesis {
+    /// 0 for the additive class, 1 for a loss of effectiveness: the margin is between classes.
+    fn class(self) -> usize {
+        match self {
+            Hypothesis::Additive | Hypothesis::AdditiveRamp => 0,
+            Hypothesis::Effectiveness => 1,
+        }
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Fit {
     pub hypothesis: Hypothesis,
-    /// F (N m) or rho.
+    /// F (N m), s (N m/s) or rho.
     pub value: f64,
     /// The onset (index into the series).
     pub onset: usize,
     /// The residual sum of squares relative to z's own (both after the nuisance columns).
     pub relative_rss: f64,
-    /// How much worse the other hypothesis fits at its best onset (its value unconstrained):
+    /// How much worse the other class fits at its best onset (its value unconstrained):
     /// the F statistic (rss_other - rss) / (rss / (samples - columns)), one degree of freedom;
     /// negative when the other fits better with a value this one may not take.
     pub margin: f64,
@@ -120,7 +135,9 @@ fn basis(x: &DMatrix<f64>) -> DMatrix<f64> {
 
 /// `z` over the samples `from..` (see [`projected_motion`]), `tau` the joint's torque sent
 /// (`tau[m]` over the period before sample m, every sample), `nuisance` one row per sample of z
-/// (see [`nuisance`]); onsets tried: `onsets` (sample indices, after `from`).
+/// (see [`nuisance`]); onsets tried: `onsets` (sample indices, after `from`), and for a
+/// growing torque, whose start shows only as it grows, every sample from `from + 1` to the
+/// end of `onsets`.
 pub fn classify(
     z: &[f64],
     tau: &[f64],
@@ -140,13 +157,26 @@ pub fn classify(
     let total = zr.norm_squared();
     let neg_tau: Vec<f64> = tau.iter().map(|t| -t).collect();
     let ones = vec![1.0; tau.len()];
+    let mut ramp = vec![0.0; tau.len()];
     let mut best: Option<Fit> = None;
-    // Each hypothesis' least residual over the onsets, whatever its value.
+    // Each class' least residual over the onsets, whatever its value.
     let mut least = [f64::INFINITY; 2];
-    for onset in onsets {
-        for hypothesis in [Hypothesis::Additive, Hypothesis::Effectiveness] {
+    for onset in from + 1..onsets.end {
+        let step_onset = onsets.contains(&onset);
+        for (m, r) in ramp.iter_mut().enumerate() {
+            *r = m.saturating_sub(onset - 1) as f64 * dt;
+        }
+        for hypothesis in [
+            Hypothesis::Additive,
+            Hypothesis::AdditiveRamp,
+            Hypothesis::Effectiveness,
+        ] {
+            if hypothesis != Hypothesis::AdditiveRamp && !step_onset {
+                continue;
+            }
             let u = match hypothesis {
                 Hypothesis::Additive => &ones,
+                Hypothesis::AdditiveRamp => &ramp,
                 Hypothesis::Effectiveness => &neg_tau,
             };
             // The fault acts from the period ending at sample `onset`: rest at onset - 1.
@@ -160,7 +190,7 @@ pub fn classify(
             }
             let value = pr / pp;
             let rss = (total - value * pr).max(0.0);
-            let h = hypothesis as usize;
+            let h = hypothesis.class();
             least[h] = least[h].min(rss);
             // A loss of effectiveness loses between none and all of the command.
             if hypothesis == Hypothesis::Effectiveness && !(0.0..=1.0).contains(&value) {
@@ -181,7 +211,7 @@ pub fn classify(
     let dof = rows.saturating_sub(q.ncols() + 2).max(1) as f64;
     best.map(|mut b| {
         let rss = b.relative_rss * total;
-        let other = least[1 - b.hypothesis as usize];
+        let other = least[1 - b.hypothesis.class()];
         b.margin = (other - rss) / (rss / dof).max(f64::MIN_POSITIVE);
         b
     })
@@ -223,6 +253,7 @@ mod tests {
                 3.0 + match (h, m >= onset) {
                     (_, false) => 0.0,
                     (Hypothesis::Additive, true) => v,
+                    (Hypothesis::AdditiveRamp, true) => v * (m + 1 - onset) as f64 * DT,
                     (Hypothesis::Effectiveness, true) => -v * tau[m],
                 }
             })
@@ -256,6 +287,33 @@ mod tests {
             assert_eq!(fit.hypothesis, h, "{fit:?}");
             assert_eq!(fit.onset, onset, "{fit:?}");
             assert!((fit.value - v).abs() < 1e-6 * v, "{fit:?}");
+        }
+    }
+
+    #[test]
+    fn a_growing_torque_is_told_from_a_loss_of_effectiveness_from_wherever_it_began() {
+        // A controller that pushes back: the command follows the fault, so a loss of
+        // effectiveness could pass for it but for the command's chatter.
+        let (len, from) = (220, 60);
+        let x = nuisance(len - from);
+        let noise = chatter(len, 0.0, 1e-4 * 12f64.sqrt(), 11);
+        // The ramp begins before the step onsets tried (the last 25 samples).
+        for (onset, rate) in [(165, 300.0), (180, -400.0)] {
+            let tau: Vec<f64> = chatter(len, -30.0, 40.0, 5)
+                .iter()
+                .enumerate()
+                .map(|(m, t)| t - rate * m.saturating_sub(onset - 1) as f64 * DT)
+                .collect();
+            let z = motion(
+                &fault(Hypothesis::AdditiveRamp, rate, onset, &tau),
+                from,
+                &noise,
+            );
+            let fit = classify(&z, &tau, &x, 195..221, from, DT).unwrap();
+            assert_eq!(fit.hypothesis, Hypothesis::AdditiveRamp, "{fit:?}");
+            assert!((fit.onset as i64 - onset as i64).abs() <= 3, "{fit:?}");
+            assert!((fit.value - rate).abs() < 0.1 * rate.abs(), "{fit:?}");
+            assert!(fit.margin > 25.0, "{fit:?}");
         }
     }
 

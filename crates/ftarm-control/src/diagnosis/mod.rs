@@ -7,9 +7,13 @@
 //!    acceleration w per joint, whose torque M(q) w is the lumped fault estimate;
 //! 2. tests each joint's innovation for a jump no motion can make within a period (more than
 //!    `jump_sigma` innovation deviations plus 1.5 |qd| dt, the most a joint that stops dead
-//!    can leave): a sensor fault (Eq. 22). The joint's filter then estimates alpha and beta by
-//!    analytical redundancy (the model's motion against the measured one) and the corrected
-//!    position (y - beta) / (1 - alpha) replaces the measurement;
+//!    can leave) after a tick that was not already off (a torque's deviation grows over ticks,
+//!    a sensor's comes at once). Such a measurement is held back for a tick (the filter
+//!    predicts through it), and the next one decides: a jump that stays as it was is a sensor
+//!    fault (Eq. 22); one that grows (a torque's grows at least fourfold, as t^2) is left to
+//!    the residuals. A faulty sensor's filter then estimates alpha and beta by analytical
+//!    redundancy (the model's motion against the measured one) and the corrected position
+//!    (y - beta) / (1 - alpha) replaces the measurement;
 //! 3. estimates each joint's unexplained acceleration over a sliding window (see `window`),
 //!    maps it to torques by M(q) and subtracts a slow baseline (the payload, friction and
 //!    whatever else the model misses before any fault): the residual r. A joint whose |r|
@@ -21,8 +25,11 @@
 //!    actuator fault puts its torque on its own joint's row);
 //! 4. from `classify_min` ticks after the alarm, names the fault as soon as one type wins the fit
 //!    by `type_margin` (and at `classify_after` ticks whatever the fit says): locked (the joint holds still while its
-//!    reference moves), otherwise additive or loss of effectiveness (see `classify`), rho above
-//!    0.9 being reported as free swinging.
+//!    reference moves), otherwise additive (a step or a growing torque) or loss of
+//!    effectiveness (see `classify`), rho above 0.9 being reported as free swinging. From then
+//!    on the model applies only 1 - rho of that joint's command (none of a free-swinging
+//!    one's), so that a torque that no longer follows the command does not leave the model
+//!    wrong for the other joints, and the fault-torque estimate adds the share it takes.
 //!
 //! Each joint's actuator and sensor are diagnosed once; faults that come and go are reported
 //! at their first onset.
@@ -57,6 +64,10 @@ pub struct MonitorOptions {
     /// The prior standard deviation of a faulty sensor's gain error alpha: how far the filter
     /// may attribute the measured motion to alpha rather than to the joint moving.
     pub sensor_alpha_std: f64,
+    /// The largest gain error |alpha| a faulty sensor's filter may estimate (below 1, where the
+    /// corrected measurement (y - beta) / (1 - alpha) would divide by nothing): a bound on
+    /// the sensor, so that an estimate the motion has not pinned down cannot run away.
+    pub sensor_alpha_max: f64,
     /// Samples of the window whose constant unexplained acceleration is detected without a
     /// step detector; with one (and always) the onsets the type is fitted for span the last
     /// `window + persistence` samples before the alarm.
@@ -114,6 +125,7 @@ impl Default for MonitorOptions {
             noise: 1e-4,
             disturbance_rate: 80.0,
             sensor_alpha_std: 0.02,
+            sensor_alpha_max: 0.5,
             window: 25,
             identify_span: 100,
             step_onset: Some(15),
@@ -203,6 +215,15 @@ pub struct Diagnosis {
     pub fault: Diagnosed,
 }
 
+/// A jump in a joint's measurement that no motion makes within a period, held back for a tick.
+#[derive(Clone, Copy, Debug)]
+struct PendingJump {
+    /// When it was seen (s).
+    t: f64,
+    /// Measured less predicted.
+    size: f64,
+}
+
 /// The last few ticks of one joint, for classification.
 #[derive(Default)]
 struct History {
@@ -244,7 +265,9 @@ pub struct Monitor {
     /// Samples every window keeps (the longer kernel's).
     span: usize,
     windows: Vec<Window>,
-    /// The reference's acceleration, and its baseline.
+    /// The acceleration the thresholds' inertia term follows, and its baseline: the
+    /// reference's, but the estimate's on a joint named as losing effectiveness, whose motion
+    /// need not follow its reference (one swinging free least of all).
     qdd_ref: Vec<f64>,
     reference_baseline: Vec<f64>,
     floor: Vec<f64>,
@@ -259,6 +282,15 @@ pub struct Monitor {
     prediction: Vec<f64>,
     features: Vec<f64>,
     c2: Vec<f64>,
+    /// Per joint: a jump seen last tick, not yet told a sensor's or a torque's.
+    pending_jump: Vec<Option<PendingJump>>,
+    /// Per joint: the share of the torque sent that the actuator applies, as diagnosed (1 - rho;
+    /// 1 until a loss of effectiveness is named, 0 for a joint that swings free).
+    effective: Vec<f64>,
+    /// Per joint: the last tick's measured less predicted position (a healthy sensor's).
+    innovation: Vec<f64>,
+    /// Per joint: this tick's measurement was held back (see `pending_jump`).
+    held: Vec<bool>,
     q: Vec<f64>,
     qd: Vec<f64>,
     disturbance: Vec<f64>,
@@ -297,6 +329,12 @@ impl Monitor {
         positive("dt", dt)?;
         positive("diagnosis.disturbance_rate", o.disturbance_rate)?;
         positive("diagnosis.sensor_alpha_std", o.sensor_alpha_std)?;
+        if !(o.sensor_alpha_max > 0.0 && o.sensor_alpha_max < 1.0) {
+            return Err(input(
+                "diagnosis.sensor_alpha_max",
+                format!("must be in (0, 1), got {}", o.sensor_alpha_max),
+            ));
+        }
         positive("diagnosis.threshold_sigma", o.threshold_sigma)?;
         positive("diagnosis.baseline_time", o.baseline_time)?;
         if !(o.inertia_uncertainty.is_finite() && o.inertia_uncertainty >= 0.0) {
@@ -429,6 +467,10 @@ impl Monitor {
             prediction: vec![0.0; dof],
             features: vec![0.0; 2 * dof],
             c2: vec![0.0; dof],
+            pending_jump: vec![None; dof],
+            held: vec![false; dof],
+            innovation: vec![0.0; dof],
+            effective: vec![1.0; dof],
             q: vec![0.0; dof],
             qd: vec![0.0; dof],
             disturbance: vec![0.0; dof],
@@ -498,6 +540,10 @@ impl Monitor {
             h.y.clear();
             h.q_ref.clear();
         }
+        self.pending_jump.iter_mut().for_each(|p| *p = None);
+        self.held.iter_mut().for_each(|h| *h = false);
+        self.innovation.iter_mut().for_each(|v| *v = 0.0);
+        self.effective.iter_mut().for_each(|v| *v = 1.0);
         self.tick = 0;
         self.alarm = None;
         self.diagnoses.clear();
@@ -544,8 +590,17 @@ impl Monitor {
         }
         // The nominal acceleration over the last period, from the last estimate:
         // M^-1 (tau - C qd - G), M factored at that estimate at the end of the last tick.
-        for ((a, t), hi) in self.a.iter_mut().zip(sent).zip(&self.bias) {
-            *a = t - hi;
+        // A joint named as losing effectiveness (or swinging free) applies only its share of
+        // what is sent: the model takes it, so that its torque, which no longer follows the
+        // command, does not leave the model wrong on every joint the arm's motion couples.
+        for (((a, t), hi), e) in self
+            .a
+            .iter_mut()
+            .zip(sent)
+            .zip(&self.bias)
+            .zip(&self.effective)
+        {
+            *a = e * t - hi;
         }
         // With a learner, its torque is known too: the filter's input is M^-1 (tau + p - C qd - G).
         for ((f, a), p) in self.a_filter.iter_mut().zip(&self.a).zip(&self.prediction) {
@@ -559,43 +614,50 @@ impl Monitor {
         }
         let innovation_std = self.kalman.innovation_var().sqrt();
         for (j, &yj) in y.iter().enumerate() {
-            if self.kalman.sensor[j].is_none() {
-                let (q_pred, v_pred) = self.kalman.predict(j, self.a_filter[j]);
-                let jump = yj - q_pred;
-                let bound = self.o.jump_sigma * innovation_std + 1.5 * v_pred.abs() * self.dt;
-                if jump.abs() > bound {
-                    self.kalman
-                        .enter_sensor_mode(j, q_pred, jump, self.o.sensor_alpha_std);
-                    self.windows[j].clear();
-                    self.sensor_event[j] = Some(self.diagnoses.len());
-                    self.diagnoses.push(Diagnosis {
-                        detected: t,
-                        isolated: t,
-                        joint: j,
-                        fault: Diagnosed::Sensor {
-                            alpha: 0.0,
-                            beta: jump,
-                            alpha_std: self.o.sensor_alpha_std,
-                            beta_std: 0.0,
-                        },
-                    });
-                    // The jump is not an acceleration: the residuals' alarm starts over.
-                    self.over.iter_mut().for_each(|c| *c = 0);
-                    if self.alarm.as_ref().is_some_and(|a| a.joint == j) {
-                        self.alarm = None;
-                    }
+            self.held[j] = false;
+            if self.kalman.sensor[j].is_some() {
+                self.kalman.update(j, self.a_filter[j], yj);
+                continue;
+            }
+            let (q_pred, v_pred) = self.kalman.predict(j, self.a_filter[j]);
+            let jump = yj - q_pred;
+            let previous = std::mem::replace(&mut self.innovation[j], jump);
+            match self.pending_jump[j].take() {
+                // A jump last tick: a sensor's stays as it was, while an unexplained torque's
+                // grows (at least fourfold from the first period to the second, as t^2).
+                Some(first) if (jump - first.size).abs() < first.size.abs() => {
+                    self.enter_sensor_mode(t, first.t, j, q_pred, jump);
+                }
+                Some(_) => {
                     self.kalman.update(j, self.a_filter[j], yj);
-                    continue;
+                }
+                None => {
+                    let bound = self.o.jump_sigma * innovation_std + 1.5 * v_pred.abs() * self.dt;
+                    // A torque's deviation grows over ticks (as t^2 from its onset), a sensor's
+                    // comes at once: a jump after a tick that was already off is a torque's.
+                    if jump.abs() > bound && previous.abs() < 0.25 * jump.abs() {
+                        // No motion makes it within a period: hold this measurement back
+                        // and tell a sensor from a torque by the next one.
+                        self.pending_jump[j] = Some(PendingJump { t, size: jump });
+                        self.kalman.coast(j, self.a_filter[j]);
+                        self.held[j] = true;
+                    } else {
+                        self.kalman.update(j, self.a_filter[j], yj);
+                    }
                 }
             }
-            self.kalman.update(j, self.a_filter[j], yj);
         }
         // Estimates, corrected measurements and the window residuals.
         for (j, &yj) in y.iter().enumerate() {
             let (q, qd) = self.kalman.state(j);
             self.q[j] = q;
             self.qd[j] = qd;
-            let yc = self.kalman.corrected(j, yj);
+            // A held-back measurement leaves the window the filter's prediction.
+            let yc = if self.held[j] {
+                q
+            } else {
+                self.kalman.corrected(j, yj)
+            };
             if let (Some([alpha, beta, sa, sb]), Some(e)) =
                 (self.kalman.sensor_estimate(j), self.sensor_event[j])
             {
@@ -625,9 +687,11 @@ impl Monitor {
             &self.q,
             &self.qd,
         ));
-        for i in 0..n {
-            self.disturbance[i] =
-                self.prediction[i] + (0..n).map(|k| self.m[(i, k)] * self.w[k]).sum::<f64>();
+        // The fault torque: what the model misses, and the share of the command a named loss
+        // of effectiveness takes (which the model already allows for).
+        for (i, (d, s)) in self.disturbance.iter_mut().zip(sent).enumerate() {
+            *d = self.prediction[i] + (0..n).map(|k| self.m[(i, k)] * self.w[k]).sum::<f64>()
+                - (1.0 - self.effective[i]) * s;
         }
         if let Some(l) = &mut self.learner {
             self.features[..n].copy_from_slice(&self.q);
@@ -635,8 +699,46 @@ impl Monitor {
             // Learn, and predict what the coming period brings.
             l.update_predict(&self.features, &self.disturbance, &mut self.prediction);
         }
+        for (k, e) in self.effective.iter().enumerate() {
+            if *e < 1.0 {
+                self.qdd_ref[k] = self.a[k] + self.w[k];
+            }
+        }
         self.detect(t, sent, q_ref);
         self.tick += 1;
+    }
+
+    /// Joint j's sensor is faulty: its filter switches (after the jump `jump` measured at the
+    /// predicted position `q_pred`), and the diagnosis is recorded (the jump first seen at
+    /// `detected`).
+    fn enter_sensor_mode(&mut self, t: f64, detected: f64, j: usize, q_pred: f64, jump: f64) {
+        self.kalman.enter_sensor_mode(
+            j,
+            q_pred,
+            jump,
+            self.o.sensor_alpha_std,
+            self.o.sensor_alpha_max,
+        );
+        self.windows[j].clear();
+        self.sensor_event[j] = Some(self.diagnoses.len());
+        self.diagnoses.push(Diagnosis {
+            detected,
+            isolated: t,
+            joint: j,
+            fault: Diagnosed::Sensor {
+                alpha: 0.0,
+                beta: jump,
+                alpha_std: self.o.sensor_alpha_std,
+                beta_std: 0.0,
+            },
+        });
+        // The jump is not an acceleration: the residuals' alarm starts over.
+        self.over.iter_mut().for_each(|c| *c = 0);
+        if self.alarm.as_ref().is_some_and(|a| a.joint == j) {
+            self.alarm = None;
+        }
+        let (a, y) = (self.a_filter[j], q_pred + jump);
+        self.kalman.update(j, a, y);
     }
 
     /// M at `q` into `m`, and its factor (in the workspace) for the next tick's solves.
@@ -773,6 +875,11 @@ impl Monitor {
                             a.named = true;
                         }
                         if let Some(fault) = fault {
+                            self.effective[joint] = match fault {
+                                Diagnosed::Effectiveness { rho } => 1.0 - rho,
+                                Diagnosed::FreeSwinging => 0.0,
+                                _ => 1.0,
+                            };
                             self.diagnoses.push(Diagnosis {
                                 detected,
                                 isolated: t,
@@ -862,6 +969,10 @@ impl Monitor {
         Some(match fit.hypothesis {
             Hypothesis::Additive => Diagnosed::Additive {
                 magnitude: fit.value,
+            },
+            // Its size now: the rate times the time since the onset.
+            Hypothesis::AdditiveRamp => Diagnosed::Additive {
+                magnitude: fit.value * (from + z.len() - fit.onset) as f64 * self.dt,
             },
             Hypothesis::Effectiveness if fit.value > 0.9 => Diagnosed::FreeSwinging,
             Hypothesis::Effectiveness => Diagnosed::Effectiveness { rho: fit.value },

@@ -57,6 +57,8 @@ pub struct SensorFilter {
     pub x: Vector5,
     pub p: Matrix5,
     pub q0: f64,
+    /// The largest |alpha| the estimate may take (the estimate is held at it beyond).
+    pub alpha_max: f64,
 }
 
 pub struct JointKalman {
@@ -144,6 +146,7 @@ impl JointKalman {
                 k[3] = 0.0;
             }
             s.x += k * nu;
+            s.x[3] = s.x[3].clamp(-s.alpha_max, s.alpha_max);
             let ikh = Matrix5::identity() - k * h.transpose();
             s.p = ikh * s.p * ikh.transpose() + k * k.transpose() * self.r;
             s.p = 0.5 * (s.p + s.p.transpose());
@@ -162,6 +165,14 @@ impl JointKalman {
         nu
     }
 
+    /// Advance healthy joint j over one period under nominal acceleration `a`, without a
+    /// measurement (one held back).
+    pub fn coast(&mut self, j: usize, a: f64) {
+        let (q, qd) = self.predict(j, a);
+        self.x[j][0] = q;
+        self.x[j][1] = qd;
+    }
+
     /// Called once every joint had its first update.
     pub fn mark_started(&mut self) {
         self.started = true;
@@ -173,8 +184,15 @@ impl JointKalman {
 
     /// Switch joint j to the sensor-fault filter after a jump `jump` (measured minus predicted)
     /// at the predicted position `q`: beta - alpha q = jump is then known closely, alpha only to
-    /// `alpha_std`.
-    pub fn enter_sensor_mode(&mut self, j: usize, q: f64, jump: f64, alpha_std: f64) {
+    /// `alpha_std`, and never beyond `alpha_max` in size.
+    pub fn enter_sensor_mode(
+        &mut self,
+        j: usize,
+        q: f64,
+        jump: f64,
+        alpha_std: f64,
+        alpha_max: f64,
+    ) {
         let (qd, w) = (self.x[j][1], self.x[j][2]);
         let p = Matrix5::from_diagonal(&Vector5::new(
             self.innovation_var,
@@ -187,6 +205,7 @@ impl JointKalman {
             x: Vector5::new(q, qd + self.dt * w, w, 0.0, jump),
             p,
             q0: q,
+            alpha_max,
         });
     }
 
@@ -259,7 +278,7 @@ mod tests {
         k.update(0, 0.0, q);
         k.mark_started();
         let (alpha, beta) = (0.05, 0.01);
-        k.enter_sensor_mode(0, q, -alpha * q + beta, 0.02);
+        k.enter_sensor_mode(0, q, -alpha * q + beta, 0.02, 0.5);
         let mut rng = 12345u64;
         for _ in 0..1500 {
             // A little noise and a 1 mrad wander: nothing that tells alpha from beta.
@@ -282,7 +301,7 @@ mod tests {
         let (mut q, mut v) = (0.5, 0.0);
         k.update(0, 0.0, q);
         k.mark_started();
-        k.enter_sensor_mode(0, q, -alpha * q + beta, 0.1);
+        k.enter_sensor_mode(0, q, -alpha * q + beta, 0.1, 0.5);
         for i in 0..2000 {
             let a = 2.0 * (i as f64 * dt * 3.0).sin();
             q += dt * v + 0.5 * dt * dt * a;
@@ -295,5 +314,27 @@ mod tests {
         // What is left of the position is alpha's error over the excursion from 0.5.
         let bound = 1e-5 + 1.5 * (a - alpha).abs() * (q - 0.5).abs();
         assert!((k.state(0).0 - q).abs() < bound, "{} vs {q}", k.state(0).0);
+    }
+
+    #[test]
+    fn alpha_never_passes_its_bound() {
+        // A sensor that reads 0.2 of the motion: alpha 0.8, beyond the bound of 0.5.
+        let dt = 1e-3;
+        let mut k = JointKalman::new(1, dt, 1e-6, 0.01);
+        let (mut q, mut v) = (0.5, 0.0);
+        k.update(0, 0.0, q);
+        k.mark_started();
+        k.enter_sensor_mode(0, q, 0.0, 0.3, 0.5);
+        let mut top = 0.0f64;
+        for i in 0..2000 {
+            let a = 2.0 * (i as f64 * dt * 3.0).sin();
+            q += dt * v + 0.5 * dt * dt * a;
+            v += dt * a;
+            k.update(0, a, 0.5 + 0.2 * (q - 0.5));
+            top = top.max(k.sensor_estimate(0).unwrap()[0].abs());
+        }
+        assert!(top <= 0.5, "{top}");
+        // It goes as far as the bound lets it.
+        assert!(top > 0.45, "{top}");
     }
 }
