@@ -6,8 +6,10 @@
 //! (viscous and Coulomb; the tanh, with v_c = 1 mm/s or mrad/s, keeps the Coulomb term
 //! continuous for the integrator). A locked joint j has qdd_j = qd_j = 0 and q_j held: the
 //! others then follow M_rr qdd_r = (tau - h)_r, with h = C qd + G from RNEA and M from CRBA
-//! with the locked rows and columns removed. At a position limit a joint stops (its speed into
-//! the limit is set to zero: an inelastic stop).
+//! with the locked rows and columns removed. At a position limit a joint stops inelastically:
+//! the stop applies an impulse p on that joint alone, which changes every joint's speed by
+//! M^-1 e_j p (the arm's momentum is kept, but for the stop's share), p chosen so that the
+//! joint's speed into the limit becomes zero.
 
 use crate::error::{Result, input};
 use ftarm_model::spatial::Inertia;
@@ -252,14 +254,46 @@ impl Plant {
                 q[j] = at;
                 qd[j] = 0.0;
             }
-            // Hard stops: inelastic at the position limits.
-            if q[j] < self.lower[j] {
+        }
+        for j in 0..n {
+            if self.locked[j].is_some() {
+                continue;
+            }
+            let into = if q[j] < self.lower[j] {
                 q[j] = self.lower[j];
-                qd[j] = qd[j].max(0.0);
+                qd[j].min(0.0)
             } else if q[j] > self.upper[j] {
                 q[j] = self.upper[j];
-                qd[j] = qd[j].min(0.0);
+                qd[j].max(0.0)
+            } else {
+                0.0
+            };
+            if into != 0.0 {
+                self.stop_impulse(q, qd, j, into);
             }
         }
+    }
+
+    /// A hard stop on joint j, whose speed into its limit is `into`: the impulse on joint j
+    /// alone that brings that speed to zero, through the inertia of the joints not locked
+    /// (allocates; stops are rare).
+    fn stop_impulse(&mut self, q: &[f64], qd: &mut [f64], j: usize, into: f64) {
+        let free: Vec<usize> = (0..q.len()).filter(|&k| self.locked[k].is_none()).collect();
+        let m = crba(&self.model, &mut self.data, q);
+        let mr = DMatrix::from_fn(free.len(), free.len(), |a, b| m[(free[a], free[b])]);
+        let Some(at) = free.iter().position(|&k| k == j) else {
+            return;
+        };
+        let unit = DVector::from_fn(free.len(), |a, _| f64::from(u8::from(a == at)));
+        let Some(x) = mr.cholesky().map(|c| c.solve(&unit)) else {
+            qd[j] -= into;
+            return;
+        };
+        // x = M^-1 e_j; the impulse p = -into / x_j sets joint j's speed to zero.
+        let p = -into / x[at];
+        for (a, &k) in free.iter().enumerate() {
+            qd[k] += p * x[a];
+        }
+        qd[j] = 0.0;
     }
 }

@@ -877,3 +877,45 @@ fn controllers_from_their_options_are_the_controllers_from_their_gains() {
         .to_string();
     assert!(e.starts_with("kd: expected 6 gains"), "{e}");
 }
+
+/// A hard stop is an impulse on its own joint: every other row of the generalised momentum
+/// M qd is the same just after it as just before (the old stop set the joint's speed to zero
+/// and left the others as they were, an impulse on every row).
+#[test]
+fn a_hard_stop_pushes_on_its_own_joint_only() {
+    let model = ur5();
+    let tool = model.default_frame();
+    let mut plant = Plant::new(&model, tool, &PlantOptions::default()).unwrap();
+    let upper = model.upper_limits();
+    let j = 3;
+    // Just below wrist 1's upper limit, fast towards it, the other joints moving too.
+    let mut q = Q0.to_vec();
+    q[j] = upper[j] - 1e-4;
+    let mut qd = vec![0.4, -0.3, 0.5, 3.0, 0.2, -0.6];
+    let mut data = Data::new(&plant.model);
+    let before = ftarm_model::crba(&plant.model, &mut data, &q).clone()
+        * nalgebra::DVector::from_column_slice(&qd);
+    // The torque that holds the arm against gravity, so that one period changes little else.
+    let tau = ftarm_model::rnea(&plant.model, &mut data, &q, &[0.0; 6], &[0.0; 6]).to_vec();
+    plant.step(&mut q, &mut qd, &tau, 1e-4);
+    assert_eq!(q[j], upper[j]);
+    assert_eq!(qd[j], 0.0);
+    let after = ftarm_model::crba(&plant.model, &mut data, &q).clone()
+        * nalgebra::DVector::from_column_slice(&qd);
+    for i in (0..6).filter(|&i| i != j) {
+        // What one period of 0.1 ms of Coriolis force moves, far below the stop's impulse
+        // (about M_3i * 3 rad/s).
+        assert!(
+            (after[i] - before[i]).abs() < 2e-3,
+            "row {i}: {} -> {}",
+            before[i],
+            after[i]
+        );
+    }
+    assert!(
+        (after[j] - before[j]).abs() > 0.05,
+        "{} -> {}",
+        before[j],
+        after[j]
+    );
+}
