@@ -903,17 +903,20 @@ impl Monitor {
         let alarm = len.checked_sub(self.tick - alarm_tick + 1)?;
         let span = self.o.window + self.o.persistence;
         let earliest = alarm.saturating_sub(span);
-        // Locked: over the later half of the samples since the alarm, the joint held still
-        // while its reference moved. (Not from before the alarm: an alarm soon after the lock
+        // Locked: over the later half of the samples since the alarm, the joint's measured
+        // position held still while its reference moved (the measurement, not the filter's
+        // estimate, which the lock's large unexplained acceleration keeps moving for a while:
+        // on tuning seeds 0-199, 2 more of 44 locks named right). (Not from before the alarm: an alarm soon after the lock
         // has the joint still moving before it, and the filter's estimate settles after it.
         // Both over the same samples: a joint that tracks a slow reference moves as little as
         // it: with "moved since the alarm", 11 of the 90 faults of the fault-tolerance
         // benchmark's seeds 0-29 were given the wrong type.)
         let band = 6.0 * self.o.noise.max(ENCODER_RESOLUTION) + 1e-5;
         let settled = alarm + (len - alarm) / 2;
-        let still =
-            h.y.range(settled..)
-                .all(|y| (y - h.y[len - 1]).abs() <= band);
+        let still = h
+            .measured
+            .range(settled..)
+            .all(|y| (y - h.measured[len - 1]).abs() <= band);
         let moved = (h.q_ref[len - 1] - h.q_ref[settled]).abs() > 3.0 * band;
         if still && moved {
             return Some(Diagnosed::Locked);
