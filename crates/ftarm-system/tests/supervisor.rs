@@ -251,3 +251,20 @@ fn err(r: ftarm_system::Result<ftarm_system::RunResult>) -> String {
         Err(e) => e.to_string(),
     }
 }
+
+/// A joint that locks while a free-swinging one is still being waited for: it is held at
+/// once, and the wait goes on; the free joint is braked and the run ends with a decision
+/// (it used to drop the wait, leave the free joint swinging and run to the time limit).
+#[test]
+fn a_lock_during_a_free_joints_wait_does_not_drop_the_wait() {
+    let s = hotcell_with(vec![
+        fault(FaultKindName::Free, "shoulder_pan_joint", 0.5),
+        fault(FaultKindName::Locked, "elbow_joint", 0.9),
+    ]);
+    let r = run(&s, "hotcell").unwrap();
+    assert_ne!(r.status, RunStatus::TimeLimit, "{}", r.reason);
+    let k = kinds(&r);
+    assert!(k.contains(&EventKind::BrakeApplied), "{k:?}");
+    let held: Vec<usize> = r.held.iter().map(|(j, _)| *j).collect();
+    assert!(held.contains(&0) && held.contains(&2), "{held:?} {k:?}");
+}

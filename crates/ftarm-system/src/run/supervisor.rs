@@ -477,6 +477,10 @@ pub fn run_with_progress(
             let at = clamp_to_limits(&model, j, held_position(&run, j, still_for));
             run.apply_brake(j);
             held[j] = Some(at);
+            // A free joint still being waited for replans, with this one held, once braked.
+            if matches!(pending, Pending::FreeJoint(..)) {
+                continue;
+            }
             pending = replans.replan(&setup, s, &stop_end, &held, t, &mut events)?;
         }
         // Phase changes.
