@@ -9,6 +9,7 @@ import pytest
 
 import ftarm
 from ftarm import random_faults as rf
+from ftarm import scenarios
 
 SEEDS = range(40)  # tuning seeds (below 10,000): none of the reported figures comes from them
 
@@ -153,9 +154,17 @@ def test_the_monitor_told_the_largest_payload_raises_no_false_alarm_for_it():
 
 def test_a_negative_payload_max_is_an_error_naming_it():
     robot = ftarm.Robot.builtin("ur5")
-    traj = ftarm.scenarios.fault_tolerance_trajectory(robot)
+    traj = scenarios.fault_tolerance_trajectory(robot)
     with pytest.raises(ftarm.Error, match="payload_max"):
         ftarm.simulate(robot, traj, controller="ntsm", diagnosis={"payload_max": -1.0})
+
+
+@pytest.mark.parametrize("value", [0.0, 1.0, 1.5, -0.2, float("nan")])
+def test_a_sensor_alpha_max_outside_0_1_is_an_error_naming_it(value):
+    robot = ftarm.Robot.builtin("ur5")
+    traj = scenarios.fault_tolerance_trajectory(robot)
+    with pytest.raises(ftarm.Error, match="sensor_alpha_max"):
+        ftarm.simulate(robot, traj, controller="ntsm", diagnosis={"sensor_alpha_max": value})
 
 
 def test_the_monitor_over_many_drawn_runs():
