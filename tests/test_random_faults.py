@@ -121,6 +121,22 @@ def test_the_scoring_gives_the_fixed_benchmarks_figures():
     assert rf.worst_runs([r]) == []
 
 
+def test_a_fault_after_the_run_ended_is_not_counted_as_missed():
+    # The supervisor ends a run at the goal (or when it stops); a fault drawn later never
+    # happened: it is counted apart, like one that never shows, not as a detection missed.
+    d = ftarm.Scenario.builtin("fault_tolerance").to_dict()
+    d["faults"].append({"joint": "wrist_2_joint", "kind": "additive", "magnitude": 5.0, "onset": 500.0})
+    d["faults"].append({"joint": "wrist_3_joint", "kind": "additive", "magnitude": 2.0, "onset": 3.0, "profile": "ramp", "duration": 400.0})
+    s = ftarm.Scenario.from_dict(d)
+    result = s.run()
+    assert result.sim.t[-1] < 500.0
+    r = rf.score_run(0, s, result)
+    assert [f["visible_onset"] for f in r["faults"][3:]] == [None, None]
+    summary = rf.summary([r])
+    assert summary["never_visible"] == 2 and summary["all"]["faults"] == 3
+    assert all("wrist_2" not in why and "wrist_3" not in why for _, why in rf.worst_runs([r]))
+
+
 def test_reproduce_writes_the_summary_and_one_row_per_fault(tmp_path):
     from ftarm import reproduce
 

@@ -13,7 +13,8 @@ Definitions (stated once here; nothing in them was tuned on a seed):
   0.005 rad (the smallest offset drawn). A gear or friction fault (state-dependent, drawn when
   asked for): the first tick at which its torque (what the joint got less the saturated
   command) reaches 2% of the joint's effort limit. A fault that never becomes visible in the run is
-  counted apart, not as missed.
+  counted apart, not as missed; so is one whose onset (or, for a ramp, visible onset) comes after
+  the run ended (the supervisor stopped it earlier).
 - **detection delay**: the first diagnosis on the fault's joint of the fault's class
   (actuator or sensor) after the onset, less the visible onset (negative when the monitor
   caught it earlier); **typed**: that diagnosis, or a later one on the joint, names the right
@@ -65,9 +66,13 @@ def visible_onset(fault: dict[str, Any], joint: int, sim, effort: float, smalles
     """When the fault first shows (see the module's definitions; `smallest_step`: the least
     additive step drawn on the joint, N m); None if it never shows in the run."""
     onset, kind, t = fault["onset"], fault["kind"], sim.t
+    # A run the supervisor ended before the onset never had the fault.
+    if onset > t[-1]:
+        return None
     after = t >= onset
     if kind == "additive" and fault.get("profile") == "ramp":
-        return onset + fault["duration"] * min(1.0, smallest_step / abs(fault["magnitude"]))
+        shows = onset + fault["duration"] * min(1.0, smallest_step / abs(fault["magnitude"]))
+        return shows if shows <= t[-1] else None
     if kind == "effectiveness":
         taken = fault["rho"] * np.abs(sim.tau_command[:, joint])
         hit = np.flatnonzero(after & (taken >= 0.02 * effort))
