@@ -168,6 +168,17 @@ def test_the_monitor_told_the_largest_payload_raises_no_false_alarm_for_it():
     assert sum(n > 0 for n in untold) >= 6, untold
 
 
+def test_the_monitor_weighs_the_payload_it_was_not_told():
+    # Fault-free draws (tuning seeds 20-23): the payload the monitor's model carried at the end
+    # is the one drawn, to 0.1 kg; with identify_payload off there is none.
+    for seed in range(20, 24):
+        d = ftarm.Scenario.random_faults(seed, {"faults": [0, 0]}).to_dict()
+        sim = ftarm.Scenario.from_dict(d).run().sim
+        assert abs(sim.payload_estimate - d["simulation"]["payload"]) < 0.1, (seed, sim.payload_estimate, d["simulation"]["payload"])
+        d["monitor"]["identify_payload"] = False
+        assert ftarm.Scenario.from_dict(d).run().sim.payload_estimate is None
+
+
 def test_a_negative_payload_max_is_an_error_naming_it():
     robot = ftarm.Robot.builtin("ur5")
     traj = scenarios.fault_tolerance_trajectory(robot)

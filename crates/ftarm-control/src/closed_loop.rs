@@ -99,6 +99,7 @@ impl<'a> ClosedLoop<'a> {
             diagnoses: Vec::new(),
             q_estimate: Rows::with_capacity(dof, with_monitor),
             residual: Rows::with_capacity(dof, with_monitor),
+            payload_estimate: None,
             faults: faults.to_vec(),
         };
         Ok(ClosedLoop {
@@ -307,6 +308,7 @@ impl<'a> ClosedLoop<'a> {
         let mut r = self.record;
         if let Some(m) = self.monitor {
             r.diagnoses = m.diagnoses().to_vec();
+            r.payload_estimate = m.payload_learnt().then(|| m.payload_mass());
         }
         r
     }

@@ -74,6 +74,9 @@ pub struct SimResult {
     pub diagnoses: Vec<Diagnosis>,
     pub q_estimate: Rows,
     pub residual: Rows,
+    /// With a monitor told of an unknown payload (`payload_max`): the payload its model
+    /// carried at the end (kg, see `diagnosis::payload`).
+    pub payload_estimate: Option<f64>,
     /// The faults the run had.
     pub faults: Vec<Fault>,
 }

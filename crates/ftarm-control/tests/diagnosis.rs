@@ -266,3 +266,85 @@ fn a_named_loss_of_effectiveness_stays_compensated() {
         assert!(after[1] < 2e-3, "seed {seed}: {after:?}");
     }
 }
+
+/// The fault-free sine with an unknown payload at the tool, the monitor told only its largest
+/// (2 kg).
+fn run_with_payload(mass: f64, seed: u64, identify_payload: bool) -> SimResult {
+    let model = ur5();
+    let tool = model.default_frame();
+    let mut plant = Plant::new(
+        &model,
+        tool,
+        &PlantOptions {
+            payload: Some(ftarm_control::Payload {
+                mass,
+                offset: nalgebra::Vector3::zeros(),
+            }),
+            ..PlantOptions::default()
+        },
+    )
+    .unwrap();
+    let mut ctl = Ntsm::new(
+        model.clone(),
+        &[60.0; 6],
+        &[60.0; 6],
+        &[20.0; 6],
+        2.0,
+        1.0,
+        0.05,
+        Some(Compensation::from_monitor(&model)),
+    )
+    .unwrap();
+    let o = SimOptions {
+        encoder_noise: 1e-4,
+        seed,
+        monitor: Some(MonitorOptions {
+            payload_max: 2.0,
+            identify_payload,
+            ..MonitorOptions::default()
+        }),
+        ..SimOptions::default()
+    };
+    simulate(&model, &mut plant, &mut ctl, &sine(2.0), &[], tool, &o).unwrap()
+}
+
+/// The monitor weighs an unknown payload while its detector warms up, and its model carries
+/// it from then on: the fault-torque estimate (what the model misses) no longer holds the
+/// payload's weight, which it did without the estimate.
+#[test]
+fn the_monitor_weighs_an_unknown_payload_and_its_model_carries_it() {
+    for (seed, mass) in [(0u64, 1.5), (1, 0.4), (2, 0.0)] {
+        let with = run_with_payload(mass, seed, true);
+        let estimate = with.payload_estimate.expect("a payload estimate");
+        assert!(
+            (estimate - mass).abs() < 0.1,
+            "seed {seed}: {estimate} vs {mass}"
+        );
+        assert!(
+            with.diagnoses.is_empty(),
+            "seed {seed}: {:?}",
+            with.diagnoses
+        );
+        let without = run_with_payload(mass, seed, false);
+        assert_eq!(without.payload_estimate, None);
+        // |mean fault-torque estimate| on the shoulder lift after the warm-up (0.4 s): the
+        // estimate's noise averages out, a weight left in it does not.
+        let missed = |r: &SimResult| {
+            let after: Vec<f64> = r
+                .fault_estimate
+                .iter()
+                .zip(&r.t)
+                .filter(|(_, t)| **t > 0.4)
+                .map(|(row, _)| row[1])
+                .collect();
+            (after.iter().sum::<f64>() / after.len() as f64).abs()
+        };
+        let (a, b) = (missed(&with), missed(&without));
+        println!(
+            "seed {seed}, {mass} kg: estimate {estimate:.3}, |fault torque| {a:.2} vs {b:.2} N m"
+        );
+        // The weight of 1 kg at the tool is about 5 N m on the shoulder lift in these poses.
+        assert!(a < 0.2 + 0.1 * b, "seed {seed}: {a} vs {b}");
+        assert!(b > 3.0 * mass, "seed {seed}: {b}");
+    }
+}

@@ -129,6 +129,12 @@ impl SimResult {
         }
         series(py, &self.inner.residual).map(Some)
     }
+    /// The payload (kg) the monitor's model carried at the end, learnt while no fault was
+    /// suspected; None without a monitor told of an unknown payload (`payload_max` > 0).
+    #[getter]
+    fn payload_estimate(&self) -> Option<f64> {
+        self.inner.payload_estimate
+    }
     /// The monitor's diagnoses, in order: dicts with detected and isolated (s), joint (0-based),
     /// kind ("additive", "effectiveness", "free", "locked", "sensor") and the estimates
     /// (magnitude N m; rho; alpha, beta with alpha_std, beta_std).

@@ -19,8 +19,8 @@
 //!    whatever else the model misses before any fault): the residual r. A joint whose |r|
 //!    exceeds `threshold_sigma` of its noise plus `threshold_floor` N m, plus what an inertia
 //!    error of `inertia_uncertainty` M can do while the reference's acceleration changes and
-//!    what an unknown payload of up to `payload_max` at the tool can do as its gravity torque
-//!    changes, for
+//!    what an unknown payload at the tool can do as its gravity torque changes (up to
+//!    `payload_max` until it is weighed, then the estimate's uncertainty), for
 //!    `persistence` ticks is in alarm; the joint with the largest r over its threshold is isolated (an
 //!    actuator fault puts its torque on its own joint's row);
 //! 4. from `classify_min` ticks after the alarm, names the fault as soon as one type wins the fit
@@ -30,6 +30,11 @@
 //!    on the model applies only 1 - rho of that joint's command (none of a free-swinging
 //!    one's), so that a torque that no longer follows the command does not leave the model
 //!    wrong for the other joints, and the fault-torque estimate adds the share it takes.
+//!
+//! An unknown payload (`payload_max` > 0) is weighed while the detector warms up (see
+//! [`payload`]: a least-squares fit of its mass to the torque the model misses); the model
+//! then carries it (M + m J^T J, and its weight and inertial forces in C qd + G), and the
+//! detector starts over on the new model.
 //!
 //! Each joint's actuator and sensor are diagnosed once; faults that come and go are reported
 //! at their first onset.
@@ -41,6 +46,7 @@
 //! keeps using the model alone, so what the learner has absorbed still raises alarms.
 
 pub mod classify;
+pub mod payload;
 pub mod window;
 
 use crate::elm::{OsElm, OsElmOptions};
@@ -50,6 +56,7 @@ use crate::observers::kalman::ENCODER_RESOLUTION;
 use classify::{Hypothesis, classify};
 use ftarm_model::{Model, crba, ltdl, ltdl_solve, nonlinear_effects};
 use nalgebra::DMatrix;
+use payload::PayloadEstimate;
 use std::collections::VecDeque;
 use std::sync::Arc;
 use window::{Kernel, Window};
@@ -96,8 +103,15 @@ pub struct MonitorOptions {
     /// and the centripetal and Coriolis force of the arm's motion, J^T (a_tool - g) at qdd = 0)
     /// changes as the arm moves, faster than the residual's baseline follows; the thresholds
     /// rise by payload_max |u - baseline(u)| (times the kernel's largest step response), the
-    /// most such a payload moves the residual (its inertia is `inertia_uncertainty`'s).
+    /// most such a payload moves the residual (its inertia is `inertia_uncertainty`'s). With
+    /// `identify_payload`, once the payload is weighed the thresholds take the estimate's
+    /// uncertainty (`threshold_sigma` of its standard deviation, at most payload_max) in its
+    /// place.
     pub payload_max: f64,
+    /// With `payload_max` > 0: weigh the payload while the detector warms up (see [`payload`])
+    /// and give the model its estimate, so that the residuals, the Kalman filters (a faulty
+    /// sensor's gain among them) and a controller using the monitor's model all allow for it.
+    pub identify_payload: bool,
     /// Time constant of the residual's baseline (s).
     pub baseline_time: f64,
     pub persistence: usize,
@@ -134,6 +148,7 @@ impl Default for MonitorOptions {
             threshold_floor: vec![1.0],
             inertia_uncertainty: 1.0,
             payload_max: 0.0,
+            identify_payload: true,
             baseline_time: 0.2,
             persistence: 1,
             classify_after: 60,
@@ -314,6 +329,18 @@ pub struct Monitor {
     /// The gravity torque of 1 kg at the tool, and its baseline (the residual's filter).
     unit_payload: Vec<f64>,
     unit_payload_baseline: Vec<f64>,
+    /// The payload learnt so far, and the mass the model carries.
+    payload: PayloadEstimate,
+    payload_mass: f64,
+    payload_applied: bool,
+    /// The most the payload may differ from the model's (kg): `payload_max` until it is weighed.
+    payload_unknown: f64,
+    /// The tick from which the windows hold the current model's accelerations.
+    detector_start: usize,
+    /// Scratch of the payload's least squares: regressor, measurement, weight per joint.
+    payload_v: Vec<f64>,
+    payload_y: Vec<f64>,
+    payload_s: Vec<f64>,
 }
 
 impl Monitor {
@@ -489,6 +516,14 @@ impl Monitor {
             jac: vec![0.0; 6 * dof],
             unit_payload: vec![0.0; dof],
             unit_payload_baseline: vec![0.0; dof],
+            payload: PayloadEstimate::default(),
+            payload_mass: 0.0,
+            payload_applied: false,
+            payload_unknown: o.payload_max,
+            detector_start: 0,
+            payload_v: vec![0.0; dof],
+            payload_y: vec![0.0; dof],
+            payload_s: vec![0.0; dof],
             o: o.clone(),
             dt,
             model,
@@ -548,6 +583,11 @@ impl Monitor {
         self.alarm = None;
         self.diagnoses.clear();
         self.sensor_event.iter_mut().for_each(|e| *e = None);
+        self.payload.reset();
+        self.payload_mass = 0.0;
+        self.payload_applied = false;
+        self.payload_unknown = self.o.payload_max;
+        self.detector_start = 0;
     }
 
     /// The estimated positions (sensor faults corrected), speeds, and fault torques.
@@ -582,9 +622,7 @@ impl Monitor {
             self.kalman.mark_started();
             self.q.copy_from_slice(y);
             self.qd.iter_mut().for_each(|v| *v = 0.0);
-            self.factor_mass(y);
-            self.bias
-                .copy_from_slice(nonlinear_effects(&self.model, &mut self.data, y, &self.qd));
+            self.model_at_estimate();
             self.tick = 1;
             return;
         }
@@ -677,16 +715,8 @@ impl Monitor {
                 .unwrap_or(self.c2[j]);
             self.measured[j] = yc;
         }
-        let q = std::mem::take(&mut self.q);
-        self.factor_mass(&q);
-        self.q = q;
-        // C qd + G at the new estimate: the next tick's model needs it, and so may the controller.
-        self.bias.copy_from_slice(nonlinear_effects(
-            &self.model,
-            &mut self.data,
-            &self.q,
-            &self.qd,
-        ));
+        // The model at the new estimate: the next tick needs it, and so may the controller.
+        self.model_at_estimate();
         // The fault torque: what the model misses, and the share of the command a named loss
         // of effectiveness takes (which the model already allows for).
         for (i, (d, s)) in self.disturbance.iter_mut().zip(sent).enumerate() {
@@ -705,6 +735,7 @@ impl Monitor {
             }
         }
         self.detect(t, sent, q_ref);
+        self.learn_payload();
         self.tick += 1;
     }
 
@@ -741,27 +772,17 @@ impl Monitor {
         self.kalman.update(j, a, y);
     }
 
-    /// M at `q` into `m`, and its factor (in the workspace) for the next tick's solves.
-    fn factor_mass(&mut self, q: &[f64]) {
-        self.m.copy_from(crba(&self.model, &mut self.data, q));
-        ltdl(&self.model, &mut self.data);
-    }
-
-    /// C(q, qd) qd + G(q) of the nominal model at the estimate.
-    pub fn bias(&self) -> &[f64] {
-        &self.bias
-    }
-
-    /// The mass matrix at the position estimate.
-    pub fn mass(&self) -> &DMatrix<f64> {
-        &self.m
-    }
-
-    fn detect(&mut self, t: f64, sent: &[f64], q_ref: &[f64]) {
-        let n = self.c2.len();
-
-        let sigma_c2 = self.detector.noise_gain * self.o.noise.max(ENCODER_RESOLUTION);
-        let mut worst: Option<(usize, f64)> = None;
+    /// The model at the estimate (q, qd), with the payload estimated so far at the tool: C qd + G
+    /// into `bias`, the torque of 1 kg at the tool (at qdd = 0) into `unit_payload`, M into `m`
+    /// and its factor (in the workspace) for the next tick's solves. A payload m_hat adds
+    /// m_hat J^T J to M and m_hat J^T (Jdot qd - g) to the bias.
+    fn model_at_estimate(&mut self) {
+        self.bias.copy_from_slice(nonlinear_effects(
+            &self.model,
+            &mut self.data,
+            &self.q,
+            &self.qd,
+        ));
         if self.o.payload_max > 0.0 {
             ftarm_model::frame_jacobian(
                 &self.model,
@@ -782,11 +803,99 @@ impl Monitor {
                 *u = col[0] * acc.x + col[1] * acc.y + col[2] * acc.z;
             }
         }
+        crba(&self.model, &mut self.data, &self.q);
+        let m = self.payload_mass;
+        if m > 0.0 {
+            let n = self.bias.len();
+            for i in 0..n {
+                self.bias[i] += m * self.unit_payload[i];
+                let ci = &self.jac[6 * i..6 * i + 3];
+                for k in 0..n {
+                    let ck = &self.jac[6 * k..6 * k + 3];
+                    self.data.m[(i, k)] += m * (ci[0] * ck[0] + ci[1] * ck[1] + ci[2] * ck[2]);
+                }
+            }
+        }
+        self.m.copy_from(&self.data.m);
+        ltdl(&self.model, &mut self.data);
+    }
+
+    /// Learn the payload from this tick, while nothing is suspected: no alarm, no diagnosis
+    /// (a fault's torque would be taken for the payload's), from the tick the windows are
+    /// full. Its acceleration is the reference's, which the arm follows closely and which,
+    /// unlike the estimate's, carries no noise. Once, when the detector would first be ready,
+    /// the model takes the estimate and the detector starts over (its windows and baselines
+    /// hold the old model's accelerations, whose change the step detector would take for a
+    /// fault): weighing the payload in the first `3 window` ticks, as an arm does before a task.
+    fn learn_payload(&mut self) {
+        let n = self.w.len();
+        let learns = self.o.payload_max > 0.0 && self.o.identify_payload;
+        if !learns || self.payload_applied || self.tick < self.span {
+            return;
+        }
+        if self.alarm.is_none() && self.diagnoses.is_empty() {
+            for i in 0..n {
+                let ci = &self.jac[6 * i..6 * i + 3];
+                let inertial: f64 = (0..n)
+                    .map(|k| {
+                        let ck = &self.jac[6 * k..6 * k + 3];
+                        (ci[0] * ck[0] + ci[1] * ck[1] + ci[2] * ck[2]) * self.qdd_ref[k]
+                    })
+                    .sum();
+                let v = self.unit_payload[i] + inertial;
+                self.payload_v[i] = v;
+                self.payload_y[i] = self.payload_mass * v - self.disturbance[i];
+                self.payload_s[i] = (0..n).map(|k| self.m[(i, k)].powi(2)).sum();
+            }
+            self.payload
+                .add(&self.payload_v, &self.payload_y, &self.payload_s);
+        }
+        if self.baseline_count.iter().all(|c| *c > 2 * self.span) {
+            self.payload_applied = true;
+            self.payload_mass = self.payload.mass(self.o.payload_max);
+            // What the model may still miss: the estimate's scatter at the thresholds' sigma,
+            // never more than the payload could be.
+            self.payload_unknown = (self.o.threshold_sigma * self.payload.std(1))
+                .min(self.o.payload_max)
+                .max(0.0);
+            self.windows.iter_mut().for_each(Window::clear);
+            self.baseline_count.iter_mut().for_each(|c| *c = 0);
+            self.detector_start = self.tick + 1;
+        }
+    }
+
+    /// The payload at the tool the model carries (kg): learnt while nothing is suspected (see
+    /// [`payload`]), 0 without `payload_max`.
+    pub fn payload_mass(&self) -> f64 {
+        self.payload_mass
+    }
+
+    /// Whether the monitor learns a payload at all (told of one, `payload_max` > 0, and
+    /// `identify_payload`).
+    pub fn payload_learnt(&self) -> bool {
+        self.o.payload_max > 0.0 && self.o.identify_payload
+    }
+
+    /// C(q, qd) qd + G(q) of the nominal model at the estimate.
+    pub fn bias(&self) -> &[f64] {
+        &self.bias
+    }
+
+    /// The mass matrix at the position estimate.
+    pub fn mass(&self) -> &DMatrix<f64> {
+        &self.m
+    }
+
+    fn detect(&mut self, t: f64, sent: &[f64], q_ref: &[f64]) {
+        let n = self.c2.len();
+
+        let sigma_c2 = self.detector.noise_gain * self.o.noise.max(ENCODER_RESOLUTION);
+        let mut worst: Option<(usize, f64)> = None;
         for i in 0..n {
             let torque: f64 = (0..n).map(|k| self.m[(i, k)] * self.c2[k]).sum();
             let frozen = self.alarm.as_ref().is_some_and(|a| a.joint == i);
             // The baseline starts once every window holds real samples.
-            let filled = self.tick >= self.span;
+            let filled = self.tick >= self.detector_start + self.span;
             if filled {
                 self.baseline_count[i] += 1;
                 let wb = (1.0 / self.baseline_count[i] as f64).max(self.dt / self.o.baseline_time);
@@ -824,7 +933,7 @@ impl Monitor {
                         self.m[(i, k)].abs() * (self.qdd_ref[k] - self.reference_baseline[k]).abs()
                     })
                     .sum::<f64>();
-            let payload_error = self.o.payload_max
+            let payload_error = self.payload_unknown
                 * self.detector.step_gain
                 * (self.unit_payload[i] - self.unit_payload_baseline[i]).abs();
             let threshold =
