@@ -83,12 +83,14 @@ fn an_unreachable_goal_ends_infeasible_at_rest() {
     assert_eq!(r.status, RunStatus::Infeasible);
     assert!(r.reason.contains("out of reach"), "{}", r.reason);
     assert!(kinds(&r).contains(&EventKind::Infeasible));
-    let last = r.sim.qd.len() - 1;
-    assert!(
-        r.sim.qd[last].iter().all(|v| v.abs() < 0.01),
-        "{:?}",
-        &r.sim.qd[last]
-    );
+    // At rest as the supervisor means it: the mean speed over its rest time (50 ms) below its
+    // rest speed (0.01 rad/s). A single tick's speed jitters about as much with the
+    // controller's response to encoder noise.
+    let last = r.sim.q.len() - 1;
+    let mean_speed: Vec<f64> = (0..6)
+        .map(|j| ((r.sim.q[last][j] - r.sim.q[last - 50][j]) / 0.05).abs())
+        .collect();
+    assert!(mean_speed.iter().all(|v| *v < 0.01), "{mean_speed:?}");
     let world = &ftarm_system::run::Setup::new(&s, "hotcell").unwrap().world;
     let mut cd = ftarm_plan::CollisionData::new(world);
     assert!(cd.first_collision(world, &r.sim.q[last]).is_none());

@@ -118,7 +118,8 @@ pub struct MonitorOptions {
     /// Ticks after the alarm at which the type is named, whatever the fit says (see
     /// `type_margin` for sooner).
     pub classify_after: usize,
-    /// From this many ticks after the alarm, the type is named as soon as the fit is decisive:
+    /// From this many ticks after the alarm (default 10, chosen on the randomised benchmark's
+    /// tuning seeds), the type is named as soon as the fit is decisive:
     /// the other hypothesis fits worse by an F statistic of at least `type_margin`, and the
     /// joint has moved since the alarm (a joint that holds still may be locked, which only the
     /// full `classify_after` ticks tell).
@@ -152,7 +153,7 @@ impl Default for MonitorOptions {
             baseline_time: 0.2,
             persistence: 1,
             classify_after: 60,
-            classify_min: 20,
+            classify_min: 10,
             type_margin: 25.0,
             jump_sigma: 8.0,
             learner: None,
