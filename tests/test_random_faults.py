@@ -194,6 +194,14 @@ def test_a_sensor_alpha_max_outside_0_1_is_an_error_naming_it(value):
         ftarm.simulate(robot, traj, controller="ntsm", diagnosis={"sensor_alpha_max": value})
 
 
+@pytest.mark.parametrize("value", [-0.01, float("nan"), float("inf")])
+def test_a_sensor_alpha_std_below_0_or_not_finite_is_an_error_naming_it(value):
+    robot = ftarm.Robot.builtin("ur5")
+    traj = scenarios.fault_tolerance_trajectory(robot)
+    with pytest.raises(ftarm.Error, match="sensor_alpha_std"):
+        ftarm.simulate(robot, traj, controller="ntsm", diagnosis={"sensor_alpha_std": value})
+
+
 def test_the_monitor_over_many_drawn_runs():
     """Properties of the monitor over the generator's tuning seeds 0-39 rather than one pinned
     seed of the fixed profile: every sensor fault is caught within 2 ms of its onset and named

@@ -132,23 +132,41 @@ fn a_sensor_fault_is_isolated_at_once_and_corrected() {
         3,
         1.0,
     )];
-    let r = run(&faults, 1);
-    assert_eq!(r.diagnoses.len(), 1, "{:?}", r.diagnoses);
-    let d = r.diagnoses[0];
-    assert_eq!((d.joint, d.fault.name()), (3, "sensor"));
-    assert!((d.detected - 1.0).abs() < 1.5e-3);
-    // The true joint keeps near its reference although its sensor lies by ~0.09 rad; what is
-    // left is alpha's error times how far the joint moved from where the fault began.
-    let e = r.max_error(1.0);
-    assert!(e[3] < 1e-2, "{e:?}");
-    let k = r.t.len() - 1;
-    assert!((r.q_estimate[k][3] - r.q[k][3]).abs() < 1e-2);
-    // beta - alpha q0 (the jump) is what the fault did at the onset.
-    let Diagnosed::Sensor { alpha, beta, .. } = d.fault else {
-        unreachable!()
-    };
-    let q0 = r.q[1000][3];
-    assert!(((beta - alpha * q0) - (0.01 - 0.05 * q0)).abs() < 1e-3);
+    // The gain estimated (sensor_alpha_std > 0) or not (the default).
+    for alpha_std in [0.0, 0.02] {
+        let r = run_with(
+            &faults,
+            1,
+            MonitorOptions {
+                sensor_alpha_std: alpha_std,
+                ..MonitorOptions::default()
+            },
+        );
+        assert_eq!(r.diagnoses.len(), 1, "{:?}", r.diagnoses);
+        let d = r.diagnoses[0];
+        assert_eq!((d.joint, d.fault.name()), (3, "sensor"));
+        assert!((d.detected - 1.0).abs() < 1.5e-3);
+        // The true joint keeps near its reference although its sensor lies by ~0.09 rad; what
+        // is left is alpha's error times how far the joint moved from where the fault began.
+        let q0 = r.q[1000][3];
+        let travel =
+            r.q.iter()
+                .skip(1000)
+                .map(|q| (q[3] - q0).abs())
+                .fold(0.0, f64::max);
+        let Diagnosed::Sensor { alpha, beta, .. } = d.fault else {
+            unreachable!()
+        };
+        let e = r.max_error(1.0);
+        let left = (0.05 - alpha).abs() * travel / (1.0 - 0.05);
+        assert!(e[3] < left + 2e-3, "alpha_std {alpha_std}: {e:?}, {left}");
+        assert!(e[3] < 1.1e-2, "alpha_std {alpha_std}: {e:?}");
+        if alpha_std == 0.0 {
+            assert_eq!(alpha, 0.0);
+        }
+        // beta - alpha q0 (the jump) is what the fault did at the onset.
+        assert!(((beta - alpha * q0) - (0.01 - 0.05 * q0)).abs() < 1e-3);
+    }
 }
 
 #[test]

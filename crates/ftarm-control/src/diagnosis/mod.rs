@@ -69,7 +69,14 @@ pub struct MonitorOptions {
     /// How fast the unexplained acceleration may change in the Kalman filter (rad/s^2/sqrt(s)).
     pub disturbance_rate: f64,
     /// The prior standard deviation of a faulty sensor's gain error alpha: how far the filter
-    /// may attribute the measured motion to alpha rather than to the joint moving.
+    /// may attribute the measured motion to alpha rather than to the joint moving. 0 (the
+    /// default): the gain is not estimated, only the offset the fault made at its onset is
+    /// corrected, and a gain error is left as an error in proportion to the joint's travel
+    /// since. The filter sees alpha only through the model's motion against the measured one,
+    /// and its unexplained acceleration, a fast random walk, explains the same difference: on
+    /// the randomised benchmark's tuning seeds an estimated gain (0.02) drifted on pure offsets
+    /// and left the joint further from its reference than none (joint error below 4 mrad in 4
+    /// of 59 runs with a sensor fault, against 24 of 59).
     pub sensor_alpha_std: f64,
     /// The largest gain error |alpha| a faulty sensor's filter may estimate (below 1, where the
     /// corrected measurement (y - beta) / (1 - alpha) would divide by nothing): a bound on
@@ -139,7 +146,7 @@ impl Default for MonitorOptions {
         MonitorOptions {
             noise: 1e-4,
             disturbance_rate: 80.0,
-            sensor_alpha_std: 0.02,
+            sensor_alpha_std: 0.0,
             sensor_alpha_max: 0.5,
             window: 25,
             identify_span: 100,
@@ -356,7 +363,12 @@ impl Monitor {
         };
         positive("dt", dt)?;
         positive("diagnosis.disturbance_rate", o.disturbance_rate)?;
-        positive("diagnosis.sensor_alpha_std", o.sensor_alpha_std)?;
+        if !(o.sensor_alpha_std.is_finite() && o.sensor_alpha_std >= 0.0) {
+            return Err(input(
+                "diagnosis.sensor_alpha_std",
+                format!("must be >= 0, got {}", o.sensor_alpha_std),
+            ));
+        }
         if !(o.sensor_alpha_max > 0.0 && o.sensor_alpha_max < 1.0) {
             return Err(input(
                 "diagnosis.sensor_alpha_max",

@@ -59,6 +59,8 @@ pub struct SensorFilter {
     pub q0: f64,
     /// The largest |alpha| the estimate may take (the estimate is held at it beyond).
     pub alpha_max: f64,
+    /// Whether alpha is estimated at all (a prior of 0 holds it at 0: the offset alone).
+    pub estimates_alpha: bool,
 }
 
 pub struct JointKalman {
@@ -129,7 +131,9 @@ impl JointKalman {
             s.p = f * s.p * f.transpose();
             s.p[(2, 2)] += self.qw;
             // alpha and beta drift slowly, if at all.
-            s.p[(3, 3)] += 1e-12;
+            if s.estimates_alpha {
+                s.p[(3, 3)] += 1e-12;
+            }
             s.p[(4, 4)] += 1e-14;
             let (dq, alpha, c) = (s.x[0] - s.q0, s.x[3], s.x[4]);
             let h = Vector5::new(1.0 - alpha, 0.0, 0.0, -dq, 1.0);
@@ -142,7 +146,7 @@ impl JointKalman {
             // is a consider parameter (Schmidt-Kalman): kept in the covariance, so the other
             // states allow for it, but not updated. The gain is then not the optimal one, so
             // the covariance takes the Joseph form.
-            if dq.abs() < MIN_EXCURSION {
+            if dq.abs() < MIN_EXCURSION || !s.estimates_alpha {
                 k[3] = 0.0;
             }
             s.x += k * nu;
@@ -184,7 +188,7 @@ impl JointKalman {
 
     /// Switch joint j to the sensor-fault filter after a jump `jump` (measured minus predicted)
     /// at the predicted position `q`: beta - alpha q = jump is then known closely, alpha only to
-    /// `alpha_std`, and never beyond `alpha_max` in size.
+    /// `alpha_std` (0: not estimated), and never beyond `alpha_max` in size.
     pub fn enter_sensor_mode(
         &mut self,
         j: usize,
@@ -206,6 +210,7 @@ impl JointKalman {
             p,
             q0: q,
             alpha_max,
+            estimates_alpha: alpha_std > 0.0,
         });
     }
 
