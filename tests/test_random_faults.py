@@ -137,6 +137,25 @@ def test_a_fault_after_the_run_ended_is_not_counted_as_missed():
     assert all("wrist_2" not in why and "wrist_3" not in why for _, why in rf.worst_runs([r]))
 
 
+def test_a_torque_fault_shows_when_its_averaged_torque_reaches_the_smallest_step():
+    # The command chatters by +-10 N m from tick to tick (the controller's answer to encoder
+    # noise) about a mean of 0 until 1.2 s, then 20 N m. A 50% loss of effectiveness from 1.0 s
+    # takes 10 N m of the mean from 1.2 s on: with the smallest step at 5 N m, it shows once
+    # half of the 10 ms average holds it, not at the first chattering tick.
+    from types import SimpleNamespace
+
+    t = np.arange(0.0, 2.0, 1e-3)
+    command = np.where(np.arange(t.size) % 2 == 0, 10.0, -10.0) + np.where(t >= 1.2 - 1e-9, 20.0, 0.0)
+    sim = SimpleNamespace(t=t, tau_command=command[:, None], tau_actual=command[:, None], q=np.zeros((t.size, 1)))
+    loe = {"kind": "effectiveness", "rho": 0.5, "onset": 1.0}
+    shows = rf.visible_onset(loe, 0, sim, effort=150.0, smallest_step=5.0)
+    assert shows is not None and 1.2035 <= shows <= 1.2065, shows
+    # A free joint takes the whole command: the chatter's mean (0) never reaches 5 N m.
+    quiet = SimpleNamespace(t=t, tau_command=(command - np.where(t >= 1.2 - 1e-9, 20.0, 0.0))[:, None], tau_actual=command[:, None], q=np.zeros((t.size, 1)))
+    assert rf.visible_onset({"kind": "free", "onset": 1.0}, 0, quiet, effort=150.0, smallest_step=5.0) is None
+    assert rf.visible_onset({"kind": "free", "onset": 1.0}, 0, sim, effort=150.0, smallest_step=5.0) is not None
+
+
 def test_reproduce_writes_the_summary_and_one_row_per_fault(tmp_path):
     from ftarm import reproduce
 

@@ -4,23 +4,29 @@ under the supervisor, scored fault by fault.
 Definitions (stated once here; nothing in them was tuned on a seed):
 
 - **visible onset**: when the fault first shows in what the arm does, since a fault that
-  changes nothing cannot be detected. A step additive fault, a locked or free-swinging joint
-  and a sensor offset: the onset itself. A ramp: when its torque reaches the smallest step the
-  generator draws on that joint (the low end of `additive`, scaled as the generator scales
-  it), or its full size if that is smaller. An intermittent fault: the onset (it starts in its on phase). A loss of effectiveness: the
-  first tick from the onset at which the torque it takes, rho |tau_command|, reaches 2% of the
-  joint's effort limit. A sensor gain error alpha: the first tick at which |alpha q| reaches
-  0.005 rad (the smallest offset drawn). A gear or friction fault (state-dependent, drawn when
-  asked for): the first tick at which its torque (what the joint got less the saturated
-  command) reaches 2% of the joint's effort limit. A fault that never becomes visible in the run is
+  changes nothing cannot be detected. Every torque fault shows when its torque reaches the
+  smallest additive step the generator draws on that joint (the low end of `additive`,
+  scaled as the generator scales it): a step additive fault at its onset (every step drawn is
+  at least that), an intermittent one at its onset (it starts in its on phase), a ramp when
+  its torque reaches that size (or its full size if that is smaller). A loss of effectiveness
+  or a free-swinging joint takes a share of the command (rho |tau_command|, rho = 1 for a
+  free joint), and a gear or friction fault (state-dependent, drawn when asked for) adds a
+  torque (what the joint got less the saturated command): they show at the first tick from
+  the onset at which that torque, averaged over the last `TORQUE_AVERAGE` (10 ms), reaches
+  the same size. A locked joint and a sensor offset: the onset itself. A sensor gain error
+  alpha: the first tick at which |alpha q| reaches 0.005 rad (the smallest offset drawn).
+  (Before 2026-12-24 a loss of effectiveness and a gear or friction fault showed at the first
+  single tick with that torque at 2% of the effort limit, which the command's tick-to-tick
+  answer to encoder noise reaches at once, and a free joint at its onset, whatever its
+  torque; BENCHMARKS.md gives the figures both ways.) A fault that never becomes visible in the run is
   counted apart, not as missed; so is one whose onset (or, for a ramp, visible onset) comes after
   the run ended (the supervisor stopped it earlier).
 - **detection delay**: the first diagnosis on the fault's joint of the fault's class
   (actuator or sensor) after the onset, less the visible onset (negative when the monitor
   caught it earlier); **typed**: that diagnosis, or a later one on the joint, names the right
   kind (additive of any profile, and gear and friction faults, which add a torque of their own: additive; effectiveness, sensor, locked, free); **type delay**: from the
-  visible onset to the diagnosis that names it (the onset itself for every kind but the
-  four above, whose drawn onset changes nothing that a monitor could see).
+  visible onset to the diagnosis that names it (the onset itself for a step or
+  intermittent additive fault, a lock and a sensor offset, whose visible onset is their onset).
 - **false alarm**: a diagnosis that matches no injected fault (the run's own count).
 - **joint error**: the largest |q - q_ref| over the joints and the run, leaving out the 50 ms
   after each actuator fault's onset and the 250 ms after each sensor fault's, in runs whose
@@ -73,18 +79,36 @@ def visible_onset(fault: dict[str, Any], joint: int, sim, effort: float, smalles
     if kind == "additive" and fault.get("profile") == "ramp":
         shows = onset + fault["duration"] * min(1.0, smallest_step / abs(fault["magnitude"]))
         return shows if shows <= t[-1] else None
-    if kind == "effectiveness":
-        taken = fault["rho"] * np.abs(sim.tau_command[:, joint])
-        hit = np.flatnonzero(after & (taken >= 0.02 * effort))
-        return float(t[hit[0]]) if hit.size else None
-    if kind in ("gear", "friction"):
-        added = sim.tau_actual[:, joint] - np.clip(sim.tau_command[:, joint], -effort, effort)
-        hit = np.flatnonzero(after & (np.abs(added) >= 0.02 * effort))
-        return float(t[hit[0]]) if hit.size else None
+    if kind in ("effectiveness", "free", "gear", "friction"):
+        if kind in ("effectiveness", "free"):
+            # The share of the command the actuator no longer applies.
+            torque = fault.get("rho", 1.0) * sim.tau_command[:, joint]
+        else:
+            torque = sim.tau_actual[:, joint] - np.clip(sim.tau_command[:, joint], -effort, effort)
+        shows = _torque_reaches(t, torque, onset, smallest_step)
+        return shows
     if kind == "sensor" and fault.get("alpha"):
         hit = np.flatnonzero(after & (np.abs(fault["alpha"] * sim.q[:, joint]) >= 0.005))
         return float(t[hit[0]]) if hit.size else None
     return onset
+
+
+#: The span the fault's torque is averaged over before it counts as shown (s): the part of
+#: the command that answers the encoder noise alternates from tick to tick and moves the arm
+#: far less than its encoders resolve; the mean over 10 ms (half the detection target) is
+#: what moves it.
+TORQUE_AVERAGE = 0.010
+
+
+def _torque_reaches(t: np.ndarray, torque: np.ndarray, onset: float, size: float) -> float | None:
+    """The first time from `onset` at which the mean of `torque` (0 before the onset) over the
+    last TORQUE_AVERAGE reaches `size` in magnitude; None if it never does."""
+    dt = float(t[1] - t[0]) if t.size > 1 else 1.0
+    n = max(1, int(round(TORQUE_AVERAGE / dt)))
+    f = np.where(t >= onset, torque, 0.0)
+    mean = np.convolve(f, np.ones(n) / n, mode="full")[: f.size]
+    hit = np.flatnonzero((t >= onset) & (np.abs(mean) >= size))
+    return float(t[hit[0]]) if hit.size else None
 
 
 def score_run(seed: int, scenario: Scenario, result, options: Any = None) -> dict[str, Any]:
