@@ -28,6 +28,6 @@ for identify in (True, False):
     window = (r.t > 0.4) & (r.t < 1.0)
     missed = np.abs(r.fault_estimate[window].mean(axis=0))
     print(
-        f"identify_payload={identify}: payload estimate {r.payload_estimate}, "
+        f"{'weighed' if identify else 'not weighed'}: payload estimate {r.payload_estimate}, "
         f"mean fault-torque estimate 0.4-1.0 s (N m): {np.round(missed, 2)}"
     )
