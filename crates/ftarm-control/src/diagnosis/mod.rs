@@ -839,7 +839,9 @@ impl Monitor {
     /// unlike the estimate's, carries no noise. Once, when the detector would first be ready,
     /// the model takes the estimate and the detector starts over (its windows and baselines
     /// hold the old model's accelerations, whose change the step detector would take for a
-    /// fault): weighing the payload in the first `3 window` ticks, as an arm does before a task.
+    /// fault). The payload is thus weighed over ticks `span` to `3 span` (the longer kernel's
+    /// window: 0.06-0.18 s at the defaults), as an arm weighs its load before a task, and the
+    /// residuals raise no alarm before `6 span` (0.36 s; without weighing, `3 span`).
     fn learn_payload(&mut self) {
         let n = self.w.len();
         let learns = self.o.payload_max > 0.0 && self.o.identify_payload;
