@@ -37,9 +37,22 @@ fn run(faults: &[Fault], seed: u64) -> SimResult {
 }
 
 fn run_with(faults: &[Fault], seed: u64, monitor: MonitorOptions) -> SimResult {
+    run_on(faults, seed, monitor, None)
+}
+
+/// The sine under the NTSM and the monitor, the arm carrying `payload` kg at the tool (which
+/// the controller does not know).
+fn run_on(faults: &[Fault], seed: u64, monitor: MonitorOptions, payload: Option<f64>) -> SimResult {
     let model = ur5();
     let tool = model.default_frame();
-    let mut plant = Plant::new(&model, tool, &PlantOptions::default()).unwrap();
+    let plant_options = PlantOptions {
+        payload: payload.map(|mass| ftarm_control::Payload {
+            mass,
+            offset: nalgebra::Vector3::zeros(),
+        }),
+        ..PlantOptions::default()
+    };
+    let mut plant = Plant::new(&model, tool, &plant_options).unwrap();
     let mut ctl = Ntsm::new(
         model.clone(),
         &[60.0; 6],
@@ -288,42 +301,12 @@ fn a_named_loss_of_effectiveness_stays_compensated() {
 /// The fault-free sine with an unknown payload at the tool, the monitor told only its largest
 /// (2 kg).
 fn run_with_payload(mass: f64, seed: u64, identify_payload: bool) -> SimResult {
-    let model = ur5();
-    let tool = model.default_frame();
-    let mut plant = Plant::new(
-        &model,
-        tool,
-        &PlantOptions {
-            payload: Some(ftarm_control::Payload {
-                mass,
-                offset: nalgebra::Vector3::zeros(),
-            }),
-            ..PlantOptions::default()
-        },
-    )
-    .unwrap();
-    let mut ctl = Ntsm::new(
-        model.clone(),
-        &[60.0; 6],
-        &[60.0; 6],
-        &[20.0; 6],
-        2.0,
-        1.0,
-        0.05,
-        Some(Compensation::from_monitor(&model)),
-    )
-    .unwrap();
-    let o = SimOptions {
-        encoder_noise: 1e-4,
-        seed,
-        monitor: Some(MonitorOptions {
-            payload_max: 2.0,
-            identify_payload,
-            ..MonitorOptions::default()
-        }),
-        ..SimOptions::default()
+    let monitor = MonitorOptions {
+        payload_max: 2.0,
+        identify_payload,
+        ..MonitorOptions::default()
     };
-    simulate(&model, &mut plant, &mut ctl, &sine(2.0), &[], tool, &o).unwrap()
+    run_on(&[], seed, monitor, Some(mass))
 }
 
 /// The monitor weighs an unknown payload while its detector warms up, and its model carries
