@@ -221,6 +221,18 @@ def test_a_sensor_alpha_std_below_0_or_not_finite_is_an_error_naming_it(value):
         ftarm.simulate(robot, traj, controller="ntsm", diagnosis={"sensor_alpha_std": value})
 
 
+@pytest.mark.parametrize("value", ["yes", 1.5, None])
+def test_an_identify_payload_that_is_not_a_bool_is_an_error_naming_it(value):
+    robot = ftarm.Robot.builtin("ur5")
+    traj = scenarios.fault_tolerance_trajectory(robot)
+    with pytest.raises(ftarm.Error, match="identify_payload"):
+        ftarm.simulate(robot, traj, controller="ntsm", diagnosis={"identify_payload": value})
+    d = ftarm.Scenario.builtin("hotcell").to_dict()
+    d["monitor"]["identify_payload"] = value
+    with pytest.raises(ftarm.Error, match="monitor.identify_payload"):
+        ftarm.Scenario.from_dict(d)
+
+
 def test_the_monitor_over_many_drawn_runs():
     """Properties of the monitor over the generator's tuning seeds 0-39 rather than one pinned
     seed of the fixed profile: every sensor fault is caught within 2 ms of its onset and named
