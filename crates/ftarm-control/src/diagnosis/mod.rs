@@ -870,7 +870,7 @@ impl Monitor {
             self.payload_mass = self.payload.mass(self.o.payload_max);
             // What the model may still miss: the estimate's scatter at the thresholds' sigma,
             // never more than the payload could be.
-            self.payload_unknown = (self.o.threshold_sigma * self.payload.std(1))
+            self.payload_unknown = (self.o.threshold_sigma * self.payload.std())
                 .min(self.o.payload_max)
                 .max(0.0);
             self.windows.iter_mut().for_each(Window::clear);

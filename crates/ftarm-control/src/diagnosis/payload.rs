@@ -52,14 +52,14 @@ impl PayloadEstimate {
         (self.vy / self.vv).clamp(0.0, max)
     }
 
-    /// The estimate's standard deviation (kg) from the scatter of the fit, for samples
-    /// `correlated` ticks apart that are independent (the filter's noise is not white).
-    pub fn std(&self, correlated: usize) -> f64 {
+    /// The estimate's standard deviation (kg) from the scatter of the fit, every term taken as
+    /// independent (infinite before two terms or without excitation).
+    pub fn std(&self) -> f64 {
         if self.terms < 2 || self.vv <= 0.0 {
             return f64::INFINITY;
         }
         let rss = (self.yy - self.vy * self.vy / self.vv).max(0.0);
-        (rss / (self.terms - 1) as f64 / self.vv * correlated.max(1) as f64).sqrt()
+        (rss / (self.terms - 1) as f64 / self.vv).sqrt()
     }
 
     /// Forget everything learnt.
@@ -98,7 +98,16 @@ mod tests {
         }
         assert!((e.mass(2.0) - 1.3).abs() < 0.02, "{}", e.mass(2.0));
         assert_eq!(e.mass(1.0), 1.0);
+        // The noise is uniform on +-s/2 per joint: its scatter gives the estimate's spread.
+        let std = e.std();
+        assert!(std > 1e-4 && std < 0.01, "{std}");
+        assert!(
+            (e.mass(2.0) - 1.3).abs() < 5.0 * std,
+            "{} {std}",
+            e.mass(2.0)
+        );
         e.reset();
         assert_eq!(e.mass(2.0), 0.0);
+        assert_eq!(e.std(), f64::INFINITY);
     }
 }
