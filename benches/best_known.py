@@ -12,12 +12,12 @@ is reported and left out.
 (its RRT-Connect fallback in a narrow passage is seeded, so seeds give different paths): the
 best known is the shortest certified path any of them found. The IASA figures of the planning
 targets are its default seed's (0), not this minimum. `--partial-shortcuts K` gives those runs
-K partial shortcuts (IASA's `partial_shortcuts` option, off by default).
+K partial shortcuts (IASA's `partial_shortcuts` option; its default, 300, when not given).
 
 `--robot erd`: example-robot-data's UR5 with its collision meshes instead of the built-in one.
 
     python benches/best_known.py [--scenes seed3boxes,shelf] [--seconds 20] [--seeds 3]
-        [--iastar-seeds 0] [--partial-shortcuts 0] [--robot builtin|erd]
+        [--iastar-seeds 0] [--partial-shortcuts 300] [--robot builtin|erd]
 """
 
 from __future__ import annotations
@@ -74,7 +74,7 @@ def main() -> None:
     ap.add_argument("--seeds", type=int, default=3, help="runs per planner (default 3)")
     ap.add_argument("--resolution", type=float, default=0.01, help="OMPL's state spacing along motions (rad; default 0.01)")
     ap.add_argument("--iastar-seeds", type=int, default=0, help="IASA runs at l1 = 1, seeds 0 to N - 1 (default 0)")
-    ap.add_argument("--partial-shortcuts", type=int, default=0, help="IASA's partial shortcuts in those runs (default 0)")
+    ap.add_argument("--partial-shortcuts", type=int, default=None, help="IASA's partial shortcuts in those runs (default: IASA's, 300)")
     ap.add_argument("--robot", choices=["builtin", "erd"], default="builtin")
     args = ap.parse_args()
     if args.robot == "erd":
@@ -103,7 +103,10 @@ def main() -> None:
                     best = (length, planner, seed)
         iastar = []
         for seed in range(args.iastar_seeds):
-            res = ftarm.plan(robot, scene, planner={"iastar": {"weights": [1.0, 0.0, 0.0], "seed": seed, "partial_shortcuts": args.partial_shortcuts}}, world=world)
+            options = {"weights": [1.0, 0.0, 0.0], "seed": seed}
+            if args.partial_shortcuts is not None:
+                options["partial_shortcuts"] = args.partial_shortcuts
+            res = ftarm.plan(robot, scene, planner={"iastar": options}, world=world)
             if res.success and certified(world, res.path):
                 iastar.append((joint_length(res.path), seed))
         if iastar:

@@ -72,6 +72,7 @@ def main() -> None:
     ap.add_argument("--scenes", default="seed3boxes,shelf")
     ap.add_argument("--tries", default="0,50,100,300,1000")
     ap.add_argument("--seeds", type=int, default=20)
+    ap.add_argument("--first-seed", type=int, default=0, help="the seeds run are FIRST to FIRST + N - 1 (default 0)")
     ap.add_argument("--robot", choices=["builtin", "erd"], default="builtin")
     ap.add_argument("--random", type=int, default=0, help="random queries per scene instead (default 0: off)")
     ap.add_argument("--random-seed", type=int, default=20261222)
@@ -86,14 +87,15 @@ def main() -> None:
         tries = max(map(int, args.tries.split(",")))
         random_queries(robot, args.scenes.split(","), args.random, args.random_seed, tries)
         return
-    print(f"ftarm {ftarm.__version__}, {args.robot} UR5, IASA at l1 = 1, seeds 0-{args.seeds - 1}")
-    print("scene        tries  seed 0 (rad)  median  shortest  time median / worst (ms)")
+    first = args.first_seed
+    print(f"ftarm {ftarm.__version__}, {args.robot} UR5, IASA at l1 = 1, seeds {first}-{first + args.seeds - 1}")
+    print(f"scene        tries  seed {first} (rad)  median  shortest  time median / worst (ms)")
     for name in args.scenes.split(","):
         scene = ftarm.Scene.builtin(name)
         world = ftarm.CollisionWorld(robot, scene)
         for tries in map(int, args.tries.split(",")):
             lengths, times = [], []
-            for seed in range(args.seeds):
+            for seed in range(first, first + args.seeds):
                 options = {"weights": [1.0, 0.0, 0.0], "seed": seed, "partial_shortcuts": tries}
                 res = ftarm.plan(robot, scene, planner={"iastar": options}, world=world)
                 if not res.success:

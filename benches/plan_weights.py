@@ -22,10 +22,10 @@ printed beside the dose-blind plan's: the largest reduction any plan could give.
 
 `--robot erd` plans with example-robot-data's UR5 and its collision meshes (convex hulls)
 instead of the built-in UR5's primitives. `--partial-shortcuts K` sets IASA's `partial_shortcuts`
-(off by default) in every plan.
+(its default, 300, when not given) in every plan.
 
     python benches/plan_weights.py [--time-limit 1.0] [--robot builtin|erd]
-        [--scenes on_path,beside,behind_box,shelf,hotcell] [--partial-shortcuts 0]
+        [--scenes on_path,beside,behind_box,shelf,hotcell] [--partial-shortcuts 300]
 """
 
 from __future__ import annotations
@@ -116,13 +116,13 @@ def falls(values) -> bool:
     return True
 
 
-def run_scene(name, robot, scene, start, goal, planner, time_limit, partial_shortcuts=0):
+def run_scene(name, robot, scene, start, goal, planner, time_limit, partial_shortcuts=None):
     world = ftarm.CollisionWorld(robot, scene)
     kind, base = next(iter(planner.items()))
     rows = []
     for w in simplex():
         options = dict(base, weights=list(w), time_limit=time_limit)
-        if partial_shortcuts:
+        if partial_shortcuts is not None:
             options["partial_shortcuts"] = partial_shortcuts
         t0 = time.perf_counter()
         res = ftarm.plan(robot, scene, start, goal, planner={kind: options}, world=world)
@@ -177,7 +177,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--time-limit", type=float, default=1.0, help="each plan's time limit (s; default 1)")
     ap.add_argument("--scenes", default="on_path,beside,behind_box,shelf,hotcell")
-    ap.add_argument("--partial-shortcuts", type=int, default=0, help="IASA's partial_shortcuts (default 0, off)")
+    ap.add_argument("--partial-shortcuts", type=int, default=None, help="IASA's partial_shortcuts (default: IASA's, 300)")
     ap.add_argument("--robot", choices=["builtin", "erd"], default="builtin", help="the built-in UR5 or example-robot-data's (meshes)")
     args = ap.parse_args()
     robot = ftarm.Robot.builtin("ur5") if args.robot == "builtin" else erd_ur5()

@@ -54,19 +54,26 @@ def test_improved_astar_is_shorter_than_plain_astar(setup):
 
 def test_a_source_pushes_the_tool_away(setup):
     robot, scene, world = setup
+    plain = ftarm.plan(robot, scene, weights=(1.0, 0.0, 0.0), world=world)
+    assert plain.success
+
+    def dense(res):
+        return np.vstack([a + s * (b - a) for a, b in zip(res.path[:-1], res.path[1:]) for s in np.linspace(0, 1, 50)])
+
+    # A source 5 cm above the middle of the dose-blind tool path.
+    qs = dense(plain)
+    src = robot.fk(qs[len(qs) // 2])[:3, 3] + [0.0, 0.0, 0.05]
     hot = ftarm.Scene.builtin("seed3boxes")
-    hot.add_source([0.45, 0.0, 0.55], 1.0)
-    plain = ftarm.plan(robot, hot, weights=(1.0, 0.0, 0.0), world=world)
-    wary = ftarm.plan(robot, hot, weights=(0.3, 0.0, 0.7), inflation=10.0, world=world)
-    assert plain.success and wary.success
-    src = np.array([0.45, 0.0, 0.55])
+    hot.add_source(src, 1.0)
 
     def nearest(res):
         # The tool's closest approach to the source along the path, densely interpolated.
-        qs = np.vstack([a + s * (b - a) for a, b in zip(res.path[:-1], res.path[1:]) for s in np.linspace(0, 1, 50)])
-        return min(np.linalg.norm(robot.fk(q)[:3, 3] - src) for q in qs)
+        return min(np.linalg.norm(robot.fk(q)[:3, 3] - src) for q in dense(res))
 
-    assert nearest(wary) > nearest(plain)
+    wary = ftarm.plan(robot, hot, weights=(0.3, 0.0, 0.7), world=world)
+    assert wary.success
+    assert nearest(plain) < 0.06
+    assert nearest(wary) > nearest(plain) + 0.2
 
 
 def test_bad_requests(setup):
@@ -225,7 +232,7 @@ def test_the_improved_astar_falls_back_to_a_seeded_rrt_connect_in_the_shelf():
 
 def test_partial_shortcuts_shorten_the_length_only_path(setup):
     robot, scene, world = setup
-    assert ftarm.IastarOptions().to_dict()["partial_shortcuts"] == 0
+    assert ftarm.IastarOptions().to_dict()["partial_shortcuts"] == 300
     length = {}
     for tries in [0, 300]:
         res = ftarm.plan(robot, scene, planner={"iastar": {"weights": [1.0, 0.0, 0.0], "partial_shortcuts": tries}}, world=world)

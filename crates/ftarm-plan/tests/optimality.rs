@@ -202,8 +202,9 @@ fn the_improved_astar_finds_the_least_eq1_cost_on_the_lattice() {
             resolution: res,
             inflation: 1.0,
             shortcut: false,
-            // The search alone: no fallback, no refinement after it.
+            // The search alone: no fallback, no refinement or partial shortcuts after it.
             search_expansions: usize::MAX,
+            partial_shortcuts: 0,
             search_ratio: f64::INFINITY,
             refine: ftarm_plan::planners::refine::RefineOptions {
                 max_sweeps: 0,

@@ -49,8 +49,10 @@ fn improved_and_plain_astar_solve_the_papers_scene() {
 fn shortcuts_shorten_the_lattice_path() {
     let scene = Scene::builtin("seed3boxes").unwrap();
     let w = ur5_world(&scene.obstacles);
+    // Plain shortcuts alone (partial shortcuts split the path again).
     let mut opts = AStarOptions {
         weights: [1.0, 0.0, 0.0],
+        partial_shortcuts: 0,
         ..AStarOptions::default()
     };
     let with = plan(&w, &scene, &START, &GOAL, Variant::Improved, &opts).unwrap();
@@ -668,19 +670,22 @@ fn the_refined_length_only_path_costs_no_more_than_the_eq1_lattice_search() {
 fn partial_shortcuts_tighten_the_path_and_keep_it_free() {
     // On the paper's scene the lattice path, shortcut, is 2.4999 rad; straightening one joint
     // at a time between two waypoints takes it below 2.45 (OMPL's AORRTC, 20 s: 2.4345). With
-    // b and c in the cost (a source of our own) they never make it dearer under Eq. 1. The
-    // same seed gives the same path.
+    // b and c in the cost (a source of our own) the tightened length-only path competes with
+    // the refined one, so they never make it dearer under Eq. 1. The same seed gives the same
+    // path.
     let mut scene = Scene::builtin("seed3boxes").unwrap();
     let w = ur5_world(&scene.obstacles);
     let (start, goal) = (scene.start.clone().unwrap(), scene.goal.clone().unwrap());
     let plain = AStarOptions {
         weights: [1.0, 0.0, 0.0],
+        partial_shortcuts: 0,
         ..AStarOptions::default()
     };
     let partial = AStarOptions {
         partial_shortcuts: 300,
         ..plain.clone()
     };
+    assert_eq!(AStarOptions::default().partial_shortcuts, 300);
     let a = plan(&w, &scene, &start, &goal, Variant::Improved, &plain).unwrap();
     let b = plan(&w, &scene, &start, &goal, Variant::Improved, &partial).unwrap();
     let (la, lb) = (

@@ -87,15 +87,16 @@ pub struct AStarOptions {
     /// IASA: the local refinement under Eq. 1 of a path that came from a fallback
     /// (`max_sweeps = 0` turns it off).
     pub refine: RefineOptions,
-    /// IASA: partial shortcuts tried on the final path ([`partial_shortcut`](super::partial_shortcut):
-    /// one joint at a time straightened between two waypoints, kept where Eq. 1 costs less and
-    /// the changed edges pass `edge_mode`'s check), seeded by `seed`; in a narrow passage
-    /// also on each RRT-Connect tree's path before the cheapest is chosen, so that the route
-    /// is chosen on tightened paths. 0 (the default) leaves them out. They tighten what plain
-    /// shortcuts and the refinement leave loose, at a price: at l1 = 1 with 300 tries, the
-    /// built-in seed3boxes path falls from 2.500 to 2.433 rad and its planning time rises
-    /// from 0.5 to 14 ms; the shelf's median path over 20 seeds from 2.212 to 2.006 rad, its
-    /// planning time from 60 to 253 ms (`benches/partial_shortcuts.py`).
+    /// IASA: partial shortcuts on the length-only path ([`partial_shortcut`](super::partial_shortcut):
+    /// one joint at a time straightened between two waypoints, kept where the path gets
+    /// shorter by at least [`PARTIAL_SHORTCUT_MIN_GAIN`](super::partial_shortcut::PARTIAL_SHORTCUT_MIN_GAIN)
+    /// of its length and the changed edges pass `edge_mode`'s check), seeded by `seed`; in a
+    /// narrow passage each RRT-Connect tree's path gets half of them before the shortest is
+    /// chosen, so that the route is chosen on tightened paths. With b or c in the cost, a
+    /// lattice path tightened competes under Eq. 1 with the refinement of the path as found
+    /// (the cheaper is returned); RRT-Connect's path is refined tightened. 0 leaves them out.
+    /// The default, 300, takes the built-in UR5's paths at l1 = 1 from 2.500 to 2.433 rad on
+    /// seed3boxes (+0.9 ms) and from 2.254 to 1.995 rad on the shelf (+5 ms; BENCHMARKS.md).
     pub partial_shortcuts: usize,
     /// IASA: the seed of the RRT-Connect fallback and of the partial shortcuts (the same seed, the same path, unless
     /// `time_limit` cuts the fallback short). Plain A* ignores it.
@@ -117,7 +118,7 @@ impl Default for AStarOptions {
             search_expansions: 5_000,
             search_ratio: 0.0,
             refine: RefineOptions::default(),
-            partial_shortcuts: 0,
+            partial_shortcuts: 300,
             seed: 0,
         }
     }
@@ -355,10 +356,11 @@ pub fn plan(
     variant: Variant,
     options: &AStarOptions,
 ) -> Result<PlanResult> {
-    plan_routed(world, scene, start, goal, variant, options).map(|(r, _)| r)
+    plan_routed(world, scene, start, goal, variant, options, true).map(|(r, _)| r)
 }
 
-/// [`plan`], and where its path came from.
+/// [`plan`], and where its path came from. `tighten_lattice`: whether a lattice path at length
+/// only gets the partial shortcuts (a path from the RRT-Connect fallback always does).
 fn plan_routed(
     world: &CollisionWorld,
     scene: &crate::scene::Scene,
@@ -366,6 +368,7 @@ fn plan_routed(
     goal: &[f64],
     variant: Variant,
     options: &AStarOptions,
+    tighten_lattice: bool,
 ) -> Result<(PlanResult, Route)> {
     let t0 = Instant::now();
     if !(options.resolution.is_finite() && options.resolution > 0.0) {
@@ -479,10 +482,11 @@ fn plan_routed(
                     max_sweeps: 0,
                     ..options.refine
                 },
-                partial_shortcuts: 0,
                 ..options.clone()
             };
-            let (mut r, r_route) = plan_routed(world, scene, start, goal, variant, &lo)?;
+            // Untightened on the lattice: the refinement starts from it, the tightened path
+            // competes with the refined one below.
+            let (mut r, r_route) = plan_routed(world, scene, start, goal, variant, &lo, false)?;
             expansions += r.nodes_expanded;
             if !r.success() {
                 r.nodes_expanded = expansions;
@@ -519,6 +523,8 @@ fn plan_routed(
     // Whether a search gave up (its expansions spent): the fallback's path is then refined
     // under Eq. 1.
     let mut gave_up = false;
+    // With b or c in the cost: the length-only lattice path as found, before the refinement.
+    let mut untightened: Option<Vec<Vec<f64>>> = None;
     // Edges proven free, so a search that finds them again does not check them twice.
     let mut proven: FxHashSet<(usize, usize)> = FxHashSet::default();
     loop {
@@ -630,6 +636,9 @@ fn plan_routed(
         let fallback = match length_only.take() {
             Some((r, r_route)) => {
                 route = r_route;
+                if r_route == Route::Lattice && tighten_lattice {
+                    untightened = Some(r.path.clone());
+                }
                 r
             }
             None => {
@@ -682,27 +691,45 @@ fn plan_routed(
             };
         }
     }
-    if falls_back && options.partial_shortcuts > 0 && result.success() && result.path.len() > 2 {
+    // The length-only path tightened: at l1 = 1 the result itself (a lattice path only where
+    // `tighten_lattice` asks); with b or c, RRT-Connect's came tightened from the recursive
+    // call above, and a lattice path, tightened, competes with its refinement under Eq. 1
+    // (which starts from the path as found: from the tightened one, it settles in local
+    // optima of more dose on the weight benchmark, BENCHMARKS.md).
+    let tighten = options.partial_shortcuts > 0 && (route == Route::Sampled || tighten_lattice);
+    if falls_back && tighten && result.success() {
         let deadline = deadline_of(t0, options.time_limit);
-        let (p, c) = partial_shortcut(
-            world,
-            &mut cd,
-            &mut costs,
-            &result.path,
-            options.edge_mode,
-            options.resolution,
-            options.partial_shortcuts,
-            options.seed,
-            deadline,
-        );
-        // Compared as partial_shortcut measures it (the lattice's own cost samples differ).
-        let before: f64 = result
-            .path
-            .windows(2)
-            .map(|e| segment_cost(&mut costs, &mut cd, &e[0], &e[1], options.resolution))
-            .sum();
-        if c < before {
-            (result.path, result.cost) = (p, c);
+        let length_only = if uses_terms {
+            untightened.take()
+        } else {
+            Some(result.path.clone())
+        };
+        if let Some(p) = length_only.filter(|p| p.len() > 2) {
+            let mut length = costs.clone();
+            length.weights = Weights([1.0, 0.0, 0.0]);
+            let (q, _) = partial_shortcut(
+                world,
+                &mut cd,
+                &mut length,
+                &p,
+                options.edge_mode,
+                options.resolution,
+                options.partial_shortcuts,
+                options.seed,
+                deadline,
+            );
+            // result.cost is segment_cost's measure of its path (the refinement's test checks
+            // it); the tightened path is measured the same way, until it costs as much.
+            let mut c = 0.0;
+            for e in q.windows(2) {
+                c += segment_cost(&mut costs, &mut cd, &e[0], &e[1], options.resolution);
+                if c >= result.cost {
+                    break;
+                }
+            }
+            if c < result.cost {
+                (result.path, result.cost) = (q, c);
+            }
         }
     }
     result.nodes_expanded = expansions;
@@ -727,6 +754,11 @@ const FALLBACK_MARGIN: f64 = std::f64::consts::FRAC_PI_2;
 const FALLBACK_BOX_SAMPLES: usize = 20_000;
 /// The trees it grows (each seeded from `seed`), keeping the cheapest path.
 const FALLBACK_TREES: usize = 4;
+/// Each tree's path gets `partial_shortcuts / FALLBACK_TREE_SHARE` partial shortcuts before
+/// the cheapest is chosen, which then gets all of them: enough to tell the routes apart, the
+/// rest spent on one (built-in UR5 on the shelf at 300, seeds 0-19: half per tree gave a median
+/// 0.5% shorter than a third, and a full share per tree no shorter at 1.2 times the time).
+const FALLBACK_TREE_SHARE: usize = 2;
 /// The spacing of the waypoints its path is split into for the second round of shortcuts
 /// (rad): the lattice step.
 const FALLBACK_SPACING: f64 = 0.1;
@@ -862,8 +894,8 @@ fn sampled_path(
     Ok(r)
 }
 
-/// `path` shortcut again split finely, then given `options.partial_shortcuts` partial
-/// shortcuts drawn from `seed`, and its Eq. 1 cost.
+/// `path` shortcut again split finely, then given `options.partial_shortcuts /
+/// FALLBACK_TREE_SHARE` partial shortcuts drawn from `seed`, and its Eq. 1 cost.
 fn tightened(
     world: &CollisionWorld,
     cd: &mut CollisionData,
@@ -894,7 +926,7 @@ fn tightened(
         &p,
         options.edge_mode,
         options.resolution,
-        options.partial_shortcuts,
+        options.partial_shortcuts / FALLBACK_TREE_SHARE,
         seed,
         deadline,
     )

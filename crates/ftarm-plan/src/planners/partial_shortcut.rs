@@ -8,8 +8,8 @@
 //! tries on each RRT-Connect tree: 9% shorter in the median over 20 seeds, BENCHMARKS.md).
 //!
 //! A move is kept when the stretch it changes costs less under Eq. 1 (sampled as
-//! [`segment_cost`] samples it) and every changed edge passes the collision check of the given
-//! mode. Tries are drawn from a ChaCha8 stream seeded by `seed`: the same seed, the same path.
+//! [`segment_cost`] samples it), by at least [`PARTIAL_SHORTCUT_MIN_GAIN`] of the path's cost,
+//! and every changed edge passes the collision check of the given mode. Tries are drawn from a ChaCha8 stream seeded by `seed`: the same seed, the same path.
 
 use super::cost::CostModel;
 use super::refine::split;
@@ -22,6 +22,14 @@ use std::time::Instant;
 /// The spacing the path is split to before the tries (rad): the finer, the closer a joint's
 /// straightened motion follows the straight line between the two picked waypoints.
 pub const PARTIAL_SHORTCUT_SPACING: f64 = 0.05;
+
+/// The least a partial shortcut must save, as a share of the whole path's cost, to be
+/// checked and kept. Moves that save less are mostly a joint's steps evened out along a
+/// stretch that is already straight; each would cost a certified check of the whole stretch.
+/// Chosen on seeds 0-9 of the built-in UR5 at l1 = 1 on seed3boxes and the shelf (300 tries),
+/// from 0, 1e-4, 3e-4, 1e-3 and 3e-3: at 1e-3 the shelf's planning time fell from 35 to 19 ms
+/// and seed3boxes' from 3.3 to 0.9 ms, the median path 0.4% and 0.1% longer.
+pub const PARTIAL_SHORTCUT_MIN_GAIN: f64 = 1e-3;
 
 /// `path` after `tries` partial shortcuts, then plain shortcuts over the waypoints left, and
 /// its Eq. 1 cost. Stops early once `deadline` (if any) has passed. `path`'s own edges must be free
@@ -74,7 +82,8 @@ pub fn partial_shortcut(
                 .map(|e| segment_cost(costs, cd, &e[0], &e[1], step)),
         );
         let before: f64 = edge[i..k].iter().sum();
-        if trial_edge.iter().sum::<f64>() >= before - 1e-12 {
+        let least = PARTIAL_SHORTCUT_MIN_GAIN * edge.iter().sum::<f64>();
+        if trial_edge.iter().sum::<f64>() >= before - least.max(1e-12) {
             continue;
         }
         // Plain probes first: most failed moves hit something at a waypoint. The stretch
