@@ -4,8 +4,9 @@
 //! hulls have 170-220. On a convex polytope, a linear function has no local maximum on the
 //! vertex-edge graph that is not global (the simplex method's argument), so walking to a better
 //! neighbour until none is better finds the support point. A walk starts from the previous
-//! answer (GJK asks in slowly turning directions) or from the support vertex stored for the
-//! direction's cell of a cube map (384 cells), whichever is higher: a few steps. Ties (a face or an edge
+//! answer (GJK asks in slowly turning directions); when that is not the answer, it goes on
+//! from the support vertex stored for the direction's cell of a cube map (1,536 cells) if that
+//! is higher than the first step: a few steps. Ties (a face or an edge
 //! perpendicular to the direction) end at the lowest-index vertex of the tied plateau, so the
 //! answer does not depend on where the walk started.
 
@@ -21,13 +22,14 @@ pub struct ClimbingHull {
     /// The last support vertex (any thread's): where the next walk may start.
     hint: AtomicU32,
     /// The support vertex of the centre direction of each cell of a cube map (6 faces of
-    /// `CUBE` x `CUBE` cells; see `cube_cell`): the other place a walk may start, whichever of
-    /// the two is higher. A cell's vertex is at most a few steps from any of its directions'.
+    /// `CUBE` x `CUBE` cells; see `cube_cell`): where a walk goes on when the hint is not the
+    /// answer and this is higher than the hint's first step. A cell's vertex is at most a few
+    /// steps from any of its directions'.
     cube: Vec<u32>,
 }
 
 /// Cells per side of each face of the start table's cube map.
-const CUBE: usize = 8;
+const CUBE: usize = 16;
 
 /// The cube-map cell of a direction: the face of its largest coordinate (and that sign), and
 /// the cell of the other two coordinates divided by it, each in [-1, 1].
@@ -104,12 +106,11 @@ impl ClimbingHull {
 
     /// The index of a support vertex in direction `dir`.
     pub fn support_vertex(&self, dir: Vector) -> u32 {
-        let (a, b) = (self.hint.load(Ordering::Relaxed), self.cube[cube_cell(dir)]);
-        let (da, db) = (
-            self.points[a as usize].dot(dir),
-            self.points[b as usize].dot(dir),
-        );
-        let (mut v, mut best) = if da >= db { (a, da) } else { (b, db) };
+        let mut v = self.hint.load(Ordering::Relaxed);
+        let mut best = self.points[v as usize].dot(dir);
+        // The cube map's start is looked up only once the hint turns out not to be the
+        // answer (late GJK iterations ask again in nearly the same direction).
+        let mut from_hint = true;
         // The last pass over v's neighbours (none better) also tells whether one ties.
         let tie = loop {
             let (mut next, mut tie) = (v, false);
@@ -126,6 +127,13 @@ impl ClimbingHull {
                 break tie;
             }
             v = next;
+            if std::mem::take(&mut from_hint) {
+                let b = self.cube[cube_cell(dir)];
+                let db = self.points[b as usize].dot(dir);
+                if db > best {
+                    (v, best) = (b, db);
+                }
+            }
         };
         // The lowest index among the vertices tied at the maximum (connected on a face); the
         // usual case, no tie, allocates nothing.
