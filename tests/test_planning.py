@@ -374,7 +374,8 @@ def test_plans_say_how_they_ended(setup):
 
 
 def test_the_narrow_passage_fallback_does_not_depend_on_thread_count():
-    # Its RRT-Connect trees grow in parallel (and are tightened there with partial shortcuts).
+    # Its RRT-Connect trees grow in parallel (and are tightened there with partial shortcuts);
+    # with b or c in the cost, the refinement and the tightened lattice path run side by side.
     script = (
         "import numpy as np, ftarm, sys\n"
         "r, s = ftarm.Robot.builtin('ur5'), ftarm.Scene.builtin('shelf')\n"
@@ -383,9 +384,16 @@ def test_the_narrow_passage_fallback_does_not_depend_on_thread_count():
         "    res = ftarm.plan(r, s, planner={'iastar': {'weights': [1, 0, 0], 'partial_shortcuts': tries, 'seed': 3}}, world=w)\n"
         "    assert res.success\n"
         "    sys.stdout.buffer.write(np.asarray(res.path).tobytes())\n"
+        "hot = ftarm.Scene.builtin('seed3boxes')\n"
+        "hot.add_source([0.6, 0.1, 0.5], 5.0)\n"
+        "w = ftarm.CollisionWorld(r, hot)\n"
+        "for weights in ([0.6, 0.3, 0.1], [0.3, 0.0, 0.7]):\n"
+        "    res = ftarm.plan(r, hot, planner={'iastar': {'weights': weights}}, world=w)\n"
+        "    assert res.success\n"
+        "    sys.stdout.buffer.write(np.asarray(res.path).tobytes())\n"
     )
     outs = []
     for threads in ("1", "2"):
         env = dict(os.environ, RAYON_NUM_THREADS=threads)
         outs.append(subprocess.run([sys.executable, "-c", script], env=env, capture_output=True, check=True).stdout)
-    assert len(outs[0]) > 8 * 6 * 4 and outs[0] == outs[1]
+    assert len(outs[0]) > 8 * 6 * 8 and outs[0] == outs[1]

@@ -663,73 +663,101 @@ fn plan_routed(
             result.reason = fallback.reason;
         }
     }
-    if falls_back && gave_up && result.success() && options.refine.max_sweeps > 0 {
-        let (p, c) = refine(
-            world,
-            &mut cd,
-            &mut costs,
-            &result.path,
-            options.edge_mode,
-            options.resolution,
-            &options.refine,
-        );
-        if c < result.cost {
-            // The refinement leaves a waypoint every 0.3 rad or so: the shortcuts keep those
-            // that Eq. 1 needs (each kept edge was certified by the refinement).
-            let mut free = |_: &mut CollisionData, _: usize| true;
-            (result.path, result.cost) = match shortcut(
-                world,
-                &mut cd,
-                &mut costs,
-                &p,
-                options.edge_mode,
-                options.resolution,
-                &mut free,
-            ) {
-                Some((q, cq)) if cq <= c => (q, cq),
-                _ => (p, c),
-            };
-        }
-    }
     // The length-only path tightened: at l1 = 1 the result itself (a lattice path only where
     // `tighten_lattice` asks); with b or c, RRT-Connect's came tightened from the recursive
     // call above, and a lattice path, tightened, competes with its refinement under Eq. 1
     // (which starts from the path as found: from the tightened one, it settles in local
     // optima of more dose on the weight benchmark, BENCHMARKS.md).
-    let tighten = options.partial_shortcuts > 0 && (route == Route::Sampled || tighten_lattice);
-    if falls_back && tighten && result.success() {
-        let deadline = deadline_of(t0, options.time_limit);
-        let length_only = if uses_terms {
-            untightened.take()
-        } else {
-            Some(result.path.clone())
-        };
-        if let Some(p) = length_only.filter(|p| p.len() > 2) {
+    let tighten = falls_back
+        && options.partial_shortcuts > 0
+        && (route == Route::Sampled || tighten_lattice)
+        && result.success();
+    let deadline = deadline_of(t0, options.time_limit);
+    let tighten_path = |p: &[Vec<f64>], cd: &mut CollisionData, length: &mut CostModel<'_>| {
+        partial_shortcut(
+            world,
+            cd,
+            length,
+            p,
+            options.edge_mode,
+            options.resolution,
+            options.partial_shortcuts,
+            options.seed,
+            deadline,
+        )
+    };
+    let candidate = untightened
+        .filter(|p| tighten && uses_terms && p.len() > 2)
+        .map(|p| {
             let mut length = costs.clone();
             length.weights = Weights([1.0, 0.0, 0.0]);
-            let (q, _) = partial_shortcut(
-                world,
-                &mut cd,
-                &mut length,
-                &p,
-                options.edge_mode,
-                options.resolution,
-                options.partial_shortcuts,
-                options.seed,
-                deadline,
-            );
-            // result.cost is segment_cost's measure of its path (the refinement's test checks
-            // it); the tightened path is measured the same way, until it costs as much.
-            let mut c = 0.0;
-            for e in q.windows(2) {
-                c += segment_cost(&mut costs, &mut cd, &e[0], &e[1], options.resolution);
+            (p, length)
+        });
+    let refining = falls_back && gave_up && result.success() && options.refine.max_sweeps > 0;
+    // The refinement and the candidate's tightening share nothing (each its own workspaces):
+    // on two threads where the pool has them, and the same paths on one.
+    let (refined, tightened) = rayon::join(
+        || {
+            refining.then(|| {
+                let (p, c) = refine(
+                    world,
+                    &mut cd,
+                    &mut costs,
+                    &result.path,
+                    options.edge_mode,
+                    options.resolution,
+                    &options.refine,
+                );
                 if c >= result.cost {
-                    break;
+                    return None;
                 }
+                // The refinement leaves a waypoint every 0.3 rad or so: the shortcuts keep
+                // those that Eq. 1 needs (each kept edge was certified by the refinement).
+                let mut free = |_: &mut CollisionData, _: usize| true;
+                Some(
+                    match shortcut(
+                        world,
+                        &mut cd,
+                        &mut costs,
+                        &p,
+                        options.edge_mode,
+                        options.resolution,
+                        &mut free,
+                    ) {
+                        Some((q, cq)) if cq <= c => (q, cq),
+                        _ => (p, c),
+                    },
+                )
+            })
+        },
+        || {
+            candidate.map(|(p, mut length)| {
+                let mut cd = CollisionData::new(world);
+                tighten_path(&p, &mut cd, &mut length).0
+            })
+        },
+    );
+    if let Some(Some((p, c))) = refined {
+        (result.path, result.cost) = (p, c);
+    }
+    if tighten && !uses_terms && result.path.len() > 2 {
+        let (q, c) = tighten_path(&result.path, &mut cd, &mut costs);
+        if c < result.cost {
+            (result.path, result.cost) = (q, c);
+        }
+    }
+    if let Some(q) = tightened {
+        // result.cost is segment_cost's measure of its path (the refinement's test checks
+        // it); the tightened path is measured the same way, until it costs as much.
+        let mut c = 0.0;
+        for e in q.windows(2) {
+            c += segment_cost(&mut costs, &mut cd, &e[0], &e[1], options.resolution);
+            if c >= result.cost {
+                break;
             }
-            if c < result.cost {
-                (result.path, result.cost) = (q, c);
-            }
+        }
+        if c < result.cost {
+            (result.path, result.cost) = (q, c);
         }
     }
     result.nodes_expanded = expansions;
