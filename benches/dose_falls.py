@@ -1,7 +1,7 @@
 """Does the accumulated dose fall as l3 grows, off the benchmark's three sources? Random dose
 queries: per scene, N start and goal pairs drawn uniformly in [-pi, pi] per joint (both free,
 the straight edge blocked), and one 5 Sv/h-at-1-m source placed at a random point of the
-dose-blind plan's tool path (a fraction drawn in [0.2, 0.8] of its samples), moved by a random
+dose-blind plan's tool path (planned without partial shortcuts, whatever the default) (a fraction drawn in [0.2, 0.8] of its samples), moved by a random
 direction times a distance drawn in [0.05, 0.35] m. Each query is planned by the improved A*
 along l1 + l3 = 1 (l2 = 0, l3 = 0, 0.1, ..., 1; every other option the default), smoothed, and
 retimed at half the velocity limits; the dose is summed over the arm's dose points (each
@@ -49,7 +49,10 @@ def query(rng, robot, scene, world):
         a, b = rng.uniform(lo, hi), rng.uniform(lo, hi)
         if not (world.in_collision(a) or world.in_collision(b) or world.check_edge(a, b).free):
             break
-    blind = ftarm.plan(robot, scene, a, b, planner={"iastar": {"weights": [1.0, 0.0, 0.0]}}, world=world)
+    # Placed from the dose-blind path without partial shortcuts (ftarm before 2026-12-24's
+    # default), so that the queries do not move with the planner's defaults and two versions
+    # can be compared on the same ones.
+    blind = ftarm.plan(robot, scene, a, b, planner={"iastar": {"weights": [1.0, 0.0, 0.0], "partial_shortcuts": 0}}, world=world)
     if not blind.success:
         return None
     p = np.asarray(blind.path)
@@ -73,12 +76,12 @@ def main() -> None:
     robot = ftarm.Robot.builtin("ur5")
     rng = np.random.default_rng(args.stream_seed)
     print(f"ftarm {ftarm.__version__}: {args.queries} random dose queries per scene, stream seed {args.stream_seed}")
-    print("scene          falls: trajectory / path  worst rise: trajectory / path  dose at l3 = 1 / blind (median)  unsolved")
+    print("scene          falls: trajectory / path  worst rise: trajectory / path  dose at l3 = 1 / blind (median)  unsolved  median dose blind / l3 = 1 (mSv)")
     for name in args.scenes.split(","):
         base = ftarm.Scene.builtin(name)
         base_world = ftarm.CollisionWorld(robot, base)
         traj_falls = path_falls = done = unsolved = 0
-        traj_rise, path_rise, gains = [], [], []
+        traj_rise, path_rise, gains, blind_doses, last_doses = [], [], [], [], []
         while done < args.queries:
             q = query(rng, robot, base, base_world)
             if q is None:
@@ -100,10 +103,13 @@ def main() -> None:
             traj_rise.append(rise(doses))
             path_rise.append(rise(pdoses))
             gains.append(doses[-1] / doses[0])
+            blind_doses.append(doses[0])
+            last_doses.append(doses[-1])
         print(
             f"{name:14s} {traj_falls:2d} / {path_falls:2d} of {done}            "
             f"{max(traj_rise):.3f} / {max(path_rise):.3f}                  "
             f"{statistics.median(gains):.3f}                          {unsolved}"
+            f"         {1e3 * statistics.median(blind_doses):.1f} / {1e3 * statistics.median(last_doses):.1f}"
         )
 
 
