@@ -1,8 +1,11 @@
 """IASA's partial shortcuts (`partial_shortcuts`) at length only (l1 = 1): per scene and number
-of tries, the joint-space path length at seed 0, its median and shortest over seeds 0 to N - 1,
+of tries, the joint-space path length at the first seed, its median and shortest over the
+seeds `--first-seed` to `--first-seed` + N - 1 (default 0 to N - 1),
 and the planning time (IASA's own, from its stats: the collision world built once), built-in
 UR5 unless `--robot erd`. The seeds drive both the RRT-Connect fallback (in a narrow passage)
-and the tries; nothing was tuned on them.
+and the tries. Seeds 0-19 of seed3boxes and the shelf were used to choose the least gain a
+try must make (`PARTIAL_SHORTCUT_MIN_GAIN`) and the trees' share of the tries; evaluate with
+`--first-seed 100` or `--random`.
 
 `--random N`: instead, N random queries per scene (start and goal drawn uniformly in [-pi, pi]
 per joint within the limits, both free, the straight edge between them blocked; stream seeded
