@@ -126,7 +126,27 @@ impl CollisionData {
             return d;
         }
         let (pa, pb) = (self.parry_pose(world, i), self.parry_pose(world, j));
-        narrow::distance(&pa, &*world.objects[i].shape, &pb, &*world.objects[j].shape)
+        let (oa, ob) = (&world.objects[i], &world.objects[j]);
+        let (a, b) = (&*oa.shape, &*ob.shape);
+        // A hull against a shape that parry's dispatcher would also measure by GJK on support
+        // maps (not a ball, not a half-space): the same GJK, with the hull's climbing support
+        // function in place of parry's scan over its vertices. Both give the lowest-index
+        // vertex of a tie, so the distance is the same to the bit.
+        let by_gjk = |s: &dyn parry3d_f64::shape::Shape| {
+            s.as_ball().is_none() && s.as_shape::<parry3d_f64::shape::HalfSpace>().is_none()
+        };
+        if (oa.climb.is_some() || ob.climb.is_some())
+            && by_gjk(a)
+            && by_gjk(b)
+            && let (Some(ga), Some(gb)) = (oa.support_map(), ob.support_map())
+        {
+            return parry3d_f64::query::details::distance_support_map_support_map(
+                &pa.inv_mul(&pb),
+                ga,
+                gb,
+            );
+        }
+        narrow::distance(&pa, a, &pb, b)
     }
 
     /// A lower bound on the distance of a pair: exact for the closed forms, within 0.1% for
