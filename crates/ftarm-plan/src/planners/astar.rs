@@ -636,7 +636,7 @@ fn plan_routed(
         let fallback = match length_only.take() {
             Some((r, r_route)) => {
                 route = r_route;
-                if r_route == Route::Lattice && tighten_lattice {
+                if r_route == Route::Lattice && tighten_lattice && options.partial_shortcuts > 0 {
                     untightened = Some(r.path.clone());
                 }
                 r
