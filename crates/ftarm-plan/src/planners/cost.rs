@@ -18,7 +18,9 @@
 use crate::collision::{CollisionData, CollisionWorld};
 use crate::dose::DoseField;
 use crate::dose_points::ArmPoints;
-use ftarm_model::{Data, Model, manipulability, manipulability_from_kinematics};
+use ftarm_model::{
+    Data, Model, forward_kinematics, manipulability, manipulability_from_kinematics,
+};
 use rand::{Rng, SeedableRng};
 
 /// The clearance below which b's penalty starts (m): the MP threshold.
@@ -212,6 +214,18 @@ impl<'a> CostModel<'a> {
         let model = &*self.world.model;
         let w = manipulability_from_kinematics(model, &cd.fk, self.tool, false, &mut self.jac);
         let p_clear = (1.0 - clearance / SAFE_CLEARANCE).clamp(0.0, 1.0);
+        let (p_manip, p_limit) = self.manipulability_and_limit_penalties(w, q);
+        PointCost {
+            clearance,
+            manipulability: w,
+            penalty: (p_clear + p_manip + p_limit) / 3.0,
+            dose_rate: 0.0,
+            meets_mp: p_clear == 0.0 && p_manip == 0.0 && p_limit == 0.0,
+        }
+    }
+
+    /// b's p_manip for manipulability `w`, and its p_limit at q.
+    fn manipulability_and_limit_penalties(&self, w: f64, q: &[f64]) -> (f64, f64) {
         let w_ref = MANIPULABILITY_SHARE * self.w_max;
         let p_manip = if w_ref > 0.0 {
             (1.0 - w / w_ref).clamp(0.0, 1.0)
@@ -227,13 +241,38 @@ impl<'a> CostModel<'a> {
                 p_limit = p_limit.max((1.0 - margin / (LIMIT_SHARE * range)).clamp(0.0, 1.0));
             }
         }
-        PointCost {
-            clearance,
-            manipulability: w,
-            penalty: (p_clear + p_manip + p_limit) / 3.0,
-            dose_rate: 0.0,
-            meets_mp: p_clear == 0.0 && p_manip == 0.0 && p_limit == 0.0,
+        (p_manip, p_limit)
+    }
+
+    /// Whether b's clearance is costly to measure here: with l2 > 0, where
+    /// [`without_clearance`](Self::without_clearance) stands in for a first look.
+    pub fn measures_clearance(&self) -> bool {
+        self.weights.0[1] > 0.0
+    }
+
+    /// The terms at q with the clearance's penalty taken as 0, so that [`edge`](Self::edge)
+    /// gives a lower bound on its value for [`weighed_at`](Self::weighed_at)'s terms (each
+    /// penalty and rate is the same but p_clear, which is at least 0). No distance query:
+    /// the joint poses are this model's own.
+    pub fn without_clearance(&mut self, q: &[f64]) -> PointCost {
+        let [_, l2, l3] = self.weights.0;
+        let model = &*self.world.model;
+        forward_kinematics(model, &mut self.data, q);
+        let mut pc = PointCost::default();
+        if l2 > 0.0 {
+            let w =
+                manipulability_from_kinematics(model, &self.data, self.tool, false, &mut self.jac);
+            let (p_manip, p_limit) = self.manipulability_and_limit_penalties(w, q);
+            // As motion_terms sums them, with p_clear = 0: rounding keeps the order.
+            pc.penalty = (0.0 + p_manip + p_limit) / 3.0;
+            pc.manipulability = w;
         }
+        if l3 > 0.0 && !self.dose.is_zero() {
+            self.points
+                .positions_from_kinematics(model, &self.data, &mut self.positions);
+            pc.dose_rate = self.rate_at_positions();
+        }
+        pc
     }
 
     /// Eq. 1 for an edge of length `len` ending where `end` was evaluated.

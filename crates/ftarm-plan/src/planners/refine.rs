@@ -11,9 +11,11 @@
 //! waits until a neighbour moves (a step's outcome depends on the waypoint, its neighbours and
 //! the step size alone, so its steps would fail again); the terms at each waypoint are measured
 //! once, and so are those at each trial point and the cost of each trial edge (a waypoint
-//! retried after one neighbour moved tries the same edges towards the other); and a step is
+//! retried after one neighbour moved tries the same edges towards the other); a step is
 //! costed only while the lower bound l1 times the length not yet measured leaves room for it
-//! to pay, piece by piece.
+//! to pay, piece by piece; and with b in the cost, a new step is first costed with b's
+//! clearance penalty taken as 0 (no distance queries), and goes no further when even that
+//! bound does not pay.
 //!
 //! It finds a local optimum near the path it starts from: the length-only path refined under
 //! the full Eq. 1 bends away from the sources and the obstacles, but stays on its side of every
@@ -160,6 +162,22 @@ pub fn refine(
                     if l1 * (d0 + d1) >= before {
                         continue;
                     }
+                    // A first look without the clearance (no distance queries), where it
+                    // is costly and the point is new: most steps that do not pay show it.
+                    if costs.measures_clearance()
+                        && !memo.has_point(&trial)
+                        && steps_lower_bound(
+                            costs,
+                            &p[i - 1],
+                            &trial,
+                            &p[i + 1],
+                            &at[i + 1],
+                            sample,
+                        ) * (1.0 - 1e-9)
+                            >= before
+                    {
+                        continue;
+                    }
                     let at_trial = memo.point(costs, cd, &trial);
                     let bound = before - l1 * d1;
                     let Some(c0) = memo.edge(costs, cd, &p[i - 1], &trial, &at_trial, bound) else {
@@ -227,6 +245,12 @@ struct Memo {
 }
 
 impl Memo {
+    fn has_point(&mut self, q: &[f64]) -> bool {
+        self.key.clear();
+        self.key.extend(q.iter().map(|x| x.to_bits()));
+        self.points.contains_key(&self.key[..])
+    }
+
     fn point(&mut self, costs: &mut CostModel<'_>, cd: &mut CollisionData, q: &[f64]) -> PointCost {
         self.key.clear();
         self.key.extend(q.iter().map(|x| x.to_bits()));
@@ -257,6 +281,37 @@ impl Memo {
         self.edges.insert(self.key.clone(), c);
         Some(c)
     }
+}
+
+/// A lower bound on the Eq. 1 cost of the two edges prev -> q -> next, sampled as
+/// [`edge_cost`] samples them, with b's clearance penalty taken as 0 at every sample but
+/// `next` (whose terms `at_next` are known): each piece's cost is at most its exact cost, and
+/// they are summed in the same order.
+fn steps_lower_bound(
+    costs: &mut CostModel<'_>,
+    prev: &[f64],
+    q: &[f64],
+    next: &[f64],
+    at_next: &PointCost,
+    sample: f64,
+) -> f64 {
+    let at_q = costs.without_clearance(q);
+    let mut edge = |a: &[f64], b: &[f64], at_b: &PointCost| {
+        let n = pieces(a, b, sample);
+        let piece = distance(a, b) / n as f64;
+        let mut x = a.to_vec();
+        let mut total = costs.edge(piece, at_b);
+        for k in 1..n {
+            let s = k as f64 / n as f64;
+            for ((x, p), r) in x.iter_mut().zip(a).zip(b) {
+                *x = p + s * (r - p);
+            }
+            let pc = costs.without_clearance(&x);
+            total += costs.edge(piece, &pc);
+        }
+        total
+    };
+    edge(prev, q, &at_q) + edge(q, next, at_next)
 }
 
 /// Eq. 1 of the straight edge a -> b sampled as [`segment_cost`](super::shortcut::segment_cost)
