@@ -908,3 +908,72 @@ fn an_edge_with_one_joint_changed_is_certified_only_where_it_is_free() {
         "{disagree} disagree with the full check"
     );
 }
+
+/// Over a piece of an edge, no point of a link turns about a joint's axis faster than the
+/// piece's reach bound (`CollisionWorld::piece_reach`, from where the arm is at the piece's
+/// middle) allows, anywhere in the piece; and the bound is tighter than the reach that holds
+/// for every configuration, or the certified check would gain nothing from it.
+#[test]
+fn no_point_turns_faster_than_its_piece_reach_bound() {
+    use ftarm_model::joint::JointKind;
+    let w = ur5_world(&[]);
+    let dof = w.model.dof();
+    let dirs: Vec<parry3d_f64::math::Vector> = random_configs(20, 12)
+        .iter()
+        .map(|v| parry3d_f64::math::Vector::new(v[0], v[1], v[2]).normalize())
+        .collect();
+    let mut middle = ftarm_model::Data::new(&w.model);
+    let mut at = ftarm_model::Data::new(&w.model);
+    let mut speeds = Vec::new();
+    let (mut checked, mut tighter, mut bounds) = (0, 0, 0);
+    let configs = random_configs(120, 21);
+    for pair in configs.chunks(2) {
+        let qa = pair[0].to_vec();
+        let qb = lerp(&pair[0], &pair[1], 0.4);
+        let dq: Vec<f64> = qa.iter().zip(&qb).map(|(a, b)| (b - a).abs()).collect();
+        for (s0, half) in [(0.5, 0.5), (0.3, 0.1), (0.8, 0.02)] {
+            ftarm_model::forward_kinematics(&w.model, &mut middle, &lerp(&qa, &qb, s0));
+            w.piece_reach(&middle, &dq, half, &mut speeds);
+            for u in [-1.0, -0.5, 0.0, 0.5, 1.0] {
+                let q = lerp(&qa, &qb, s0 + u * half);
+                ftarm_model::forward_kinematics(&w.model, &mut at, &q);
+                for (k, o) in w.objects.iter().enumerate() {
+                    if o.joint == 0 {
+                        continue;
+                    }
+                    let pose = at.o_m_i[o.joint].compose(&o.local);
+                    let support = o.shape.as_support_map().unwrap();
+                    let mut j = o.joint;
+                    while j > 0 {
+                        if let JointKind::Revolute(axis) = &w.model.kinds[j] {
+                            let bound = speeds[k * dof + j - 1];
+                            if u == 0.0 {
+                                bounds += 1;
+                                tighter += (bound < w.reach_of_object(k)[j - 1] - 1e-9) as usize;
+                            }
+                            let m = &at.o_m_i[j];
+                            let a = m.rotation * axis.vector();
+                            for d in &dirs {
+                                let p = pose.act_point(
+                                    &ftarm_plan::collision::convert::vec_from_parry(
+                                        support.local_support_point(*d),
+                                    ),
+                                );
+                                let speed = (p - m.translation).cross(&a).norm();
+                                assert!(
+                                    speed <= bound + 1e-12,
+                                    "{} about joint {j}: {speed} > {bound}",
+                                    o.name
+                                );
+                                checked += 1;
+                            }
+                        }
+                        j = w.model.parents[j];
+                    }
+                }
+            }
+        }
+    }
+    assert!(checked > 10_000, "{checked}");
+    assert!(tighter * 2 > bounds, "tighter in {tighter} of {bounds}");
+}

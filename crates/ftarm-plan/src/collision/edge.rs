@@ -8,6 +8,12 @@
 //! rate_b)`. Pieces not yet covered are measured at their midpoints, breadth first, until the
 //! whole segment is covered or a configuration in collision is found. On long edges, up to
 //! seven plain checks at eighths of the edge come first: they find most collisions for less.
+//!
+//! Within a piece, `reach_kj` gives way to a bound from where the arm is at the piece's
+//! middle (`CollisionWorld::piece_reach`): a revolute joint moves k's points no faster than
+//! the distance of k's bounding ball to the joint's axis there, grown by what the joints
+//! between them can move the ball over the piece. An arm that does not stretch away from
+//! the axis moves its links more slowly than the worst case, so the pieces are longer.
 
 use super::world::{CollisionData, CollisionWorld};
 use std::collections::VecDeque;
@@ -76,6 +82,10 @@ pub(crate) struct CertifyScratch {
     queue: VecDeque<(f64, f64, usize, usize)>,
     /// Per measured pair: its free radius.
     radii: Vec<(u32, f64)>,
+    /// |qb - qa| per joint.
+    dq: Vec<f64>,
+    /// Per object and joint: the piece's reach bounds (see `CollisionWorld::piece_reach`).
+    speeds: Vec<f64>,
 }
 
 impl CollisionData {
@@ -306,7 +316,12 @@ impl CollisionData {
             mut active,
             mut queue,
             mut radii,
+            mut dq,
+            mut speeds,
         } = std::mem::take(&mut self.certify);
+        dq.clear();
+        dq.extend(qa.iter().zip(qb).map(|(a, b)| (b - a).abs()));
+        let dof = dq.len();
         margin.clear();
         margin.extend((0..world.pairs.len()).map(|p| {
             let r = world.reach_of_pair(p);
@@ -352,13 +367,24 @@ impl CollisionData {
             }
             self.q = q;
             evaluations += 1;
+            // Each pair's rate over this piece, from where the arm is at its middle: at most
+            // the rate that holds for every configuration.
+            world.piece_reach(&self.fk, &dq, half, &mut speeds);
             // The free radius around s: the smallest over pairs of (d - margin) / rate.
             let mut radius = f64::INFINITY;
             let mut limiting = 0;
             radii.clear();
             for &p in &active[from..to] {
                 let p = p as usize;
-                let (r, m) = (pair_rate[p], margin[p]);
+                let (a, b) = world.pairs[p];
+                let pair_reach = world.reach_of_pair(p);
+                let mut piece_rate = 0.0;
+                for j in 0..dof {
+                    if pair_reach[j] > 0.0 {
+                        piece_rate += (speeds[a * dof + j] + speeds[b * dof + j]) * dq[j];
+                    }
+                }
+                let (r, m) = (piece_rate.min(pair_rate[p]), margin[p]);
                 let slack = self.pair_bound(world, p, m + r * half) - m;
                 if record && evaluations == 1 {
                     self.ball.slack[p] = slack;
@@ -384,6 +410,8 @@ impl CollisionData {
                     active,
                     queue,
                     radii,
+                    dq,
+                    speeds,
                 };
                 return EdgeCheck {
                     free: false,
@@ -420,6 +448,8 @@ impl CollisionData {
             active,
             queue,
             radii,
+            dq,
+            speeds,
         };
         self.ball.valid = record;
         EdgeCheck {

@@ -35,6 +35,9 @@ pub struct Object {
     pub(crate) box_half: Vector3<f64>,
     /// Largest distance from the joint frame's origin to a point of the shape.
     pub(crate) radius_about_joint: f64,
+    /// A ball that holds the shape: its centre in the joint frame, and its radius (m).
+    pub(crate) ball_centre: Vector3<f64>,
+    pub(crate) ball_radius: f64,
     /// The local bounding box as a parry cuboid (an oriented box once posed), for the
     /// separating-axis test that runs before the exact query.
     pub(crate) obb: parry3d_f64::shape::Cuboid,
@@ -134,6 +137,9 @@ pub struct CollisionWorld {
     /// `pair_reach[p * dof + j]`: how fast joint j+1 can change the distance of pair p. Joints
     /// that carry both objects move them rigidly together and count 0.
     pub(crate) pair_reach: Vec<f64>,
+    /// Per object: the joints that carry it, its own first and the base's last (none for
+    /// fixed objects).
+    pub(crate) chains: Vec<Vec<usize>>,
     pub padding: f64,
     /// Robot-robot padding (m), see [`WorldOptions::self_padding`].
     pub self_padding: f64,
@@ -279,6 +285,18 @@ impl CollisionWorld {
         })?;
         let reach = reach_table(&model, &objects);
         let pair_reach = pair_reach_table(&model, &objects, &pairs, &reach);
+        let chains = objects
+            .iter()
+            .map(|o| {
+                let mut chain = Vec::new();
+                let mut j = o.joint;
+                while j > 0 {
+                    chain.push(j);
+                    j = model.parents[j];
+                }
+                chain
+            })
+            .collect();
         let mut world = CollisionWorld {
             model,
             objects,
@@ -287,6 +305,7 @@ impl CollisionWorld {
             static_collisions: Vec::new(),
             reach,
             pair_reach,
+            chains,
             padding,
             self_padding: options.self_padding,
             obstacles: obstacles.to_vec(),
@@ -476,6 +495,42 @@ impl CollisionWorld {
 }
 
 impl CollisionWorld {
+    /// Per object k and joint j+1, in `out[k * dof + j]`: a bound on |dp/dq_{j+1}| over every
+    /// point p of k, for every configuration within `half` of the one whose joint poses `fk`
+    /// holds along a motion of `dq[i]` per unit of time in joint i+1. A revolute joint moves p
+    /// at its distance to the joint's axis, at most the distance of the ball that holds k
+    /// (its centre's, plus its radius). The joints before it move the axis and the ball as one;
+    /// those between them move the centre by at most their reach times their motion, and
+    /// that bounds how much the distance can change over the piece. Never above the reach
+    /// bound, which holds for every configuration; 0 where the joint does not carry k.
+    pub fn piece_reach(&self, fk: &Data, dq: &[f64], half: f64, out: &mut Vec<f64>) {
+        let dof = self.model.dof();
+        out.clear();
+        out.resize(self.objects.len() * dof, 0.0);
+        for (k, (o, chain)) in self.objects.iter().zip(&self.chains).enumerate() {
+            if chain.is_empty() {
+                continue;
+            }
+            let centre = fk.o_m_i[o.joint].act_point(&o.ball_centre);
+            let reach = &self.reach[k * dof..(k + 1) * dof];
+            // How far the joints after this one in the chain move the centre per unit time.
+            let mut growth = 0.0;
+            for &j in chain {
+                let bound = reach[j - 1];
+                out[k * dof + j - 1] = match &self.model.kinds[j] {
+                    JointKind::Revolute(axis) => {
+                        let m = &fk.o_m_i[j];
+                        let a = m.rotation * axis.vector();
+                        let now = (centre - m.translation).cross(&a).norm() + o.ball_radius;
+                        (now + growth * half).min(bound)
+                    }
+                    JointKind::Prismatic(_) => bound,
+                };
+                growth += bound * dq[j - 1];
+            }
+        }
+    }
+
     /// The rate bounds of pair p, one per joint (see `pair_reach_table`).
     pub fn reach_of_pair(&self, p: usize) -> &[f64] {
         let d = self.dof();
@@ -547,6 +602,8 @@ impl Object {
             box_center: (mins + maxs) / 2.0,
             box_half: (maxs - mins) / 2.0,
             radius_about_joint: center.norm() + sphere.radius,
+            ball_centre: center,
+            ball_radius: sphere.radius,
             obb: parry3d_f64::shape::Cuboid::new(super::convert::vec_to_parry(
                 &((maxs - mins) / 2.0),
             )),
