@@ -933,7 +933,10 @@ fn no_point_turns_faster_than_its_piece_reach_bound() {
         let dq: Vec<f64> = qa.iter().zip(&qb).map(|(a, b)| (b - a).abs()).collect();
         for (s0, half) in [(0.5, 0.5), (0.3, 0.1), (0.8, 0.02)] {
             ftarm_model::forward_kinematics(&w.model, &mut middle, &lerp(&qa, &qb, s0));
-            w.piece_reach(&middle, &dq, half, &mut speeds);
+            speeds.resize(w.objects.len() * dof, 0.0);
+            for k in 0..w.objects.len() {
+                w.piece_reach(k, &middle, &dq, half, &mut speeds[k * dof..(k + 1) * dof]);
+            }
             for u in [-1.0, -0.5, 0.0, 0.5, 1.0] {
                 let q = lerp(&qa, &qb, s0 + u * half);
                 ftarm_model::forward_kinematics(&w.model, &mut at, &q);

@@ -86,6 +86,8 @@ pub(crate) struct CertifyScratch {
     dq: Vec<f64>,
     /// Per object and joint: the piece's reach bounds (see `CollisionWorld::piece_reach`).
     speeds: Vec<f64>,
+    /// Per object: the evaluation its `speeds` were measured at (0: none yet).
+    measured_at: Vec<usize>,
 }
 
 impl CollisionData {
@@ -318,10 +320,14 @@ impl CollisionData {
             mut radii,
             mut dq,
             mut speeds,
+            mut measured_at,
         } = std::mem::take(&mut self.certify);
         dq.clear();
         dq.extend(qa.iter().zip(qb).map(|(a, b)| (b - a).abs()));
         let dof = dq.len();
+        speeds.resize(world.objects.len() * dof, 0.0);
+        measured_at.clear();
+        measured_at.resize(world.objects.len(), 0);
         margin.clear();
         margin.extend((0..world.pairs.len()).map(|p| {
             let r = world.reach_of_pair(p);
@@ -367,9 +373,6 @@ impl CollisionData {
             }
             self.q = q;
             evaluations += 1;
-            // Each pair's rate over this piece, from where the arm is at its middle: at most
-            // the rate that holds for every configuration.
-            world.piece_reach(&self.fk, &dq, half, &mut speeds);
             // The free radius around s: the smallest over pairs of (d - margin) / rate.
             let mut radius = f64::INFINITY;
             let mut limiting = 0;
@@ -377,14 +380,27 @@ impl CollisionData {
             for &p in &active[from..to] {
                 let p = p as usize;
                 let (a, b) = world.pairs[p];
-                let pair_reach = world.reach_of_pair(p);
-                let mut piece_rate = 0.0;
-                for j in 0..dof {
-                    if pair_reach[j] > 0.0 {
-                        piece_rate += (speeds[a * dof + j] + speeds[b * dof + j]) * dq[j];
+                let (mut r, m) = (pair_rate[p], margin[p]);
+                // A pair whose boxes are apart over the whole piece at the rate that holds
+                // everywhere needs no more; the others get this piece's rate, from where the
+                // arm is at its middle (see `CollisionWorld::piece_reach`).
+                if self.box_gap(a, b) <= m + r * half {
+                    for k in [a, b] {
+                        if measured_at[k] != evaluations {
+                            let out = &mut speeds[k * dof..(k + 1) * dof];
+                            world.piece_reach(k, &self.fk, &dq, half, out);
+                            measured_at[k] = evaluations;
+                        }
                     }
+                    let pair_reach = world.reach_of_pair(p);
+                    let mut piece_rate = 0.0;
+                    for j in 0..dof {
+                        if pair_reach[j] > 0.0 {
+                            piece_rate += (speeds[a * dof + j] + speeds[b * dof + j]) * dq[j];
+                        }
+                    }
+                    r = r.min(piece_rate);
                 }
-                let (r, m) = (piece_rate.min(pair_rate[p]), margin[p]);
                 let slack = self.pair_bound(world, p, m + r * half) - m;
                 if record && evaluations == 1 {
                     self.ball.slack[p] = slack;
@@ -412,6 +428,7 @@ impl CollisionData {
                     radii,
                     dq,
                     speeds,
+                    measured_at,
                 };
                 return EdgeCheck {
                     free: false,
@@ -450,6 +467,7 @@ impl CollisionData {
             radii,
             dq,
             speeds,
+            measured_at,
         };
         self.ball.valid = record;
         EdgeCheck {

@@ -495,39 +495,38 @@ impl CollisionWorld {
 }
 
 impl CollisionWorld {
-    /// Per object k and joint j+1, in `out[k * dof + j]`: a bound on |dp/dq_{j+1}| over every
-    /// point p of k, for every configuration within `half` of the one whose joint poses `fk`
-    /// holds along a motion of `dq[i]` per unit of time in joint i+1. A revolute joint moves p
-    /// at its distance to the joint's axis, at most the distance of the ball that holds k
-    /// (its centre's, plus its radius). The joints before it move the axis and the ball as one;
-    /// those between them move the centre by at most their reach times their motion, and
-    /// that bounds how much the distance can change over the piece. Never above the reach
-    /// bound, which holds for every configuration; 0 where the joint does not carry k.
-    pub fn piece_reach(&self, fk: &Data, dq: &[f64], half: f64, out: &mut Vec<f64>) {
+    /// For object k and each joint j+1, in `out[j]`: a bound on |dp/dq_{j+1}| over every point
+    /// p of k, for every configuration within `half` of the one whose joint poses `fk` holds
+    /// along a motion of `dq[i]` per unit of time in joint i+1. A revolute joint moves p at
+    /// its distance to the joint's axis, at most the distance of the ball that holds k (its
+    /// centre's, plus its radius). The joints before it move the axis and the ball as one;
+    /// those between them move the centre by at most their reach times their motion, and that
+    /// bounds how much the distance can change over the piece. Never above the reach bound,
+    /// which holds for every configuration; 0 where the joint does not carry k.
+    pub fn piece_reach(&self, k: usize, fk: &Data, dq: &[f64], half: f64, out: &mut [f64]) {
         let dof = self.model.dof();
-        out.clear();
-        out.resize(self.objects.len() * dof, 0.0);
-        for (k, (o, chain)) in self.objects.iter().zip(&self.chains).enumerate() {
-            if chain.is_empty() {
-                continue;
-            }
-            let centre = fk.o_m_i[o.joint].act_point(&o.ball_centre);
-            let reach = &self.reach[k * dof..(k + 1) * dof];
-            // How far the joints after this one in the chain move the centre per unit time.
-            let mut growth = 0.0;
-            for &j in chain {
-                let bound = reach[j - 1];
-                out[k * dof + j - 1] = match &self.model.kinds[j] {
-                    JointKind::Revolute(axis) => {
-                        let m = &fk.o_m_i[j];
-                        let a = m.rotation * axis.vector();
-                        let now = (centre - m.translation).cross(&a).norm() + o.ball_radius;
-                        (now + growth * half).min(bound)
-                    }
-                    JointKind::Prismatic(_) => bound,
-                };
-                growth += bound * dq[j - 1];
-            }
+        out[..dof].fill(0.0);
+        let o = &self.objects[k];
+        let chain = &self.chains[k];
+        if chain.is_empty() {
+            return;
+        }
+        let centre = fk.o_m_i[o.joint].act_point(&o.ball_centre);
+        let reach = &self.reach[k * dof..(k + 1) * dof];
+        // How far the joints after this one in the chain move the centre per unit time.
+        let mut growth = 0.0;
+        for &j in chain {
+            let bound = reach[j - 1];
+            out[j - 1] = match &self.model.kinds[j] {
+                JointKind::Revolute(axis) => {
+                    let m = &fk.o_m_i[j];
+                    let a = m.rotation * axis.vector();
+                    let now = (centre - m.translation).cross(&a).norm() + o.ball_radius;
+                    (now + growth * half).min(bound)
+                }
+                JointKind::Prismatic(_) => bound,
+            };
+            growth += bound * dq[j - 1];
         }
     }
 
