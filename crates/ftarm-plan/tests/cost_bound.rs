@@ -1,7 +1,7 @@
 //! The refinement's first look at a step, `CostModel::without_clearance`, is a lower bound on
 //! the terms `weighed_at` measures: the same manipulability, limit penalty and dose rate, and
-//! a penalty short of b's exactly by the clearance's share. Were it ever above, the refinement
-//! would drop steps that pay.
+//! a penalty short of b's exactly by the clearance's share; completed by `with_clearance`, the
+//! same terms to the bit. Were it ever above, the refinement would drop steps that pay.
 
 mod common;
 use common::*;
@@ -39,7 +39,9 @@ fn the_cost_without_clearance_bounds_the_measured_cost_from_below() {
         assert!(costs.measures_clearance());
         for q in random_configs(2000, 17) {
             let exact = costs.weighed_at(&mut cd, &q);
-            let bound = costs.without_clearance(&q);
+            let looked = costs.without_clearance(&q);
+            assert_eq!(costs.with_clearance(&mut cd, &q, &looked), exact, "{q:?}");
+            let bound = looked.bound;
             assert_eq!(bound.dose_rate, exact.dose_rate, "{q:?}");
             assert_eq!(bound.manipulability, exact.manipulability, "{q:?}");
             assert!(bound.penalty <= exact.penalty, "{q:?}");

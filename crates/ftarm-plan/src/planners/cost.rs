@@ -96,6 +96,15 @@ pub struct CostModel<'a> {
     positions: Vec<nalgebra::Vector3<f64>>,
 }
 
+/// What [`CostModel::without_clearance`] measures at a configuration.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Unmeasured {
+    /// The terms with p_clear = 0: a lower bound on the point's cost.
+    pub bound: PointCost,
+    p_manip: f64,
+    p_limit: f64,
+}
+
 /// The terms at one configuration, per unit of edge length.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct PointCost {
@@ -250,29 +259,53 @@ impl<'a> CostModel<'a> {
         self.weights.0[1] > 0.0
     }
 
-    /// The terms at q with the clearance's penalty taken as 0, so that [`edge`](Self::edge)
-    /// gives a lower bound on its value for [`weighed_at`](Self::weighed_at)'s terms (each
-    /// penalty and rate is the same but p_clear, which is at least 0). No distance query:
-    /// the joint poses are this model's own.
-    pub fn without_clearance(&mut self, q: &[f64]) -> PointCost {
+    /// The terms at q with the clearance's penalty taken as 0 (`bound`), so that
+    /// [`edge`](Self::edge) gives a lower bound on its value for
+    /// [`weighed_at`](Self::weighed_at)'s terms (each penalty and rate is the same but p_clear,
+    /// which is at least 0); [`with_clearance`](Self::with_clearance) completes them. No
+    /// distance query: the joint poses are this model's own.
+    pub fn without_clearance(&mut self, q: &[f64]) -> Unmeasured {
         let [_, l2, l3] = self.weights.0;
         let model = &*self.world.model;
         forward_kinematics(model, &mut self.data, q);
-        let mut pc = PointCost::default();
+        let mut u = Unmeasured::default();
         if l2 > 0.0 {
             let w =
                 manipulability_from_kinematics(model, &self.data, self.tool, false, &mut self.jac);
-            let (p_manip, p_limit) = self.manipulability_and_limit_penalties(w, q);
+            (u.p_manip, u.p_limit) = self.manipulability_and_limit_penalties(w, q);
             // As motion_terms sums them, with p_clear = 0: rounding keeps the order.
-            pc.penalty = (0.0 + p_manip + p_limit) / 3.0;
-            pc.manipulability = w;
+            u.bound.penalty = (0.0 + u.p_manip + u.p_limit) / 3.0;
+            u.bound.manipulability = w;
         }
         if l3 > 0.0 && !self.dose.is_zero() {
             self.points
                 .positions_from_kinematics(model, &self.data, &mut self.positions);
-            pc.dose_rate = self.rate_at_positions();
+            u.bound.dose_rate = self.rate_at_positions();
         }
-        pc
+        u
+    }
+
+    /// [`weighed_at`](Self::weighed_at)'s terms at q (the same to the bit) from those
+    /// [`without_clearance`](Self::without_clearance) found there: the clearance is measured,
+    /// nothing else again.
+    pub fn with_clearance(
+        &mut self,
+        cd: &mut CollisionData,
+        q: &[f64],
+        u: &Unmeasured,
+    ) -> PointCost {
+        if !self.measures_clearance() {
+            return self.weighed_at(cd, q);
+        }
+        let clearance = cd.clearance_capped(self.world, q, SAFE_CLEARANCE, true);
+        let p_clear = (1.0 - clearance / SAFE_CLEARANCE).clamp(0.0, 1.0);
+        PointCost {
+            clearance,
+            manipulability: u.bound.manipulability,
+            penalty: (p_clear + u.p_manip + u.p_limit) / 3.0,
+            dose_rate: u.bound.dose_rate,
+            meets_mp: p_clear == 0.0 && u.p_manip == 0.0 && u.p_limit == 0.0,
+        }
     }
 
     /// Eq. 1 for an edge of length `len` ending where `end` was evaluated.

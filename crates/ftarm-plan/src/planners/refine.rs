@@ -21,7 +21,7 @@
 //! the full Eq. 1 bends away from the sources and the obstacles, but stays on its side of every
 //! obstacle.
 
-use super::cost::{CostModel, PointCost};
+use super::cost::{CostModel, PointCost, Unmeasured};
 use super::distance;
 use super::shortcut::pieces;
 use crate::collision::{CollisionData, CollisionWorld, EdgeMode};
@@ -117,6 +117,7 @@ pub fn refine(
                 &at[k + 1],
                 sample,
                 f64::INFINITY,
+                None,
             )
             .expect("no bound to exceed")
         })
@@ -136,6 +137,7 @@ pub fn refine(
     // are now: their steps would fail again, so they wait until a neighbour moves (a
     // trial's outcome depends on the three waypoints and the step alone).
     let mut settled = vec![false; p.len()];
+    let mut look = FirstLook::default();
     let mut memo = Memo {
         sample,
         points: FxHashMap::default(),
@@ -164,8 +166,9 @@ pub fn refine(
                     }
                     // A first look without the clearance (no distance queries), where it
                     // is costly and the point is new: most steps that do not pay show it.
-                    if costs.measures_clearance()
-                        && !memo.has_point(&trial)
+                    // What it found is used again for the exact cost.
+                    let looked = costs.measures_clearance() && !memo.has_point(&trial);
+                    if looked
                         && steps_lower_bound(
                             costs,
                             &p[i - 1],
@@ -173,21 +176,26 @@ pub fn refine(
                             &p[i + 1],
                             &at[i + 1],
                             sample,
+                            &mut look,
                         ) * (1.0 - 1e-9)
                             >= before
                     {
                         continue;
                     }
-                    let at_trial = memo.point(costs, cd, &trial);
+                    let at_trial = memo.point(costs, cd, &trial, looked.then_some(&look.at_q));
                     let bound = before - l1 * d1;
-                    let Some(c0) = memo.edge(costs, cd, &p[i - 1], &trial, &at_trial, bound) else {
+                    let into = looked.then_some(&look.into[..]);
+                    let Some(c0) = memo.edge(costs, cd, &p[i - 1], &trial, &at_trial, bound, into)
+                    else {
                         continue;
                     };
                     if c0 + l1 * d1 >= before {
                         continue;
                     }
                     let bound = before - 1e-12 - c0;
-                    let Some(c1) = memo.edge(costs, cd, &trial, &p[i + 1], &at[i + 1], bound)
+                    let out_of = looked.then_some(&look.out_of[..]);
+                    let Some(c1) =
+                        memo.edge(costs, cd, &trial, &p[i + 1], &at[i + 1], bound, out_of)
                     else {
                         continue;
                     };
@@ -251,17 +259,27 @@ impl Memo {
         self.points.contains_key(&self.key[..])
     }
 
-    fn point(&mut self, costs: &mut CostModel<'_>, cd: &mut CollisionData, q: &[f64]) -> PointCost {
+    fn point(
+        &mut self,
+        costs: &mut CostModel<'_>,
+        cd: &mut CollisionData,
+        q: &[f64],
+        looked: Option<&Unmeasured>,
+    ) -> PointCost {
         self.key.clear();
         self.key.extend(q.iter().map(|x| x.to_bits()));
         if let Some(pc) = self.points.get(&self.key[..]) {
             return *pc;
         }
-        let pc = costs.weighed_at(cd, q);
+        let pc = match looked {
+            Some(u) => costs.with_clearance(cd, q, u),
+            None => costs.weighed_at(cd, q),
+        };
         self.points.insert(self.key.clone(), pc);
         pc
     }
 
+    #[allow(clippy::too_many_arguments)]
     fn edge(
         &mut self,
         costs: &mut CostModel<'_>,
@@ -270,6 +288,7 @@ impl Memo {
         b: &[f64],
         at_b: &PointCost,
         give_up_above: f64,
+        looked: Option<&[Unmeasured]>,
     ) -> Option<f64> {
         self.key.clear();
         self.key.extend(a.iter().chain(b).map(|x| x.to_bits()));
@@ -277,16 +296,25 @@ impl Memo {
             return Some(*c);
         }
         // Only costs measured in full are kept.
-        let c = edge_cost(costs, cd, a, b, at_b, self.sample, give_up_above)?;
+        let c = edge_cost(costs, cd, a, b, at_b, self.sample, give_up_above, looked)?;
         self.edges.insert(self.key.clone(), c);
         Some(c)
     }
 }
 
+/// The terms [`CostModel::without_clearance`] found for a step: at the moved point, and at
+/// the samples inside its two edges, in order.
+#[derive(Default)]
+struct FirstLook {
+    at_q: Unmeasured,
+    into: Vec<Unmeasured>,
+    out_of: Vec<Unmeasured>,
+}
+
 /// A lower bound on the Eq. 1 cost of the two edges prev -> q -> next, sampled as
 /// [`edge_cost`] samples them, with b's clearance penalty taken as 0 at every sample but
 /// `next` (whose terms `at_next` are known): each piece's cost is at most its exact cost, and
-/// they are summed in the same order.
+/// they are summed in the same order. `look` keeps the terms found, for the exact cost.
 fn steps_lower_bound(
     costs: &mut CostModel<'_>,
     prev: &[f64],
@@ -294,9 +322,12 @@ fn steps_lower_bound(
     next: &[f64],
     at_next: &PointCost,
     sample: f64,
+    look: &mut FirstLook,
 ) -> f64 {
-    let at_q = costs.without_clearance(q);
-    let mut edge = |a: &[f64], b: &[f64], at_b: &PointCost| {
+    look.at_q = costs.without_clearance(q);
+    let at_q = look.at_q.bound;
+    let mut edge = |a: &[f64], b: &[f64], at_b: &PointCost, found: &mut Vec<Unmeasured>| {
+        found.clear();
         let n = pieces(a, b, sample);
         let piece = distance(a, b) / n as f64;
         let mut x = a.to_vec();
@@ -306,17 +337,27 @@ fn steps_lower_bound(
             for ((x, p), r) in x.iter_mut().zip(a).zip(b) {
                 *x = p + s * (r - p);
             }
-            let pc = costs.without_clearance(&x);
-            total += costs.edge(piece, &pc);
+            let u = costs.without_clearance(&x);
+            total += costs.edge(piece, &u.bound);
+            found.push(u);
         }
         total
     };
-    edge(prev, q, &at_q) + edge(q, next, at_next)
+    let (mut into, mut out_of) = (
+        std::mem::take(&mut look.into),
+        std::mem::take(&mut look.out_of),
+    );
+    let total = edge(prev, q, &at_q, &mut into) + edge(q, next, at_next, &mut out_of);
+    (look.into, look.out_of) = (into, out_of);
+    total
 }
 
 /// Eq. 1 of the straight edge a -> b sampled as [`segment_cost`](super::shortcut::segment_cost)
 /// samples it, with the terms at b given (`at_b`); `None` as soon as it is sure to exceed
-/// `give_up_above` (the pieces not yet measured cost at least l1 times their length).
+/// `give_up_above` (the pieces not yet measured cost at least l1 times their length). With
+/// `looked`, the terms a first look found at the samples inside the edge are completed
+/// instead of measured again.
+#[allow(clippy::too_many_arguments)]
 fn edge_cost(
     costs: &mut CostModel<'_>,
     cd: &mut CollisionData,
@@ -325,6 +366,7 @@ fn edge_cost(
     at_b: &PointCost,
     sample: f64,
     give_up_above: f64,
+    looked: Option<&[Unmeasured]>,
 ) -> Option<f64> {
     let len = distance(a, b);
     let l1 = costs.weights.0[0];
@@ -346,7 +388,10 @@ fn edge_cost(
         for ((x, p), r) in q.iter_mut().zip(a).zip(b) {
             *x = p + s * (r - p);
         }
-        let pc = costs.weighed_at(cd, &q);
+        let pc = match looked {
+            Some(u) => costs.with_clearance(cd, &q, &u[k - 1]),
+            None => costs.weighed_at(cd, &q),
+        };
         total += costs.edge(piece, &pc);
     }
     Some(total)
