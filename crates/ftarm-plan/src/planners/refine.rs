@@ -169,16 +169,16 @@ pub fn refine(
                     // What it found is used again for the exact cost.
                     let looked = costs.measures_clearance() && !memo.has_point(&trial);
                     if looked
-                        && steps_lower_bound(
+                        && !may_pay(
                             costs,
                             &p[i - 1],
                             &trial,
                             &p[i + 1],
                             &at[i + 1],
                             sample,
+                            before,
                             &mut look,
-                        ) * (1.0 - 1e-9)
-                            >= before
+                        )
                     {
                         continue;
                     }
@@ -311,45 +311,61 @@ struct FirstLook {
     out_of: Vec<Unmeasured>,
 }
 
-/// A lower bound on the Eq. 1 cost of the two edges prev -> q -> next, sampled as
-/// [`edge_cost`] samples them, with b's clearance penalty taken as 0 at every sample but
-/// `next` (whose terms `at_next` are known): each piece's cost is at most its exact cost, and
-/// they are summed in the same order. `look` keeps the terms found, for the exact cost.
-fn steps_lower_bound(
+/// Whether the two edges prev -> q -> next may cost less than `before` under Eq. 1, sampled
+/// as [`edge_cost`] samples them: false as soon as a lower bound says they cannot. The bound
+/// takes b's clearance penalty as 0 at every sample but `next` (whose terms `at_next` are
+/// known), and l1 times the length for the pieces not yet looked at; each piece's bound is at
+/// most its exact cost, summed in the same order. `look` keeps the terms found, for the exact
+/// cost.
+#[allow(clippy::too_many_arguments)]
+fn may_pay(
     costs: &mut CostModel<'_>,
     prev: &[f64],
     q: &[f64],
     next: &[f64],
     at_next: &PointCost,
     sample: f64,
+    before: f64,
     look: &mut FirstLook,
-) -> f64 {
+) -> bool {
+    let l1 = costs.weights.0[0];
+    // Clear of rounding: a step given up here fails the exact test too.
+    let sure_above = |bound: f64| bound * (1.0 - 1e-9) >= before;
     look.at_q = costs.without_clearance(q);
-    let at_q = look.at_q.bound;
-    let mut edge = |a: &[f64], b: &[f64], at_b: &PointCost, found: &mut Vec<Unmeasured>| {
-        found.clear();
-        let n = pieces(a, b, sample);
-        let piece = distance(a, b) / n as f64;
-        let mut x = a.to_vec();
-        let mut total = costs.edge(piece, at_b);
-        for k in 1..n {
-            let s = k as f64 / n as f64;
-            for ((x, p), r) in x.iter_mut().zip(a).zip(b) {
-                *x = p + s * (r - p);
-            }
-            let u = costs.without_clearance(&x);
-            total += costs.edge(piece, &u.bound);
-            found.push(u);
+    let (len0, len1) = (distance(prev, q), distance(q, next));
+    let (n0, n1) = (pieces(prev, q, sample), pieces(q, next, sample));
+    let (piece0, piece1) = (len0 / n0 as f64, len1 / n1 as f64);
+    look.into.clear();
+    look.out_of.clear();
+    // The first edge: its end's piece, then the samples inside it.
+    let mut first = costs.edge(piece0, &look.at_q.bound);
+    let mut x = prev.to_vec();
+    for k in 1..n0 {
+        if sure_above(first + l1 * (piece0 * (n0 - k) as f64 + len1)) {
+            return false;
         }
-        total
-    };
-    let (mut into, mut out_of) = (
-        std::mem::take(&mut look.into),
-        std::mem::take(&mut look.out_of),
-    );
-    let total = edge(prev, q, &at_q, &mut into) + edge(q, next, at_next, &mut out_of);
-    (look.into, look.out_of) = (into, out_of);
-    total
+        let s = k as f64 / n0 as f64;
+        for ((x, a), b) in x.iter_mut().zip(prev).zip(q) {
+            *x = a + s * (b - a);
+        }
+        let u = costs.without_clearance(&x);
+        first += costs.edge(piece0, &u.bound);
+        look.into.push(u);
+    }
+    let mut second = costs.edge(piece1, at_next);
+    for k in 1..n1 {
+        if sure_above(first + second + l1 * piece1 * (n1 - k) as f64) {
+            return false;
+        }
+        let s = k as f64 / n1 as f64;
+        for ((x, a), b) in x.iter_mut().zip(q).zip(next) {
+            *x = a + s * (b - a);
+        }
+        let u = costs.without_clearance(&x);
+        second += costs.edge(piece1, &u.bound);
+        look.out_of.push(u);
+    }
+    !sure_above(first + second)
 }
 
 /// Eq. 1 of the straight edge a -> b sampled as [`segment_cost`](super::shortcut::segment_cost)
