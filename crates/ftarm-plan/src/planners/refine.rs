@@ -328,44 +328,78 @@ fn may_pay(
     before: f64,
     look: &mut FirstLook,
 ) -> bool {
-    let l1 = costs.weights.0[0];
-    // Clear of rounding: a step given up here fails the exact test too.
-    let sure_above = |bound: f64| bound * (1.0 - 1e-9) >= before;
     look.at_q = costs.without_clearance(q);
-    let (len0, len1) = (distance(prev, q), distance(q, next));
-    let (n0, n1) = (pieces(prev, q, sample), pieces(q, next, sample));
-    let (piece0, piece1) = (len0 / n0 as f64, len1 / n1 as f64);
-    look.into.clear();
-    look.out_of.clear();
-    // The first edge: its end's piece, then the samples inside it.
-    let mut first = costs.edge(piece0, &look.at_q.bound);
-    let mut x = prev.to_vec();
-    for k in 1..n0 {
-        if sure_above(first + l1 * (piece0 * (n0 - k) as f64 + len1)) {
-            return false;
-        }
-        let s = k as f64 / n0 as f64;
-        for ((x, a), b) in x.iter_mut().zip(prev).zip(q) {
-            *x = a + s * (b - a);
-        }
-        let u = costs.without_clearance(&x);
-        first += costs.edge(piece0, &u.bound);
-        look.into.push(u);
+    let at_q = look.at_q.bound;
+    let bound = Bound {
+        l1: costs.weights.0[0],
+        before,
+    };
+    let len1 = distance(q, next);
+    let Some(first) = bound.look_inside(costs, prev, q, &at_q, sample, 0.0, len1, &mut look.into)
+    else {
+        return false;
+    };
+    let Some(both) = bound.look_inside(
+        costs,
+        q,
+        next,
+        at_next,
+        sample,
+        first,
+        0.0,
+        &mut look.out_of,
+    ) else {
+        return false;
+    };
+    !bound.sure_above(both)
+}
+
+/// What a first look must beat: `before`, with l1 per unit of length at least.
+struct Bound {
+    l1: f64,
+    before: f64,
+}
+
+impl Bound {
+    /// Clear of rounding: a step given up here fails the exact test too.
+    fn sure_above(&self, cost: f64) -> bool {
+        cost * (1.0 - 1e-9) >= self.before
     }
-    let mut second = costs.edge(piece1, at_next);
-    for k in 1..n1 {
-        if sure_above(first + second + l1 * piece1 * (n1 - k) as f64) {
-            return false;
+
+    /// `spent` plus the lower bound of edge a -> b (its end's piece costed from `at_b`, then
+    /// the samples inside it, whose terms go to `found`); None as soon as that, with l1 times
+    /// the length not yet looked at and `beyond` more, is sure to be above.
+    #[allow(clippy::too_many_arguments)]
+    fn look_inside(
+        &self,
+        costs: &mut CostModel<'_>,
+        a: &[f64],
+        b: &[f64],
+        at_b: &PointCost,
+        sample: f64,
+        spent: f64,
+        beyond: f64,
+        found: &mut Vec<Unmeasured>,
+    ) -> Option<f64> {
+        found.clear();
+        let n = pieces(a, b, sample);
+        let piece = distance(a, b) / n as f64;
+        let mut total = costs.edge(piece, at_b);
+        let mut x = a.to_vec();
+        for k in 1..n {
+            if self.sure_above(spent + total + self.l1 * (piece * (n - k) as f64 + beyond)) {
+                return None;
+            }
+            let s = k as f64 / n as f64;
+            for ((x, p), r) in x.iter_mut().zip(a).zip(b) {
+                *x = p + s * (r - p);
+            }
+            let u = costs.without_clearance(&x);
+            total += costs.edge(piece, &u.bound);
+            found.push(u);
         }
-        let s = k as f64 / n1 as f64;
-        for ((x, a), b) in x.iter_mut().zip(q).zip(next) {
-            *x = a + s * (b - a);
-        }
-        let u = costs.without_clearance(&x);
-        second += costs.edge(piece1, &u.bound);
-        look.out_of.push(u);
+        Some(spent + total)
     }
-    !sure_above(first + second)
 }
 
 /// Eq. 1 of the straight edge a -> b sampled as [`segment_cost`](super::shortcut::segment_cost)
