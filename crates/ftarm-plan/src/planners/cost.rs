@@ -105,6 +105,20 @@ pub struct Unmeasured {
     p_limit: f64,
 }
 
+/// b's terms from the clearance (m), the manipulability and its two other penalties, with the
+/// dose rate given: one formula for every path that measures them, so that they agree to the
+/// bit.
+fn motion_point(clearance: f64, w: f64, p_manip: f64, p_limit: f64, dose_rate: f64) -> PointCost {
+    let p_clear = (1.0 - clearance / SAFE_CLEARANCE).clamp(0.0, 1.0);
+    PointCost {
+        clearance,
+        manipulability: w,
+        penalty: (p_clear + p_manip + p_limit) / 3.0,
+        dose_rate,
+        meets_mp: p_clear == 0.0 && p_manip == 0.0 && p_limit == 0.0,
+    }
+}
+
 /// The terms at one configuration, per unit of edge length.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct PointCost {
@@ -222,15 +236,8 @@ impl<'a> CostModel<'a> {
         let clearance = cd.clearance_capped(self.world, q, SAFE_CLEARANCE, true);
         let model = &*self.world.model;
         let w = manipulability_from_kinematics(model, &cd.fk, self.tool, false, &mut self.jac);
-        let p_clear = (1.0 - clearance / SAFE_CLEARANCE).clamp(0.0, 1.0);
         let (p_manip, p_limit) = self.manipulability_and_limit_penalties(w, q);
-        PointCost {
-            clearance,
-            manipulability: w,
-            penalty: (p_clear + p_manip + p_limit) / 3.0,
-            dose_rate: 0.0,
-            meets_mp: p_clear == 0.0 && p_manip == 0.0 && p_limit == 0.0,
-        }
+        motion_point(clearance, w, p_manip, p_limit, 0.0)
     }
 
     /// b's p_manip for manipulability `w`, and its p_limit at q.
@@ -298,14 +305,14 @@ impl<'a> CostModel<'a> {
             return self.weighed_at(cd, q);
         }
         let clearance = cd.clearance_capped(self.world, q, SAFE_CLEARANCE, true);
-        let p_clear = (1.0 - clearance / SAFE_CLEARANCE).clamp(0.0, 1.0);
-        PointCost {
+        let b = &u.bound;
+        motion_point(
             clearance,
-            manipulability: u.bound.manipulability,
-            penalty: (p_clear + u.p_manip + u.p_limit) / 3.0,
-            dose_rate: u.bound.dose_rate,
-            meets_mp: p_clear == 0.0 && u.p_manip == 0.0 && u.p_limit == 0.0,
-        }
+            b.manipulability,
+            u.p_manip,
+            u.p_limit,
+            b.dose_rate,
+        )
     }
 
     /// Eq. 1 for an edge of length `len` ending where `end` was evaluated.
