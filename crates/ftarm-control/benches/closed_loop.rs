@@ -93,6 +93,7 @@ fn closed_loop(c: &mut Criterion) {
                 disturbance: None,
                 mass: None,
                 bias: None,
+                effective: None,
             };
             ct.torque(black_box(&tick), &mut tau);
             black_box(&tau);
@@ -116,6 +117,7 @@ fn closed_loop(c: &mut Criterion) {
                 disturbance: None,
                 mass: None,
                 bias: None,
+                effective: None,
             };
             smc.torque(black_box(&tick), &mut tau);
             black_box(&tau);
@@ -168,6 +170,7 @@ fn closed_loop(c: &mut Criterion) {
                 disturbance: Some(&sent),
                 mass: None,
                 bias: None,
+                effective: None,
             };
             ntsm.torque(black_box(&tick), &mut tau);
             black_box(&tau);

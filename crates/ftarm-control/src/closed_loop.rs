@@ -237,6 +237,7 @@ impl<'a> ClosedLoop<'a> {
                 disturbance: Some(m.disturbance()),
                 mass: Some(m.mass()),
                 bias: Some(m.bias()),
+                effective: Some(m.effective()),
             },
             None => Tick {
                 t,
@@ -249,6 +250,7 @@ impl<'a> ClosedLoop<'a> {
                 disturbance: None,
                 mass: None,
                 bias: None,
+                effective: None,
             },
         };
         self.controller.torque(&tick, &mut self.tau);

@@ -119,6 +119,43 @@ fn a_free_swinging_joint_is_braked_at_rest_then_treated_as_locked() {
     );
 }
 
+/// A free-swinging elbow or shoulder (the randomised benchmark's tuning seeds 84, 311 and
+/// 319, where the arm used to run away): while the free joint swings, the other joints'
+/// torques allow for its motion instead of chasing its reference through the arm's coupling,
+/// so the run does not diverge and no other joint passes its velocity limit.
+#[test]
+fn a_free_joints_swing_does_not_drive_the_other_joints() {
+    let model = ftarm_model::builtin("ur5").unwrap();
+    let limits: Vec<f64> = model.limits.iter().skip(1).map(|l| l.velocity).collect();
+    for seed in [84, 311, 319] {
+        let s = ftarm_system::scenario::random_fault_scenario(
+            seed,
+            &ftarm_system::scenario::FaultDrawOptions::default(),
+        )
+        .unwrap();
+        let free: Vec<usize> = s
+            .faults
+            .iter()
+            .filter(|f| f.kind == FaultKindName::Free)
+            .map(|f| match &f.joint {
+                JointRef::Index(j) => *j,
+                JointRef::Name(n) => model.joint_id(n).unwrap() - 1,
+            })
+            .collect();
+        assert!(!free.is_empty(), "seed {seed} draws a free joint");
+        let r = run(&s, "drawn").unwrap();
+        assert_ne!(r.status, RunStatus::Diverged, "seed {seed}: {}", r.reason);
+        for j in (0..6).filter(|j| !free.contains(j)) {
+            let fastest = r.sim.qd.iter().map(|v| v[j].abs()).fold(0.0, f64::max);
+            assert!(
+                fastest < limits[j],
+                "seed {seed}: joint {j} at {fastest} rad/s (limit {})",
+                limits[j]
+            );
+        }
+    }
+}
+
 /// A sensor fault (an offset of 10 mrad): the controller goes on with the monitor's
 /// corrected measurement and the goal is reached.
 #[test]

@@ -901,6 +901,12 @@ impl Monitor {
         &self.m
     }
 
+    /// The share of each joint's command its actuator applies, as diagnosed: 1 until a loss
+    /// of effectiveness is named (then 1 - rho), 0 for a joint named free-swinging.
+    pub fn effective(&self) -> &[f64] {
+        &self.effective
+    }
+
     fn detect(&mut self, t: f64, sent: &[f64], q_ref: &[f64]) {
         let n = self.c2.len();
 
