@@ -138,6 +138,11 @@ fn basis(x: &DMatrix<f64>) -> DMatrix<f64> {
 /// (see [`nuisance`]); onsets tried: `onsets` (sample indices, after `from`), and for a
 /// growing torque, whose start shows only as it grows, every sample from `from + 1` to the
 /// end of `onsets`.
+/// An additive fit whose torque exceeds `max_torque` (the actuator's effort limit; a growing
+/// one at the end of the span) is no fault of this actuator's torque, as rho outside [0, 1] is
+/// no loss of effectiveness: where the command is saturated or constant the two classes fit
+/// alike, and a lock or a free joint would otherwise be named an additive fault larger than
+/// the actuator can give.
 pub fn classify(
     z: &[f64],
     tau: &[f64],
@@ -145,6 +150,7 @@ pub fn classify(
     onsets: std::ops::Range<usize>,
     from: usize,
     dt: f64,
+    max_torque: f64,
 ) -> Option<Fit> {
     let rows = z.len();
     if rows == 0 || nuisance.nrows() != rows || tau.len() != from + rows || onsets.start <= from {
@@ -192,8 +198,17 @@ pub fn classify(
             let rss = (total - value * pr).max(0.0);
             let h = hypothesis.class();
             least[h] = least[h].min(rss);
-            // A loss of effectiveness loses between none and all of the command.
-            if hypothesis == Hypothesis::Effectiveness && !(0.0..=1.0).contains(&value) {
+            // A loss of effectiveness loses between none and all of the command; an additive
+            // torque of the actuator's is no larger than it can give (at the end of the span,
+            // for a growing one).
+            let size = match hypothesis {
+                Hypothesis::Additive => value.abs(),
+                Hypothesis::AdditiveRamp => (value * (from + rows - onset) as f64 * dt).abs(),
+                Hypothesis::Effectiveness => 0.0,
+            };
+            if (hypothesis == Hypothesis::Effectiveness && !(0.0..=1.0).contains(&value))
+                || size > max_torque
+            {
                 continue;
             }
             let fit = Fit {
@@ -261,6 +276,40 @@ mod tests {
     }
 
     #[test]
+    fn an_additive_torque_beyond_the_actuators_limit_is_not_the_answer() {
+        let (len, onset, from) = (220, 160, 60);
+        let tau = chatter(len, -55.0, 70.0, 3);
+        let x = nuisance(len - from);
+        let z = motion(
+            &fault(Hypothesis::Additive, -160.0, onset, &tau),
+            from,
+            &[0.0; 220],
+        );
+        let unbounded =
+            classify(&z, &tau, &x, onset - 20..onset + 5, from, DT, f64::INFINITY).unwrap();
+        assert_eq!(unbounded.hypothesis, Hypothesis::Additive, "{unbounded:?}");
+        assert!((unbounded.value + 160.0).abs() < 1e-6, "{unbounded:?}");
+        // With the actuator's limit at 150 N m, no additive fit beyond it is given.
+        let bounded = classify(&z, &tau, &x, onset - 20..onset + 5, from, DT, 150.0).unwrap();
+        let size = match bounded.hypothesis {
+            Hypothesis::Additive => bounded.value.abs(),
+            Hypothesis::AdditiveRamp => (bounded.value * (len - bounded.onset) as f64 * DT).abs(),
+            Hypothesis::Effectiveness => 0.0,
+        };
+        assert!(size <= 150.0, "{bounded:?}");
+        assert!(bounded.relative_rss > unbounded.relative_rss, "{bounded:?}");
+        // Within the limit, an additive fault is still named one, at its size.
+        let z = motion(
+            &fault(Hypothesis::Additive, -60.0, onset, &tau),
+            from,
+            &[0.0; 220],
+        );
+        let fit = classify(&z, &tau, &x, onset - 20..onset + 5, from, DT, 150.0).unwrap();
+        assert_eq!(fit.hypothesis, Hypothesis::Additive, "{fit:?}");
+        assert!((fit.value + 60.0).abs() < 1e-6, "{fit:?}");
+    }
+
+    #[test]
     fn the_double_integral_is_the_motion_from_rest() {
         // A constant u: u t^2 / 2 exactly at the samples.
         let p = double_integral(&[2.0; 11], 0, 0.1);
@@ -283,7 +332,8 @@ mod tests {
             (Hypothesis::Effectiveness, 0.4),
         ] {
             let z = motion(&fault(h, v, onset, &tau), from, &[0.0; 220]);
-            let fit = classify(&z, &tau, &x, onset - 20..onset + 5, from, DT).unwrap();
+            let fit =
+                classify(&z, &tau, &x, onset - 20..onset + 5, from, DT, f64::INFINITY).unwrap();
             assert_eq!(fit.hypothesis, h, "{fit:?}");
             assert_eq!(fit.onset, onset, "{fit:?}");
             assert!((fit.value - v).abs() < 1e-6 * v, "{fit:?}");
@@ -309,7 +359,7 @@ mod tests {
                 from,
                 &noise,
             );
-            let fit = classify(&z, &tau, &x, 195..221, from, DT).unwrap();
+            let fit = classify(&z, &tau, &x, 195..221, from, DT, f64::INFINITY).unwrap();
             assert_eq!(fit.hypothesis, Hypothesis::AdditiveRamp, "{fit:?}");
             assert!((fit.onset as i64 - onset as i64).abs() <= 3, "{fit:?}");
             assert!((fit.value - rate).abs() < 0.1 * rate.abs(), "{fit:?}");
@@ -331,7 +381,8 @@ mod tests {
                 (Hypothesis::Effectiveness, 0.4),
             ] {
                 let z = motion(&fault(h, v, onset, &tau), from, &noise);
-                let fit = classify(&z, &tau, &x, onset - 20..onset + 5, from, DT).unwrap();
+                let fit =
+                    classify(&z, &tau, &x, onset - 20..onset + 5, from, DT, f64::INFINITY).unwrap();
                 assert_eq!(fit.hypothesis, h, "seed {seed}: {fit:?}");
                 assert!((fit.value - v).abs() < 0.1 * v, "seed {seed}: {fit:?}");
             }
@@ -350,7 +401,8 @@ mod tests {
             (Hypothesis::Effectiveness, 0.4),
         ] {
             let z = motion(&fault(h, v, onset, &tau), from, &noise);
-            let fit = classify(&z, &tau, &x, onset - 20..onset + 5, from, DT).unwrap();
+            let fit =
+                classify(&z, &tau, &x, onset - 20..onset + 5, from, DT, f64::INFINITY).unwrap();
             assert_eq!(fit.hypothesis, h);
             assert!(fit.margin > 25.0, "{fit:?}");
         }
@@ -361,7 +413,16 @@ mod tests {
             from,
             &noise,
         );
-        let fit = classify(&z, &flat, &x, onset - 20..onset + 5, from, DT).unwrap();
+        let fit = classify(
+            &z,
+            &flat,
+            &x,
+            onset - 20..onset + 5,
+            from,
+            DT,
+            f64::INFINITY,
+        )
+        .unwrap();
         assert!(fit.margin.abs() < 1.0, "{fit:?}");
     }
 }

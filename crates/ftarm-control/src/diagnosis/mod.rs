@@ -1095,6 +1095,10 @@ impl Monitor {
             earliest..alarm + 1,
             from,
             self.dt,
+            // No bound where the model gives no effort limit.
+            Some(self.model.limits[joint + 1].effort)
+                .filter(|e| e.is_finite() && *e > 0.0)
+                .unwrap_or(f64::INFINITY),
         )?;
         if need.is_some_and(|m| fit.margin.is_nan() || fit.margin < m) {
             return None;
