@@ -134,33 +134,51 @@ mod tests {
     use super::*;
     use ftarm_model::{Data, crba, nonlinear_effects, rnea};
 
-    #[test]
-    fn inverse_dynamics_from_the_monitors_terms_is_rnea() {
+    const Q: [f64; 6] = [0.3, -1.1, 1.2, -0.4, 0.9, 0.1];
+    const QD: [f64; 6] = [0.2, -0.3, 0.5, 0.1, -0.7, 0.4];
+    const ACC: [f64; 6] = [1.0, -2.0, 0.5, 3.0, -1.5, 0.25];
+
+    /// The built-in UR5, its data, and M and C qd + G at (Q, QD).
+    fn ur5_at_the_test_state() -> (ftarm_model::Model, Data, nalgebra::DMatrix<f64>, Vec<f64>) {
         let model = ftarm_model::builtin("ur5").unwrap();
         let mut data = Data::new(&model);
-        let (q, qd) = (
-            [0.3, -1.1, 1.2, -0.4, 0.9, 0.1],
-            [0.2, -0.3, 0.5, 0.1, -0.7, 0.4],
-        );
-        let acc = [1.0, -2.0, 0.5, 3.0, -1.5, 0.25];
-        let m = crba(&model, &mut data, &q).clone();
-        let h = nonlinear_effects(&model, &mut data, &q, &qd).to_vec();
+        let m = crba(&model, &mut data, &Q).clone();
+        let h = nonlinear_effects(&model, &mut data, &Q, &QD).to_vec();
+        (model, data, m, h)
+    }
+
+    /// A tick at (q, qd) whose reference rests at q.
+    fn at_rest_reference<'a>(
+        q: &'a [f64],
+        qd: &'a [f64],
+        zero: &'a [f64],
+        mass: Option<&'a nalgebra::DMatrix<f64>>,
+        bias: Option<&'a [f64]>,
+        effective: Option<&'a [f64]>,
+    ) -> Tick<'a> {
+        Tick {
+            t: 0.0,
+            dt: 1e-3,
+            q,
+            qd,
+            q_ref: q,
+            qd_ref: zero,
+            qdd_ref: zero,
+            disturbance: None,
+            mass,
+            bias,
+            effective,
+        }
+    }
+
+    #[test]
+    fn inverse_dynamics_from_the_monitors_terms_is_rnea() {
+        let (model, mut data, m, h) = ur5_at_the_test_state();
+        let (q, qd, acc) = (Q, QD, ACC);
         let expected = rnea(&model, &mut data, &q, &qd, &acc).to_vec();
         let zero = [0.0; 6];
         for (mass, bias) in [(Some(&m), Some(h.as_slice())), (None, None)] {
-            let tick = Tick {
-                t: 0.0,
-                dt: 1e-3,
-                q: &q,
-                qd: &qd,
-                q_ref: &q,
-                qd_ref: &zero,
-                qdd_ref: &zero,
-                disturbance: None,
-                mass,
-                bias,
-                effective: None,
-            };
+            let tick = at_rest_reference(&q, &qd, &zero, mass, bias, None);
             let mut tau = [0.0; 6];
             tick.inverse_dynamics(&model, &mut data, &acc, &mut tau);
             for (a, b) in tau.iter().zip(&expected) {
@@ -171,34 +189,15 @@ mod tests {
 
     #[test]
     fn with_free_joints_the_others_get_their_accelerations_and_the_free_ones_none_of_the_torque() {
-        let model = ftarm_model::builtin("ur5").unwrap();
-        let mut data = Data::new(&model);
-        let (q, qd) = (
-            [0.3, -1.1, 1.2, -0.4, 0.9, 0.1],
-            [0.2, -0.3, 0.5, 0.1, -0.7, 0.4],
-        );
-        let acc = [1.0, -2.0, 0.5, 3.0, -1.5, 0.25];
-        let m = crba(&model, &mut data, &q).clone();
-        let h = nonlinear_effects(&model, &mut data, &q, &qd).to_vec();
+        let (model, mut data, m, h) = ur5_at_the_test_state();
+        let (q, qd, acc) = (Q, QD, ACC);
         let zero = [0.0; 6];
         for free in [vec![2], vec![1, 3], vec![0, 4, 5]] {
             let mut effective = [1.0, 0.6, 1.0, 0.8, 1.0, 1.0];
             for &p in &free {
                 effective[p] = 0.0;
             }
-            let tick = Tick {
-                t: 0.0,
-                dt: 1e-3,
-                q: &q,
-                qd: &qd,
-                q_ref: &q,
-                qd_ref: &zero,
-                qdd_ref: &zero,
-                disturbance: None,
-                mass: Some(&m),
-                bias: Some(&h),
-                effective: Some(&effective),
-            };
+            let tick = at_rest_reference(&q, &qd, &zero, Some(&m), Some(&h), Some(&effective));
             let mut tau = [0.0; 6];
             tick.inverse_dynamics(&model, &mut data, &acc, &mut tau);
             // The free joints apply nothing: the arm's forward dynamics under the others'
