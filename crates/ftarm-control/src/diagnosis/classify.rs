@@ -16,7 +16,8 @@
 //!   least-squares projection for a torque on joint i), so z = polynomial + theta phi + noise
 //!   with phi(s) = sum_{m >= c} u_m dt^2 (s - m + 1/2), u = 1, (m - c) dt or -tau_sent;
 //! - theta by least squares after the polynomial is projected out; the hypothesis and onset with
-//!   the smaller residual sum of squares win, rho outside [0, 1] being no loss of effectiveness.
+//!   the smaller residual sum of squares win. Each value is the least-squares one within its
+//!   bounds (rho in [0, 1]; an additive torque no larger than the actuator's effort limit).
 //!
 //! The two differ where the command moves after the onset: a loss of effectiveness follows
 //! each tick's command, an additive fault does not. The longer the span after the onset, the
@@ -59,8 +60,8 @@ pub struct Fit {
     /// The residual sum of squares relative to z's own (both after the nuisance columns).
     pub relative_rss: f64,
     /// How much worse the other class fits at its best onset (its value unconstrained):
-    /// the F statistic (rss_other - rss) / (rss / (samples - columns)), one degree of freedom;
-    /// negative when the other fits better with a value this one may not take.
+    /// the F statistic (rss_other - rss) / (rss / (samples - columns)), one degree of freedom,
+    /// both within their bounds.
     pub margin: f64,
 }
 
@@ -138,11 +139,12 @@ fn basis(x: &DMatrix<f64>) -> DMatrix<f64> {
 /// (see [`nuisance`]); onsets tried: `onsets` (sample indices, after `from`), and for a
 /// growing torque, whose start shows only as it grows, every sample from `from + 1` to the
 /// end of `onsets`.
-/// An additive fit whose torque exceeds `max_torque` (the actuator's effort limit; a growing
-/// one at the end of the span) is no fault of this actuator's torque, as rho outside [0, 1] is
-/// no loss of effectiveness: where the command is saturated or constant the two classes fit
-/// alike, and a lock or a free joint would otherwise be named an additive fault larger than
-/// the actuator can give.
+/// Each hypothesis is fitted within its bounds: rho in [0, 1], and an additive torque no
+/// larger than `max_torque` (the actuator's effort limit; a growing one at the end of the
+/// span; NaN or negative: no bound). Where the command is saturated or constant the two
+/// classes fit alike, and a lock or a free joint would otherwise be named an additive fault
+/// larger than the actuator can give; a free joint (rho = 1, on its bound) would be named an
+/// additive fault whenever noise put its estimate above 1.
 pub fn classify(
     z: &[f64],
     tau: &[f64],
@@ -156,6 +158,11 @@ pub fn classify(
     if rows == 0 || nuisance.nrows() != rows || tau.len() != from + rows || onsets.start <= from {
         return None;
     }
+    let max_torque = if max_torque >= 0.0 {
+        max_torque
+    } else {
+        f64::INFINITY
+    };
     let q = basis(nuisance);
     let mut zr = DVector::from_column_slice(z);
     let c = q.tr_mul(&zr);
@@ -194,23 +201,20 @@ pub fn classify(
             if pp <= 0.0 {
                 continue;
             }
-            let value = pr / pp;
-            let rss = (total - value * pr).max(0.0);
+            // The least-squares value within the hypothesis' bounds: with one unknown, the
+            // bound itself where the free estimate lies beyond it (a free joint's rho = 1 sits
+            // on its bound, and noise puts half its estimates above it).
+            let value = match hypothesis {
+                Hypothesis::Additive => (pr / pp).clamp(-max_torque, max_torque),
+                Hypothesis::AdditiveRamp => {
+                    let limit = max_torque / ((from + rows - onset) as f64 * dt).max(dt);
+                    (pr / pp).clamp(-limit, limit)
+                }
+                Hypothesis::Effectiveness => (pr / pp).clamp(0.0, 1.0),
+            };
+            let rss = (total - 2.0 * value * pr + value * value * pp).max(0.0);
             let h = hypothesis.class();
             least[h] = least[h].min(rss);
-            // A loss of effectiveness loses between none and all of the command; an additive
-            // torque of the actuator's is no larger than it can give (at the end of the span,
-            // for a growing one).
-            let size = match hypothesis {
-                Hypothesis::Additive => value.abs(),
-                Hypothesis::AdditiveRamp => (value * (from + rows - onset) as f64 * dt).abs(),
-                Hypothesis::Effectiveness => 0.0,
-            };
-            if (hypothesis == Hypothesis::Effectiveness && !(0.0..=1.0).contains(&value))
-                || size > max_torque
-            {
-                continue;
-            }
             let fit = Fit {
                 hypothesis,
                 value,
@@ -307,6 +311,36 @@ mod tests {
         let fit = classify(&z, &tau, &x, onset - 20..onset + 5, from, DT, 150.0).unwrap();
         assert_eq!(fit.hypothesis, Hypothesis::Additive, "{fit:?}");
         assert!((fit.value + 60.0).abs() < 1e-6, "{fit:?}");
+    }
+
+    #[test]
+    fn a_free_joint_is_a_whole_loss_of_effectiveness_even_where_noise_puts_rho_above_one() {
+        // A joint that applies none of its command: rho = 1 on the bound, so about half the
+        // noise draws put the unconstrained estimate above it; the fit within [0, 1] is still
+        // the best one there is.
+        let (len, onset, from) = (220, 160, 60);
+        let tau = chatter(len, -55.0, 70.0, 4);
+        let x = nuisance(len - from);
+        let mut above = 0;
+        for seed in 0..20 {
+            let noise = chatter(len, 0.0, 3e-4 * 12f64.sqrt(), 200 + seed);
+            let z = motion(
+                &fault(Hypothesis::Effectiveness, 1.0, onset, &tau),
+                from,
+                &noise,
+            );
+            let fit =
+                classify(&z, &tau, &x, onset - 20..onset + 5, from, DT, f64::INFINITY).unwrap();
+            assert_eq!(
+                fit.hypothesis,
+                Hypothesis::Effectiveness,
+                "seed {seed}: {fit:?}"
+            );
+            assert!((0.9..=1.0).contains(&fit.value), "seed {seed}: {fit:?}");
+            above += usize::from(fit.value == 1.0);
+        }
+        // The bound was reached: the case the test is about occurred.
+        assert!(above >= 3, "{above} of 20 at rho = 1");
     }
 
     #[test]
