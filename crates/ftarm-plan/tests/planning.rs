@@ -667,6 +667,34 @@ fn the_refined_length_only_path_costs_no_more_than_the_eq1_lattice_search() {
 }
 
 #[test]
+fn through_the_shelfs_narrow_passage_the_median_path_is_within_three_percent_of_the_best_known() {
+    // Issue target: at l1 = 1, within 3% of the best known path (built-in UR5: 1.9570 rad,
+    // BENCHMARKS.md). Over seeds 100-119, which chose nothing: 2.0194 rad (3.2% over) when the
+    // RRT-Connect paths got the lattice path's 300 partial shortcuts, 1.9936 (1.9%) now.
+    let scene = Scene::builtin("shelf").unwrap();
+    let w = ur5_world(&scene.obstacles);
+    let (start, goal) = (scene.start.clone().unwrap(), scene.goal.clone().unwrap());
+    let mut lengths: Vec<f64> = (100..120)
+        .map(|seed| {
+            let opts = AStarOptions {
+                weights: [1.0, 0.0, 0.0],
+                seed,
+                ..AStarOptions::default()
+            };
+            let r = plan(&w, &scene, &start, &goal, Variant::Improved, &opts).unwrap();
+            assert!(r.success(), "seed {seed}: {}", r.reason);
+            ftarm_plan::planners::joint_length(&r.path)
+        })
+        .collect();
+    lengths.sort_by(f64::total_cmp);
+    let median = 0.5 * (lengths[9] + lengths[10]);
+    assert!(
+        median <= 1.03 * 1.9570,
+        "median {median:.4} rad: {lengths:?}"
+    );
+}
+
+#[test]
 fn partial_shortcuts_tighten_the_path_and_keep_it_free() {
     // On the paper's scene the lattice path, shortcut, is 2.4999 rad; straightening one joint
     // at a time between two waypoints takes it below 2.45 (OMPL's AORRTC, 20 s: 2.4345). With

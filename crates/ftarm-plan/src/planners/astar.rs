@@ -91,12 +91,13 @@ pub struct AStarOptions {
     /// one joint at a time straightened between two waypoints, kept where the path gets
     /// shorter by at least [`PARTIAL_SHORTCUT_MIN_GAIN`](super::partial_shortcut::PARTIAL_SHORTCUT_MIN_GAIN)
     /// of its length and the changed edges pass `edge_mode`'s check), seeded by `seed`; in a
-    /// narrow passage each RRT-Connect tree's path gets half of them before the shortest is
-    /// chosen, so that the route is chosen on tightened paths. With b or c in the cost, a
+    /// narrow passage, where RRT-Connect's paths start far from taut, three times as many:
+    /// each tree's path gets half of those before the shortest is chosen (so that the route
+    /// is chosen on tightened paths), and the shortest all of them. With b or c in the cost, a
     /// lattice path tightened competes under Eq. 1 with the refinement of the path as found
     /// (the cheaper is returned); RRT-Connect's path is refined tightened. 0 leaves them out.
     /// The default, 300, takes the built-in UR5's paths at l1 = 1 from 2.500 to 2.433 rad on
-    /// seed3boxes (+0.9 ms) and from 2.254 to 1.995 rad on the shelf (+5 ms; BENCHMARKS.md).
+    /// seed3boxes (+0.9 ms) and from 2.254 to 1.992 rad on the shelf (BENCHMARKS.md).
     pub partial_shortcuts: usize,
     /// IASA: the seed of the RRT-Connect fallback and of the partial shortcuts (the same seed, the same path, unless
     /// `time_limit` cuts the fallback short). Plain A* ignores it.
@@ -673,6 +674,13 @@ fn plan_routed(
         && (route == Route::Sampled || tighten_lattice)
         && result.success();
     let deadline = deadline_of(t0, options.time_limit);
+    // RRT-Connect's path in a narrow passage is far from taut: it gets more of them.
+    let tries = match route {
+        Route::Sampled => options
+            .partial_shortcuts
+            .saturating_mul(FALLBACK_TRIES_FACTOR),
+        _ => options.partial_shortcuts,
+    };
     let tighten_path = |p: &[Vec<f64>], cd: &mut CollisionData, length: &mut CostModel<'_>| {
         partial_shortcut(
             world,
@@ -681,7 +689,7 @@ fn plan_routed(
             p,
             options.edge_mode,
             options.resolution,
-            options.partial_shortcuts,
+            tries,
             options.seed,
             deadline,
         )
@@ -782,11 +790,19 @@ const FALLBACK_MARGIN: f64 = std::f64::consts::FRAC_PI_2;
 const FALLBACK_BOX_SAMPLES: usize = 20_000;
 /// The trees it grows (each seeded from `seed`), keeping the cheapest path.
 const FALLBACK_TREES: usize = 4;
-/// Each tree's path gets `partial_shortcuts / FALLBACK_TREE_SHARE` partial shortcuts before
-/// the cheapest is chosen, which then gets all of them: enough to tell the routes apart, the
-/// rest spent on one (built-in UR5 on the shelf at 300, seeds 0-19: half per tree gave a median
-/// 0.5% shorter than a third, and a full share per tree no shorter at 1.2 times the time).
+/// Each tree's path gets `partial_shortcuts * FALLBACK_TRIES_FACTOR / FALLBACK_TREE_SHARE`
+/// partial shortcuts before the cheapest is chosen, which then gets all of them: enough to
+/// tell the routes apart, the rest spent on one (built-in UR5 on the shelf at 300 tries, seeds
+/// 0-19: half per tree gave a median 0.5% shorter than a third, and a full share per tree no
+/// shorter at 1.2 times the time).
 const FALLBACK_TREE_SHARE: usize = 2;
+/// How many times `partial_shortcuts` a narrow passage's RRT-Connect paths get: they start
+/// far from taut. Chosen on seeds 0-19 of the shelf at l1 = 1 (300 tries times 1, 10/3 and 10:
+/// the median path 3.1%, 2.1% and 1.0% above the best known on the built-in UR5, 2.9%, 1.8%
+/// and 1.5% on the mesh UR5; planning time +17% and +48% on the built-in one), the least of
+/// them within 3% on both robots with room for seeds not tuned on, rounded down: at 3, 2.1%
+/// and 1.9% on those seeds.
+const FALLBACK_TRIES_FACTOR: usize = 3;
 /// The spacing of the waypoints its path is split into for the second round of shortcuts
 /// (rad): the lattice step.
 const FALLBACK_SPACING: f64 = 0.1;
@@ -954,7 +970,10 @@ fn tightened(
         &p,
         options.edge_mode,
         options.resolution,
-        options.partial_shortcuts / FALLBACK_TREE_SHARE,
+        options
+            .partial_shortcuts
+            .saturating_mul(FALLBACK_TRIES_FACTOR)
+            / FALLBACK_TREE_SHARE,
         seed,
         deadline,
     )
