@@ -349,3 +349,38 @@ fn the_monitor_weighs_an_unknown_payload_and_its_model_carries_it() {
         assert!(b > 3.0 * mass, "seed {seed}: {b}");
     }
 }
+
+#[test]
+fn with_floors_by_effort_a_light_joint_alarms_at_its_own_scale() {
+    // A 0.2 N m step on wrist 3 (rated 28 N m, the shoulders 150): missed with one 1 N m
+    // floor for all, found with the floor scaled to the joint's rating (0.19 N m), while the
+    // fault-free run stays quiet with it.
+    let faults = [step(FaultKind::Additive { magnitude: 0.2 }, 5, 0.8)];
+    let scaled = MonitorOptions {
+        floor_by_effort: true,
+        ..MonitorOptions::default()
+    };
+    for seed in 0..3 {
+        let quiet = run_with(&[], seed, scaled.clone());
+        assert!(
+            quiet.diagnoses.is_empty(),
+            "seed {seed}: {:?}",
+            quiet.diagnoses
+        );
+        let one = run(&faults, seed).diagnosis_report();
+        assert!(
+            one.faults[0].detection_delay.is_none(),
+            "seed {seed}: {one:?}"
+        );
+        let by_effort = run_with(&faults, seed, scaled.clone()).diagnosis_report();
+        let delay = by_effort.faults[0].detection_delay;
+        assert!(
+            delay.is_some_and(|d| d < 0.05),
+            "seed {seed}: {by_effort:?}"
+        );
+        assert!(
+            by_effort.false_alarms.is_empty(),
+            "seed {seed}: {by_effort:?}"
+        );
+    }
+}

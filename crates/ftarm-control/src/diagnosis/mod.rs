@@ -98,8 +98,19 @@ pub struct MonitorOptions {
     pub step_window: usize,
     pub threshold_sigma: f64,
     /// N m (or N) per joint; one value for all, or one per joint (a number is read as one).
+    /// With `floor_by_effort`, each is scaled by its joint's share of the largest effort limit.
     #[serde(deserialize_with = "one_or_many")]
     pub threshold_floor: Vec<f64>,
+    /// Scale each joint's `threshold_floor` by its effort limit over the arm's largest (joints
+    /// without a limit keep theirs): a wrist rated at 28 N m then alarms at a fifth of the
+    /// floor a 150 N m shoulder does, as the faults it can suffer are a fifth as large. Off by
+    /// default: it needs a model that misses little on the light joints, and on the fixed
+    /// fault-tolerance benchmark, whose monitor is not told of a payload, it raised 8
+    /// diagnoses in 30 fault-free runs (none off). The randomised benchmark's scenarios, whose
+    /// monitor weighs the payload, turn it on: on their tuning seeds 0-399, faults detected
+    /// within 20 ms 629 -> 642 of about 706, named right 641 -> 656 (losses of effectiveness
+    /// 59 -> 68); no false alarm in fault-free tuning seeds 0-999, as before.
+    pub floor_by_effort: bool,
     /// The share of the mass matrix the model may miss (an unknown payload's inertia, say): while
     /// the reference's acceleration is D away from its own baseline (the residual's time
     /// constant), the thresholds rise by inertia_uncertainty sum_k |M_ik| D_k (times the
@@ -154,6 +165,7 @@ impl Default for MonitorOptions {
             step_window: 60,
             threshold_sigma: 5.0,
             threshold_floor: vec![1.0],
+            floor_by_effort: false,
             inertia_uncertainty: 1.0,
             payload_max: 0.0,
             identify_payload: true,
@@ -484,7 +496,17 @@ impl Monitor {
             [one] => vec![*one; dof],
             many => many.to_vec(),
         };
-        let floor = crate::controllers::pid::gains("diagnosis.threshold_floor", &floor, dof)?;
+        let mut floor = crate::controllers::pid::gains("diagnosis.threshold_floor", &floor, dof)?;
+        if o.floor_by_effort {
+            let effort =
+                |j: usize| Some(model.limits[j + 1].effort).filter(|e| e.is_finite() && *e > 0.0);
+            let largest = (0..dof).filter_map(effort).fold(0.0, f64::max);
+            for (j, f) in floor.iter_mut().enumerate() {
+                if let Some(e) = effort(j) {
+                    *f *= e / largest;
+                }
+            }
+        }
         let history = (0..dof).map(|_| History::default()).collect();
         Monitor {
             data: ftarm_model::Data::new(&model),

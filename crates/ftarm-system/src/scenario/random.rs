@@ -11,6 +11,8 @@
 //! Fault-free runs are drawn the same way with `faults = [0, 0]`. The same seed and
 //! options give the same scenario on every machine (a ChaCha8 stream; the planners are
 //! deterministic), and the scenario is a plain one: it can be saved as TOML and rerun alone.
+//! The base scenario's monitor is told the largest payload a run may carry (`payload_max`)
+//! and scales its detection floors by the joints' ratings (`floor_by_effort`).
 
 use super::{FaultKindName, FaultSpec, JointRef, ProfileName, Scenario, SceneSpec, TaskSpec};
 use crate::error::{Result, field};
@@ -292,6 +294,9 @@ pub fn random_fault_scenario(seed: u64, options: &FaultDrawOptions) -> Result<Sc
     s.simulation.payload = draw(&mut rng, options.payload);
     // The monitor is told the largest payload a run may carry, not the one it carries.
     s.monitor.payload_max = options.payload[1];
+    // It weighs that payload, so its model misses little on the light joints: their floors
+    // follow their ratings.
+    s.monitor.floor_by_effort = true;
     // Within a scenario's seeds (MAX_SEED = 2^63 - 1).
     s.simulation.seed = rng.random::<u64>() >> 1;
     let model = std::sync::Arc::new(s.robot.load(&s.base_dir)?);
