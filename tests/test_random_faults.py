@@ -251,3 +251,12 @@ def test_the_monitor_over_many_drawn_runs():
     assert caught >= 0.7 * len(steps), (caught, len(steps))
     free = rf.run(40, 0, fault_free=True)
     assert sum(r["false_alarms"] for r in free) == 0
+
+
+def test_the_generators_monitor_scales_its_floors_by_effort_and_the_default_does_not():
+    assert ftarm.MonitorOptions().to_dict()["floor_by_effort"] is False
+    for seed in (0, 10000):
+        assert ftarm.Scenario.random_faults(seed).to_dict()["monitor"]["floor_by_effort"] is True
+    for bad in ("yes", 1.5, None):
+        with pytest.raises(ftarm.Error, match="floor_by_effort"):
+            ftarm.MonitorOptions(floor_by_effort=bad)
