@@ -273,6 +273,11 @@ struct History {
 
 const HISTORY: usize = 512;
 
+/// Joint j's effort limit (N m or N), where the model gives a finite positive one.
+fn effort_limit(model: &Model, j: usize) -> Option<f64> {
+    Some(model.limits[j + 1].effort).filter(|e| e.is_finite() && *e > 0.0)
+}
+
 fn slices(v: &[Vec<f64>]) -> Vec<&[f64]> {
     v.iter().map(Vec::as_slice).collect()
 }
@@ -498,11 +503,11 @@ impl Monitor {
         };
         let mut floor = crate::controllers::pid::gains("diagnosis.threshold_floor", &floor, dof)?;
         if o.floor_by_effort {
-            let effort =
-                |j: usize| Some(model.limits[j + 1].effort).filter(|e| e.is_finite() && *e > 0.0);
-            let largest = (0..dof).filter_map(effort).fold(0.0, f64::max);
+            let largest = (0..dof)
+                .filter_map(|j| effort_limit(&model, j))
+                .fold(0.0, f64::max);
             for (j, f) in floor.iter_mut().enumerate() {
-                if let Some(e) = effort(j) {
+                if let Some(e) = effort_limit(&model, j) {
                     *f *= e / largest;
                 }
             }
@@ -1118,9 +1123,7 @@ impl Monitor {
             from,
             self.dt,
             // No bound where the model gives no effort limit.
-            Some(self.model.limits[joint + 1].effort)
-                .filter(|e| e.is_finite() && *e > 0.0)
-                .unwrap_or(f64::INFINITY),
+            effort_limit(&self.model, joint).unwrap_or(f64::INFINITY),
         )?;
         if need.is_some_and(|m| fit.margin.is_nan() || fit.margin < m) {
             return None;

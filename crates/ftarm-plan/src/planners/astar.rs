@@ -674,11 +674,8 @@ fn plan_routed(
         && (route == Route::Sampled || tighten_lattice)
         && result.success();
     let deadline = deadline_of(t0, options.time_limit);
-    // RRT-Connect's path in a narrow passage is far from taut: it gets more of them.
     let tries = match route {
-        Route::Sampled => options
-            .partial_shortcuts
-            .saturating_mul(FALLBACK_TRIES_FACTOR),
+        Route::Sampled => sampled_route_tries(options),
         _ => options.partial_shortcuts,
     };
     let tighten_path = |p: &[Vec<f64>], cd: &mut CollisionData, length: &mut CostModel<'_>| {
@@ -803,6 +800,14 @@ const FALLBACK_TREE_SHARE: usize = 2;
 /// them within 3% on both robots with room for seeds not tuned on, rounded down: at 3, 2.1%
 /// and 1.9% on those seeds.
 const FALLBACK_TRIES_FACTOR: usize = 3;
+
+/// The partial shortcuts of a narrow passage's chosen path: RRT-Connect's paths are far from
+/// taut, so they get `FALLBACK_TRIES_FACTOR` times `partial_shortcuts`.
+fn sampled_route_tries(options: &AStarOptions) -> usize {
+    options
+        .partial_shortcuts
+        .saturating_mul(FALLBACK_TRIES_FACTOR)
+}
 /// The spacing of the waypoints its path is split into for the second round of shortcuts
 /// (rad): the lattice step.
 const FALLBACK_SPACING: f64 = 0.1;
@@ -970,10 +975,7 @@ fn tightened(
         &p,
         options.edge_mode,
         options.resolution,
-        options
-            .partial_shortcuts
-            .saturating_mul(FALLBACK_TRIES_FACTOR)
-            / FALLBACK_TREE_SHARE,
+        sampled_route_tries(options) / FALLBACK_TREE_SHARE,
         seed,
         deadline,
     )
