@@ -260,3 +260,12 @@ def test_the_generators_monitor_scales_its_floors_by_effort_and_the_default_does
     for bad in ("yes", 1.5, None):
         with pytest.raises(ftarm.Error, match="floor_by_effort"):
             ftarm.MonitorOptions(floor_by_effort=bad)
+
+
+def test_the_generators_monitor_tests_each_joint_along_its_accelerations_and_the_default_does_not():
+    assert ftarm.MonitorOptions().to_dict()["joint_test"] is False
+    for seed in (0, 10000):
+        assert ftarm.Scenario.random_faults(seed).to_dict()["monitor"]["joint_test"] is True
+    for bad in ("yes", 1.5, None):
+        with pytest.raises(ftarm.Error, match="joint_test"):
+            ftarm.MonitorOptions(joint_test=bad)

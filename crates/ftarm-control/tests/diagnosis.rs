@@ -384,3 +384,43 @@ fn with_floors_by_effort_a_light_joint_alarms_at_its_own_scale() {
         );
     }
 }
+
+#[test]
+fn the_joint_test_finds_a_small_step_sooner_than_the_row_test_on_the_joint_it_is_on() {
+    // A 2 N m step on the elbow (its test's noise is about three times less along the
+    // accelerations it causes than on the row of M c2): found on the elbow within 20 ms with
+    // the joint test, later with the row test; fault-free runs stay quiet with it.
+    let faults = [step(FaultKind::Additive { magnitude: 2.0 }, 2, 0.8)];
+    let tested = MonitorOptions {
+        joint_test: true,
+        ..MonitorOptions::default()
+    };
+    for seed in 0..3 {
+        let quiet = run_with(&[], seed, tested.clone());
+        assert!(
+            quiet.diagnoses.is_empty(),
+            "seed {seed}: {:?}",
+            quiet.diagnoses
+        );
+        let by_row = run(&faults, seed).diagnosis_report();
+        let by_joint = run_with(&faults, seed, tested.clone()).diagnosis_report();
+        println!(
+            "seed {seed}: row {:?}, joint {:?}",
+            by_row.faults[0].detection_delay, by_joint.faults[0].detection_delay
+        );
+        assert!(
+            by_row.faults[0].detection_delay.is_none_or(|d| d > 0.02),
+            "seed {seed}: {by_row:?}"
+        );
+        assert!(
+            by_joint.faults[0]
+                .detection_delay
+                .is_some_and(|d| d <= 0.02),
+            "seed {seed}: {by_joint:?}"
+        );
+        assert!(
+            by_joint.false_alarms.is_empty(),
+            "seed {seed}: {by_joint:?}"
+        );
+    }
+}

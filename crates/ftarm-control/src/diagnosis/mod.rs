@@ -22,7 +22,9 @@
 //!    what an unknown payload at the tool can do as its gravity torque changes (up to
 //!    `payload_max` until it is weighed, then the estimate's uncertainty), for
 //!    `persistence` ticks is in alarm; the joint with the largest r over its threshold is isolated (an
-//!    actuator fault puts its torque on its own joint's row);
+//!    actuator fault puts its torque on its own joint's row). With `joint_test`, each joint is
+//!    tested instead along the accelerations a torque on it causes on every joint (see
+//!    [`torque_test`]);
 //! 4. from `classify_min` ticks after the alarm, names the fault as soon as one type wins the fit
 //!    by `type_margin` (and at `classify_after` ticks whatever the fit says): locked (the joint holds still while its
 //!    reference moves), otherwise additive (a step or a growing torque) or loss of
@@ -47,6 +49,7 @@
 
 pub mod classify;
 pub mod payload;
+pub mod torque_test;
 pub mod window;
 
 use crate::elm::{OsElm, OsElmOptions};
@@ -59,6 +62,7 @@ use nalgebra::DMatrix;
 use payload::PayloadEstimate;
 use std::collections::VecDeque;
 use std::sync::Arc;
+use torque_test::{Nuisance, TorqueTest};
 use window::{Kernel, Window};
 
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -147,6 +151,20 @@ pub struct MonitorOptions {
     /// before).
     pub type_margin: f64,
     pub jump_sigma: f64,
+    /// Test each joint for a torque on its row along the accelerations that torque causes on
+    /// every joint (a likelihood-ratio test, see [`torque_test`]), the joints already
+    /// diagnosed with an actuator fault being nuisances, rather than on the row of M c2 alone;
+    /// an alarm's joint is then the one whose test stands highest above its noise until the
+    /// type is named. On the UR5 the test's noise is 1.6-3.5 times less (median over random
+    /// configurations). It weighs the rows of a model error by up to 20 times where the
+    /// row test weighs them by 1, so it needs a model that misses little: on the fixed
+    /// fault-tolerance benchmark, whose monitor is not told of a payload, it raised 10
+    /// diagnoses in 30 fault-free runs of the PID and SMC rows (none with the NTSM rows); off by
+    /// default. The randomised benchmark's scenarios, whose monitor weighs the payload, turn
+    /// it on: on their tuning seeds 0-399, faults detected within 20 ms 642 -> 670 of about
+    /// 707, named right 656 -> 661, detection 6.1 -> 4.5 ms median; no false alarm in
+    /// fault-free tuning seeds 0-999.
+    pub joint_test: bool,
     /// An OS-ELM learning the fault torque from (q, qd) (see the module's docs).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub learner: Option<OsElmOptions>,
@@ -175,6 +193,7 @@ impl Default for MonitorOptions {
             classify_min: 10,
             type_margin: 25.0,
             jump_sigma: 8.0,
+            joint_test: false,
             learner: None,
         }
     }
@@ -273,6 +292,15 @@ struct History {
 
 const HISTORY: usize = 512;
 
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// sum |a_k b_k|.
+fn dot_abs(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| (x * y).abs()).sum()
+}
+
 /// Joint j's effort limit (N m or N), where the model gives a finite positive one.
 fn effort_limit(model: &Model, j: usize) -> Option<f64> {
     Some(model.limits[j + 1].effort).filter(|e| e.is_finite() && *e > 0.0)
@@ -339,6 +367,16 @@ pub struct Monitor {
     measured: Vec<f64>,
     baseline_count: Vec<usize>,
     residual: Vec<f64>,
+    /// Per joint: the reference's acceleration, and the unit payload's torque, less their
+    /// baselines (what the thresholds' model and payload errors follow).
+    reference_change: Vec<f64>,
+    payload_change: Vec<f64>,
+    /// Per joint: the detector's statistic and its threshold (see `joint_statistics`).
+    statistic: Vec<f64>,
+    threshold: Vec<f64>,
+    noise: Vec<f64>,
+    nuisance: Vec<Nuisance>,
+    torque_test: TorqueTest,
     over: Vec<usize>,
     actuator_done: Vec<bool>,
     history: Vec<History>,
@@ -545,6 +583,13 @@ impl Monitor {
             measured: vec![0.0; dof],
             baseline_count: vec![0; dof],
             residual: vec![0.0; dof],
+            reference_change: vec![0.0; dof],
+            payload_change: vec![0.0; dof],
+            statistic: vec![0.0; dof],
+            threshold: vec![0.0; dof],
+            noise: vec![0.0; dof],
+            nuisance: vec![Nuisance::None; dof],
+            torque_test: TorqueTest::new(dof),
             over: vec![0; dof],
             actuator_done: vec![false; dof],
             history,
@@ -938,10 +983,13 @@ impl Monitor {
         let n = self.c2.len();
 
         let sigma_c2 = self.detector.noise_gain * self.o.noise.max(ENCODER_RESOLUTION);
-        let mut worst: Option<(usize, f64)> = None;
         for i in 0..n {
             let torque: f64 = (0..n).map(|k| self.m[(i, k)] * self.c2[k]).sum();
-            let frozen = self.alarm.as_ref().is_some_and(|a| a.joint == i);
+            // While the joint is not yet told, no baseline follows (with `joint_test`).
+            let frozen = self
+                .alarm
+                .as_ref()
+                .is_some_and(|a| a.joint == i || (self.o.joint_test && !a.named));
             // The baseline starts once every window holds real samples.
             let filled = self.tick >= self.detector_start + self.span;
             if filled {
@@ -970,39 +1018,51 @@ impl Monitor {
                 }
                 v.push_back(x);
             }
-            let noise: f64 = (0..n)
-                .map(|k| (self.m[(i, k)] * sigma_c2).powi(2))
-                .sum::<f64>()
-                .sqrt();
-            let model_error: f64 = self.o.inertia_uncertainty
-                * self.detector.step_gain
-                * (0..n)
-                    .map(|k| {
-                        self.m[(i, k)].abs() * (self.qdd_ref[k] - self.reference_baseline[k]).abs()
-                    })
-                    .sum::<f64>();
-            let payload_error = self.payload_unknown
-                * self.detector.step_gain
-                * (self.unit_payload[i] - self.unit_payload_baseline[i]).abs();
-            let threshold =
-                self.o.threshold_sigma * noise + self.floor[i] + model_error + payload_error;
-            // No alarms until the baseline has seen a window's worth of residuals.
-            let ready = self.baseline_count[i] > 2 * self.span;
+            self.reference_change[i] = self.qdd_ref[i] - self.reference_baseline[i];
+            self.payload_change[i] = self.unit_payload[i] - self.unit_payload_baseline[i];
+        }
+        self.joint_statistics(sigma_c2);
+        let weighing = self.o.payload_max > 0.0 && self.o.identify_payload && !self.payload_applied;
+        let mut worst: Option<(usize, f64)> = None;
+        let mut likeliest: Option<(usize, f64)> = None;
+        for i in 0..n {
+            let (statistic, threshold) = (self.statistic[i], self.threshold[i]);
+            let testable = !self.actuator_done[i] && self.kalman.sensor[i].is_none();
+            // The likelihood ratio's ranking: the estimate over its noise.
+            let z = statistic.abs() / self.noise[i];
+            if testable && likeliest.is_none_or(|(_, s)| z > s) {
+                likeliest = Some((i, z));
+            }
+            // No alarms until the baseline has seen a window's worth of residuals, and none
+            // on the tick a payload still to be weighed would be (the detector then starts
+            // over on the new model).
+            let ready = self.baseline_count[i] > 2 * self.span && !weighing;
             if ready && !self.actuator_done[i] && self.kalman.sensor[i].is_none() {
-                if self.residual[i].abs() > threshold {
+                if statistic.abs() > threshold {
                     self.over[i] += 1;
                 } else {
                     self.over[i] = 0;
                 }
-                let score = self.residual[i].abs() / threshold;
+                let score = statistic.abs() / threshold;
                 if self.over[i] >= self.o.persistence && worst.is_none_or(|(_, s)| score > s) {
                     worst = Some((i, score));
                 }
             }
         }
+        // Until the type is named, the alarm's joint is the likeliest (with `joint_test`, whose
+        // tests see a torque on one joint in the others' too).
+        if let (true, Some(a), Some((joint, _))) = (self.o.joint_test, &mut self.alarm, likeliest) {
+            if !a.named {
+                a.joint = joint;
+            }
+        }
         match &mut self.alarm {
             None => {
                 if let Some((joint, _)) = worst {
+                    let joint = match (self.o.joint_test, likeliest) {
+                        (true, Some((j, _))) => j,
+                        _ => joint,
+                    };
                     self.alarm = Some(Alarm {
                         joint,
                         detected: t,
@@ -1048,6 +1108,81 @@ impl Monitor {
                 }
             }
         }
+    }
+
+    /// Each joint's test statistic (the torque on its row) and threshold: with `joint_test`,
+    /// the likelihood-ratio test along the accelerations the torque causes (see
+    /// [`torque_test`]), the joints alarmed or diagnosed as faulty being nuisances; otherwise
+    /// (and where the test cannot tell the joint from the nuisances) the row of M c2.
+    fn joint_statistics(&mut self, sigma_c2: f64) {
+        self.prepare_tests();
+        for i in 0..self.residual.len() {
+            let (statistic, noise, threshold) = self.test_joint(i, sigma_c2);
+            self.statistic[i] = statistic;
+            self.noise[i] = noise;
+            self.threshold[i] = threshold;
+        }
+    }
+
+    /// The nuisances of the tests (the joints diagnosed with an actuator fault; those with a
+    /// faulty sensor), and the tests' factors at this tick.
+    fn prepare_tests(&mut self) {
+        for (k, v) in self.nuisance.iter_mut().enumerate() {
+            *v = if self.actuator_done[k] {
+                Nuisance::Torque
+            } else if self.kalman.sensor[k].is_some() {
+                Nuisance::Acceleration
+            } else {
+                Nuisance::None
+            };
+        }
+        if self.o.joint_test {
+            let (model, data) = (&self.model, &self.data);
+            self.torque_test.prepare(
+                |k, row| {
+                    row.iter_mut().for_each(|x| *x = 0.0);
+                    row[k] = 1.0;
+                    ltdl_solve(model, data, row);
+                },
+                &self.nuisance,
+            );
+        }
+    }
+
+    /// Joint i's statistic, its noise and its threshold, against the prepared nuisances.
+    fn test_joint(&mut self, i: usize, sigma_c2: f64) -> (f64, f64, f64) {
+        let n = self.residual.len();
+        let test = if self.o.joint_test {
+            self.torque_test.test(i)
+        } else {
+            None
+        };
+        // An inertia error of inertia_uncertainty M moves the accelerations by at most
+        // inertia_uncertainty times the reference's change; a payload error of
+        // payload_unknown adds that times the unit payload's torque change.
+        let (statistic, noise, inertia, payload) = match test {
+            Some(t) => (
+                dot(t.torques, &self.residual),
+                sigma_c2 * t.noise_gain,
+                dot_abs(t.accelerations, &self.reference_change),
+                dot(t.torques, &self.payload_change).abs(),
+            ),
+            None => (
+                self.residual[i],
+                (0..n)
+                    .map(|k| (self.m[(i, k)] * sigma_c2).powi(2))
+                    .sum::<f64>()
+                    .sqrt(),
+                (0..n)
+                    .map(|k| (self.m[(i, k)] * self.reference_change[k]).abs())
+                    .sum::<f64>(),
+                self.payload_change[i].abs(),
+            ),
+        };
+        let model_error = self.detector.step_gain
+            * (self.o.inertia_uncertainty * inertia + self.payload_unknown * payload);
+        let threshold = self.o.threshold_sigma * noise + self.floor[i] + model_error;
+        (statistic, noise, threshold)
     }
 
     /// The type and size of the actuator fault on `joint`, alarmed at tick `alarm_tick`; with

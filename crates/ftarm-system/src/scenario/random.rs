@@ -12,7 +12,8 @@
 //! options give the same scenario on every machine (a ChaCha8 stream; the planners are
 //! deterministic), and the scenario is a plain one: it can be saved as TOML and rerun alone.
 //! The base scenario's monitor is told the largest payload a run may carry (`payload_max`)
-//! and scales its detection floors by the joints' ratings (`floor_by_effort`).
+//! and scales its detection floors by the joints' ratings (`floor_by_effort`) and tests each
+//! joint along the accelerations its torque causes (`joint_test`).
 
 use super::{FaultKindName, FaultSpec, JointRef, ProfileName, Scenario, SceneSpec, TaskSpec};
 use crate::error::{Result, field};
@@ -295,8 +296,10 @@ pub fn random_fault_scenario(seed: u64, options: &FaultDrawOptions) -> Result<Sc
     // The monitor is told the largest payload a run may carry, not the one it carries.
     s.monitor.payload_max = options.payload[1];
     // It weighs that payload, so its model misses little on the light joints: their floors
-    // follow their ratings.
+    // follow their ratings, and each joint is tested along the accelerations its torque
+    // causes on all of them.
     s.monitor.floor_by_effort = true;
+    s.monitor.joint_test = true;
     // Within a scenario's seeds (MAX_SEED = 2^63 - 1).
     s.simulation.seed = rng.random::<u64>() >> 1;
     let model = std::sync::Arc::new(s.robot.load(&s.base_dir)?);
