@@ -253,19 +253,14 @@ def test_the_monitor_over_many_drawn_runs():
     assert sum(r["false_alarms"] for r in free) == 0
 
 
-def test_the_generators_monitor_scales_its_floors_by_effort_and_the_default_does_not():
-    assert ftarm.MonitorOptions().to_dict()["floor_by_effort"] is False
+@pytest.mark.parametrize("option", ["floor_by_effort", "joint_test"])
+def test_the_generators_monitor_turns_on_what_the_default_leaves_off(option):
+    # floor_by_effort: the floors scaled by each joint's rating; joint_test: each joint tested
+    # along the accelerations its torque causes. Both need the payload the generator's
+    # monitor weighs.
+    assert ftarm.MonitorOptions().to_dict()[option] is False
     for seed in (0, 10000):
-        assert ftarm.Scenario.random_faults(seed).to_dict()["monitor"]["floor_by_effort"] is True
+        assert ftarm.Scenario.random_faults(seed).to_dict()["monitor"][option] is True
     for bad in ("yes", 1.5, None):
-        with pytest.raises(ftarm.Error, match="floor_by_effort"):
-            ftarm.MonitorOptions(floor_by_effort=bad)
-
-
-def test_the_generators_monitor_tests_each_joint_along_its_accelerations_and_the_default_does_not():
-    assert ftarm.MonitorOptions().to_dict()["joint_test"] is False
-    for seed in (0, 10000):
-        assert ftarm.Scenario.random_faults(seed).to_dict()["monitor"]["joint_test"] is True
-    for bad in ("yes", 1.5, None):
-        with pytest.raises(ftarm.Error, match="joint_test"):
-            ftarm.MonitorOptions(joint_test=bad)
+        with pytest.raises(ftarm.Error, match=option):
+            ftarm.MonitorOptions(**{option: bad})

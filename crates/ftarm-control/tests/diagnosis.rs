@@ -350,6 +350,29 @@ fn the_monitor_weighs_an_unknown_payload_and_its_model_carries_it() {
     }
 }
 
+/// The first fault's detection delay under the default monitor and under `monitor`, which
+/// must leave the fault-free run quiet and raise no false alarm with the faults.
+fn delays_by_default_and_with(
+    faults: &[Fault],
+    seed: u64,
+    monitor: &MonitorOptions,
+) -> (Option<f64>, Option<f64>) {
+    let quiet = run_with(&[], seed, monitor.clone());
+    assert!(
+        quiet.diagnoses.is_empty(),
+        "seed {seed}: {:?}",
+        quiet.diagnoses
+    );
+    let by_default = run(faults, seed).diagnosis_report();
+    let with = run_with(faults, seed, monitor.clone()).diagnosis_report();
+    assert!(with.false_alarms.is_empty(), "seed {seed}: {with:?}");
+    println!("seed {seed}: default {by_default:?}, with the option {with:?}");
+    (
+        by_default.faults[0].detection_delay,
+        with.faults[0].detection_delay,
+    )
+}
+
 #[test]
 fn with_floors_by_effort_a_light_joint_alarms_at_its_own_scale() {
     // A 0.2 N m step on wrist 3 (rated 28 N m, the shoulders 150): missed with one 1 N m
@@ -361,25 +384,10 @@ fn with_floors_by_effort_a_light_joint_alarms_at_its_own_scale() {
         ..MonitorOptions::default()
     };
     for seed in 0..3 {
-        let quiet = run_with(&[], seed, scaled.clone());
+        let (one, by_effort) = delays_by_default_and_with(&faults, seed, &scaled);
+        assert!(one.is_none(), "seed {seed}: {one:?}");
         assert!(
-            quiet.diagnoses.is_empty(),
-            "seed {seed}: {:?}",
-            quiet.diagnoses
-        );
-        let one = run(&faults, seed).diagnosis_report();
-        assert!(
-            one.faults[0].detection_delay.is_none(),
-            "seed {seed}: {one:?}"
-        );
-        let by_effort = run_with(&faults, seed, scaled.clone()).diagnosis_report();
-        let delay = by_effort.faults[0].detection_delay;
-        assert!(
-            delay.is_some_and(|d| d < 0.05),
-            "seed {seed}: {by_effort:?}"
-        );
-        assert!(
-            by_effort.false_alarms.is_empty(),
+            by_effort.is_some_and(|d| d < 0.05),
             "seed {seed}: {by_effort:?}"
         );
     }
@@ -389,37 +397,18 @@ fn with_floors_by_effort_a_light_joint_alarms_at_its_own_scale() {
 fn the_joint_test_finds_a_small_step_sooner_than_the_row_test_on_the_joint_it_is_on() {
     // A 2 N m step on the elbow (its test's noise is about three times less along the
     // accelerations it causes than on the row of M c2): found on the elbow within 20 ms with
-    // the joint test, later with the row test; fault-free runs stay quiet with it.
+    // the joint test (12-16 ms on seeds 0-2), later with the row test (23-27 ms); fault-free
+    // runs stay quiet with it.
     let faults = [step(FaultKind::Additive { magnitude: 2.0 }, 2, 0.8)];
     let tested = MonitorOptions {
         joint_test: true,
         ..MonitorOptions::default()
     };
     for seed in 0..3 {
-        let quiet = run_with(&[], seed, tested.clone());
+        let (by_row, by_joint) = delays_by_default_and_with(&faults, seed, &tested);
+        assert!(by_row.is_none_or(|d| d > 0.02), "seed {seed}: {by_row:?}");
         assert!(
-            quiet.diagnoses.is_empty(),
-            "seed {seed}: {:?}",
-            quiet.diagnoses
-        );
-        let by_row = run(&faults, seed).diagnosis_report();
-        let by_joint = run_with(&faults, seed, tested.clone()).diagnosis_report();
-        println!(
-            "seed {seed}: row {:?}, joint {:?}",
-            by_row.faults[0].detection_delay, by_joint.faults[0].detection_delay
-        );
-        assert!(
-            by_row.faults[0].detection_delay.is_none_or(|d| d > 0.02),
-            "seed {seed}: {by_row:?}"
-        );
-        assert!(
-            by_joint.faults[0]
-                .detection_delay
-                .is_some_and(|d| d <= 0.02),
-            "seed {seed}: {by_joint:?}"
-        );
-        assert!(
-            by_joint.false_alarms.is_empty(),
+            by_joint.is_some_and(|d| d <= 0.02),
             "seed {seed}: {by_joint:?}"
         );
     }
