@@ -374,7 +374,8 @@ pub struct Monitor {
     /// Per joint: the detector's statistic and its threshold (see `joint_statistics`).
     statistic: Vec<f64>,
     threshold: Vec<f64>,
-    noise: Vec<f64>,
+    /// Per joint: the statistic's noise (standard deviation, N m).
+    statistic_noise: Vec<f64>,
     nuisance: Vec<Nuisance>,
     torque_test: TorqueTest,
     over: Vec<usize>,
@@ -587,7 +588,7 @@ impl Monitor {
             payload_change: vec![0.0; dof],
             statistic: vec![0.0; dof],
             threshold: vec![0.0; dof],
-            noise: vec![0.0; dof],
+            statistic_noise: vec![0.0; dof],
             nuisance: vec![Nuisance::None; dof],
             torque_test: TorqueTest::new(dof),
             over: vec![0; dof],
@@ -1029,7 +1030,7 @@ impl Monitor {
             let (statistic, threshold) = (self.statistic[i], self.threshold[i]);
             let testable = !self.actuator_done[i] && self.kalman.sensor[i].is_none();
             // The likelihood ratio's ranking: the estimate over its noise.
-            let z = statistic.abs() / self.noise[i];
+            let z = statistic.abs() / self.statistic_noise[i];
             if testable && likeliest.is_none_or(|(_, s)| z > s) {
                 likeliest = Some((i, z));
             }
@@ -1112,14 +1113,15 @@ impl Monitor {
 
     /// Each joint's test statistic (the torque on its row) and threshold: with `joint_test`,
     /// the likelihood-ratio test along the accelerations the torque causes (see
-    /// [`torque_test`]), the joints alarmed or diagnosed as faulty being nuisances; otherwise
-    /// (and where the test cannot tell the joint from the nuisances) the row of M c2.
+    /// [`torque_test`]), the joints diagnosed with an actuator fault or a faulty sensor being
+    /// nuisances; otherwise (and where the test cannot tell the joint from the nuisances) the
+    /// row of M c2.
     fn joint_statistics(&mut self, sigma_c2: f64) {
         self.prepare_tests();
         for i in 0..self.residual.len() {
             let (statistic, noise, threshold) = self.test_joint(i, sigma_c2);
             self.statistic[i] = statistic;
-            self.noise[i] = noise;
+            self.statistic_noise[i] = noise;
             self.threshold[i] = threshold;
         }
     }
@@ -1127,6 +1129,9 @@ impl Monitor {
     /// The nuisances of the tests (the joints diagnosed with an actuator fault; those with a
     /// faulty sensor), and the tests' factors at this tick.
     fn prepare_tests(&mut self) {
+        if !self.o.joint_test {
+            return;
+        }
         for (k, v) in self.nuisance.iter_mut().enumerate() {
             *v = if self.actuator_done[k] {
                 Nuisance::Torque
@@ -1136,17 +1141,15 @@ impl Monitor {
                 Nuisance::None
             };
         }
-        if self.o.joint_test {
-            let (model, data) = (&self.model, &self.data);
-            self.torque_test.prepare(
-                |k, row| {
-                    row.iter_mut().for_each(|x| *x = 0.0);
-                    row[k] = 1.0;
-                    ltdl_solve(model, data, row);
-                },
-                &self.nuisance,
-            );
-        }
+        let (model, data) = (&self.model, &self.data);
+        self.torque_test.prepare(
+            |k, row| {
+                row.iter_mut().for_each(|x| *x = 0.0);
+                row[k] = 1.0;
+                ltdl_solve(model, data, row);
+            },
+            &self.nuisance,
+        );
     }
 
     /// Joint i's statistic, its noise and its threshold, against the prepared nuisances.
