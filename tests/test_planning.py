@@ -397,3 +397,25 @@ def test_the_narrow_passage_fallback_does_not_depend_on_thread_count():
         env = dict(os.environ, RAYON_NUM_THREADS=threads)
         outs.append(subprocess.run([sys.executable, "-c", script], env=env, capture_output=True, check=True).stdout)
     assert len(outs[0]) > 8 * 6 * 8 and outs[0] == outs[1]
+
+
+@pytest.mark.parametrize("weights", [[0.5, 0.0, 0.5], [0.0, 0.0, 1.0]])
+def test_with_mesh_links_the_refined_path_is_proven_although_its_steps_were_only_screened(erd_share, weights):
+    # With example-robot-data's UR5 (convex hulls), IASA's refinement screens each step's edges
+    # by plain checks and proves the path it found. In the hot cell at these weights that path
+    # grazes a wall between the screen's checks, and the search runs again: the plan returned
+    # must have no edge in contact, checked densely.
+    base = erd_share / "example-robot-data/robots/ur_description"
+    robot = ftarm.Robot.from_urdf(str(base / "urdf/ur5_robot.urdf"), package_dirs=[str(erd_share)])
+    scenario = ftarm.Scenario.builtin("hotcell")
+    spec, scene = scenario.to_dict(), scenario.scene()
+    options = {k: v for k, v in spec["planner"]["iastar"].items() if k != "search_ratio"}
+    world = ftarm.CollisionWorld(robot, scene)
+    res = ftarm.plan(
+        robot, scene, spec["task"]["start"], spec["task"]["goal"], planner={"iastar": dict(options, weights=weights)}, world=world
+    )
+    assert res.success, res.reason
+    path = np.asarray(res.path)
+    for a, b in zip(path[:-1], path[1:]):
+        assert world.check_edge(a, b).free
+        assert world.check_edge(a, b, mode="sampled", resolution=0.0005).free

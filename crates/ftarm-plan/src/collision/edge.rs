@@ -148,6 +148,41 @@ impl CollisionData {
         self.check_certified(world, qa, qb, tube)
     }
 
+    /// Whether the plain checks at most `resolution` apart (in every joint) inside the edge
+    /// qa -> qb find no collision, under the promise of
+    /// [`check_edge_after_move`](Self::check_edge_after_move) (only the pairs joint `moved`
+    /// moves are checked). The ends are not checked. A screen, not a proof: what passes it
+    /// must still be certified.
+    pub(crate) fn screen_edge_after_move(
+        &mut self,
+        world: &CollisionWorld,
+        qa: &[f64],
+        qb: &[f64],
+        resolution: f64,
+        moved: usize,
+    ) -> bool {
+        let span = qa
+            .iter()
+            .zip(qb)
+            .map(|(a, b)| (b - a).abs())
+            .fold(0.0, f64::max);
+        let n = ((span / resolution).ceil() as usize).max(1);
+        let top = n.next_power_of_two();
+        let strides = std::iter::successors(Some(top / 2), |s| (*s > 1).then_some(*s / 2))
+            .filter(|s| *s >= 1)
+            .flat_map(|stride| (stride..n).step_by(2 * stride));
+        for k in strides {
+            self.set_q(qa, qb, k as f64 / n as f64);
+            let q = std::mem::take(&mut self.q);
+            let hit = self.first_collision_after_move(world, &q, moved);
+            self.q = q;
+            if hit.is_some() {
+                return false;
+            }
+        }
+        true
+    }
+
     fn set_q(&mut self, qa: &[f64], qb: &[f64], s: f64) {
         for ((x, a), b) in self.q.iter_mut().zip(qa).zip(qb) {
             *x = a + s * (b - a);

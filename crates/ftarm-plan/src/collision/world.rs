@@ -536,6 +536,12 @@ impl CollisionWorld {
         &self.pair_reach[p * d..(p + 1) * d]
     }
 
+    /// Whether any object is a mesh (a convex hull or a triangle mesh), whose distance bounds
+    /// come from iterative queries rather than closed forms.
+    pub(crate) fn has_meshes(&self) -> bool {
+        self.objects.iter().any(|o| o.costly)
+    }
+
     /// Whether joint `moved` (0-based) can change pair p's distance: it carries one of the
     /// objects and not the other, which is not a solid of revolution about its axis (the
     /// pair's rate bound for it is not 0). A `moved` that names no joint moves every pair.

@@ -3,9 +3,17 @@
 //! The path is first split so that no edge is longer than `spacing`; then each interior
 //! waypoint in turn tries a step of +-`step` in each joint, and keeps the first that lowers the
 //! Eq. 1 cost of its two edges (sampled as the shortcuts sample them) while the waypoint stays
-//! free and within the limits and both edges certify. A sweep over the path that keeps no step
-//! halves the step, down to `min_step`. Deterministic: no sampling, no clock (the sweeps are
-//! counted), so a query gives the same path on any machine.
+//! free and within the limits and both edges pass the edge check. A sweep over the path that
+//! keeps no step halves the step, down to `min_step`. Deterministic: no sampling, no clock (the
+//! sweeps are counted), so a query gives the same path on any machine.
+//!
+//! Under the certified edge check with mesh shapes, a step's edges are first only screened
+//! (plain checks [`SCREEN`] apart), and the path found is then proven edge by edge: most steps
+//! are moved again later, so proving each as it is taken (two certified edges per step) was
+//! most of the search's time on mesh arms. An edge that does not prove (a graze between the screen's
+//! checks) sends the search back to the path it started from, its waypoints' steps proven as
+//! they are taken; if another edge then fails, every step is. The path returned is always
+//! proven free.
 //!
 //! What keeps it cheap without changing what it finds: a waypoint whose steps all failed
 //! waits until a neighbour moves (a step's outcome depends on the waypoint, its neighbours and
@@ -104,10 +112,10 @@ pub fn refine(
     sample: f64,
     options: &RefineOptions,
 ) -> (Vec<Vec<f64>>, f64) {
-    let mut p = split(path, options.spacing);
+    let p = split(path, options.spacing);
     // The terms at each waypoint, measured once: an edge's last sample is its end.
-    let mut at: Vec<PointCost> = p.iter().map(|q| costs.weighed_at(cd, q)).collect();
-    let mut edge: Vec<f64> = (0..p.len() - 1)
+    let at: Vec<PointCost> = p.iter().map(|q| costs.weighed_at(cd, q)).collect();
+    let edge: Vec<f64> = (0..p.len() - 1)
         .map(|k| {
             edge_cost(
                 costs,
@@ -126,6 +134,84 @@ pub fn refine(
         let total = edge.iter().sum();
         return (p, total);
     }
+    let mut memo = Memo {
+        sample,
+        points: FxHashMap::default(),
+        edges: FxHashMap::default(),
+        key: Vec::new(),
+    };
+    // Each step proven as it is taken costs most of the search where the shapes are meshes
+    // (two certified edges per step, most of them moved again later, each distance bound an
+    // iterative query). There steps are screened instead, and the path found is proven; where
+    // an edge does not prove, the search is run again with its waypoints' steps proven, then
+    // with every step's (the proof by construction). Primitives' bounds are closed forms: a
+    // search run again would cost more than the proofs it saves.
+    let screened = mode == EdgeMode::Certified && world.has_meshes();
+    let mut careful = vec![!screened; p.len()];
+    let mut first_attempt = true;
+    loop {
+        let every_step_proven = careful.iter().all(|&c| c);
+        let (mut q, mut at_q, mut edge_q) = (p.clone(), at.clone(), edge.clone());
+        let moved = search(
+            world,
+            cd,
+            costs,
+            &mut memo,
+            &mut q,
+            &mut at_q,
+            &mut edge_q,
+            mode,
+            &careful,
+            options,
+        );
+        let blocked: Vec<usize> = if every_step_proven {
+            Vec::new()
+        } else {
+            (0..q.len() - 1)
+                .filter(|&k| {
+                    (moved[k] || moved[k + 1]) && !cd.check_edge(world, &q[k], &q[k + 1], mode).free
+                })
+                .collect()
+        };
+        if blocked.is_empty() {
+            let total = edge_q.iter().sum();
+            return (q, total);
+        }
+        if first_attempt {
+            for k in blocked {
+                careful[k] = true;
+                careful[k + 1] = true;
+            }
+        } else {
+            careful.fill(true);
+        }
+        first_attempt = false;
+    }
+}
+
+/// The spacing of the plain checks that screen a step's edges in the search (rad, in every
+/// joint): half the lattice's default step. Set before measuring; finer screens (0.025 and
+/// 0.0125 rad) left the same hot-cell edges unproven.
+const SCREEN: f64 = 0.05;
+
+/// The pattern search on `p` (with its waypoints' terms `at` and edge costs `edge`): each
+/// step's waypoint checked exactly; its edges, for `careful` waypoints, proven under `mode`
+/// (a proof where the edges it changes were proven), for the others screened by plain checks
+/// [`SCREEN`] apart. Returns which waypoints moved.
+#[allow(clippy::too_many_arguments)]
+fn search(
+    world: &CollisionWorld,
+    cd: &mut CollisionData,
+    costs: &mut CostModel<'_>,
+    memo: &mut Memo,
+    p: &mut [Vec<f64>],
+    at: &mut [PointCost],
+    edge: &mut [f64],
+    mode: EdgeMode,
+    careful: &[bool],
+    options: &RefineOptions,
+) -> Vec<bool> {
+    let sample = memo.sample;
     let (lo, hi) = (
         world.model.lower_limits().to_vec(),
         world.model.upper_limits().to_vec(),
@@ -138,12 +224,7 @@ pub fn refine(
     // trial's outcome depends on the three waypoints and the step alone).
     let mut settled = vec![false; p.len()];
     let mut look = FirstLook::default();
-    let mut memo = Memo {
-        sample,
-        points: FxHashMap::default(),
-        edges: FxHashMap::default(),
-        key: Vec::new(),
-    };
+    let mut changed = vec![false; p.len()];
     for _ in 0..options.max_sweeps {
         let mut kept = false;
         for i in 1..p.len() - 1 {
@@ -201,15 +282,23 @@ pub fn refine(
                     };
                     // The trial point and its edges differ from the free waypoint and its
                     // free edges in joint j alone.
-                    if c0 + c1 >= before - 1e-12
-                        || cd.in_collision_after_move(world, &trial, j)
-                        || !cd
-                            .check_edge_after_move(world, &p[i - 1], &trial, mode, j)
-                            .free
-                        || !cd
-                            .check_edge_after_move(world, &trial, &p[i + 1], mode, j)
-                            .free
-                    {
+                    if c0 + c1 >= before - 1e-12 || cd.in_collision_after_move(world, &trial, j) {
+                        continue;
+                    }
+                    let free = match careful[i] {
+                        true => {
+                            cd.check_edge_after_move(world, &p[i - 1], &trial, mode, j)
+                                .free
+                                && cd
+                                    .check_edge_after_move(world, &trial, &p[i + 1], mode, j)
+                                    .free
+                        }
+                        false => {
+                            cd.screen_edge_after_move(world, &p[i - 1], &trial, SCREEN, j)
+                                && cd.screen_edge_after_move(world, &trial, &p[i + 1], SCREEN, j)
+                        }
+                    };
+                    if !free {
                         continue;
                     }
                     p[i].copy_from_slice(&trial);
@@ -218,6 +307,7 @@ pub fn refine(
                     edge[i] = c1;
                     kept = true;
                     moved = true;
+                    changed[i] = true;
                     break;
                 }
             }
@@ -236,8 +326,7 @@ pub fn refine(
             }
         }
     }
-    let total = edge.iter().sum();
-    (p, total)
+    changed
 }
 
 /// The terms at the trial points and the costs of the trial edges measured so far, by their
