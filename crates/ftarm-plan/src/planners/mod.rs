@@ -254,6 +254,12 @@ pub(crate) fn sole_moved_joint(a: &[f64], b: &[f64]) -> usize {
     moved
 }
 
+/// The spacing of the plain checks that screen an edge before (or instead of) its certificate
+/// where the shapes are meshes (rad, in every joint): half the lattice's default step. Set
+/// before measuring; in the refinement, finer screens (0.025 and 0.0125 rad) left the same
+/// hot-cell edges unproven.
+pub(crate) const SCREEN: f64 = 0.05;
+
 pub(crate) fn distance(a: &[f64], b: &[f64]) -> f64 {
     a.iter()
         .zip(b)

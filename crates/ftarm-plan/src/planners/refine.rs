@@ -30,8 +30,8 @@
 //! obstacle.
 
 use super::cost::{CostModel, PointCost, Unmeasured};
-use super::distance;
 use super::shortcut::pieces;
+use super::{SCREEN, distance};
 use crate::collision::{CollisionData, CollisionWorld, EdgeMode};
 use rustc_hash::FxHashMap;
 
@@ -188,11 +188,6 @@ pub fn refine(
         first_attempt = false;
     }
 }
-
-/// The spacing of the plain checks that screen a step's edges in the search (rad, in every
-/// joint): half the lattice's default step. Set before measuring; finer screens (0.025 and
-/// 0.0125 rad) left the same hot-cell edges unproven.
-const SCREEN: f64 = 0.05;
 
 /// The pattern search on `p` (with its waypoints' terms `at` and edge costs `edge`): each
 /// step's waypoint checked exactly; its edges, for `careful` waypoints, proven under `mode`

@@ -4,7 +4,7 @@
 //! few that are kept are checked by the caller's `edge_free` (lazy A*).
 
 use super::cost::CostModel;
-use super::distance;
+use super::{SCREEN, distance};
 use crate::collision::{CollisionData, CollisionWorld, EdgeMode};
 
 /// Eq. 1 cost of the straight segment a -> b, in pieces no longer than `step` per joint.
@@ -73,6 +73,9 @@ pub fn shortcut(
         let c = segment_cost(costs, cd, &w[0], &w[1], step);
         prefix.push(prefix.last().unwrap() + c);
     }
+    // With meshes a jump that collides between its probes costs more to refute by its
+    // certificate than by plain checks: those come first (a hit there is a hit).
+    let screen = mode == EdgeMode::Certified && world.has_meshes();
     let last = path.len() - 1;
     let mut out = vec![path[0].clone()];
     let mut total = 0.0;
@@ -86,7 +89,8 @@ pub fn shortcut(
                 continue;
             }
             // The cheapest test first: a certified check's plain probes, then the cost, then
-            // the certificate (a free long edge costs more to certify than to cost).
+            // (with meshes, after the screen) the certificate (a free long edge costs more to
+            // certify than to cost).
             let free_so_far = match mode {
                 EdgeMode::Certified => cd.probe_edge(world, &path[i], &path[j]).is_ok(),
                 EdgeMode::Sampled { .. } => cd.check_edge(world, &path[i], &path[j], mode).free,
@@ -97,7 +101,15 @@ pub fn shortcut(
             let c = segment_cost(costs, cd, &path[i], &path[j], step);
             if c <= prefix[j] - prefix[i] + 1e-12
                 && (mode != EdgeMode::Certified
-                    || cd.certify_edge(world, &path[i], &path[j], &[]).free)
+                    || ((!screen
+                        || cd.screen_edge_after_move(
+                            world,
+                            &path[i],
+                            &path[j],
+                            SCREEN,
+                            usize::MAX,
+                        ))
+                        && cd.certify_edge(world, &path[i], &path[j], &[]).free))
             {
                 next = j;
                 next_cost = c;
