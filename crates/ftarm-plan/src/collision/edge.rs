@@ -64,6 +64,25 @@ pub struct EdgeCheck {
     pub evaluations: usize,
 }
 
+/// The pieces a sampled check cuts qa -> qb into: none longer than `resolution` in any joint.
+fn sampled_pieces(qa: &[f64], qb: &[f64], resolution: f64) -> usize {
+    let span = qa
+        .iter()
+        .zip(qb)
+        .map(|(a, b)| (b - a).abs())
+        .fold(0.0, f64::max);
+    ((span / resolution).ceil() as usize).max(1)
+}
+
+/// The interior sample indices 1..n of an edge cut into n pieces, in halving strides (the
+/// middle first), generated as they are checked (an edge may take millions of samples).
+fn halving_strides(n: usize) -> impl Iterator<Item = usize> {
+    let top = n.next_power_of_two();
+    std::iter::successors(Some(top / 2), |s| (*s > 1).then_some(*s / 2))
+        .filter(|s| *s >= 1)
+        .flat_map(move |stride| (stride..n).step_by(2 * stride))
+}
+
 /// Joint travel (rad) per plain probe before a certified check, up to seven probes.
 const PROBE_SPACING: f64 = 0.15;
 
@@ -161,17 +180,8 @@ impl CollisionData {
         resolution: f64,
         moved: usize,
     ) -> bool {
-        let span = qa
-            .iter()
-            .zip(qb)
-            .map(|(a, b)| (b - a).abs())
-            .fold(0.0, f64::max);
-        let n = ((span / resolution).ceil() as usize).max(1);
-        let top = n.next_power_of_two();
-        let strides = std::iter::successors(Some(top / 2), |s| (*s > 1).then_some(*s / 2))
-            .filter(|s| *s >= 1)
-            .flat_map(|stride| (stride..n).step_by(2 * stride));
-        for k in strides {
+        let n = sampled_pieces(qa, qb, resolution);
+        for k in halving_strides(n) {
             self.set_q(qa, qb, k as f64 / n as f64);
             let q = std::mem::take(&mut self.q);
             let hit = self.first_collision_after_move(world, &q, moved);
@@ -196,20 +206,10 @@ impl CollisionData {
         qb: &[f64],
         resolution: f64,
     ) -> EdgeCheck {
-        let span = qa
-            .iter()
-            .zip(qb)
-            .map(|(a, b)| (b - a).abs())
-            .fold(0.0, f64::max);
-        let n = ((span / resolution).ceil() as usize).max(1);
+        let n = sampled_pieces(qa, qb, resolution);
         let mut evaluations = 0;
-        // Endpoints first, then halving strides, so a collision is found early; generated as
-        // they are checked (an edge may take millions of samples).
-        let top = n.next_power_of_two();
-        let strides = std::iter::successors(Some(top / 2), |s| (*s > 1).then_some(*s / 2))
-            .filter(|s| *s >= 1)
-            .flat_map(|stride| (stride..n).step_by(2 * stride));
-        for k in [0, n].into_iter().chain(strides) {
+        // Endpoints first, then halving strides, so a collision is found early.
+        for k in [0, n].into_iter().chain(halving_strides(n)) {
             let s = k as f64 / n as f64;
             self.set_q(qa, qb, s);
             let q = std::mem::take(&mut self.q);
