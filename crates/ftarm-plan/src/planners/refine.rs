@@ -10,10 +10,10 @@
 //! Under the certified edge check with mesh shapes, a step's edges are first only screened
 //! (plain checks [`SCREEN`] apart), and the path found is then proven edge by edge: most steps
 //! are moved again later, so proving each as it is taken (two certified edges per step) was
-//! most of the search's time on mesh arms. An edge that does not prove (a graze between the screen's
-//! checks) sends the search back to the path it started from, its waypoints' steps proven as
-//! they are taken; if another edge then fails, every step is. The path returned is always
-//! proven free.
+//! most of the search's time on mesh arms. An edge that does not prove (a graze between the
+//! screen's checks) sends the search back to the path it started from, its waypoints' steps
+//! proven as they are taken; if another edge then fails, every step is. The path returned is
+//! always proven free.
 //!
 //! What keeps it cheap without changing what it finds: a waypoint whose steps all failed
 //! waits until a neighbour moves (a step's outcome depends on the waypoint, its neighbours and
