@@ -65,7 +65,7 @@ pub struct EdgeCheck {
 }
 
 /// The pieces a sampled check cuts qa -> qb into: none longer than `resolution` in any joint.
-fn sampled_pieces(qa: &[f64], qb: &[f64], resolution: f64) -> usize {
+pub(crate) fn sampled_pieces(qa: &[f64], qb: &[f64], resolution: f64) -> usize {
     let span = qa
         .iter()
         .zip(qb)

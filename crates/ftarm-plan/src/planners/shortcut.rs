@@ -34,14 +34,10 @@ pub fn segment_cost(
     total
 }
 
-/// The pieces [`segment_cost`] samples a -> b in: none longer than `step` in any joint.
+/// The pieces [`segment_cost`] samples a -> b in: none longer than `step` in any joint (as a
+/// sampled edge check cuts it).
 pub(crate) fn pieces(a: &[f64], b: &[f64], step: f64) -> usize {
-    let span = a
-        .iter()
-        .zip(b)
-        .map(|(x, y)| (y - x).abs())
-        .fold(0.0, f64::max);
-    ((span / step).ceil() as usize).max(1)
+    crate::collision::edge::sampled_pieces(a, b, step)
 }
 
 /// The shortcut path and its Eq. 1 cost; `None` as soon as `edge_free(cd, k)` finds that the
