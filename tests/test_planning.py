@@ -399,6 +399,21 @@ def test_the_narrow_passage_fallback_does_not_depend_on_thread_count():
     assert len(outs[0]) > 8 * 6 * 8 and outs[0] == outs[1]
 
 
+def test_a_fallback_started_beside_a_lattice_search_that_then_succeeds_changes_nothing():
+    # On seed3boxes the length-only lattice search finds its path after a few dozen
+    # expansions. With a budget of 100, the RRT-Connect fallback starts beside it after 20 and
+    # is stopped when the search succeeds; with the default budget it never starts. The path
+    # is the lattice's either way.
+    robot, scene = ftarm.Robot.builtin("ur5"), ftarm.Scene.builtin("seed3boxes")
+    world = ftarm.CollisionWorld(robot, scene)
+    paths = []
+    for budget in (100, 5000):
+        res = ftarm.plan(robot, scene, planner={"iastar": {"weights": [1, 0, 0], "search_expansions": budget}}, world=world)
+        assert res.success and 20 < res.stats["nodes_expanded"] < 100, res.stats
+        paths.append(np.asarray(res.path))
+    assert len(paths[0]) > 2 and np.array_equal(paths[0], paths[1])
+
+
 @pytest.mark.parametrize("weights", [[0.5, 0.0, 0.5], [0.0, 0.0, 1.0]])
 def test_with_mesh_links_the_refined_path_is_proven_although_its_steps_were_only_screened(erd_share, weights):
     # With example-robot-data's UR5 (convex hulls), IASA's refinement screens each step's edges

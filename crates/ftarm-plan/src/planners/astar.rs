@@ -34,7 +34,7 @@ use super::refine::{RefineOptions, refine, split};
 use super::rrt::{RrtOptions, Sampler};
 use super::search::{Graph, NO_PARENT, Popped, Search, astar};
 use super::shortcut::{segment_cost, shortcut};
-use super::{PlanResult, PlanStatus, StopCondition, distance, sole_moved_joint};
+use super::{Halt, PlanResult, PlanStatus, StopCondition, distance, sole_moved_joint};
 use crate::collision::{CollisionData, CollisionWorld, EdgeMode};
 use crate::dose::DoseField;
 use crate::dose_points::{ArmPoints, DosePoint};
@@ -43,6 +43,8 @@ use hashbrown::HashTable;
 use rayon::prelude::*;
 use rustc_hash::{FxHashSet, FxHasher};
 use std::hash::{Hash, Hasher};
+use std::sync::OnceLock;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 /// Options of the lattice A* planners.
@@ -248,8 +250,35 @@ impl Lattice<'_> {
 
 /// The lattice as the search's graph, with what evaluating a node needs. Edges are not
 /// checked here (only those of a path found, after the search).
-struct LatticeGraph<'s, 'a, 'w> {
+/// A call made once, when the lattice searches of one plan have expanded `at` nodes in all
+/// (or when `pass` is called first): the start of the RRT-Connect fallback beside them.
+struct Milestone<'m> {
+    at: usize,
+    expanded: usize,
+    reached: Option<Box<dyn FnOnce() + Send + 'm>>,
+}
+
+impl Milestone<'_> {
+    /// One more expansion.
+    fn count(&mut self) {
+        self.expanded += 1;
+        if self.expanded >= self.at {
+            self.pass();
+        }
+    }
+
+    /// The call, unless it was made already.
+    fn pass(&mut self) {
+        if let Some(f) = self.reached.take() {
+            f();
+        }
+    }
+}
+
+struct LatticeGraph<'s, 'a, 'w, 'm> {
     lattice: &'s mut Lattice<'a>,
+    /// Counts the expansions, across the searches of one plan.
+    milestone: &'s mut Milestone<'m>,
     world: &'w CollisionWorld,
     cd: &'s mut CollisionData,
     costs: &'s mut CostModel<'w>,
@@ -263,7 +292,7 @@ struct LatticeGraph<'s, 'a, 'w> {
     scratch_key: Vec<i32>,
 }
 
-impl Graph for LatticeGraph<'_, '_, '_> {
+impl Graph for LatticeGraph<'_, '_, '_, '_> {
     fn len(&self) -> usize {
         self.lattice.nodes.len()
     }
@@ -301,6 +330,7 @@ impl Graph for LatticeGraph<'_, '_, '_> {
     }
 
     fn expand(&mut self, node: usize, out: &mut Vec<(usize, f64)>) {
+        self.milestone.count();
         let l = &mut *self.lattice;
         let dof = l.start.len();
         self.base_q.clear();
@@ -528,105 +558,152 @@ fn plan_routed(
     let mut untightened: Option<Vec<Vec<f64>>> = None;
     // Edges proven free, so a search that finds them again does not check them twice.
     let mut proven: FxHashSet<(usize, usize)> = FxHashSet::default();
-    loop {
-        if budget == 0 {
-            // No Eq. 1 search: the straight edge or the length-only path, refined.
-            match direct.take() {
-                Some((p, c)) => {
-                    (result.path, result.cost, result.status) = (p, c, PlanStatus::Solved);
-                    route = Route::Direct;
-                    gave_up = true;
+    // At length only, the RRT-Connect fallback starts beside the lattice search once that has
+    // spent `FALLBACK_START` of its expansions, on a second thread where the pool has one: in
+    // a narrow passage or on a long motion the search spends them in vain (on the shelf, about
+    // half the planning time). It is stopped as soon as the search ends otherwise, and used
+    // only where the sequential order would have run it: the same path on one thread or two.
+    let speculate = falls_back && !uses_terms && budget > 0;
+    let cancel = AtomicBool::new(false);
+    let fallback_limit = (options.time_limit - t0.elapsed().as_secs_f64()).max(1e-3);
+    let speculative: OnceLock<Result<PlanResult>> = OnceLock::new();
+    rayon::scope(|scope| {
+        let mut milestone = Milestone {
+            at: if speculate {
+                ((budget as f64 * FALLBACK_START).ceil() as usize).max(1)
+            } else {
+                usize::MAX
+            },
+            expanded: 0,
+            reached: speculate.then(|| {
+                let mut fc = costs.clone();
+                let (cancel, speculative) = (&cancel, &speculative);
+                Box::new(move || {
+                    scope.spawn(move |_| {
+                        let mut fd = CollisionData::new(world);
+                        let r = sampled_path(
+                            world,
+                            &mut fd,
+                            &mut fc,
+                            start,
+                            goal,
+                            fallback_limit,
+                            options,
+                            Some(cancel),
+                        );
+                        let _ = speculative.set(r);
+                    })
+                }) as Box<dyn FnOnce() + Send + '_>
+            }),
+        };
+        loop {
+            if budget == 0 {
+                // No Eq. 1 search: the straight edge or the length-only path, refined.
+                match direct.take() {
+                    Some((p, c)) => {
+                        (result.path, result.cost, result.status) = (p, c, PlanStatus::Solved);
+                        route = Route::Direct;
+                        gave_up = true;
+                    }
+                    None => result.status = PlanStatus::ExpansionLimit,
                 }
-                None => result.status = PlanStatus::ExpansionLimit,
+                break;
             }
+            let mut graph = LatticeGraph {
+                lattice: &mut lattice,
+                milestone: &mut milestone,
+                world,
+                cd: &mut cd,
+                costs: &mut costs,
+                h_scale: options.inflation * weights.0[0],
+                l1: weights.0[0],
+                scratch_q: vec![0.0; dof],
+                base_q: Vec::with_capacity(dof),
+                scratch_key: Vec::with_capacity(dof),
+            };
+            let found = astar(
+                &mut graph,
+                START,
+                &stop,
+                &mut expansions,
+                "no path on the lattice: every reachable node was expanded",
+                direct.as_ref().map_or(f64::INFINITY, |(_, c)| *c),
+            );
+            let (ids, cost) = match found {
+                Search::Found(ids, cost) => (ids, cost),
+                // Nothing beats the straight edge, or nothing better was found in time.
+                Search::Failed(status, _) if direct.is_some() => {
+                    gave_up = status == PlanStatus::ExpansionLimit;
+                    let (p, c) = direct.take().unwrap();
+                    route = Route::Direct;
+                    result.path = p;
+                    result.cost = c;
+                    result.status = PlanStatus::Solved;
+                    break;
+                }
+                Search::Failed(status, reason) => {
+                    result.status = status;
+                    result.reason = reason;
+                    break;
+                }
+            };
+            let path: Vec<Vec<f64>> = ids.iter().map(|&k| lattice.nodes[k].q.clone()).collect();
+            let mut edge_free = |cd: &mut CollisionData, k: usize| -> bool {
+                let (a, b) = (ids[k], ids[k + 1]);
+                let e = (a.min(b), a.max(b));
+                if proven.contains(&e) {
+                    return true;
+                }
+                // A lattice edge moves one joint from a free node: path[k] held still is the
+                // free edge it differs from in that joint alone.
+                let moved = sole_moved_joint(&path[k], &path[k + 1]);
+                if cd
+                    .check_edge_after_move(world, &path[k], &path[k + 1], options.edge_mode, moved)
+                    .free
+                {
+                    proven.insert(e);
+                    true
+                } else {
+                    lattice.blocked.insert(e);
+                    false
+                }
+            };
+            let outcome = if variant == Variant::Improved && options.shortcut {
+                shortcut(
+                    world,
+                    &mut cd,
+                    &mut costs,
+                    &path,
+                    options.edge_mode,
+                    options.resolution,
+                    &mut edge_free,
+                )
+            } else {
+                match (0..path.len() - 1).find(|&k| !edge_free(&mut cd, k)) {
+                    Some(_) => None,
+                    None => Some((path.clone(), cost)),
+                }
+            };
+            // A blocked lattice edge: search again without it.
+            let Some((p, c)) = outcome else { continue };
+            (result.path, result.cost) = match direct.take() {
+                Some((dp, dc)) if dc <= c => {
+                    route = Route::Direct;
+                    (dp, dc)
+                }
+                _ => (p, c),
+            };
+            result.status = PlanStatus::Solved;
             break;
         }
-        let mut graph = LatticeGraph {
-            lattice: &mut lattice,
-            world,
-            cd: &mut cd,
-            costs: &mut costs,
-            h_scale: options.inflation * weights.0[0],
-            l1: weights.0[0],
-            scratch_q: vec![0.0; dof],
-            base_q: Vec::with_capacity(dof),
-            scratch_key: Vec::with_capacity(dof),
-        };
-        let found = astar(
-            &mut graph,
-            START,
-            &stop,
-            &mut expansions,
-            "no path on the lattice: every reachable node was expanded",
-            direct.as_ref().map_or(f64::INFINITY, |(_, c)| *c),
-        );
-        let (ids, cost) = match found {
-            Search::Found(ids, cost) => (ids, cost),
-            // Nothing beats the straight edge, or nothing better was found in time.
-            Search::Failed(status, _) if direct.is_some() => {
-                gave_up = status == PlanStatus::ExpansionLimit;
-                let (p, c) = direct.take().unwrap();
-                route = Route::Direct;
-                result.path = p;
-                result.cost = c;
-                result.status = PlanStatus::Solved;
-                break;
-            }
-            Search::Failed(status, reason) => {
-                result.status = status;
-                result.reason = reason;
-                break;
-            }
-        };
-        let path: Vec<Vec<f64>> = ids.iter().map(|&k| lattice.nodes[k].q.clone()).collect();
-        let mut edge_free = |cd: &mut CollisionData, k: usize| -> bool {
-            let (a, b) = (ids[k], ids[k + 1]);
-            let e = (a.min(b), a.max(b));
-            if proven.contains(&e) {
-                return true;
-            }
-            // A lattice edge moves one joint from a free node: path[k] held still is the
-            // free edge it differs from in that joint alone.
-            let moved = sole_moved_joint(&path[k], &path[k + 1]);
-            if cd
-                .check_edge_after_move(world, &path[k], &path[k + 1], options.edge_mode, moved)
-                .free
-            {
-                proven.insert(e);
-                true
-            } else {
-                lattice.blocked.insert(e);
-                false
-            }
-        };
-        let outcome = if variant == Variant::Improved && options.shortcut {
-            shortcut(
-                world,
-                &mut cd,
-                &mut costs,
-                &path,
-                options.edge_mode,
-                options.resolution,
-                &mut edge_free,
-            )
+        if result.status == PlanStatus::ExpansionLimit && expansions < options.max_expansions {
+            // Spent: the fallback is needed, started now if the milestone was not passed.
+            milestone.pass();
         } else {
-            match (0..path.len() - 1).find(|&k| !edge_free(&mut cd, k)) {
-                Some(_) => None,
-                None => Some((path.clone(), cost)),
-            }
-        };
-        // A blocked lattice edge: search again without it.
-        let Some((p, c)) = outcome else { continue };
-        (result.path, result.cost) = match direct.take() {
-            Some((dp, dc)) if dc <= c => {
-                route = Route::Direct;
-                (dp, dc)
-            }
-            _ => (p, c),
-        };
-        result.status = PlanStatus::Solved;
-        break;
-    }
+            cancel.store(true, Ordering::Relaxed);
+        }
+    });
+    let speculative = speculative.into_inner();
     // A search that spent its expansions gives way: with b or c in the cost to the length-only
     // path, at length only to RRT-Connect.
     if falls_back
@@ -644,8 +721,15 @@ fn plan_routed(
             }
             None => {
                 route = Route::Sampled;
-                let remaining = (options.time_limit - t0.elapsed().as_secs_f64()).max(1e-3);
-                let r = sampled_path(world, &mut cd, &mut costs, start, goal, remaining, options)?;
+                let r = match speculative {
+                    Some(r) => r?,
+                    None => {
+                        let remaining = (options.time_limit - t0.elapsed().as_secs_f64()).max(1e-3);
+                        sampled_path(
+                            world, &mut cd, &mut costs, start, goal, remaining, options, None,
+                        )?
+                    }
+                };
                 expansions += r.nodes_expanded;
                 r
             }
@@ -688,7 +772,10 @@ fn plan_routed(
             options.resolution,
             tries,
             options.seed,
-            deadline,
+            Halt {
+                deadline,
+                cancel: None,
+            },
         )
     };
     let candidate = untightened
@@ -778,6 +865,14 @@ fn lattice_steps(a: &[f64], b: &[f64], step: f64) -> usize {
     steps.ceil() as usize
 }
 
+/// The share of its expansions the length-only lattice search spends before the RRT-Connect
+/// fallback starts beside it (a second thread's work, wasted where the search then succeeds,
+/// and slowing it where the two threads share a core). Set from the tuning queries (random
+/// blocked pairs in seed3boxes, indoor_table and the shelf, both UR5s, stream 20261222, and
+/// the three scenes' own queries): of 126 length-only searches, the 7 that succeeded took 35
+/// to 1,331 of the 5,000 expansions, 5 of them under 300. It changes when the path is found,
+/// never which path.
+const FALLBACK_START: f64 = 0.2;
 /// The longest edge the RRT-Connect fallback grows by (rad): a tenth of a UR5 joint's range
 /// of 4 pi. Its path is shortcut and refined, so fewer, longer edges cost nothing in the end.
 const FALLBACK_RANGE: f64 = 1.0;
@@ -813,7 +908,9 @@ fn sampled_route_tries(options: &AStarOptions) -> usize {
 const FALLBACK_SPACING: f64 = 0.1;
 
 /// The length-only search's fallback: an RRT-Connect path (every edge certified as the
-/// options say), shortcut under Eq. 1. `nodes_expanded` counts its samples.
+/// options say), shortcut under Eq. 1. `nodes_expanded` counts its samples. `cancel`, once
+/// raised, stops it early (its result is then not used).
+#[allow(clippy::too_many_arguments)]
 fn sampled_path(
     world: &CollisionWorld,
     cd: &mut CollisionData,
@@ -822,6 +919,7 @@ fn sampled_path(
     goal: &[f64],
     time_limit: f64,
     options: &AStarOptions,
+    cancel: Option<&AtomicBool>,
 ) -> Result<PlanResult> {
     let rrt = RrtOptions {
         seed: options.seed,
@@ -872,15 +970,36 @@ fn sampled_path(
                 ..tree.clone()
             };
             let mut samples = 0;
-            let mut r =
-                super::rrt::plan_within(world, start, goal, Sampler::RrtConnect, &boxed, &lo, &hi)?;
+            let halt = Halt {
+                deadline: None,
+                cancel,
+            };
+            let mut r = super::rrt::plan_within(
+                world,
+                start,
+                goal,
+                Sampler::RrtConnect,
+                &boxed,
+                &lo,
+                &hi,
+                halt,
+            )?;
             if r.status == PlanStatus::ExpansionLimit {
                 let rest = RrtOptions {
                     time_limit: (left - r.planning_time).max(1e-3),
                     ..tree
                 };
                 samples += r.nodes_expanded;
-                r = super::rrt::plan(world, start, goal, Sampler::RrtConnect, &rest)?;
+                r = super::rrt::plan_within(
+                    world,
+                    start,
+                    goal,
+                    Sampler::RrtConnect,
+                    &rest,
+                    &world.model.lower_limits(),
+                    &world.model.upper_limits(),
+                    halt,
+                )?;
             }
             samples += r.nodes_expanded;
             if !r.success() {
@@ -901,8 +1020,9 @@ fn sampled_path(
             if options.partial_shortcuts > 0 {
                 // Each tree's path tightened before the choice: its route, not how taut the
                 // first shortcuts left it, then decides.
+                let halt = Halt { deadline, cancel };
                 (r.path, r.cost) =
-                    tightened(world, &mut cd, &mut costs, &r.path, options, seed, deadline);
+                    tightened(world, &mut cd, &mut costs, &r.path, options, seed, halt);
             }
             Ok((r, samples))
         })
@@ -952,7 +1072,7 @@ fn tightened(
     path: &[Vec<f64>],
     options: &AStarOptions,
     seed: u64,
-    deadline: Option<Instant>,
+    halt: Halt<'_>,
 ) -> (Vec<Vec<f64>>, f64) {
     let mut free = |_: &mut CollisionData, _: usize| true;
     let dense = split(path, FALLBACK_SPACING);
@@ -977,7 +1097,7 @@ fn tightened(
         options.resolution,
         sampled_route_tries(options) / FALLBACK_TREE_SHARE,
         seed,
-        deadline,
+        halt,
     )
 }
 

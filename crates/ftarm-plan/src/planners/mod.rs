@@ -104,6 +104,31 @@ impl StopCondition {
     }
 }
 
+/// When a planner's later stages (tree growth, shortcuts) stop early, besides their own
+/// limits: at a deadline, or once another search raises `cancel` because it no longer needs
+/// their result (IASA's RRT-Connect fallback runs beside the lattice search it stands in for,
+/// and stops as soon as that search ends otherwise than by spending its expansions).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Halt<'a> {
+    /// Stop once this instant has passed.
+    pub deadline: Option<std::time::Instant>,
+    /// Stop once this flag is raised.
+    pub cancel: Option<&'a std::sync::atomic::AtomicBool>,
+}
+
+impl Halt<'_> {
+    /// Whether `cancel` has been raised.
+    pub fn cancelled(&self) -> bool {
+        self.cancel
+            .is_some_and(|c| c.load(std::sync::atomic::Ordering::Relaxed))
+    }
+
+    /// Whether to stop: `cancel` raised or the deadline passed.
+    pub fn reached(&self) -> bool {
+        self.cancelled() || self.deadline.is_some_and(|d| std::time::Instant::now() > d)
+    }
+}
+
 /// A motion planner: its options, and a query from `start` to `goal` in `world` (the scene
 /// for the planners whose cost weighs dose).
 pub trait Planner {

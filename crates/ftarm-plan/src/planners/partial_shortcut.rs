@@ -11,13 +11,13 @@
 //! [`segment_cost`] samples it), by at least [`PARTIAL_SHORTCUT_MIN_GAIN`] of the path's cost,
 //! and every changed edge passes the collision check of the given mode. Tries are drawn from a ChaCha8 stream seeded by `seed`: the same seed, the same path.
 
+use super::Halt;
 use super::cost::CostModel;
 use super::refine::split;
 use super::shortcut::{segment_cost, shortcut};
 use crate::collision::{CollisionData, CollisionWorld, EdgeMode};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use std::time::Instant;
 
 /// The spacing the path is split to before the tries (rad): the finer, the closer a joint's
 /// straightened motion follows the straight line between the two picked waypoints.
@@ -32,7 +32,7 @@ pub const PARTIAL_SHORTCUT_SPACING: f64 = 0.05;
 pub const PARTIAL_SHORTCUT_MIN_GAIN: f64 = 1e-3;
 
 /// `path` after `tries` partial shortcuts, then plain shortcuts over the waypoints left, and
-/// its Eq. 1 cost. Stops early once `deadline` (if any) has passed. `path`'s own edges must be free
+/// its Eq. 1 cost. Stops early once `halt` is reached. `path`'s own edges must be free
 /// under `mode` (they are not checked again).
 #[allow(clippy::too_many_arguments)]
 pub fn partial_shortcut(
@@ -44,7 +44,7 @@ pub fn partial_shortcut(
     step: f64,
     tries: usize,
     seed: u64,
-    deadline: Option<Instant>,
+    halt: Halt<'_>,
 ) -> (Vec<Vec<f64>>, f64) {
     let mut p = split(path, PARTIAL_SHORTCUT_SPACING);
     let mut edge: Vec<f64> = p
@@ -57,7 +57,7 @@ pub fn partial_shortcut(
     let mut trial_edge: Vec<f64> = Vec::new();
     for _ in 0..tries {
         let n = p.len();
-        if n < 3 || deadline.is_some_and(|d| Instant::now() > d) {
+        if n < 3 || halt.reached() {
             break;
         }
         let i = rng.random_range(0..n - 2);

@@ -4,7 +4,7 @@
 //! path on any machine and thread count (unless `time_limit` cuts the run short). Every edge is checked (certified by default); paths
 //! are returned as found, without shortcuts (`smooth()` them as needed).
 
-use super::{PlanResult, PlanStatus, StopCondition, distance};
+use super::{Halt, PlanResult, PlanStatus, StopCondition, distance};
 use crate::collision::{CollisionData, CollisionWorld, EdgeMode};
 use crate::error::{Result, input};
 use rand::{Rng, SeedableRng};
@@ -140,11 +140,14 @@ pub fn plan(
         o,
         &model.lower_limits(),
         &model.upper_limits(),
+        Halt::default(),
     )
 }
 
 /// Plan from `start` to `goal`, sampling uniformly within [`lo`, `hi`] (which the caller keeps
-/// within the joint limits).
+/// within the joint limits). `halt` reached stops it as the time limit does (status
+/// `TimeLimit`).
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn plan_within(
     world: &CollisionWorld,
     start: &[f64],
@@ -153,6 +156,7 @@ pub(crate) fn plan_within(
     o: &RrtOptions,
     lo: &[f64],
     hi: &[f64],
+    halt: Halt<'_>,
 ) -> Result<PlanResult> {
     let t0 = Instant::now();
     if !(o.range.is_finite() && o.range >= MIN_RANGE) {
@@ -206,6 +210,11 @@ pub(crate) fn plan_within(
             result.reason = reason;
             break;
         }
+        if halt.reached() {
+            result.status = PlanStatus::TimeLimit;
+            result.reason = "stopped early by its caller".into();
+            break;
+        }
         match sampler {
             Sampler::Rrt => {
                 let x = if rng.random::<f64>() < o.goal_bias {
@@ -242,7 +251,9 @@ pub(crate) fn plan_within(
                     let mut steps = 0usize;
                     loop {
                         steps += 1;
-                        if steps % 256 == 0 && t0.elapsed().as_secs_f64() > o.time_limit {
+                        if steps % 256 == 0 && t0.elapsed().as_secs_f64() > o.time_limit
+                            || halt.reached()
+                        {
                             break;
                         }
                         match extend(world, &mut cd, &mut b, &target, o) {
