@@ -20,6 +20,11 @@ collides at each of 30 random settings of the other joints (a wall no motion can
 holds at every setting; sampled here, not proven). On example-robot-data's UR5 the shoulder
 lift has one between about 0.57 and 2.55 rad, where the upper arm's hull meets the base's.
 
+`--dose-line` plans each solvable query again at l3 = 0.1, ..., 0.9 with l1 = 1 - l3 (l2 = 0)
+and reports in how many queries the dose falls within 5% as l3 grows (`plan_weights.py`'s
+test): along the path at a constant 0.5 rad/s (what Eq. 1's c measures), and along the
+smoothed path retimed at half the limits.
+
 `--aorrtc SECONDS` also runs OMPL's AORRTC for that long on each query (ftarm's collision
 check as its validity callback, states 0.01 rad apart, its path simplified and every edge
 certified by ftarm, as `best_known.py` does) and prints the l1 = 1 path's length against its.
@@ -27,6 +32,7 @@ certified by ftarm, as `best_known.py` does) and prints the l1 = 1 path's length
     OPENBLAS_NUM_THREADS=1 python benches/random_queries.py [--robot builtin|erd]
         [--scenes seed3boxes,indoor_table] [--queries 15] [--weights 3] [--seed 20261225]
         [--time-limit 5] [--dense 0.001] [--only indoor_table:7] [--any-pairs] [--aorrtc 10]
+        [--dose-line]
 """
 
 from __future__ import annotations
@@ -37,7 +43,7 @@ import time
 
 import numpy as np
 from best_known import certified, joint_length, ompl_path
-from plan_weights import erd_ur5
+from plan_weights import erd_ur5, path_dose
 
 import ftarm
 
@@ -85,6 +91,33 @@ def separated(walls, start, goal):
     return None
 
 
+def dose_line(robot, scene, world, start, goal, seed, time_limit, first):
+    """The dose's largest rise along l1 + l3 = 1 (l3 = 0 is `first`, the l1 = 1 plan), as a share
+    of the least dose at a smaller l3: along the path at 0.5 rad/s, and along the smoothed path
+    retimed at half the limits. Within 5%, `plan_weights.py` says it falls."""
+    path_doses, retimed = [], []
+    for k in range(10):
+        res = first
+        if k > 0:
+            options = {"weights": [1.0 - k / 10, 0.0, k / 10], "time_limit": time_limit, "seed": seed}
+            res = ftarm.plan(robot, scene, start, goal, planner={"iastar": options}, world=world)
+            if not res.success:
+                continue
+        path_doses.append(path_dose(world, scene, np.asarray(res.path)))
+        traj = res.smooth().retime(velocity_scale=0.5)
+        retimed.append(sum(ftarm.dose_per_point(world, scene, traj.t, traj.q).values()))
+    return rise(path_doses), rise(retimed)
+
+
+def rise(values):
+    """The largest share by which a value exceeds the least of those before it (0: none)."""
+    least, worst = np.inf, 0.0
+    for v in values:
+        worst = max(worst, v / least - 1.0) if np.isfinite(least) else worst
+        least = min(least, v)
+    return worst
+
+
 def dense_free(world, path, step):
     """Whether every sample `step` rad apart (joint-space norm) along the path is free."""
     for a, b in zip(path[:-1], path[1:]):
@@ -105,6 +138,7 @@ def main() -> None:
     ap.add_argument("--dense", type=float, default=0.001, help="the soundness check's sample spacing (rad; default 0.001)")
     ap.add_argument("--only", default=None, help="SCENE:INDEX: rerun one query alone")
     ap.add_argument("--any-pairs", action="store_true", help="keep pairs whose straight edge is free too")
+    ap.add_argument("--dose-line", action="store_true", help="also plan along l1 + l3 = 1 and test that the dose falls")
     ap.add_argument("--aorrtc", type=float, default=0.0, help="OMPL AORRTC's seconds per query for the length comparison (default: none)")
     args = ap.parse_args()
     robot = ftarm.Robot.builtin("ur5") if args.robot == "builtin" else erd_ur5()
@@ -116,7 +150,7 @@ def main() -> None:
     if args.only:
         scene_name, index = args.only.split(":")
         only = (scene_name, int(index))
-    times, unsolved, edges, bad, ratios = [], [], 0, [], []
+    times, unsolved, edges, bad, ratios, lines = [], [], 0, [], [], []
     for scene_name in args.scenes.split(","):
         base = ftarm.Scene.builtin(scene_name)
         plain = ftarm.CollisionWorld(robot, base)
@@ -151,6 +185,8 @@ def main() -> None:
                         bad.append((label, "an edge not certified"))
                 if not dense_free(world, path, args.dense):
                     bad.append((label, f"a collision at {args.dense} rad samples"))
+                if args.dose_line and w[0] == 1.0:
+                    lines.append((dose_line(robot, scene, world, start, goal, plan_seed, args.time_limit, res), f"{scene_name}:{i}"))
                 if args.aorrtc > 0 and w[0] == 1.0:
                     p = ompl_path(robot, plain, start, goal, "aorrtc", args.aorrtc, 0, 0.01)
                     if p is not None and certified(plain, p):
@@ -165,6 +201,16 @@ def main() -> None:
             f"l1 = 1 path length / AORRTC's ({args.aorrtc:g} s, {len(r)} queries): median {statistics.median(x for x, _ in r):.4f}, "
             f"best {r[0][0]:.4f}, worst {r[-1][0]:.4f} ({r[-1][1]})"
         )
+    if lines:
+        on_path = sum(p <= 0.05 for (p, _), _ in lines)
+        retimed = sum(r <= 0.05 for (_, r), _ in lines)
+        print(
+            f"dose along l1 + l3 = 1 falls within 5% in {on_path} of {len(lines)} queries along the path at 0.5 rad/s, "
+            f"in {retimed} along the retimed trajectory"
+        )
+        for (p, r), label in lines:
+            if max(p, r) > 0.05:
+                print(f"    {label}: rises by up to {100 * p:.1f}% along the path, {100 * r:.1f}% retimed")
     walled = sum(j is not None for *_, j in unsolved)
     if unsolved:
         print(
