@@ -561,7 +561,7 @@ fn plan_routed(
     // At length only, the RRT-Connect fallback starts beside the lattice search once that has
     // spent `FALLBACK_START` of its expansions, on a second thread where the pool has one: in
     // a narrow passage or on a long motion the search spends them in vain (on the shelf, about
-    // half the planning time). It is stopped as soon as the search ends otherwise, and used
+    // a third of the planning time). It is stopped as soon as the search ends otherwise, and used
     // only where the sequential order would have run it: the same path on one thread or two.
     let speculate = falls_back && !uses_terms && budget > 0;
     let cancel = AtomicBool::new(false);
@@ -996,8 +996,8 @@ fn sampled_path(
                     goal,
                     Sampler::RrtConnect,
                     &rest,
-                    &world.model.lower_limits(),
-                    &world.model.upper_limits(),
+                    &lower,
+                    &upper,
                     halt,
                 )?;
             }
