@@ -264,3 +264,28 @@ def test_the_generators_monitor_turns_on_what_the_default_leaves_off(option):
     for bad in ("yes", 1.5, None):
         with pytest.raises(ftarm.Error, match=option):
             ftarm.MonitorOptions(**{option: bad})
+
+
+def test_the_generators_ntsm_scales_its_reaching_term_by_the_joints_authority():
+    # Off by default (the paper's one K for every joint); the generator, whose faults scale
+    # with the joints' ratings, turns it on.
+    assert ftarm.NtsmOptions().to_dict()["reach_by_authority"] is False
+    for seed in (0, 10000):
+        assert ftarm.Scenario.random_faults(seed).to_dict()["controller"]["ntsm"]["reach_by_authority"] is True
+    with pytest.raises(ftarm.Error, match="reach_by_authority"):
+        ftarm.NtsmOptions(reach_by_authority="yes")
+
+
+def test_the_keyword_form_takes_reach_by_authority_for_the_ntsm_alone():
+    robot = ftarm.Robot.builtin("ur5")
+    traj = ftarm.plan(robot, ftarm.Scene.builtin("seed3boxes")).smooth().retime(velocity_scale=0.5)
+    # A wrist's step: the scaled reaching term gives it back sooner.
+    faults = [{"kind": "additive", "joint": 5, "magnitude": 5.6, "onset": 0.5}]
+    runs = {
+        flag: ftarm.simulate(robot, traj, controller="ntsm", eta1=[60.0] * 6, eta2=[60.0] * 6, k=[20.0] * 6, observer_gain=[100.0] * 6, faults=faults, reach_by_authority=flag, encoder_noise=1e-4, seed=0)
+        for flag in (False, True)
+    }
+    after = {flag: max(r.metrics(start=0.55)["max_error"]) for flag, r in runs.items()}
+    assert after[True] < 0.5 * after[False], after
+    with pytest.raises(ftarm.InputError, match="reach_by_authority"):
+        ftarm.simulate(robot, traj, controller="smc", reach_by_authority=True)

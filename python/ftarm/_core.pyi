@@ -370,6 +370,7 @@ def simulate(
     switching: Literal["boundary", "super_twisting"] | None = None,
     st_k1: Sequence[float] | None = None,
     st_k2: Sequence[float] | None = None,
+    reach_by_authority: bool | None = None,
     seed: int | None = None,
     simulation: Options | Mapping[str, Any] | None = None,
 ) -> SimResult: ...

@@ -739,6 +739,62 @@ fn the_papers_ntsm_controller_holds_the_arm_through_actuator_faults() {
 }
 
 #[test]
+fn the_ntsm_reaching_term_by_authority_recovers_a_wrist_from_a_step_and_leaves_the_rest() {
+    use ftarm_control::{Compensation, MomentumObserver, Ntsm};
+    let model = ur5();
+    let tool = model.default_frame();
+    let reference = sine(2.0, 1e-3);
+    // A step of a fifth of wrist 3's rating: some 350 rad/s^2 on its small inertia, far
+    // beyond the uniform K of 20 rad/s^2 that the reaching term may then give back.
+    let faults = [Fault {
+        kind: FaultKind::Additive { magnitude: 5.6 },
+        joint: 5,
+        onset: 1.0,
+        profile: Profile::Step,
+    }];
+    let o = SimOptions {
+        encoder_noise: 1e-4,
+        ..SimOptions::default()
+    };
+    let run = |by_authority: bool, faults: &[Fault]| {
+        let c = Compensation::new(
+            MomentumObserver::new(model.clone(), &[100.0; 6]).unwrap(),
+            &model,
+        );
+        let ntsm = Ntsm::new(
+            model.clone(),
+            &[60.0; 6],
+            &[60.0; 6],
+            &[20.0; 6],
+            2.0,
+            1.0,
+            0.05,
+            Some(c),
+        )
+        .unwrap();
+        let mut ntsm = if by_authority {
+            ntsm.with_reach_by_authority()
+        } else {
+            ntsm
+        };
+        let mut plant = Plant::new(&model, tool, &PlantOptions::default()).unwrap();
+        simulate(&model, &mut plant, &mut ntsm, &reference, faults, tool, &o).unwrap()
+    };
+    let (uniform, scaled) = (run(false, &faults), run(true, &faults));
+    // From 50 ms after the onset, wrist 3's error: the uniform K leaves it for some 100 ms
+    // (recovering at K per second on the surface), the scaled one within 4 mrad.
+    let (e_uniform, e_scaled) = (uniform.max_error(1.05)[5], scaled.max_error(1.05)[5]);
+    assert!(e_scaled < 4e-3, "{e_scaled}");
+    assert!(e_uniform > 3.0 * e_scaled, "{e_uniform} against {e_scaled}");
+    // Fault-free, K / phi (the control near the surface) is the same: tracking as good on
+    // every joint, no chattering from the larger K on the light joints.
+    let (a, b) = (run(false, &[]), run(true, &[]));
+    for (j, (ea, eb)) in a.max_error(0.0).iter().zip(b.max_error(0.0)).enumerate() {
+        assert!(eb < 1.5 * ea + 1e-4, "joint {j}: {eb} against {ea}");
+    }
+}
+
+#[test]
 fn the_ntsm_surface_is_what_its_equivalent_control_differentiates() {
     // d sigma / dt = a'' + eta1 a' + (p eta2 / l) |a|^((p-1)/p) a', by finite differences along
     // a(t) = 0.3 sin(3 t) (crossing a = 0 between samples, where the terminal term stays

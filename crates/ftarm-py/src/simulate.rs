@@ -307,7 +307,8 @@ fn faults_of(robot: &Robot, faults: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<F
 /// gain `k` (N m), boundary layer `phi`; or with `switching="super_twisting"` the
 /// super-twisting term, gains `st_k1`, `st_k2` per joint) or "ntsm" (the paper's SM
 /// fault-tolerant controller, Eqs. 11-15: gains `eta1`, `eta2`, terminal exponents `p` > 1 and
-/// `l` > 0, reaching gain `k` with boundary layer `phi`); "mpc" (linear MPC on the
+/// `l` > 0, reaching gain `k` with boundary layer `phi`, both scaled per joint by its authority
+/// with `reach_by_authority`); "mpc" (linear MPC on the
 /// feedback-linearised dynamics with the torque limits as constraints, a QP solved by Clarabel
 /// every tick: `mpc_horizon` steps of `mpc_step` s, `mpc_weights` (position, speed,
 /// correction; default (1, 0, 6.25e-6), each 0 or within [1e-12, 1e12])); for smc and ntsm,
@@ -329,7 +330,7 @@ fn faults_of(robot: &Robot, faults: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<F
 /// (`velocity_cutoff` Hz). The run lasts the trajectory plus `settle` s at `dt`. Raises
 /// SimulationError (with the time) if the state turns non-finite or runs away.
 #[pyfunction]
-#[pyo3(signature = (robot, trajectory, controller = None, faults = None, kp = None, ki = None, kd = None, gravity_compensation = None, lambda_ = None, k = None, phi = None, eta1 = None, eta2 = None, p = None, l = None, observer_gain = None, elm_hidden = None, elm_ridge = None, elm_forgetting = None, dt = None, settle = None, integrator = None, viscous = None, coulomb = None, payload = None, payload_offset = None, encoder_noise = None, velocity_cutoff = None, diagnosis = None, mpc_horizon = None, mpc_step = None, mpc_weights = None, switching = None, st_k1 = None, st_k2 = None, seed = None, simulation = None))]
+#[pyo3(signature = (robot, trajectory, controller = None, faults = None, kp = None, ki = None, kd = None, gravity_compensation = None, lambda_ = None, k = None, phi = None, eta1 = None, eta2 = None, p = None, l = None, observer_gain = None, elm_hidden = None, elm_ridge = None, elm_forgetting = None, dt = None, settle = None, integrator = None, viscous = None, coulomb = None, payload = None, payload_offset = None, encoder_noise = None, velocity_cutoff = None, diagnosis = None, mpc_horizon = None, mpc_step = None, mpc_weights = None, switching = None, st_k1 = None, st_k2 = None, reach_by_authority = None, seed = None, simulation = None))]
 #[allow(clippy::too_many_arguments)]
 pub fn simulate(
     py: Python<'_>,
@@ -368,6 +369,7 @@ pub fn simulate(
     switching: Option<&str>,
     st_k1: Option<&Bound<'_, PyAny>>,
     st_k2: Option<&Bound<'_, PyAny>>,
+    reach_by_authority: Option<bool>,
     seed: Option<i128>,
     simulation: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<SimResult> {
@@ -433,6 +435,7 @@ pub fn simulate(
                 switching,
                 st_k1,
                 st_k2,
+                reach_by_authority,
             },
         )?,
         (None, Some(options)) => {
@@ -459,6 +462,7 @@ pub fn simulate(
                     ("switching", switching.is_some()),
                     ("st_k1", st_k1.is_some()),
                     ("st_k2", st_k2.is_some()),
+                    ("reach_by_authority", reach_by_authority.is_some()),
                 ],
                 "controller",
                 "ftarm.NtsmOptions(eta1=40.0); the OS-ELM: ftarm.MonitorOptions(learner=...)",
@@ -580,6 +584,7 @@ struct ControllerKeywords<'a, 'py> {
     switching: Option<&'a str>,
     st_k1: Option<&'a Bound<'py, PyAny>>,
     st_k2: Option<&'a Bound<'py, PyAny>>,
+    reach_by_authority: Option<bool>,
 }
 
 /// The controller the keyword form names, with its compensation (its own observer, the
@@ -615,7 +620,16 @@ fn keyword_controller(
         "pid" => &["kp", "ki", "kd", "gravity_compensation"],
         "smc" if super_twisting => &["lambda_", "k", "phi", "observer_gain", "st_k1", "st_k2"],
         "smc" => &["lambda_", "k", "phi", "observer_gain"],
-        "ntsm" => &["eta1", "eta2", "k", "p", "l", "phi", "observer_gain"],
+        "ntsm" => &[
+            "eta1",
+            "eta2",
+            "k",
+            "p",
+            "l",
+            "phi",
+            "observer_gain",
+            "reach_by_authority",
+        ],
         "mpc" => &["mpc_horizon", "mpc_step", "mpc_weights"],
         other => {
             return Err(input_error(format!(
@@ -639,6 +653,7 @@ fn keyword_controller(
         ("observer_gain", kw.observer_gain.is_some()),
         ("st_k1", kw.st_k1.is_some()),
         ("st_k2", kw.st_k2.is_some()),
+        ("reach_by_authority", kw.reach_by_authority.is_some()),
         ("mpc_horizon", kw.mpc_horizon.is_some()),
         ("mpc_step", kw.mpc_step.is_some()),
         ("mpc_weights", kw.mpc_weights.is_some()),
@@ -772,6 +787,7 @@ fn keyword_controller(
                 p: kw.p.unwrap_or(d.p),
                 l: kw.l.unwrap_or(d.l),
                 phi: kw.phi.unwrap_or(d.phi),
+                reach_by_authority: kw.reach_by_authority.unwrap_or(d.reach_by_authority),
             };
             Box::new(Ntsm::from_options(m, &o, compensation).map_err(control_to_py)?)
         }

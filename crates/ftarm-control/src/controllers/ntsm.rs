@@ -9,6 +9,14 @@
 //!   sigma = a' + eta1 a + (p^2 eta2 / (l (2p - 1))) |a|^((2p-1)/p) sign(a), whose derivative
 //!   under chi_e and chi_f is -K sat(sigma / phi): chi_e's terms are exactly sigma's.
 //!
+//! By authority (`with_reach_by_authority`): each joint's K and phi are scaled by the same
+//! factor, its authority (effort limit over M_jj, the largest acceleration its actuator can
+//! give) over the least of the joints' authorities, M taken at the first tick's configuration
+//! (after construction or `reset`). The reaching term then saturates at the same share of
+//! every joint's rating, where a uniform K caps a wrist's correction at the acceleration a
+//! shoulder can give (on a UR5, wrist 3 has about 40 times the shoulder lift's authority);
+//! inside the boundary layer K / phi, and so the control, is unchanged.
+//!
 //! Non-singular: with p > 1 the exponent (p - 1) / p lies in (0, 1), so the terminal term and
 //! its derivative stay finite at a = 0 (a terminal surface a' + |a|^(q/p) with q < p would not).
 //! Gains: eta1, eta2, K >= 0 per joint; p > 1 and l > 0.
@@ -33,6 +41,9 @@ pub struct Ntsm {
     compensation: Option<Compensation>,
     acc: Vec<f64>,
     reach: Vec<f64>,
+    by_authority: bool,
+    /// Each joint's factor on K and phi (empty until the first tick measures it).
+    scale: Vec<f64>,
 }
 
 impl Ntsm {
@@ -73,8 +84,39 @@ impl Ntsm {
             compensation,
             acc: vec![0.0; dof],
             reach: vec![0.0; dof],
+            by_authority: false,
+            scale: Vec::new(),
             model,
         })
+    }
+
+    /// Scales each joint's K and phi by its authority (see the module's documentation).
+    pub fn with_reach_by_authority(mut self) -> Ntsm {
+        self.by_authority = true;
+        self
+    }
+
+    /// Each joint's factor on K and phi at configuration `q`: 1 without `by_authority`, else
+    /// its authority (effort limit over M_jj) over the least of them.
+    fn measure_scale(&mut self, q: &[f64]) {
+        let n = q.len();
+        self.scale = vec![1.0; n];
+        if !self.by_authority {
+            return;
+        }
+        let m = ftarm_model::crba(&self.model, &mut self.data, q);
+        let authority: Vec<f64> = (0..n)
+            .map(|j| self.model.limits[j + 1].effort / m[(j, j)])
+            .collect();
+        let least = authority.iter().copied().fold(f64::INFINITY, f64::min);
+        // A joint without an effort limit (0, or infinite) or a massless one keeps K and phi.
+        if least.is_finite() && least > 0.0 {
+            for (s, a) in self.scale.iter_mut().zip(&authority) {
+                if a.is_finite() {
+                    *s = (a / least).max(1.0);
+                }
+            }
+        }
     }
 
     /// x^e for x >= 0; with the paper's p = 2 the exponents are 1/2 and 3/2, which a square
@@ -101,12 +143,16 @@ impl Controller for Ntsm {
     fn torque(&mut self, t: &Tick<'_>, tau: &mut [f64]) {
         let n = tau.len();
         let (p, l) = (self.p, self.l);
+        if self.scale.is_empty() {
+            self.measure_scale(t.q);
+        }
         for j in 0..n {
             let a = t.q[j] - t.q_ref[j];
             let ad = t.qd[j] - t.qd_ref[j];
             let terminal = p * self.eta2[j] / l * self.power(a.abs(), (p - 1.0) / p) * ad;
             self.acc[j] = t.qdd_ref[j] - self.eta1[j] * ad - terminal;
-            self.reach[j] = self.k[j] * switching(self.sigma(j, a, ad), self.phi);
+            let s = self.scale[j];
+            self.reach[j] = s * self.k[j] * switching(self.sigma(j, a, ad), s * self.phi);
         }
         // chi_e + chi_a = M (qdd_ref - eta1 a' - terminal - K sat(sigma / phi)) + C qd + G: one
         // inverse dynamics.
@@ -121,6 +167,7 @@ impl Controller for Ntsm {
     }
 
     fn reset(&mut self) {
+        self.scale.clear();
         if let Some(c) = &mut self.compensation {
             c.reset();
         }

@@ -156,6 +156,11 @@ pub struct NtsmOptions {
     pub l: f64,
     /// Boundary layer of the reaching term.
     pub phi: f64,
+    /// Scale each joint's `k` and `phi` by its authority (effort limit over M_jj at the first
+    /// tick's configuration) over the least of the joints' (see [`Ntsm`]): the reaching term
+    /// saturates at the same share of every joint's rating instead of the same acceleration.
+    /// Off by default (the paper's Eq. 13: one K for every joint).
+    pub reach_by_authority: bool,
 }
 
 impl Default for NtsmOptions {
@@ -167,6 +172,7 @@ impl Default for NtsmOptions {
             p: 2.0,
             l: 1.0,
             phi: 0.05,
+            reach_by_authority: false,
         }
     }
 }
@@ -228,7 +234,7 @@ impl Ntsm {
         compensation: Option<Compensation>,
     ) -> Result<Ntsm> {
         let dof = model.dof();
-        Ntsm::new(
+        let ntsm = Ntsm::new(
             model,
             &o.eta1.for_joints("eta1", dof)?,
             &o.eta2.for_joints("eta2", dof)?,
@@ -237,6 +243,11 @@ impl Ntsm {
             o.l,
             o.phi,
             compensation,
-        )
+        )?;
+        Ok(if o.reach_by_authority {
+            ntsm.with_reach_by_authority()
+        } else {
+            ntsm
+        })
     }
 }

@@ -13,7 +13,8 @@
 //! deterministic), and the scenario is a plain one: it can be saved as TOML and rerun alone.
 //! The base scenario's monitor is told the largest payload a run may carry (`payload_max`)
 //! and scales its detection floors by the joints' ratings (`floor_by_effort`) and tests each
-//! joint along the accelerations its torque causes (`joint_test`).
+//! joint along the accelerations its torque causes (`joint_test`); an NTSM controller's
+//! reaching term is scaled by the joints' authorities (`reach_by_authority`).
 
 use super::{FaultKindName, FaultSpec, JointRef, ProfileName, Scenario, SceneSpec, TaskSpec};
 use crate::error::{Result, field};
@@ -300,6 +301,12 @@ pub fn random_fault_scenario(seed: u64, options: &FaultDrawOptions) -> Result<Sc
     // causes on all of them.
     s.monitor.floor_by_effort = true;
     s.monitor.joint_test = true;
+    // Faults are drawn by the joints' ratings too: an NTSM's reaching term saturates at the
+    // same share of each one's (a wrist's correction is no longer capped at what the shoulder
+    // can give).
+    if let super::ControllerSpec::Ntsm(o) = &mut s.controller {
+        o.reach_by_authority = true;
+    }
     // Within a scenario's seeds (MAX_SEED = 2^63 - 1).
     s.simulation.seed = rng.random::<u64>() >> 1;
     let model = std::sync::Arc::new(s.robot.load(&s.base_dir)?);
