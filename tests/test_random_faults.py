@@ -289,3 +289,21 @@ def test_the_keyword_form_takes_reach_by_authority_for_the_ntsm_alone():
     assert after[True] < 0.5 * after[False], after
     with pytest.raises(ftarm.InputError, match="reach_by_authority"):
         ftarm.simulate(robot, traj, controller="smc", reach_by_authority=True)
+
+
+def test_a_run_the_supervisor_ends_infeasible_is_counted_apart_from_the_joint_error():
+    # Tuning seed 221: a 75% loss of effectiveness on the shoulder lift leaves it too weak to
+    # hold the arm with its 1.9 kg payload; the supervisor replans without it and finds the goal
+    # out of reach. The controller was not left a feasible task: no joint error is scored.
+    s = ftarm.Scenario.random_faults(221)
+    r = rf.score_run(221, s, s.run())
+    assert r["status"] == "infeasible"
+    assert not any(f["kind"] in ("locked", "free") for f in r["faults"])
+    assert all(f["typed"] for f in r["faults"]) and r["infeasible_by_faults"]
+    assert r["joint_error"] is None and r["tool_error"] is None
+    summary = rf.summary([r])
+    assert summary["runs_scored_for_error"] == 0 and summary["infeasible_not_scored"] == 1
+    assert "ended infeasible, not scored: 1" in rf.format_summary(summary)
+    # Had a fault been named wrong, the name, not the fault, could have made it infeasible.
+    wrong = dict(r, faults=[dict(f, typed=False, diagnosed_as="free") for f in r["faults"]], infeasible_by_faults=False)
+    assert rf.summary([wrong])["infeasible_not_scored"] == 0

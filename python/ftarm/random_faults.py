@@ -30,9 +30,11 @@ Definitions (stated once here; nothing in them was tuned on a seed):
 - **false alarm**: a diagnosis that matches no injected fault (the run's own count).
 - **joint error**: the largest |q - q_ref| over the joints and the run, leaving out the 50 ms
   after each actuator fault's onset and the 250 ms after each sensor fault's, in runs whose
-  faults leave the task to the controller (no locked or free-swinging joint: those are the
-  supervisor's, which stops and replans); **tool error**: |tool - tool_ref| (mm) over the same
-  ticks.
+  faults leave the task to the controller: no locked or free-swinging joint (those are the
+  supervisor's, which stops and replans), and not ended `infeasible` by the supervisor with
+  every fault named right (a joint left too weak to hold the arm, which it then replans
+  without; the run's reason says why; counted apart: a run made infeasible by a wrong name
+  stays scored); **tool error**: |tool - tool_ref| (mm) over the same ticks.
 """
 
 from __future__ import annotations
@@ -147,7 +149,10 @@ def score_run(seed: int, scenario: Scenario, result, options: Any = None) -> dic
         "joint_error": None,
         "tool_error": None,
     }
-    if not any(f["kind"] in ("locked", "free") for f in spec.get("faults", [])):
+    # A run the supervisor ended infeasible with every fault named right: the faults left the
+    # task infeasible (after a wrong name, the name did: such a run stays scored).
+    record["infeasible_by_faults"] = result.status == "infeasible" and all(f["typed"] for f in faults)
+    if not any(f["kind"] in ("locked", "free") for f in spec.get("faults", [])) and not record["infeasible_by_faults"]:
         keep = np.ones(sim.t.shape, bool)
         for f in spec.get("faults", []):
             grace = 0.25 if f["kind"] == "sensor" else 0.05
@@ -212,6 +217,9 @@ def summary(records: list[dict[str, Any]]) -> dict[str, Any]:
         "false_alarms": sum(r["false_alarms"] for r in records),
         "runs_with_false_alarms": sum(r["false_alarms"] > 0 for r in records),
         "runs_scored_for_error": len(errors),
+        "infeasible_not_scored": sum(
+            r["infeasible_by_faults"] and not any(f["kind"] in ("locked", "free") for f in r["faults"]) for r in records
+        ),
         "joint_error_below_4mrad": sum(r["joint_error"] < 0.004 for r in errors),
         "tool_error_below_1mm": sum(r["tool_error"] < 1.0 for r in errors),
         "worst_joint_error": max((r["joint_error"] for r in errors), default=None),
@@ -251,7 +259,8 @@ def format_summary(s: dict[str, Any]) -> str:
         )
     rows.append(
         f"runs {s['runs']}; faults never visible {s['never_visible']}; false alarms {s['false_alarms']} "
-        f"(in {s['runs_with_false_alarms']} runs); scored for error {s['runs_scored_for_error']}: joint < 4 mrad "
+        f"(in {s['runs_with_false_alarms']} runs); scored for error {s['runs_scored_for_error']} (ended infeasible, not scored: "
+        f"{s['infeasible_not_scored']}): joint < 4 mrad "
         f"{s['joint_error_below_4mrad']}, tool < 1 mm {s['tool_error_below_1mm']}, worst "
         + ("-" if s["worst_joint_error"] is None else f"{s['worst_joint_error']:.4f} rad / {s['worst_tool_error_mm']:.2f} mm")
     )
