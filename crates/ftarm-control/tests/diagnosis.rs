@@ -413,3 +413,54 @@ fn the_joint_test_finds_a_small_step_sooner_than_the_row_test_on_the_joint_it_is
         );
     }
 }
+
+/// A free-swinging joint meeting its hard stop: the stop's impulse changes every joint's speed
+/// at once, and each joint's deviation from the model's motion then grows as t (doubling from
+/// the first period to the second), where a faulty sensor's stays. No sensor is named.
+#[test]
+fn a_hard_stops_knock_is_not_taken_for_sensor_faults() {
+    let mut named = Vec::new();
+    let mut knocks = 0;
+    for (joint, seed) in (0..12u64).map(|s| (1 + (s % 2) as usize, s)) {
+        let mut model = ftarm_model::builtin("ur5").unwrap();
+        // Stops 0.3 rad either side of the sine's range: the joint falls into one.
+        let amp = [0.3, 0.1, 0.15, 0.2, 0.2, 0.3][joint];
+        model.limits[joint + 1].lower = Q0[joint] - 0.3;
+        model.limits[joint + 1].upper = Q0[joint] + 2.0 * amp + 0.3;
+        let model = Arc::new(model);
+        let tool = model.default_frame();
+        let mut plant = Plant::new(&model, tool, &PlantOptions::default()).unwrap();
+        let mut ctl = Ntsm::new(
+            model.clone(),
+            &[60.0; 6],
+            &[60.0; 6],
+            &[20.0; 6],
+            2.0,
+            1.0,
+            0.05,
+            Some(Compensation::from_monitor(&model)),
+        )
+        .unwrap();
+        let o = SimOptions {
+            encoder_noise: 1e-4,
+            seed,
+            monitor: Some(MonitorOptions::default()),
+            ..SimOptions::default()
+        };
+        let faults = [step(FaultKind::FreeSwinging, joint, 0.5)];
+        let r = simulate(&model, &mut plant, &mut ctl, &sine(2.0), &faults, tool, &o).unwrap();
+        named.extend(
+            r.diagnoses
+                .iter()
+                .filter(|d| d.fault.name() == "sensor")
+                .map(|d| (joint, seed, d.joint, d.detected)),
+        );
+        let (lo, hi) = (model.limits[joint + 1].lower, model.limits[joint + 1].upper);
+        knocks += usize::from(
+            r.q.iter()
+                .any(|q| q[joint] <= lo + 1e-9 || q[joint] >= hi - 1e-9),
+        );
+    }
+    assert!(named.is_empty(), "sensor faults named: {named:?}");
+    assert_eq!(knocks, 12, "not every free joint met its stop");
+}

@@ -9,9 +9,9 @@
 //!    `jump_sigma` innovation deviations plus 1.5 |qd| dt, the most a joint that stops dead
 //!    can leave) after a tick that was not already off (a torque's deviation grows over ticks,
 //!    a sensor's comes at once). Such a measurement is held back for a tick (the filter
-//!    predicts through it), and the next one decides: a jump that stays as it was is a sensor
-//!    fault (Eq. 22); one that grows (a torque's grows at least fourfold, as t^2) is left to
-//!    the residuals. A faulty sensor's filter then estimates alpha and beta by analytical
+//!    predicts through it), and the next one decides: a jump that stays within half of what
+//!    it was is a sensor fault (Eq. 22); one that grows (an impulse's doubles, as t; a
+//!    torque's grows at least fourfold, as t^2) is left to the residuals. A faulty sensor's filter then estimates alpha and beta by analytical
 //!    redundancy (the model's motion against the measured one) and the corrected position
 //!    (y - beta) / (1 - alpha) replaces the measurement;
 //! 3. estimates each joint's unexplained acceleration over a sliding window (see `window`),
@@ -64,6 +64,13 @@ use std::collections::VecDeque;
 use std::sync::Arc;
 use torque_test::{Nuisance, TorqueTest};
 use window::{Kernel, Window};
+
+/// How much a held-back jump may grow from its first period to its second and still be a
+/// sensor's: a sensor's jump stays (growth 0), an impulse's doubles (growth 1: a velocity
+/// step, as when a joint meets its hard stop), a torque's at least quadruples. Half-way
+/// between the sensor's and the impulse's (at 1, impulses sat on the line and were named
+/// sensor faults about half the time).
+const SENSOR_JUMP_GROWTH: f64 = 0.5;
 
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -747,9 +754,13 @@ impl Monitor {
             let jump = yj - q_pred;
             let previous = std::mem::replace(&mut self.innovation[j], jump);
             match self.pending_jump[j].take() {
-                // A jump last tick: a sensor's stays as it was, while an unexplained torque's
-                // grows (at least fourfold from the first period to the second, as t^2).
-                Some(first) if (jump - first.size).abs() < first.size.abs() => {
+                // A jump last tick: a sensor's stays as it was (the second period's deviation
+                // once the first's), while an impulse's grows as t (twice the first: a hard
+                // stop's knock, felt by every joint) and an unexplained torque's as t^2 (at
+                // least four times). The line between one and two.
+                Some(first)
+                    if (jump - first.size).abs() < SENSOR_JUMP_GROWTH * first.size.abs() =>
+                {
                     self.enter_sensor_mode(t, first.t, j, q_pred, jump);
                 }
                 Some(_) => {
