@@ -43,7 +43,17 @@ fn run_with(faults: &[Fault], seed: u64, monitor: MonitorOptions) -> SimResult {
 /// The sine under the NTSM and the monitor, the arm carrying `payload` kg at the tool (which
 /// the controller does not know).
 fn run_on(faults: &[Fault], seed: u64, monitor: MonitorOptions, payload: Option<f64>) -> SimResult {
-    let model = ur5();
+    run_arm(ur5(), faults, seed, monitor, payload)
+}
+
+/// [`run_on`] with another arm.
+fn run_arm(
+    model: Arc<ftarm_model::Model>,
+    faults: &[Fault],
+    seed: u64,
+    monitor: MonitorOptions,
+    payload: Option<f64>,
+) -> SimResult {
     let tool = model.default_frame();
     let plant_options = PlantOptions {
         payload: payload.map(|mass| ftarm_control::Payload {
@@ -428,27 +438,14 @@ fn a_hard_stops_knock_is_not_taken_for_sensor_faults() {
         model.limits[joint + 1].lower = Q0[joint] - 0.3;
         model.limits[joint + 1].upper = Q0[joint] + 2.0 * amp + 0.3;
         let model = Arc::new(model);
-        let tool = model.default_frame();
-        let mut plant = Plant::new(&model, tool, &PlantOptions::default()).unwrap();
-        let mut ctl = Ntsm::new(
-            model.clone(),
-            &[60.0; 6],
-            &[60.0; 6],
-            &[20.0; 6],
-            2.0,
-            1.0,
-            0.05,
-            Some(Compensation::from_monitor(&model)),
-        )
-        .unwrap();
-        let o = SimOptions {
-            encoder_noise: 1e-4,
-            seed,
-            monitor: Some(MonitorOptions::default()),
-            ..SimOptions::default()
-        };
         let faults = [step(FaultKind::FreeSwinging, joint, 0.5)];
-        let r = simulate(&model, &mut plant, &mut ctl, &sine(2.0), &faults, tool, &o).unwrap();
+        let r = run_arm(
+            model.clone(),
+            &faults,
+            seed,
+            MonitorOptions::default(),
+            None,
+        );
         named.extend(
             r.diagnoses
                 .iter()
