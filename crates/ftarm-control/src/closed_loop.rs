@@ -172,7 +172,7 @@ impl<'a> ClosedLoop<'a> {
     /// Apply joint j's brake: from the next tick on it is held where it is, for good.
     pub fn apply_brake(&mut self, j: usize) {
         self.braked[j] = true;
-        self.plant.set_locked(j, Some(self.q[j]));
+        self.plant.lock(j, &self.q, &mut self.qd);
     }
 
     /// Whether joint j is held (locked by a fault, or braked).
@@ -200,9 +200,10 @@ impl<'a> ClosedLoop<'a> {
         for f in &self.faults {
             if f.kind == FaultKind::Locked && !self.braked[f.joint] {
                 let on = f.level(t) > 0.0;
-                if on != self.plant.is_locked(f.joint) {
-                    self.plant
-                        .set_locked(f.joint, on.then_some(self.q[f.joint]));
+                if on && !self.plant.is_locked(f.joint) {
+                    self.plant.lock(f.joint, &self.q, &mut self.qd);
+                } else if !on && self.plant.is_locked(f.joint) {
+                    self.plant.release(f.joint);
                 }
             }
         }

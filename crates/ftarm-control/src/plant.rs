@@ -9,7 +9,8 @@
 //! with the locked rows and columns removed. At a position limit a joint stops inelastically:
 //! the stop applies an impulse p on that joint alone, which changes every joint's speed by
 //! M^-1 e_j p (the arm's momentum is kept, but for the stop's share), p chosen so that the
-//! joint's speed into the limit becomes zero.
+//! joint's speed into the limit becomes zero. A joint that locks while it moves (a seized
+//! gear, a brake) is stopped the same way: what stops it acts on its own joint alone.
 
 use crate::error::{Result, input};
 use ftarm_model::spatial::Inertia;
@@ -173,9 +174,23 @@ impl Plant {
         }
     }
 
-    /// Lock joint j at position q (or release it with None).
-    pub fn set_locked(&mut self, j: usize, at: Option<f64>) {
-        self.locked[j] = at;
+    /// Lock joint j where it is, at q[j]. If it moves, it is stopped by an impulse on joint j
+    /// alone, as at a hard stop: every joint's speed in `qd` changes by M^-1 e_j p, the rest
+    /// of the arm keeping its momentum but for the lock's share (zeroing qd_j alone would be
+    /// an impulse M e_j qd_j, on every joint's actuator).
+    pub fn lock(&mut self, j: usize, q: &[f64], qd: &mut [f64]) {
+        if self.locked[j].is_some() {
+            return;
+        }
+        if qd[j] != 0.0 {
+            self.stop_impulse(q, qd, j, qd[j]);
+        }
+        self.locked[j] = Some(q[j]);
+    }
+
+    /// Free a locked joint (from rest: its speed stays the zero it was held at).
+    pub fn release(&mut self, j: usize) {
+        self.locked[j] = None;
     }
 
     pub fn is_locked(&self, j: usize) -> bool {
@@ -274,8 +289,8 @@ impl Plant {
         }
     }
 
-    /// A hard stop on joint j, whose speed into its limit is `into`: the impulse on joint j
-    /// alone that brings that speed to zero, through the inertia of the joints not locked
+    /// A hard stop (or a lock) on joint j, whose speed into it is `into`: the impulse on joint
+    /// j alone that brings that speed to zero, through the inertia of the joints not locked
     /// (allocates; stops are rare).
     fn stop_impulse(&mut self, q: &[f64], qd: &mut [f64], j: usize, into: f64) {
         let free: Vec<usize> = (0..q.len()).filter(|&k| self.locked[k].is_none()).collect();

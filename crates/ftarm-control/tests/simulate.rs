@@ -975,3 +975,42 @@ fn a_hard_stop_pushes_on_its_own_joint_only() {
         after[j]
     );
 }
+
+/// A joint that locks while it moves is stopped by an impulse on its own joint, as at a hard
+/// stop: every other row of M qd is unchanged, and the locked joint's speed is zero (zeroing
+/// its speed alone would move every row by M_ij qd_j).
+#[test]
+fn a_lock_stops_its_joint_through_its_own_row_only() {
+    let model = ur5();
+    let tool = model.default_frame();
+    let mut plant = Plant::new(&model, tool, &PlantOptions::default()).unwrap();
+    let j = 1;
+    let q = Q0.to_vec();
+    let mut qd = vec![0.4, -1.0, 0.5, 0.3, 0.2, -0.6];
+    let mut data = Data::new(&plant.model);
+    let m = ftarm_model::crba(&plant.model, &mut data, &q).clone();
+    let before = &m * nalgebra::DVector::from_column_slice(&qd);
+    plant.lock(j, &q, &mut qd);
+    assert!(plant.is_locked(j));
+    assert_eq!(qd[j], 0.0);
+    let after = &m * nalgebra::DVector::from_column_slice(&qd);
+    for i in (0..6).filter(|&i| i != j) {
+        assert!(
+            (after[i] - before[i]).abs() < 1e-12,
+            "row {i}: {} -> {}",
+            before[i],
+            after[i]
+        );
+    }
+    // The others' speeds did change (M is not diagonal), and locking again changes nothing.
+    assert!((qd[2] - 0.5).abs() > 1e-3, "{qd:?}");
+    let held = qd.clone();
+    plant.lock(j, &q, &mut qd);
+    assert_eq!(qd, held);
+    // Held where it locked, through a step under gravity.
+    let tau = [0.0; 6];
+    let mut q2 = q.clone();
+    plant.step(&mut q2, &mut qd, &tau, 1e-3);
+    assert_eq!(q2[j], q[j]);
+    assert_eq!(qd[j], 0.0);
+}
