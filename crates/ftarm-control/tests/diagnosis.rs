@@ -43,12 +43,13 @@ fn run_with(faults: &[Fault], seed: u64, monitor: MonitorOptions) -> SimResult {
 /// The sine under the NTSM and the monitor, the arm carrying `payload` kg at the tool (which
 /// the controller does not know).
 fn run_on(faults: &[Fault], seed: u64, monitor: MonitorOptions, payload: Option<f64>) -> SimResult {
-    run_arm(ur5(), faults, seed, monitor, payload)
+    run_arm(ur5(), &sine(2.0), faults, seed, monitor, payload)
 }
 
-/// [`run_on`] with another arm.
+/// [`run_on`] with another arm and reference.
 fn run_arm(
     model: Arc<ftarm_model::Model>,
+    reference: &Reference,
     faults: &[Fault],
     seed: u64,
     monitor: MonitorOptions,
@@ -80,7 +81,7 @@ fn run_arm(
         monitor: Some(monitor),
         ..SimOptions::default()
     };
-    simulate(&model, &mut plant, &mut ctl, &sine(2.0), faults, tool, &o).unwrap()
+    simulate(&model, &mut plant, &mut ctl, reference, faults, tool, &o).unwrap()
 }
 
 fn step(kind: FaultKind, joint: usize, onset: f64) -> Fault {
@@ -441,6 +442,7 @@ fn a_hard_stops_knock_is_not_taken_for_sensor_faults() {
         let faults = [step(FaultKind::FreeSwinging, joint, 0.5)];
         let r = run_arm(
             model.clone(),
+            &sine(2.0),
             &faults,
             seed,
             MonitorOptions::default(),
@@ -460,4 +462,28 @@ fn a_hard_stops_knock_is_not_taken_for_sensor_faults() {
     }
     assert!(named.is_empty(), "sensor faults named: {named:?}");
     assert_eq!(knocks, 12, "not every free joint met its stop");
+}
+
+/// A joint that locks while its reference moves slowly (the sine near its turn: about 0.03
+/// rad/s, 0.8 mrad over the later half of the span, less than three of the band single
+/// samples are held to) is still named locked: a line through the samples resolves it.
+#[test]
+fn a_lock_under_a_slow_reference_is_named_locked() {
+    let joint = 3;
+    for seed in 0..3 {
+        let r = run_arm(
+            ur5(),
+            &sine(3.3),
+            &[step(FaultKind::Locked, joint, 2.95)],
+            seed,
+            MonitorOptions::default(),
+            None,
+        );
+        let d = r.diagnoses.iter().find(|d| d.joint == joint);
+        assert!(
+            matches!(d, Some(d) if d.fault == Diagnosed::Locked),
+            "seed {seed}: {:?}",
+            r.diagnoses
+        );
+    }
 }

@@ -72,6 +72,28 @@ use window::{Kernel, Window};
 /// sensor faults about half the time).
 const SENSOR_JUMP_GROWTH: f64 = 0.5;
 
+/// How many standard errors of the measured line's travel the reference must travel beyond it
+/// for a still joint to be named locked: far beyond noise, as `jump_sigma` is.
+const LOCK_SIGMA: f64 = 8.0;
+
+/// The travel from first to last sample of the least-squares line through `values` (one per
+/// tick).
+fn fitted_travel<'a>(values: impl ExactSizeIterator<Item = &'a f64> + Clone) -> f64 {
+    let n = values.len() as f64;
+    if n < 2.0 {
+        return 0.0;
+    }
+    let mid = (n - 1.0) / 2.0;
+    let mean = values.clone().sum::<f64>() / n;
+    let (mut sxy, mut sxx) = (0.0, 0.0);
+    for (k, v) in values.enumerate() {
+        let x = k as f64 - mid;
+        sxy += x * (v - mean);
+        sxx += x * x;
+    }
+    sxy / sxx * (n - 1.0)
+}
+
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct MonitorOptions {
@@ -1223,7 +1245,21 @@ impl Monitor {
             .measured
             .range(settled..)
             .all(|y| (y - h.measured[len - 1]).abs() <= band);
-        let moved = (h.q_ref[len - 1] - h.q_ref[settled]).abs() > 3.0 * band;
+        // Moved: the reference travelled more than 3 bands; or, at `classify_after`, further
+        // than the joint's measured line did by LOCK_SIGMA of that line's standard error (a
+        // slow reference moves far less than the band of single samples, yet a line through
+        // tens of them resolves it). Not sooner: over the few samples of an early call, a
+        // joint that swings free looks as still at the top of its swing.
+        let moved = (h.q_ref[len - 1] - h.q_ref[settled]).abs() > 3.0 * band
+            || (need.is_none() && {
+                let travel = |v: &VecDeque<f64>| fitted_travel(v.range(settled..));
+                let sigma = self.o.noise.max(ENCODER_RESOLUTION);
+                let samples = (len - settled) as f64;
+                let travel_std =
+                    sigma * (12.0 * (samples - 1.0) / (samples * (samples + 1.0))).sqrt();
+                samples >= 3.0
+                    && (travel(&h.q_ref) - travel(&h.measured)).abs() > LOCK_SIGMA * travel_std
+            });
         if still && moved {
             return Some(Diagnosed::Locked);
         }
