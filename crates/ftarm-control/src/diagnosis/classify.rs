@@ -63,6 +63,8 @@ pub struct Fit {
     /// the F statistic (rss_other - rss) / (rss / (samples - columns)), one degree of freedom,
     /// both within their bounds.
     pub margin: f64,
+    /// The value's standard error (the residual's variance over the regressor's energy).
+    pub value_std: f64,
 }
 
 /// `u` integrated twice from rest at sample `from`: out[s] = sum_{from < m <= s} u_m dt^2
@@ -213,6 +215,8 @@ pub fn classify(
                 Hypothesis::Effectiveness => (pr / pp).clamp(0.0, 1.0),
             };
             let rss = (total - 2.0 * value * pr + value * value * pp).max(0.0);
+            // The regressor's energy, for the value's standard error once the best is known.
+            let energy = pp;
             let h = hypothesis.class();
             least[h] = least[h].min(rss);
             let fit = Fit {
@@ -221,6 +225,7 @@ pub fn classify(
                 onset,
                 relative_rss: rss / total.max(f64::MIN_POSITIVE),
                 margin: 0.0,
+                value_std: energy,
             };
             if best.is_none_or(|b| fit.relative_rss < b.relative_rss) {
                 best = Some(fit);
@@ -232,6 +237,8 @@ pub fn classify(
         let rss = b.relative_rss * total;
         let other = least[1 - b.hypothesis.class()];
         b.margin = (other - rss) / (rss / dof).max(f64::MIN_POSITIVE);
+        // value_std held the regressor's energy until now.
+        b.value_std = (rss / dof / b.value_std).sqrt();
         b
     })
 }
@@ -311,6 +318,41 @@ mod tests {
         let fit = classify(&z, &tau, &x, onset - 20..onset + 5, from, DT, 150.0).unwrap();
         assert_eq!(fit.hypothesis, Hypothesis::Additive, "{fit:?}");
         assert!((fit.value + 60.0).abs() < 1e-6, "{fit:?}");
+    }
+
+    #[test]
+    fn the_values_standard_error_is_its_spread_over_noise_draws() {
+        // rho = 0.5, inside its bounds; the noise large enough that the estimate spreads.
+        let (len, onset, from) = (220, 160, 60);
+        let tau = chatter(len, -55.0, 70.0, 5);
+        let x = nuisance(len - from);
+        let (mut values, mut stds) = (Vec::new(), Vec::new());
+        for seed in 0..200 {
+            let noise = chatter(len, 0.0, 3e-4 * 12f64.sqrt(), 500 + seed);
+            let z = motion(
+                &fault(Hypothesis::Effectiveness, 0.5, onset, &tau),
+                from,
+                &noise,
+            );
+            let fit = classify(&z, &tau, &x, onset..onset + 1, from, DT, f64::INFINITY).unwrap();
+            if fit.hypothesis == Hypothesis::Effectiveness {
+                values.push(fit.value);
+                stds.push(fit.value_std);
+            }
+        }
+        assert!(
+            values.len() > 190,
+            "{} of 200 named a loss of effectiveness",
+            values.len()
+        );
+        let n = values.len() as f64;
+        let mean = values.iter().sum::<f64>() / n;
+        let spread = (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+        let said = stds.iter().sum::<f64>() / n;
+        assert!(
+            (0.75..1.33).contains(&(said / spread)),
+            "standard error {said}, spread {spread}"
+        );
     }
 
     #[test]

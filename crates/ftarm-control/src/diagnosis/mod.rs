@@ -72,6 +72,9 @@ use window::{Kernel, Window};
 /// sensor faults about half the time).
 const SENSOR_JUMP_GROWTH: f64 = 0.5;
 
+/// A loss of effectiveness above this rho is reported as a joint swinging free.
+const FREE_RHO: f64 = 0.9;
+
 /// How many standard errors of the measured line's travel the reference must travel beyond it
 /// for a still joint to be named locked: far beyond noise, as `jump_sigma` is.
 const LOCK_SIGMA: f64 = 8.0;
@@ -171,8 +174,9 @@ pub struct MonitorOptions {
     pub classify_after: usize,
     /// From this many ticks after the alarm (default 10, chosen on the randomised benchmark's
     /// tuning seeds), the type is named as soon as the fit is decisive:
-    /// the other hypothesis fits worse by an F statistic of at least `type_margin`, and the
-    /// joint has moved since the alarm (a joint that holds still may be locked, which only the
+    /// the other hypothesis fits worse by an F statistic of at least `type_margin` (and a loss
+    /// of effectiveness' rho lies sqrt(type_margin) standard errors from 0.9, the line between
+    /// it and a free joint), and the joint has moved since the alarm (a joint that holds still may be locked, which only the
     /// full `classify_after` ticks tell).
     pub classify_min: usize,
     /// The F statistic (one degree of freedom) a fit must win by to be named before
@@ -1313,6 +1317,16 @@ impl Monitor {
         if need.is_some_and(|m| fit.margin.is_nan() || fit.margin < m) {
             return None;
         }
+        // A loss of effectiveness is named early only when its rho is as sure to be on its side
+        // of FREE_RHO as the class is sure (sqrt of the F margin, in standard errors): a free
+        // joint's rho, fitted over a few samples, is often well below 1.
+        if fit.hypothesis == Hypothesis::Effectiveness
+            && need.is_some_and(|m| {
+                fit.value_std.is_nan() || (fit.value - FREE_RHO).abs() < m.sqrt() * fit.value_std
+            })
+        {
+            return None;
+        }
         Some(match fit.hypothesis {
             Hypothesis::Additive => Diagnosed::Additive {
                 magnitude: fit.value,
@@ -1321,7 +1335,7 @@ impl Monitor {
             Hypothesis::AdditiveRamp => Diagnosed::Additive {
                 magnitude: fit.value * (from + z.len() - fit.onset) as f64 * self.dt,
             },
-            Hypothesis::Effectiveness if fit.value > 0.9 => Diagnosed::FreeSwinging,
+            Hypothesis::Effectiveness if fit.value > FREE_RHO => Diagnosed::FreeSwinging,
             Hypothesis::Effectiveness => Diagnosed::Effectiveness { rho: fit.value },
         })
     }
