@@ -487,3 +487,29 @@ fn a_lock_under_a_slow_reference_is_named_locked() {
         );
     }
 }
+
+/// A fault whose alarm an earlier one held back (that alarm stays until `classify_after`) is
+/// fitted from when its own test first stood over its threshold, not from its late alarm: a
+/// wrist 3 step 20 ms after an elbow step is named an additive fault of about its size.
+#[test]
+fn a_fault_held_back_by_an_earlier_alarm_is_fitted_from_its_own_onset() {
+    for seed in 0..3 {
+        let faults = [
+            Fault {
+                kind: FaultKind::Additive { magnitude: 20.0 },
+                ..step(FaultKind::Locked, 2, 1.0)
+            },
+            Fault {
+                kind: FaultKind::Additive { magnitude: 5.0 },
+                ..step(FaultKind::Locked, 3, 1.02)
+            },
+        ];
+        let r = run(&faults, seed);
+        let wrist = r.diagnoses.iter().find(|d| d.joint == 3);
+        assert!(
+            matches!(wrist, Some(d) if matches!(d.fault, Diagnosed::Additive { magnitude } if (magnitude - 5.0).abs() < 1.0)),
+            "seed {seed}: {:?}",
+            r.diagnoses
+        );
+    }
+}

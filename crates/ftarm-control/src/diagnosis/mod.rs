@@ -350,6 +350,9 @@ struct Alarm {
     tick: usize,
     /// Ticks since the alarm.
     age: usize,
+    /// The tick from which the test has stood over its threshold without a break: the alarm's
+    /// own, unless an earlier alarm held it back (the onsets fitted reach back to it).
+    over_since: usize,
     /// Named before `classify_after`: the alarm stays until then, so that the fault's pull on
     /// the other joints' residuals raises no alarm of theirs sooner than it did before.
     named: bool,
@@ -1097,6 +1100,7 @@ impl Monitor {
         match &mut self.alarm {
             None => {
                 if let Some((joint, _)) = worst {
+                    let over_since = self.tick + 1 - self.over[joint].max(1);
                     let joint = match (self.o.joint_test, likeliest) {
                         (true, Some((j, _))) => j,
                         _ => joint,
@@ -1106,6 +1110,7 @@ impl Monitor {
                         detected: t,
                         tick: self.tick,
                         age: 0,
+                        over_since,
                         named: false,
                     });
                 }
@@ -1113,6 +1118,7 @@ impl Monitor {
             Some(a) => {
                 a.age += 1;
                 let (joint, detected, alarm_tick, age) = (a.joint, a.detected, a.tick, a.age);
+                let over_since = a.over_since;
                 let last = age >= self.o.classify_after;
                 if a.named {
                     if last {
@@ -1120,7 +1126,7 @@ impl Monitor {
                     }
                 } else if last || age >= self.o.classify_min {
                     let need = (!last).then_some(self.o.type_margin);
-                    let fault = self.identify(joint, alarm_tick, need);
+                    let fault = self.identify(joint, alarm_tick, over_since, need);
                     if last || fault.is_some() {
                         self.over[joint] = 0;
                         self.actuator_done[joint] = true;
@@ -1225,16 +1231,23 @@ impl Monitor {
         (statistic, noise, threshold)
     }
 
-    /// The type and size of the actuator fault on `joint`, alarmed at tick `alarm_tick`; with
-    /// `need`, only a fit that wins by that F statistic on a joint that moved since the alarm
-    /// (None otherwise: not yet decisive).
-    fn identify(&self, joint: usize, alarm_tick: usize, need: Option<f64>) -> Option<Diagnosed> {
+    /// The type and size of the actuator fault on `joint`, alarmed at tick `alarm_tick` (its
+    /// test over the threshold since `over_since`); with `need`, only a fit that wins by that F
+    /// statistic on a joint that moved since the alarm (None otherwise: not yet decisive).
+    fn identify(
+        &self,
+        joint: usize,
+        alarm_tick: usize,
+        over_since: usize,
+        need: Option<f64>,
+    ) -> Option<Diagnosed> {
         let h = &self.history[joint];
         let len = h.tau.len();
-        // History index of the alarm's tick.
+        // History index of the alarm's tick, and of the tick its test first stood over.
         let alarm = len.checked_sub(self.tick - alarm_tick + 1)?;
+        let since = len.checked_sub(self.tick - over_since + 1)?;
         let span = self.o.window + self.o.persistence;
-        let earliest = alarm.saturating_sub(span);
+        let earliest = since.saturating_sub(span);
         // Locked: over the later half of the samples since the alarm, the joint's measured
         // position held still while its reference moved (the measurement, not the filter's
         // estimate, which the lock's large unexplained acceleration keeps moving for a while:
