@@ -513,3 +513,29 @@ fn a_fault_held_back_by_an_earlier_alarm_is_fitted_from_its_own_onset() {
         );
     }
 }
+
+/// A joint that a torque step pushed ahead of its reference is still for a few samples at the
+/// top of its way back, while the reference comes towards it: not a lock, whose reference moves
+/// away from it (a 3 N m wrist 3 step whose alarm an elbow step held back for 50 ms).
+#[test]
+fn a_joint_still_at_the_top_of_its_way_back_is_not_named_locked() {
+    for seed in 0..3 {
+        let faults = [
+            Fault {
+                kind: FaultKind::Additive { magnitude: 20.0 },
+                ..step(FaultKind::Locked, 2, 1.0)
+            },
+            Fault {
+                kind: FaultKind::Additive { magnitude: 3.0 },
+                ..step(FaultKind::Locked, 5, 1.02)
+            },
+        ];
+        let r = run(&faults, seed);
+        let wrist = r.diagnoses.iter().find(|d| d.joint == 5);
+        assert!(
+            matches!(wrist, Some(d) if matches!(d.fault, Diagnosed::Additive { magnitude } if (magnitude - 3.0).abs() < 1.0)),
+            "seed {seed}: {:?}",
+            r.diagnoses
+        );
+    }
+}

@@ -1277,7 +1277,12 @@ impl Monitor {
                 samples >= 3.0
                     && (travel(&h.q_ref) - travel(&h.measured)).abs() > LOCK_SIGMA * travel_std
             });
-        if still && moved {
+        // A lock holds the joint where its reference was, and the reference moves away from
+        // it; a joint at the top of its swing back towards a reference coming at it is still
+        // too, for a few samples.
+        let away = (h.q_ref[len - 1] - h.measured[len - 1]).abs()
+            > (h.q_ref[settled] - h.measured[settled]).abs();
+        if still && moved && away {
             return Some(Diagnosed::Locked);
         }
         if need.is_some() && h.y.range(alarm..).all(|y| (y - h.y[len - 1]).abs() <= band) {
