@@ -488,11 +488,10 @@ fn a_lock_under_a_slow_reference_is_named_locked() {
     }
 }
 
-/// A fault whose alarm an earlier one held back (that alarm stays until `classify_after`) is
-/// fitted from when its own test first stood over its threshold, not from its late alarm: a
-/// wrist 3 step 20 ms after an elbow step is named an additive fault of about its size.
-#[test]
-fn a_fault_held_back_by_an_earlier_alarm_is_fitted_from_its_own_onset() {
+/// A 20 N m elbow step at 1 s and a `magnitude` N m step on `joint` 20 ms later, whose alarm
+/// the elbow's holds back until `classify_after`: asserts, over seeds 0-2, that it is named an
+/// additive fault within 1 N m of its size.
+fn assert_held_back_step_named_additive(joint: usize, magnitude: f64) {
     for seed in 0..3 {
         let faults = [
             Fault {
@@ -500,42 +499,32 @@ fn a_fault_held_back_by_an_earlier_alarm_is_fitted_from_its_own_onset() {
                 ..step(FaultKind::Locked, 2, 1.0)
             },
             Fault {
-                kind: FaultKind::Additive { magnitude: 5.0 },
-                ..step(FaultKind::Locked, 3, 1.02)
+                kind: FaultKind::Additive { magnitude },
+                ..step(FaultKind::Locked, joint, 1.02)
             },
         ];
         let r = run(&faults, seed);
-        let wrist = r.diagnoses.iter().find(|d| d.joint == 3);
+        let named = r.diagnoses.iter().find(|d| d.joint == joint);
         assert!(
-            matches!(wrist, Some(d) if matches!(d.fault, Diagnosed::Additive { magnitude } if (magnitude - 5.0).abs() < 1.0)),
+            matches!(named, Some(d) if matches!(d.fault, Diagnosed::Additive { magnitude: m } if (m - magnitude).abs() < 1.0)),
             "seed {seed}: {:?}",
             r.diagnoses
         );
     }
 }
 
+/// A fault whose alarm an earlier one held back (that alarm stays until `classify_after`) is
+/// fitted from when its own test first stood over its threshold, not from its late alarm: a
+/// 5 N m wrist 1 step is sized 4-6 N m (14.7 from the late alarm's span alone).
+#[test]
+fn a_fault_held_back_by_an_earlier_alarm_is_fitted_from_its_own_onset() {
+    assert_held_back_step_named_additive(3, 5.0);
+}
+
 /// A joint that a torque step pushed ahead of its reference is still for a few samples at the
 /// top of its way back, while the reference comes towards it: not a lock, whose reference moves
-/// away from it (a 3 N m wrist 3 step whose alarm an elbow step held back for 50 ms).
+/// away from it (a 3 N m wrist 3 step, held back as above).
 #[test]
 fn a_joint_still_at_the_top_of_its_way_back_is_not_named_locked() {
-    for seed in 0..3 {
-        let faults = [
-            Fault {
-                kind: FaultKind::Additive { magnitude: 20.0 },
-                ..step(FaultKind::Locked, 2, 1.0)
-            },
-            Fault {
-                kind: FaultKind::Additive { magnitude: 3.0 },
-                ..step(FaultKind::Locked, 5, 1.02)
-            },
-        ];
-        let r = run(&faults, seed);
-        let wrist = r.diagnoses.iter().find(|d| d.joint == 5);
-        assert!(
-            matches!(wrist, Some(d) if matches!(d.fault, Diagnosed::Additive { magnitude } if (magnitude - 3.0).abs() < 1.0)),
-            "seed {seed}: {:?}",
-            r.diagnoses
-        );
-    }
+    assert_held_back_step_named_additive(5, 3.0);
 }
