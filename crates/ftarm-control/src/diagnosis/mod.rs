@@ -176,8 +176,8 @@ pub struct MonitorOptions {
     /// tuning seeds), the type is named as soon as the fit is decisive:
     /// the other hypothesis fits worse by an F statistic of at least `type_margin` (and a loss
     /// of effectiveness' rho lies sqrt(type_margin) standard errors from 0.9, the line between
-    /// it and a free joint), and the joint has moved since the alarm (a joint that holds still may be locked, which only the
-    /// full `classify_after` ticks tell).
+    /// it and a free joint), and the joint has moved since the alarm (a joint that holds still
+    /// may be locked, which only the full `classify_after` ticks tell).
     pub classify_min: usize,
     /// The F statistic (one degree of freedom) a fit must win by to be named before
     /// `classify_after`: 25 is a five-sigma difference (`classify_min = classify_after`: never
