@@ -1,8 +1,9 @@
 //! The fault monitor and the MPC baseline on the built-in UR5 tracking a slow sine.
 
 use ftarm_control::{
-    Compensation, ControlError, Diagnosed, Fault, FaultKind, MonitorOptions, Mpc, MpcOptions, Ntsm,
-    OsElmOptions, Plant, PlantOptions, Profile, Reference, SimOptions, SimResult, simulate,
+    Compensation, ControlError, Diagnosed, Fault, FaultKind, Gains, MonitorOptions, Mpc,
+    MpcOptions, Ntsm, NtsmOptions, OsElmOptions, Plant, PlantOptions, Profile, Reference,
+    SimOptions, SimResult, simulate,
 };
 use std::sync::Arc;
 
@@ -64,17 +65,14 @@ fn run_arm(
         ..PlantOptions::default()
     };
     let mut plant = Plant::new(&model, tool, &plant_options).unwrap();
-    let mut ctl = Ntsm::new(
-        model.clone(),
-        &[60.0; 6],
-        &[60.0; 6],
-        &[20.0; 6],
-        2.0,
-        1.0,
-        0.05,
-        Some(Compensation::from_monitor(&model)),
-    )
-    .unwrap();
+    let gains = NtsmOptions {
+        eta1: Gains::All(60.0),
+        eta2: Gains::All(60.0),
+        k: Gains::All(20.0),
+        ..NtsmOptions::default()
+    };
+    let compensation = Some(Compensation::from_monitor(&model));
+    let mut ctl = Ntsm::from_options(model.clone(), &gains, compensation).unwrap();
     let o = SimOptions {
         encoder_noise: 1e-4,
         seed,

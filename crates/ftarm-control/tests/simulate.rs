@@ -740,7 +740,7 @@ fn the_papers_ntsm_controller_holds_the_arm_through_actuator_faults() {
 
 #[test]
 fn the_ntsm_reaching_term_by_authority_recovers_a_wrist_from_a_step_and_leaves_the_rest() {
-    use ftarm_control::{Compensation, MomentumObserver, Ntsm};
+    use ftarm_control::{Compensation, Gains, MomentumObserver, Ntsm, NtsmOptions};
     let model = ur5();
     let tool = model.default_frame();
     let reference = sine(2.0, 1e-3);
@@ -761,22 +761,14 @@ fn the_ntsm_reaching_term_by_authority_recovers_a_wrist_from_a_step_and_leaves_t
             MomentumObserver::new(model.clone(), &[100.0; 6]).unwrap(),
             &model,
         );
-        let ntsm = Ntsm::new(
-            model.clone(),
-            &[60.0; 6],
-            &[60.0; 6],
-            &[20.0; 6],
-            2.0,
-            1.0,
-            0.05,
-            Some(c),
-        )
-        .unwrap();
-        let mut ntsm = if by_authority {
-            ntsm.with_reach_by_authority()
-        } else {
-            ntsm
+        let options = NtsmOptions {
+            eta1: Gains::All(60.0),
+            eta2: Gains::All(60.0),
+            k: Gains::All(20.0),
+            reach_by_authority: by_authority,
+            ..NtsmOptions::default()
         };
+        let mut ntsm = Ntsm::from_options(model.clone(), &options, Some(c)).unwrap();
         let mut plant = Plant::new(&model, tool, &PlantOptions::default()).unwrap();
         simulate(&model, &mut plant, &mut ntsm, &reference, faults, tool, &o).unwrap()
     };
