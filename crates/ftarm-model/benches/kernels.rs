@@ -95,6 +95,14 @@ fn kernels(c: &mut Criterion) {
             black_box(jac[0])
         })
     });
+    g.bench_function("manipulability", |b| {
+        b.iter(|| {
+            let i = next();
+            black_box(manipulability(
+                &model, &mut data, &qs[i], frame, false, &mut jac,
+            ))
+        })
+    });
     g.finish();
 }
 

@@ -202,3 +202,92 @@ fn the_refined_cost_is_the_paths_own_eq1_cost() {
         assert!(fresh < 0.98 * before, "{l:?}: {fresh} from {before}");
     }
 }
+
+#[test]
+fn with_the_dose_in_the_cost_each_fallback_route_is_refined_and_the_cheapest_kept() {
+    // A far query on indoor_table (random query 4 of the tuning stream 20261222 of
+    // benches/random_queries.py, IASA seed 0): the length-only search falls back to
+    // RRT-Connect, whose shortest tree passes by the source. Refined on that route alone, the
+    // plan at (0.1, 0, 0.9) cost 18.4 (1.55 Sv along the path at 0.5 rad/s), and the l1 = 1
+    // plan refined here costs 7.0; another tree's route refines to 4.9 (0.35 Sv).
+    use ftarm_plan::dose::DoseField;
+    use ftarm_plan::planners::cost::{CostModel, Weights};
+    use ftarm_plan::planners::refine::{RefineOptions, refine};
+    use ftarm_plan::planners::shortcut::segment_cost;
+    let mut scene = Scene::builtin("indoor_table").unwrap();
+    scene.sources.push(Source {
+        name: "hot".into(),
+        position: Vector3::new(0.2633663298439849, 0.44099229603388, -0.07853856723018016),
+        dose_rate_at_1m: 5.0,
+    });
+    let w = ur5_world(&scene.obstacles);
+    let start = [
+        2.3216534263759083,
+        0.3720622395702473,
+        -1.2289286178532173,
+        -2.800802643065684,
+        -1.2072715799208165,
+        -0.7725558420695884,
+    ];
+    let goal = [
+        -0.8889823376329851,
+        1.9750394721293008,
+        -2.690634521080012,
+        -0.44053909388336754,
+        -0.9696222452970416,
+        3.0925603384442093,
+    ];
+    let l = [0.1, 0.0, 0.9];
+    let options = |l: [f64; 3]| AStarOptions {
+        weights: l,
+        ..AStarOptions::default()
+    };
+    let blind = plan(
+        &w,
+        &scene,
+        &start,
+        &goal,
+        Variant::Improved,
+        &options([1.0, 0.0, 0.0]),
+    )
+    .unwrap();
+    let planned = plan(&w, &scene, &start, &goal, Variant::Improved, &options(l)).unwrap();
+    assert!(blind.success() && planned.success());
+    // The length-only route refined under the same Eq. 1, as the plan did before it compared
+    // routes (and still does where the dose is not in the cost).
+    let mut costs = CostModel::new(
+        &w,
+        Weights(l),
+        DoseField::of_scene(&scene, 0.0).unwrap(),
+        w.model.default_frame(),
+        ArmPoints::resolve(&w.model, None).unwrap(),
+        &start,
+        &goal,
+    );
+    let mut cd = ftarm_plan::CollisionData::new(&w);
+    let (_, one_route) = refine(
+        &w,
+        &mut cd,
+        &mut costs,
+        &blind.path,
+        ftarm_plan::EdgeMode::Certified,
+        0.1,
+        &RefineOptions::default(),
+    );
+    let cost: f64 = planned
+        .path
+        .windows(2)
+        .map(|e| segment_cost(&mut costs, &mut cd, &e[0], &e[1], 0.1))
+        .sum();
+    assert!(
+        cost < 0.8 * one_route,
+        "the plan costs {cost}, the length-only route refined {one_route}"
+    );
+    // And every edge is still certified free.
+    for e in planned.path.windows(2) {
+        assert!(
+            cd.check_edge(&w, &e[0], &e[1], ftarm_plan::EdgeMode::Certified)
+                .free
+        );
+    }
+}

@@ -17,7 +17,9 @@
 //! heuristic leads into a wall, and the search fills the 6-D region in front of it before it
 //! backs out), and RRT-Connect (seeded by `seed`) stands in, its path shortcut. With b or c in
 //! the cost, that path is then refined under Eq. 1 ([`refine`](super::refine)) and shortcut
-//! again, each shortcut kept only where it lowers the Eq. 1 cost.
+//! again, each shortcut kept only where it lowers the Eq. 1 cost. With the dose in the cost,
+//! every tree of RRT-Connect's is refined so, and the cheapest under Eq. 1 is kept: the
+//! refinement stays on the route it starts from, and the shortest route may pass the source.
 //!
 //! The lattice search at Eq. 1's full cost, which the paper's improved A* runs, is an option
 //! (`search_ratio`, off by default): its heuristic knows only the length term, so at strong b
@@ -387,11 +389,15 @@ pub fn plan(
     variant: Variant,
     options: &AStarOptions,
 ) -> Result<PlanResult> {
-    plan_routed(world, scene, start, goal, variant, options, true).map(|(r, _)| r)
+    plan_routed(world, scene, start, goal, variant, options, true).map(|(r, ..)| r)
 }
 
-/// [`plan`], and where its path came from. `tighten_lattice`: whether a lattice path at length
-/// only gets the partial shortcuts (a path from the RRT-Connect fallback always does).
+/// Paths of other routes than the one a plan took: the RRT-Connect fallback's other trees.
+type OtherRoutes = Vec<Vec<Vec<f64>>>;
+
+/// [`plan`], where its path came from, and (from the RRT-Connect fallback) the other trees'
+/// paths. `tighten_lattice`: whether a lattice path at length only gets the partial shortcuts
+/// (a path from the RRT-Connect fallback always does).
 fn plan_routed(
     world: &CollisionWorld,
     scene: &crate::scene::Scene,
@@ -400,7 +406,7 @@ fn plan_routed(
     variant: Variant,
     options: &AStarOptions,
     tighten_lattice: bool,
-) -> Result<(PlanResult, Route)> {
+) -> Result<(PlanResult, Route, OtherRoutes)> {
     let t0 = Instant::now();
     if !(options.resolution.is_finite() && options.resolution > 0.0) {
         return Err(input(
@@ -436,10 +442,10 @@ fn plan_routed(
     options.edge_mode.validate("edge_mode")?;
     let mut cd = CollisionData::new(world);
     if let Some(r) = super::screen_endpoints(world, &mut cd, start, goal, t0)? {
-        return Ok((r, Route::Direct));
+        return Ok((r, Route::Direct, Vec::new()));
     }
     if let Some(r) = super::already_there(start, goal, t0) {
-        return Ok((r, Route::Direct));
+        return Ok((r, Route::Direct, Vec::new()));
     }
     let model = &*world.model;
     let dose = DoseField::of_scene(scene, options.attenuation)?;
@@ -486,7 +492,7 @@ fn plan_routed(
                 planning_time: t0.elapsed().as_secs_f64(),
                 ..PlanResult::default()
             };
-            return Ok((r, Route::Direct));
+            return Ok((r, Route::Direct, Vec::new()));
         }
         direct = Some((path, cost));
     }
@@ -496,7 +502,7 @@ fn plan_routed(
     // What it took bounds what the Eq. 1 search may spend; after RRT-Connect the lattice
     // has shown it leads into a wall, and the Eq. 1 search (with a weaker heuristic) is not
     // run at all.
-    let mut length_only: Option<(PlanResult, Route)> = None;
+    let mut length_only: Option<(PlanResult, Route, OtherRoutes)> = None;
     let budget = if !falls_back {
         options.max_expansions
     } else if !uses_terms {
@@ -517,19 +523,20 @@ fn plan_routed(
             };
             // Untightened on the lattice: the refinement starts from it, the tightened path
             // competes with the refined one below.
-            let (mut r, r_route) = plan_routed(world, scene, start, goal, variant, &lo, false)?;
+            let (mut r, r_route, others) =
+                plan_routed(world, scene, start, goal, variant, &lo, false)?;
             expansions += r.nodes_expanded;
             if !r.success() {
                 r.nodes_expanded = expansions;
                 r.planning_time = t0.elapsed().as_secs_f64();
-                return Ok((r, r_route));
+                return Ok((r, r_route, others));
             }
             let spent = if r_route == Route::Sampled {
                 0
             } else {
                 r.nodes_expanded
             };
-            length_only = Some((r, r_route));
+            length_only = Some((r, r_route, others));
             spent
         };
         let allowed = options.search_ratio * spent as f64;
@@ -566,7 +573,7 @@ fn plan_routed(
     let speculate = falls_back && !uses_terms && budget > 0;
     let cancel = AtomicBool::new(false);
     let fallback_limit = (options.time_limit - t0.elapsed().as_secs_f64()).max(1e-3);
-    let speculative: OnceLock<Result<PlanResult>> = OnceLock::new();
+    let speculative: OnceLock<Result<(PlanResult, OtherRoutes)>> = OnceLock::new();
     rayon::scope(|scope| {
         let mut milestone = Milestone {
             at: if speculate {
@@ -704,6 +711,7 @@ fn plan_routed(
         }
     });
     let speculative = speculative.into_inner();
+    let mut other_routes = OtherRoutes::new();
     // A search that spent its expansions gives way: with b or c in the cost to the length-only
     // path, at length only to RRT-Connect.
     if falls_back
@@ -712,8 +720,9 @@ fn plan_routed(
     {
         gave_up = true;
         let fallback = match length_only.take() {
-            Some((r, r_route)) => {
+            Some((r, r_route, others)) => {
                 route = r_route;
+                other_routes = others;
                 if r_route == Route::Lattice && tighten_lattice && options.partial_shortcuts > 0 {
                     untightened = Some(r.path.clone());
                 }
@@ -721,7 +730,7 @@ fn plan_routed(
             }
             None => {
                 route = Route::Sampled;
-                let r = match speculative {
+                let (r, others) = match speculative {
                     Some(r) => r?,
                     None => {
                         let remaining = (options.time_limit - t0.elapsed().as_secs_f64()).max(1e-3);
@@ -730,6 +739,7 @@ fn plan_routed(
                         )?
                     }
                 };
+                other_routes = others;
                 expansions += r.nodes_expanded;
                 r
             }
@@ -786,40 +796,43 @@ fn plan_routed(
             (p, length)
         });
     let refining = falls_back && gave_up && result.success() && options.refine.max_sweeps > 0;
+    // With the dose in the cost, each of RRT-Connect's routes is refined and the cheapest
+    // under Eq. 1 is kept: the route chosen by length alone may pass far nearer the source
+    // than another tree's, and the refinement stays on its route. (Not for b alone: its
+    // clearance and manipulability terms are local, each route refines to much the same.)
+    let starts: Vec<&[Vec<f64>]> =
+        if uses_terms && weights.0[2] > 0.0 && !costs.dose.is_zero() && !other_routes.is_empty() {
+            std::iter::once(result.path.as_slice())
+                .chain(other_routes.iter().map(|p| p.as_slice()))
+                .collect()
+        } else {
+            Vec::new()
+        };
     // The refinement and the candidate's tightening share nothing (each its own workspaces):
     // on two threads where the pool has them, and the same paths on one.
     let (refined, tightened) = rayon::join(
         || {
             refining.then(|| {
-                let (p, c) = refine(
-                    world,
-                    &mut cd,
-                    &mut costs,
-                    &result.path,
-                    options.edge_mode,
-                    options.resolution,
-                    &options.refine,
-                );
-                if c >= result.cost {
-                    return None;
-                }
-                // The refinement leaves a waypoint every 0.3 rad or so: the shortcuts keep
-                // those that Eq. 1 needs (each kept edge was certified by the refinement).
-                let mut free = |_: &mut CollisionData, _: usize| true;
-                Some(
-                    match shortcut(
-                        world,
-                        &mut cd,
-                        &mut costs,
-                        &p,
-                        options.edge_mode,
-                        options.resolution,
-                        &mut free,
-                    ) {
-                        Some((q, cq)) if cq <= c => (q, cq),
-                        _ => (p, c),
-                    },
-                )
+                let (p, c) = if starts.is_empty() {
+                    refined_route(world, &mut cd, &mut costs, &result.path, options)
+                } else {
+                    // Each route with its own workspaces; the choice in route order (the
+                    // length-only choice first), so the thread count changes nothing.
+                    let shared: &CostModel<'_> = &costs;
+                    let outcomes: Vec<(Vec<Vec<f64>>, f64)> = starts
+                        .par_iter()
+                        .map(|p| {
+                            let mut cd = CollisionData::new(world);
+                            let mut costs = shared.clone();
+                            refined_route(world, &mut cd, &mut costs, p, options)
+                        })
+                        .collect();
+                    outcomes
+                        .into_iter()
+                        .reduce(|best, o| if o.1 < best.1 { o } else { best })
+                        .expect("at least the length-only route")
+                };
+                (c < result.cost).then_some((p, c))
             })
         },
         || {
@@ -854,7 +867,42 @@ fn plan_routed(
     }
     result.nodes_expanded = expansions;
     result.planning_time = t0.elapsed().as_secs_f64();
-    Ok((result, route))
+    Ok((result, route, other_routes))
+}
+
+/// `path` refined under Eq. 1 and shortcut again (the shortcuts kept where they lower the
+/// cost), and its Eq. 1 cost.
+fn refined_route(
+    world: &CollisionWorld,
+    cd: &mut CollisionData,
+    costs: &mut CostModel<'_>,
+    path: &[Vec<f64>],
+    options: &AStarOptions,
+) -> (Vec<Vec<f64>>, f64) {
+    let (p, c) = refine(
+        world,
+        cd,
+        costs,
+        path,
+        options.edge_mode,
+        options.resolution,
+        &options.refine,
+    );
+    // The refinement leaves a waypoint every 0.3 rad or so: the shortcuts keep those that
+    // Eq. 1 needs (each kept edge was certified by the refinement).
+    let mut free = |_: &mut CollisionData, _: usize| true;
+    match shortcut(
+        world,
+        cd,
+        costs,
+        &p,
+        options.edge_mode,
+        options.resolution,
+        &mut free,
+    ) {
+        Some((q, cq)) if cq <= c => (q, cq),
+        _ => (p, c),
+    }
 }
 
 /// The lattice steps along the straight edge from `a` to `b` (the sum over joints of
@@ -908,8 +956,9 @@ fn sampled_route_tries(options: &AStarOptions) -> usize {
 const FALLBACK_SPACING: f64 = 0.1;
 
 /// The length-only search's fallback: an RRT-Connect path (every edge certified as the
-/// options say), shortcut under Eq. 1. `nodes_expanded` counts its samples. `cancel`, once
-/// raised, stops it early (its result is then not used).
+/// options say), shortcut under Eq. 1, and the other trees' paths (in tree order, each as
+/// shortcut and tightened as the chosen one was before the choice). `nodes_expanded` counts
+/// its samples. `cancel`, once raised, stops it early (its result is then not used).
 #[allow(clippy::too_many_arguments)]
 fn sampled_path(
     world: &CollisionWorld,
@@ -920,7 +969,7 @@ fn sampled_path(
     time_limit: f64,
     options: &AStarOptions,
     cancel: Option<&AtomicBool>,
-) -> Result<PlanResult> {
+) -> Result<(PlanResult, Vec<Vec<Vec<f64>>>)> {
     let rrt = RrtOptions {
         seed: options.seed,
         range: FALLBACK_RANGE,
@@ -1027,22 +1076,28 @@ fn sampled_path(
             Ok((r, samples))
         })
         .collect();
-    let mut best: Option<PlanResult> = None;
+    let mut best: Option<usize> = None;
     let mut samples = 0;
     let mut last = PlanResult::default();
+    let mut found: Vec<PlanResult> = Vec::with_capacity(FALLBACK_TREES);
     for tree in trees {
         let (r, n) = tree?;
         samples += n;
         if !r.success() {
             last = r;
-        } else if best.as_ref().is_none_or(|b| r.cost < b.cost) {
-            best = Some(r);
+        } else {
+            if best.is_none_or(|b| r.cost < found[b].cost) {
+                best = Some(found.len());
+            }
+            found.push(r);
         }
     }
-    let Some(mut r) = best else {
+    let Some(best) = best else {
         last.nodes_expanded = samples;
-        return Ok(last);
+        return Ok((last, Vec::new()));
     };
+    let mut r = found.remove(best);
+    let others: Vec<Vec<Vec<f64>>> = found.into_iter().map(|t| t.path).collect();
     r.nodes_expanded = samples;
     if options.partial_shortcuts == 0 {
         // Again over the path split finely: a taut path where the first pass's few waypoints
@@ -1060,7 +1115,7 @@ fn sampled_path(
             (r.path, r.cost) = (p, c);
         }
     }
-    Ok(r)
+    Ok((r, others))
 }
 
 /// `path` shortcut again split finely, then given `options.partial_shortcuts /
