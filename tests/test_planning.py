@@ -434,3 +434,39 @@ def test_with_mesh_links_the_refined_path_is_proven_although_its_steps_were_only
     for a, b in zip(path[:-1], path[1:]):
         assert world.check_edge(a, b).free
         assert world.check_edge(a, b, mode="sampled", resolution=0.0005).free
+
+
+@pytest.mark.parametrize(
+    "scene_name, start, goal, seed",
+    [
+        (
+            "seed3boxes",
+            [2.611692466693321, -0.6926022938303817, 2.4335302660502434, 0.18432928500694468, -2.758814652061051, -1.4647544249070577],
+            [-2.88704739457924, -1.3200874940835308, 1.0127347368405877, -3.038338399622292, -2.536857780868817, 1.0415123217725544],
+            1754394322,
+        ),
+        (
+            "indoor_table",
+            [-0.5036435887388491, -2.083824231572018, 2.2889183578922836, 0.4121670306262404, 2.869827819645101, -2.329355529765754],
+            [-0.7939038785746817, -3.0446472404408977, -0.48670972649335287, 3.002546276211077, 2.08613842956788, -1.4559872985727302],
+            1749950052,
+        ),
+    ],
+)
+def test_with_mesh_links_the_partial_shortcuts_path_is_proven_although_its_moves_were_only_screened(
+    erd_share, scene_name, start, goal, seed
+):
+    # With example-robot-data's UR5, partial shortcuts screen each move's edges by plain checks
+    # and prove the edges of the path they end with. On these far queries (benches/
+    # random_queries.py, stream 20261225: seed3boxes:4 and indoor_table:7) a screened move
+    # grazes an obstacle between the checks; unproven, the plan at l1 = 1 collided there.
+    base = erd_share / "example-robot-data/robots/ur_description"
+    robot = ftarm.Robot.from_urdf(str(base / "urdf/ur5_robot.urdf"), package_dirs=[str(erd_share)])
+    scene = ftarm.Scene.builtin(scene_name)
+    world = ftarm.CollisionWorld(robot, scene)
+    res = ftarm.plan(robot, scene, start, goal, planner={"iastar": {"weights": [1, 0, 0], "seed": seed}}, world=world)
+    assert res.success, res.reason
+    path = np.asarray(res.path)
+    for a, b in zip(path[:-1], path[1:]):
+        assert world.check_edge(a, b).free
+        assert world.check_edge(a, b, mode="sampled", resolution=0.001).free

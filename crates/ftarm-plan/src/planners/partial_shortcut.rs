@@ -9,12 +9,14 @@
 //!
 //! A move is kept when the stretch it changes costs less under Eq. 1 (sampled as
 //! [`segment_cost`] samples it), by at least [`PARTIAL_SHORTCUT_MIN_GAIN`] of the path's cost,
-//! and every changed edge passes the collision check of the given mode. Tries are drawn from a ChaCha8 stream seeded by `seed`: the same seed, the same path.
+//! and every changed edge passes the collision check of the given mode (with mesh shapes: is
+//! screened, and proven at the end, see [`partial_shortcut`]). Tries are drawn from a ChaCha8
+//! stream seeded by `seed`: the same seed, the same path.
 
-use super::Halt;
 use super::cost::CostModel;
 use super::refine::split;
 use super::shortcut::{segment_cost, shortcut};
+use super::{Halt, SCREEN};
 use crate::collision::{CollisionData, CollisionWorld, EdgeMode};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -34,6 +36,12 @@ pub const PARTIAL_SHORTCUT_MIN_GAIN: f64 = 1e-3;
 /// `path` after `tries` partial shortcuts, then plain shortcuts over the waypoints left, and
 /// its Eq. 1 cost. Stops early once `halt` is reached. `path`'s own edges must be free
 /// under `mode` (they are not checked again).
+///
+/// Under the certified check with mesh shapes (whose certificates are iterative distance
+/// queries), a move's edges are only screened (plain checks [`SCREEN`] apart) and the edges of
+/// the result that moves made are proven at the end; most moves are moved again by later ones.
+/// Where one does not prove (a graze between the screen's checks), the tries are run again
+/// with every move certified, as with primitives. Either way the result is proven free.
 #[allow(clippy::too_many_arguments)]
 pub fn partial_shortcut(
     world: &CollisionWorld,
@@ -46,11 +54,43 @@ pub fn partial_shortcut(
     seed: u64,
     halt: Halt<'_>,
 ) -> (Vec<Vec<f64>>, f64) {
+    if mode == EdgeMode::Certified && world.has_meshes() {
+        let (p, edge, sure) = tighten(world, cd, costs, path, mode, step, tries, seed, halt, true);
+        // Kept edges that a move made are proven as the shortcuts keep them.
+        let mut prove = |cd: &mut CollisionData, k: usize| {
+            sure[k] || cd.check_edge(world, &p[k], &p[k + 1], mode).free
+        };
+        if let Some(done) = finish(world, cd, costs, &p, &edge, mode, step, &mut prove) {
+            return done;
+        }
+    }
+    let (p, edge, _) = tighten(world, cd, costs, path, mode, step, tries, seed, halt, false);
+    let mut free = |_: &mut CollisionData, _: usize| true;
+    finish(world, cd, costs, &p, &edge, mode, step, &mut free).expect("every edge is free")
+}
+
+/// The tries: the path split, tightened, each edge's Eq. 1 cost, and whether each edge is
+/// known free (`screened`: a move's edges only screened, so not known; else every edge is).
+#[allow(clippy::too_many_arguments)]
+fn tighten(
+    world: &CollisionWorld,
+    cd: &mut CollisionData,
+    costs: &mut CostModel<'_>,
+    path: &[Vec<f64>],
+    mode: EdgeMode,
+    step: f64,
+    tries: usize,
+    seed: u64,
+    halt: Halt<'_>,
+    screened: bool,
+) -> (Vec<Vec<f64>>, Vec<f64>, Vec<bool>) {
     let mut p = split(path, PARTIAL_SHORTCUT_SPACING);
     let mut edge: Vec<f64> = p
         .windows(2)
         .map(|e| segment_cost(costs, cd, &e[0], &e[1], step))
         .collect();
+    // The path's own edges are free, and so are the pieces they are split into.
+    let mut sure = vec![true; edge.len()];
     let dof = p[0].len();
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut trial: Vec<Vec<f64>> = Vec::new();
@@ -87,27 +127,55 @@ pub fn partial_shortcut(
             continue;
         }
         // Plain probes first: most failed moves hit something at a waypoint. The stretch
-        // differs from its free self in joint j alone, so only the pairs j moves are checked.
+        // differs from its self before the move in joint j alone, so only the pairs j moves
+        // are checked (that self is free, or, screened, passed the screen).
         if trial[1..k - i]
             .iter()
             .any(|q| cd.in_collision_after_move(world, q, j))
-            || cd
-                .first_blocked_edge_after_move(world, &trial, mode, j)
-                .blocked
-                .is_some()
         {
+            continue;
+        }
+        let passes = if screened {
+            trial
+                .windows(2)
+                .all(|e| cd.screen_edge_after_move(world, &e[0], &e[1], SCREEN, j))
+        } else {
+            cd.first_blocked_edge_after_move(world, &trial, mode, j)
+                .blocked
+                .is_none()
+        };
+        if !passes {
             continue;
         }
         p.splice(i..=k, trial.drain(..));
         edge.splice(i..k, trial_edge.drain(..));
-    }
-    // Every edge is free: the plain shortcuts need check only their own.
-    let mut free = |_: &mut CollisionData, _: usize| true;
-    match shortcut(world, cd, costs, &p, mode, step, &mut free) {
-        Some((q, c)) if c <= edge.iter().sum::<f64>() => (q, c),
-        _ => {
-            let c = edge.iter().sum();
-            (p, c)
+        if screened {
+            sure[i..k].iter_mut().for_each(|s| *s = false);
         }
+    }
+    (p, edge, sure)
+}
+
+/// Plain shortcuts over the tightened path's waypoints (`edge_free` says whether a kept edge
+/// is free), and the cheaper of their path and the tightened one; `None` where a kept edge is
+/// not free.
+#[allow(clippy::too_many_arguments)]
+fn finish(
+    world: &CollisionWorld,
+    cd: &mut CollisionData,
+    costs: &mut CostModel<'_>,
+    p: &[Vec<f64>],
+    edge: &[f64],
+    mode: EdgeMode,
+    step: f64,
+    edge_free: &mut dyn FnMut(&mut CollisionData, usize) -> bool,
+) -> Option<(Vec<Vec<f64>>, f64)> {
+    let total: f64 = edge.iter().sum();
+    match shortcut(world, cd, costs, p, mode, step, edge_free) {
+        Some((q, c)) if c <= total => Some((q, c)),
+        // The tightened path itself: every edge it has must be free.
+        _ => (0..edge.len())
+            .all(|k| edge_free(cd, k))
+            .then(|| (p.to_vec(), total)),
     }
 }
