@@ -52,6 +52,19 @@ fn scene_with_source_by_the_blind_path(w: &CollisionWorld, offset: [f64; 3]) -> 
     scene
 }
 
+/// `path` refined under `costs`' Eq. 1 with the default options and certified edges, sampled
+/// at the lattice step, as IASA refines.
+fn refined(
+    w: &CollisionWorld,
+    cd: &mut ftarm_plan::CollisionData,
+    costs: &mut ftarm_plan::planners::cost::CostModel<'_>,
+    path: &[Vec<f64>],
+) -> (Vec<Vec<f64>>, f64) {
+    use ftarm_plan::planners::refine::{RefineOptions, refine};
+    let mode = ftarm_plan::EdgeMode::Certified;
+    refine(w, cd, costs, path, mode, 0.1, &RefineOptions::default())
+}
+
 fn weights(l: [f64; 3]) -> AStarOptions {
     // A weighted search (within 3x of the lattice optimum), as the hot cell uses.
     AStarOptions {
@@ -156,7 +169,6 @@ fn the_refined_cost_is_the_paths_own_eq1_cost() {
     // still be the returned path's, measured afresh, and below the path it started from.
     use ftarm_plan::dose::DoseField;
     use ftarm_plan::planners::cost::{CostModel, Weights};
-    use ftarm_plan::planners::refine::{RefineOptions, refine};
     use ftarm_plan::planners::shortcut::segment_cost;
     let scene0 = Scene::builtin("seed3boxes").unwrap();
     let w = ur5_world(&scene0.obstacles);
@@ -185,15 +197,7 @@ fn the_refined_cost_is_the_paths_own_eq1_cost() {
         };
         let before = path_cost(&mut costs, &blind.path);
         let mut cd2 = ftarm_plan::CollisionData::new(&w);
-        let (p, c) = refine(
-            &w,
-            &mut cd2,
-            &mut costs,
-            &blind.path,
-            ftarm_plan::EdgeMode::Certified,
-            0.1,
-            &RefineOptions::default(),
-        );
+        let (p, c) = refined(&w, &mut cd2, &mut costs, &blind.path);
         let fresh = path_cost(&mut costs, &p);
         assert!(
             (c - fresh).abs() < 1e-9 * fresh,
@@ -212,7 +216,6 @@ fn with_the_dose_in_the_cost_each_fallback_route_is_refined_and_the_cheapest_kep
     // plan refined here costs 7.0; another tree's route refines to 4.9 (0.35 Sv).
     use ftarm_plan::dose::DoseField;
     use ftarm_plan::planners::cost::{CostModel, Weights};
-    use ftarm_plan::planners::refine::{RefineOptions, refine};
     use ftarm_plan::planners::shortcut::segment_cost;
     let mut scene = Scene::builtin("indoor_table").unwrap();
     scene.sources.push(Source {
@@ -265,15 +268,7 @@ fn with_the_dose_in_the_cost_each_fallback_route_is_refined_and_the_cheapest_kep
         &goal,
     );
     let mut cd = ftarm_plan::CollisionData::new(&w);
-    let (_, one_route) = refine(
-        &w,
-        &mut cd,
-        &mut costs,
-        &blind.path,
-        ftarm_plan::EdgeMode::Certified,
-        0.1,
-        &RefineOptions::default(),
-    );
+    let (_, one_route) = refined(&w, &mut cd, &mut costs, &blind.path);
     let cost: f64 = planned
         .path
         .windows(2)
