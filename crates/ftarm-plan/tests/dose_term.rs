@@ -52,6 +52,30 @@ fn scene_with_source_by_the_blind_path(w: &CollisionWorld, offset: [f64; 3]) -> 
     scene
 }
 
+/// Eq. 1's terms at weights `l` in `scene` (its sources unattenuated by default, the default
+/// dose points), for a query from `start` to `goal`.
+fn eq1_costs<'a>(
+    w: &'a CollisionWorld,
+    scene: &Scene,
+    l: [f64; 3],
+    start: &[f64],
+    goal: &[f64],
+) -> ftarm_plan::planners::cost::CostModel<'a> {
+    use ftarm_plan::dose::DoseField;
+    use ftarm_plan::planners::cost::{CostModel, Weights};
+    let dose = DoseField::of_scene(scene, 0.0).unwrap();
+    let points = ArmPoints::resolve(&w.model, None).unwrap();
+    CostModel::new(
+        w,
+        Weights(l),
+        dose,
+        w.model.default_frame(),
+        points,
+        start,
+        goal,
+    )
+}
+
 /// `path` refined under `costs`' Eq. 1 with the default options and certified edges, sampled
 /// at the lattice step, as IASA refines.
 fn refined(
@@ -167,8 +191,7 @@ fn the_refined_cost_is_the_paths_own_eq1_cost() {
     // The refinement keeps the costs it has measured (edges and points, by their coordinates)
     // and gives a trial up once its pieces are sure to cost too much: the cost it reports must
     // still be the returned path's, measured afresh, and below the path it started from.
-    use ftarm_plan::dose::DoseField;
-    use ftarm_plan::planners::cost::{CostModel, Weights};
+    use ftarm_plan::planners::cost::CostModel;
     use ftarm_plan::planners::shortcut::segment_cost;
     let scene0 = Scene::builtin("seed3boxes").unwrap();
     let w = ur5_world(&scene0.obstacles);
@@ -181,15 +204,7 @@ fn the_refined_cost_is_the_paths_own_eq1_cost() {
         [0.1, 0.9, 0.0],
         [0.3, 0.0, 0.7],
     ] {
-        let mut costs = CostModel::new(
-            &w,
-            Weights(l),
-            DoseField::of_scene(&scene, 0.0).unwrap(),
-            w.model.default_frame(),
-            ArmPoints::resolve(&w.model, None).unwrap(),
-            &START,
-            &GOAL,
-        );
+        let mut costs = eq1_costs(&w, &scene, l, &START, &GOAL);
         let mut path_cost = |costs: &mut CostModel<'_>, p: &[Vec<f64>]| -> f64 {
             p.windows(2)
                 .map(|e| segment_cost(costs, &mut cd, &e[0], &e[1], 0.1))
@@ -214,8 +229,6 @@ fn with_the_dose_in_the_cost_each_fallback_route_is_refined_and_the_cheapest_kep
     // RRT-Connect, whose shortest tree passes by the source. Refined on that route alone, the
     // plan at (0.1, 0, 0.9) cost 18.4 (1.55 Sv along the path at 0.5 rad/s), and the l1 = 1
     // plan refined here costs 7.0; another tree's route refines to 4.9 (0.35 Sv).
-    use ftarm_plan::dose::DoseField;
-    use ftarm_plan::planners::cost::{CostModel, Weights};
     use ftarm_plan::planners::shortcut::segment_cost;
     let mut scene = Scene::builtin("indoor_table").unwrap();
     scene.sources.push(Source {
@@ -258,15 +271,7 @@ fn with_the_dose_in_the_cost_each_fallback_route_is_refined_and_the_cheapest_kep
     assert!(blind.success() && planned.success());
     // The length-only route refined under the same Eq. 1, as the plan did before it compared
     // routes (and still does where the dose is not in the cost).
-    let mut costs = CostModel::new(
-        &w,
-        Weights(l),
-        DoseField::of_scene(&scene, 0.0).unwrap(),
-        w.model.default_frame(),
-        ArmPoints::resolve(&w.model, None).unwrap(),
-        &start,
-        &goal,
-    );
+    let mut costs = eq1_costs(&w, &scene, l, &start, &goal);
     let mut cd = ftarm_plan::CollisionData::new(&w);
     let (_, one_route) = refined(&w, &mut cd, &mut costs, &blind.path);
     let cost: f64 = planned
