@@ -130,7 +130,12 @@ impl DoseField {
             if !self.shields.is_empty() && r > 0.0 {
                 optical_depth = self.optical_depth(&s.position, x, r);
             }
-            rate += s.dose_rate_at_1m / r2 * (-optical_depth).exp();
+            let unshielded = s.dose_rate_at_1m / r2;
+            rate += if optical_depth > 0.0 {
+                unshielded * (-optical_depth).exp()
+            } else {
+                unshielded
+            };
         }
         rate
     }

@@ -4,6 +4,9 @@
 //!
 //! The dose field measures one chord per source, shield and point of the arm: on a hot cell
 //! with six shields, parry's generic casts (GJK's for a cylinder) were about 40% of planning.
+//! Most of those segments pass far from most shields, so a segment that misses the solid's
+//! bounding sphere is answered 0 before any transform or division, and an unrotated solid
+//! (most scene boxes) is reached by a translation alone.
 
 use parry3d_f64::math::{Pose, Vector};
 use parry3d_f64::query::Ray;
@@ -14,6 +17,12 @@ use parry3d_f64::shape::SharedShape;
 pub(crate) struct ChordShape {
     /// The inverse of the solid's pose: world to local.
     to_local: Pose,
+    /// Whether the pose does not rotate (most scene boxes): local coordinates are then a
+    /// translation away.
+    aligned: bool,
+    /// The world centre of a sphere that holds the solid, and its radius squared (m^2).
+    centre: Vector,
+    radius_squared: f64,
     kind: Kind,
 }
 
@@ -34,6 +43,7 @@ enum Kind {
 impl ChordShape {
     /// `shape` at `pose` (parry's conventions: a cylinder's axis is its local y).
     pub fn new(pose: Pose, shape: SharedShape) -> ChordShape {
+        let sphere = shape.compute_bounding_sphere(&pose);
         let kind = if let Some(c) = shape.as_cuboid() {
             Kind::Cuboid(c.half_extents)
         } else if let Some(b) = shape.as_ball() {
@@ -48,18 +58,32 @@ impl ChordShape {
         };
         ChordShape {
             to_local: pose.inverse(),
+            aligned: pose.rotation == parry3d_f64::math::Rotation::IDENTITY,
+            centre: sphere.center,
+            radius_squared: sphere.radius * sphere.radius,
             kind,
         }
+    }
+
+    /// Whether the segment from `a` along `dir` for `len` misses the bounding sphere.
+    fn misses_sphere(&self, a: Vector, dir: Vector, len: f64) -> bool {
+        let to_centre = self.centre - a;
+        let t = to_centre.dot(dir).clamp(0.0, len);
+        (to_centre - dir * t).length_squared() > self.radius_squared
     }
 
     /// The length of the segment from `a` along the unit vector `dir` for `len` that lies
     /// inside the solid (m).
     pub fn chord(&self, a: Vector, dir: Vector, len: f64) -> f64 {
-        let local = || {
-            (
+        if self.misses_sphere(a, dir, len) {
+            return 0.0;
+        }
+        let local = || match self.aligned {
+            true => (a + self.to_local.translation, dir),
+            false => (
                 self.to_local.transform_point(a),
                 self.to_local.rotation * dir,
-            )
+            ),
         };
         let (lo, hi) = match &self.kind {
             Kind::Cuboid(h) => {
@@ -139,9 +163,13 @@ mod tests {
     use parry3d_f64::shape::{Ball, Cuboid, Cylinder};
     use rand::{Rng, SeedableRng};
 
+    /// parry's two casts alone: no bounding sphere, no closed form.
     fn by_rays(shape: &SharedShape, pose: &Pose, a: Vector, dir: Vector, len: f64) -> f64 {
         ChordShape {
             to_local: pose.inverse(),
+            aligned: false,
+            centre: pose.translation,
+            radius_squared: f64::INFINITY,
             kind: Kind::Other(shape.clone(), *pose),
         }
         .chord(a, dir, len)
@@ -165,7 +193,12 @@ mod tests {
                         rng.random_range(-s..s),
                     )
                 };
-                let pose = Pose::from_parts(v(0.5), Rotation::from_scaled_axis(v(2.0)));
+                // A quarter of the solids unrotated: the aligned case's own path.
+                let (rotation, translation) = (Rotation::from_scaled_axis(v(2.0)), v(0.5));
+                let pose = match v(1.0).x > 0.5 {
+                    true => Pose::from_translation(translation),
+                    false => Pose::from_parts(translation, rotation),
+                };
                 let (a, b) = (pose.translation + v(0.6), pose.translation + v(0.6));
                 let len = (b - a).length();
                 let dir = (b - a) / len;
