@@ -88,6 +88,12 @@ impl ChordShape {
         let (lo, hi) = match &self.kind {
             Kind::Cuboid(h) => {
                 let (o, d) = local();
+                // Both ends beyond the same face (a wall or a floor seen from inside the
+                // cell): no division needed.
+                let e = o + d * len;
+                if (0..3).any(|i| (o[i] > h[i] && e[i] > h[i]) || (o[i] < -h[i] && e[i] < -h[i])) {
+                    return 0.0;
+                }
                 (0..3).fold((0.0, len), |span, i| slab(span, o[i], d[i], h[i]))
             }
             Kind::Ball(r) => {
