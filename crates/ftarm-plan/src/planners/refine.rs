@@ -19,11 +19,13 @@
 //! waits until a neighbour moves (a step's outcome depends on the waypoint, its neighbours and
 //! the step size alone, so its steps would fail again); the terms at each waypoint are measured
 //! once, and so are those at each trial point and the cost of each trial edge (a waypoint
-//! retried after one neighbour moved tries the same edges towards the other); a step is
-//! costed only while the lower bound l1 times the length not yet measured leaves room for it
-//! to pay, piece by piece; and with b in the cost, a new step is first costed with b's
-//! clearance penalty taken as 0 (no distance queries), and goes no further when even that
-//! bound does not pay.
+//! retried after one neighbour moved tries the same edges towards the other); so is each
+//! step's outcome, by its waypoint's and its neighbours' coordinates (a search sent back by
+//! an edge that did not prove replays the steps it shares with the one before, their costs
+//! and screens known, up to where the two part); a step is costed only while the lower bound
+//! l1 times the length not yet measured leaves room for it to pay, piece by piece; and with b
+//! in the cost, a new step is first costed with b's clearance penalty taken as 0 (no distance
+//! queries), and goes no further when even that bound does not pay.
 //!
 //! It finds a local optimum near the path it starts from: the length-only path refined under
 //! the full Eq. 1 bends away from the sources and the obstacles, but stays on its side of every
@@ -139,6 +141,8 @@ pub fn refine(
         points: FxHashMap::default(),
         edges: FxHashMap::default(),
         key: Vec::new(),
+        steps: FxHashMap::default(),
+        step_key: Vec::new(),
     };
     // Each step proven as it is taken costs most of the search where the shapes are meshes
     // (two certified edges per step, most of them moved again later, each distance bound an
@@ -206,7 +210,6 @@ fn search(
     careful: &[bool],
     options: &RefineOptions,
 ) -> Vec<bool> {
-    let sample = memo.sample;
     let (lo, hi) = (
         world.model.lower_limits().to_vec(),
         world.model.upper_limits().to_vec(),
@@ -240,58 +243,71 @@ fn search(
                     if l1 * (d0 + d1) >= before {
                         continue;
                     }
-                    // A first look without the clearance (no distance queries), where it
-                    // is costly and the point is new: most steps that do not pay show it.
-                    // What it found is used again for the exact cost.
-                    let looked = costs.measures_clearance() && !memo.has_point(&trial);
-                    if looked
-                        && !may_pay(
-                            costs,
-                            &p[i - 1],
-                            &trial,
-                            &p[i + 1],
-                            &at[i + 1],
-                            sample,
-                            before,
-                            &mut look,
-                        )
-                    {
-                        continue;
-                    }
-                    let at_trial = memo.point(costs, cd, &trial, looked.then_some(&look.at_q));
-                    let bound = before - l1 * d1;
-                    let into = looked.then_some(&look.into[..]);
-                    let Some(c0) = memo.edge(costs, cd, &p[i - 1], &trial, &at_trial, bound, into)
-                    else {
-                        continue;
+                    // An attempt run again replays the steps it shares with the one before.
+                    memo.set_step_key(&p[i - 1], &p[i], &trial, &p[i + 1]);
+                    let known = memo.steps.get(&memo.step_key[..]).copied();
+                    let pays = match known {
+                        Some(o) => o.pays,
+                        None => {
+                            let pays = step_cost(
+                                costs,
+                                cd,
+                                memo,
+                                [&p[i - 1], &trial, &p[i + 1]],
+                                &at[i + 1],
+                                before,
+                                &mut look,
+                            );
+                            let key = memo.step_key.clone();
+                            memo.steps.insert(
+                                key,
+                                StepOutcome {
+                                    pays,
+                                    screened: None,
+                                },
+                            );
+                            pays
+                        }
                     };
-                    if c0 + l1 * d1 >= before {
-                        continue;
-                    }
-                    let bound = before - 1e-12 - c0;
-                    let out_of = looked.then_some(&look.out_of[..]);
-                    let Some(c1) =
-                        memo.edge(costs, cd, &trial, &p[i + 1], &at[i + 1], bound, out_of)
-                    else {
+                    let Some((at_trial, c0, c1)) = pays else {
                         continue;
                     };
                     // The trial point and its edges differ from the free waypoint and its
                     // free edges in joint j alone.
-                    if c0 + c1 >= before - 1e-12 || cd.in_collision_after_move(world, &trial, j) {
-                        continue;
-                    }
                     let free = match careful[i] {
                         true => {
-                            cd.check_edge_after_move(world, &p[i - 1], &trial, mode, j)
-                                .free
+                            !cd.in_collision_after_move(world, &trial, j)
+                                && cd
+                                    .check_edge_after_move(world, &p[i - 1], &trial, mode, j)
+                                    .free
                                 && cd
                                     .check_edge_after_move(world, &trial, &p[i + 1], mode, j)
                                     .free
                         }
-                        false => {
-                            cd.screen_edge_after_move(world, &p[i - 1], &trial, SCREEN, j)
-                                && cd.screen_edge_after_move(world, &trial, &p[i + 1], SCREEN, j)
-                        }
+                        false => match known.and_then(|o| o.screened) {
+                            Some(free) => free,
+                            None => {
+                                let free = !cd.in_collision_after_move(world, &trial, j)
+                                    && cd.screen_edge_after_move(
+                                        world,
+                                        &p[i - 1],
+                                        &trial,
+                                        SCREEN,
+                                        j,
+                                    )
+                                    && cd.screen_edge_after_move(
+                                        world,
+                                        &trial,
+                                        &p[i + 1],
+                                        SCREEN,
+                                        j,
+                                    );
+                                if let Some(o) = memo.steps.get_mut(&memo.step_key[..]) {
+                                    o.screened = Some(free);
+                                }
+                                free
+                            }
+                        },
                     };
                     if !free {
                         continue;
@@ -324,6 +340,49 @@ fn search(
     changed
 }
 
+/// The Eq. 1 terms at a step's trial point and the costs of its two edges `prev -> q -> next`
+/// where together they cost less than `before` (its waypoint's two edges now); None where
+/// they do not. `at_next`: the terms at `next`.
+fn step_cost(
+    costs: &mut CostModel<'_>,
+    cd: &mut CollisionData,
+    memo: &mut Memo,
+    [prev, q, next]: [&[f64]; 3],
+    at_next: &PointCost,
+    before: f64,
+    look: &mut FirstLook,
+) -> Option<(PointCost, f64, f64)> {
+    let sample = memo.sample;
+    let l1 = costs.weights.0[0];
+    let d1 = distance(q, next);
+    // A first look without the clearance (no distance queries), where it is costly and the
+    // point is new: most steps that do not pay show it. What it found is used again for the
+    // exact cost.
+    let looked = costs.measures_clearance() && !memo.has_point(q);
+    if looked && !may_pay(costs, prev, q, next, at_next, sample, before, look) {
+        return None;
+    }
+    let at_q = memo.point(costs, cd, q, looked.then_some(&look.at_q));
+    let into = looked.then_some(&look.into[..]);
+    let c0 = memo.edge(costs, cd, prev, q, &at_q, before - l1 * d1, into)?;
+    if c0 + l1 * d1 >= before {
+        return None;
+    }
+    let out_of = looked.then_some(&look.out_of[..]);
+    let c1 = memo.edge(costs, cd, q, next, at_next, before - 1e-12 - c0, out_of)?;
+    (c0 + c1 < before - 1e-12).then_some((at_q, c0, c1))
+}
+
+/// What a step came to, by the coordinates of its waypoint's neighbours, the waypoint and the
+/// trial point (a step's outcome depends on those and on nothing else).
+#[derive(Clone, Copy)]
+struct StepOutcome {
+    /// The trial's terms and its two edges' costs where the step pays; None where it does not.
+    pays: Option<(PointCost, f64, f64)>,
+    /// Whether the trial point is free and its edges pass the screen (None: not looked at).
+    screened: Option<bool>,
+}
+
 /// The terms at the trial points and the costs of the trial edges measured so far, by their
 /// exact coordinates: a waypoint retried after one neighbour moved tries the same points and
 /// the same edges towards the other (both are functions of their coordinates alone, so the
@@ -334,9 +393,23 @@ struct Memo {
     points: FxHashMap<Vec<u64>, PointCost>,
     edges: FxHashMap<Vec<u64>, f64>,
     key: Vec<u64>,
+    /// The steps' outcomes so far, by [`set_step_key`](Memo::set_step_key)'s key.
+    steps: FxHashMap<Vec<u64>, StepOutcome>,
+    step_key: Vec<u64>,
 }
 
 impl Memo {
+    fn set_step_key(&mut self, prev: &[f64], at: &[f64], q: &[f64], next: &[f64]) {
+        self.step_key.clear();
+        self.step_key.extend(
+            prev.iter()
+                .chain(at)
+                .chain(q)
+                .chain(next)
+                .map(|x| x.to_bits()),
+        );
+    }
+
     fn has_point(&mut self, q: &[f64]) -> bool {
         self.key.clear();
         self.key.extend(q.iter().map(|x| x.to_bits()));
