@@ -266,6 +266,20 @@ def test_the_generators_monitor_turns_on_what_the_default_leaves_off(option):
             ftarm.MonitorOptions(**{option: bad})
 
 
+def test_the_generators_monitor_probes_an_alarmed_joint_by_five_noise_deviations():
+    # Off by default (it moves the arm); the generator's monitor probes by 5 of its encoder
+    # noise's standard deviations.
+    assert ftarm.MonitorOptions().to_dict()["probe_excursion"] == 0.0
+    for seed in (0, 10000):
+        monitor = ftarm.Scenario.random_faults(seed).to_dict()["monitor"]
+        assert monitor["probe_excursion"] == pytest.approx(5.0 * monitor["noise"])
+    spec = ftarm.Scenario.random_faults(0).to_dict()
+    for field, bad in (("probe_excursion", -1e-4), ("probe_excursion", 1.0), ("probe_excursion", float("nan")), ("probe_period", 1e-4), ("probe_period", float("inf"))):
+        monitor = dict(spec["monitor"], **{field: bad})
+        with pytest.raises(ftarm.Error, match=f"monitor.{field}"):
+            ftarm.Scenario.from_dict(dict(spec, monitor=monitor)).run()
+
+
 def test_the_generators_ntsm_scales_its_reaching_term_by_the_joints_authority():
     # Off by default (the paper's one K for every joint); the generator, whose faults scale
     # with the joints' ratings, turns it on.

@@ -261,6 +261,9 @@ impl<'a> ClosedLoop<'a> {
                 message: format!("the controller commanded a non-finite torque on joint {j}"),
             });
         }
+        if let Some(m) = &self.monitor {
+            m.add_probe(&mut self.tau);
+        }
         let r = &mut self.record;
         r.tau_command.push(&self.tau);
         if let Some(e) = self.controller.estimate() {

@@ -526,3 +526,54 @@ fn a_fault_held_back_by_an_earlier_alarm_is_fitted_from_its_own_onset() {
 fn a_joint_still_at_the_top_of_its_way_back_is_not_named_locked() {
     assert_held_back_step_named_additive(5, 3.0);
 }
+
+#[test]
+fn the_probe_names_a_fault_sooner_where_the_command_alone_holds_still() {
+    // A free wrist 1 and additive steps on the shoulder pan and wrist 2, each at two onsets
+    // over three noise seeds: the same names, and sooner in all (a probe of 5 noise standard
+    // deviations, as the randomised benchmark's).
+    let probe = MonitorOptions {
+        probe_excursion: 5e-4,
+        ..MonitorOptions::default()
+    };
+    let (mut without, mut with) = (0.0, 0.0);
+    for (kind, joint) in [
+        (FaultKind::FreeSwinging, 3),
+        (FaultKind::Additive { magnitude: -10.0 }, 0),
+        (FaultKind::Additive { magnitude: 3.0 }, 4),
+    ] {
+        for onset in [0.8, 1.4] {
+            for seed in 0..3 {
+                let named = |o: MonitorOptions| {
+                    let r = run_with(&[step(kind, joint, onset)], seed, o);
+                    let rep = r.diagnosis_report();
+                    let name = r
+                        .diagnoses
+                        .iter()
+                        .find(|d| d.joint == joint)
+                        .map(|d| d.fault.name());
+                    (name, rep.faults[0].isolation_delay)
+                };
+                let (a, b) = (named(MonitorOptions::default()), named(probe.clone()));
+                assert_eq!(a.0, b.0, "{kind:?} at {onset} s, seed {seed}");
+                if let (Some(da), Some(db)) = (a.1, b.1) {
+                    without += da;
+                    with += db;
+                }
+            }
+        }
+    }
+    assert!(with < 0.8 * without, "{with} s against {without} s");
+}
+
+#[test]
+fn without_an_alarm_the_probe_changes_nothing() {
+    let probe = MonitorOptions {
+        probe_excursion: 5e-4,
+        ..MonitorOptions::default()
+    };
+    let (a, b) = (run(&[], 0), run_with(&[], 0, probe));
+    assert!(b.diagnoses.is_empty());
+    assert_eq!(a.tau_command, b.tau_command);
+    assert_eq!(a.q, b.q);
+}

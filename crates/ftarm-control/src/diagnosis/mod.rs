@@ -198,6 +198,20 @@ pub struct MonitorOptions {
     /// 707, named right 656 -> 661, detection 6.1 -> 4.5 ms median; no false alarm in
     /// fault-free tuning seeds 0-999.
     pub joint_test: bool,
+    /// After an alarm and until its type is named, a probing torque on the alarm's joint
+    /// (active isolation), so large that alone it would move the joint by up to
+    /// `probe_excursion` (rad or m; 0: off). A loss of effectiveness takes its share of the
+    /// probe and an additive torque does not, so the probe tells them apart where the command
+    /// alone changes too little; the fit sees it as part of the command sent. Its shape is a
+    /// doublet pair, + - - +, each a quarter of `probe_period`: a constant acceleration a
+    /// (the model's inertia on the joint's diagonal times it gives the torque) moves the joint
+    /// by a tau^2 at most over a period (tau its quarter) and leaves its speed and position
+    /// where they were at the period's end. Off by default (it moves the arm); the randomised
+    /// fault benchmark's scenarios set 5 encoder noise standard deviations (`noise`, as
+    /// `threshold_sigma` does): see BENCHMARKS.md for what it costs in tracking.
+    pub probe_excursion: f64,
+    /// The probe's full period (s).
+    pub probe_period: f64,
     /// An OS-ELM learning the fault torque from (q, qd) (see the module's docs).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub learner: Option<OsElmOptions>,
@@ -227,6 +241,8 @@ impl Default for MonitorOptions {
             type_margin: 25.0,
             jump_sigma: 8.0,
             joint_test: false,
+            probe_excursion: 0.0,
+            probe_period: 0.02,
             learner: None,
         }
     }
@@ -482,6 +498,25 @@ impl Monitor {
             ));
         }
         positive("diagnosis.jump_sigma", o.jump_sigma)?;
+        // A probe is a small motion: 5 cm or 50 mrad is already far beyond one.
+        if !(o.probe_excursion.is_finite() && (0.0..=0.05).contains(&o.probe_excursion)) {
+            return Err(input(
+                "diagnosis.probe_excursion",
+                format!("must be in [0, 0.05] (rad or m), got {}", o.probe_excursion),
+            ));
+        }
+        if o.probe_excursion > 0.0
+            && !(o.probe_period.is_finite() && o.probe_period >= 4.0 * dt && o.probe_period <= 10.0)
+        {
+            return Err(input(
+                "diagnosis.probe_period",
+                format!(
+                    "must be at least four control periods ({} s) and at most 10 s, got {}",
+                    4.0 * dt,
+                    o.probe_period
+                ),
+            ));
+        }
         if !(o.noise.is_finite() && o.noise >= 0.0) {
             return Err(input(
                 "diagnosis.noise",
@@ -1012,6 +1047,21 @@ impl Monitor {
     /// The mass matrix at the position estimate.
     pub fn mass(&self) -> &DMatrix<f64> {
         &self.m
+    }
+
+    /// Adds the probe to the command `tau` (see [`MonitorOptions::probe_excursion`]): on the
+    /// alarm's joint while its type is unnamed, nothing otherwise.
+    pub fn add_probe(&self, tau: &mut [f64]) {
+        if self.o.probe_excursion <= 0.0 {
+            return;
+        }
+        if let Some(a) = self.alarm.as_ref().filter(|a| !a.named) {
+            let quarter = ((0.25 * self.o.probe_period / self.dt).round() as usize).max(1);
+            let tau_q = quarter as f64 * self.dt;
+            let sign = [1.0, -1.0, -1.0, 1.0][(a.age / quarter) % 4];
+            let acceleration = self.o.probe_excursion / (tau_q * tau_q);
+            tau[a.joint] += sign * acceleration * self.m[(a.joint, a.joint)];
+        }
     }
 
     /// The share of each joint's command its actuator applies, as diagnosed: 1 until a loss

@@ -301,6 +301,9 @@ pub fn random_fault_scenario(seed: u64, options: &FaultDrawOptions) -> Result<Sc
     // causes on all of them.
     s.monitor.floor_by_effort = true;
     s.monitor.joint_test = true;
+    // After an alarm it probes the joint, so that a loss of effectiveness shows in the fit where
+    // the command alone holds still: by 5 of its encoder noise's standard deviations.
+    s.monitor.probe_excursion = 5.0 * s.monitor.noise;
     // Faults are drawn by the joints' ratings too: an NTSM's reaching term saturates at the
     // same share of each one's (a wrist's correction is no longer capped at what the shoulder
     // can give).
