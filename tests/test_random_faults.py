@@ -280,6 +280,16 @@ def test_the_generators_monitor_probes_an_alarmed_joint_by_five_noise_deviations
             ftarm.Scenario.from_dict(dict(spec, monitor=monitor)).run()
 
 
+def test_while_probing_the_alarm_stays_on_the_joint_with_the_most_evidence():
+    # Tuning seed 279: the shoulder lift swings free. With the alarm's joint chosen by each
+    # tick's test alone, the monitor named it additive and raised three false alarms; chosen
+    # by the evidence since the alarm, it names it free and raises none.
+    scenario = ftarm.Scenario.random_faults(279)
+    record = rf.score_run(279, scenario, scenario.run())
+    assert [(f["joint"], f["diagnosed_as"]) for f in record["faults"]] == [("shoulder_lift_joint", "free")]
+    assert record["false_alarms"] == 0
+
+
 def test_the_generators_ntsm_scales_its_reaching_term_by_the_joints_authority():
     # Off by default (the paper's one K for every joint); the generator, whose faults scale
     # with the joints' ratings, turns it on.

@@ -435,6 +435,11 @@ pub struct Monitor {
     history: Vec<History>,
     tick: usize,
     alarm: Option<Alarm>,
+    /// Per joint, the sum of its test's squared z (the statistic over its noise) since the
+    /// open alarm was raised: with `joint_test`, the alarm's joint is the one with the most,
+    /// not the one highest at a single tick (the probe's changes of sign take the faulty
+    /// joint's test through zero, and a single tick then ranks a neighbour first).
+    evidence: Vec<f64>,
     diagnoses: Vec<Diagnosis>,
     /// For each joint with a sensor diagnosis, its index in `diagnoses`.
     sensor_event: Vec<Option<usize>>,
@@ -667,6 +672,7 @@ impl Monitor {
             history,
             tick: 0,
             alarm: None,
+            evidence: vec![0.0; dof],
             diagnoses: Vec::new(),
             sensor_event: vec![None; dof],
             tool: model.default_frame(),
@@ -1124,6 +1130,9 @@ impl Monitor {
             if testable && likeliest.is_none_or(|(_, s)| z > s) {
                 likeliest = Some((i, z));
             }
+            if testable && self.alarm.as_ref().is_some_and(|a| !a.named) {
+                self.evidence[i] += z * z;
+            }
             // No alarms until the baseline has seen a window's worth of residuals, and none
             // on the tick a payload still to be weighed would be (the detector then starts
             // over on the new model).
@@ -1140,16 +1149,23 @@ impl Monitor {
                 }
             }
         }
-        // Until the type is named, the alarm's joint is the likeliest (with `joint_test`, whose
-        // tests see a torque on one joint in the others' too).
-        if let (true, Some(a), Some((joint, _))) = (self.o.joint_test, &mut self.alarm, likeliest) {
+        // Until the type is named, the alarm's joint is the likeliest by the evidence since the
+        // alarm (with `joint_test`, whose tests see a torque on one joint in the others' too).
+        if let (true, Some(a), Some(_)) = (self.o.joint_test, &mut self.alarm, likeliest) {
             if !a.named {
-                a.joint = joint;
+                let ev = &self.evidence;
+                if let Some(j) = (0..n)
+                    .filter(|&i| !self.actuator_done[i] && self.kalman.sensor[i].is_none())
+                    .max_by(|&x, &y| ev[x].total_cmp(&ev[y]))
+                {
+                    a.joint = j;
+                }
             }
         }
         match &mut self.alarm {
             None => {
                 if let Some((joint, _)) = worst {
+                    self.evidence.iter_mut().for_each(|e| *e = 0.0);
                     let over_since = self.tick + 1 - self.over[joint].max(1);
                     let joint = match (self.o.joint_test, likeliest) {
                         (true, Some((j, _))) => j,
