@@ -437,8 +437,8 @@ pub struct Monitor {
     alarm: Option<Alarm>,
     /// Per joint, the sum of its test's squared z (the statistic over its noise) since the
     /// open alarm was raised: with `joint_test`, the alarm's joint is the one with the most,
-    /// not the one highest at a single tick (the probe's changes of sign take the faulty
-    /// joint's test through zero, and a single tick then ranks a neighbour first).
+    /// not the one highest at a single tick (which wandered to neighbours while the probe ran:
+    /// BENCHMARKS.md).
     evidence: Vec<f64>,
     diagnoses: Vec<Diagnosis>,
     /// For each joint with a sensor diagnosis, its index in `diagnoses`.
