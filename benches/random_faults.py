@@ -5,14 +5,20 @@ run under the scenario's supervisor with the NTSM controller and the fault monit
 or range was chosen on them.
 
     python benches/random_faults.py --seeds 200 --first-seed 10000 [--fault-free 100]
-        [--worst 10] [--verbose]
+        [--worst 10] [--verbose] [--monitor KEY=VALUE ...]
+
+`--monitor probe_excursion=0` (for example) replaces one of the drawn scenarios' monitor
+options in every run, so that a setting is tried on the same runs (on tuning seeds, below
+10,000).
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import time
 
+import ftarm
 from ftarm import random_faults as rf
 
 ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -21,7 +27,17 @@ ap.add_argument("--first-seed", type=int, default=10000, help="the first seed (d
 ap.add_argument("--fault-free", type=int, default=0, help="fault-free runs drawn the same way, from --first-seed on")
 ap.add_argument("--worst", type=int, default=10, help="how many of the worst runs to list")
 ap.add_argument("--verbose", action="store_true", help="every fault of every run")
+ap.add_argument("--monitor", action="append", default=[], metavar="KEY=VALUE", help="a monitor option for every run (repeatable; VALUE as JSON)")
 args = ap.parse_args()
+monitor = {}
+for item in args.monitor:
+    key, sep, value = item.partition("=")
+    if not sep or not key:
+        ap.error(f"--monitor: expected KEY=VALUE, got {item!r}")
+    try:
+        monitor[key] = json.loads(value)
+    except json.JSONDecodeError:
+        ap.error(f"--monitor {key}: {value!r} is not a JSON value")
 if args.seeds < 0 or args.first_seed < 0 or args.fault_free < 0 or args.seeds + args.fault_free == 0:
     ap.error("--seeds, --first-seed and --fault-free must be >= 0, and some runs asked for")
 
@@ -35,7 +51,10 @@ def show(records) -> None:
 
 if args.seeds:
     t0 = time.perf_counter()
-    records = rf.run(args.seeds, args.first_seed)
+    try:
+        records = rf.run(args.seeds, args.first_seed, monitor=monitor or None)
+    except ftarm.Error as e:
+        ap.error(f"--monitor: {e}")
     print(f"randomised fault benchmark: seeds {args.first_seed}-{args.first_seed + args.seeds - 1} ({time.perf_counter() - t0:.1f} s)")
     if args.verbose:
         show(records)
@@ -47,7 +66,7 @@ if args.seeds:
             print(f"  seed {seed}: {what}    {rf.rerun_command(seed)}")
 if args.fault_free:
     t0 = time.perf_counter()
-    free = rf.run(args.fault_free, args.first_seed, fault_free=True)
+    free = rf.run(args.fault_free, args.first_seed, fault_free=True, monitor=monitor or None)
     if args.verbose:
         show(free)
     alarms = sum(r["false_alarms"] for r in free)

@@ -280,6 +280,21 @@ def test_the_generators_monitor_probes_an_alarmed_joint_by_five_noise_deviations
             ftarm.Scenario.from_dict(dict(spec, monitor=monitor)).run()
 
 
+def test_monitor_options_replace_the_drawn_ones_on_the_same_runs():
+    # Tuning seed 1 with the probe off: the same record as its scenario edited by hand, and
+    # not the record with the probe on (its free joint is named 2 ms later).
+    off = rf.run(1, 1, monitor={"probe_excursion": 0.0})[0]
+    spec = ftarm.Scenario.random_faults(1).to_dict()
+    spec["monitor"]["probe_excursion"] = 0.0
+    scenario = ftarm.Scenario.from_dict(spec)
+    assert off == rf.score_run(1, scenario, scenario.run())
+    assert off != rf.run(1, 1)[0]
+    with pytest.raises(ftarm.Error, match="monitor.no_such_option"):
+        rf.run(1, 1, monitor={"no_such_option": 1})
+    with pytest.raises(ftarm.InputError, match="monitor"):
+        rf.run(1, 1, monitor=[("probe_excursion", 0.0)])
+
+
 def test_while_probing_the_alarm_stays_on_the_joint_with_the_most_evidence():
     # Tuning seed 279: the shoulder lift swings free. With the alarm's joint chosen by each
     # tick's test alone, the monitor named it additive and raised three false alarms; chosen

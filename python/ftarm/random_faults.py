@@ -162,8 +162,12 @@ def score_run(seed: int, scenario: Scenario, result, options: Any = None) -> dic
     return record
 
 
-def run(seeds: int, first_seed: int, options: Any = None, fault_free: bool = False, progress=None) -> list[dict[str, Any]]:
-    """The records of `seeds` runs from `first_seed` on (`fault_free`: none injected)."""
+def run(
+    seeds: int, first_seed: int, options: Any = None, fault_free: bool = False, progress=None, monitor: dict[str, Any] | None = None
+) -> list[dict[str, Any]]:
+    """The records of `seeds` runs from `first_seed` on (`fault_free`: none injected).
+    `monitor`: monitor options (a dict of `MonitorOptions` keys) that replace the drawn
+    scenario's own in every run, to try a setting on the same runs."""
     if isinstance(seeds, bool) or not isinstance(seeds, (int, np.integer)) or seeds < 1:
         raise InputError(f"seeds: expected a whole number >= 1, got {seeds!r}")
     if isinstance(first_seed, bool) or not isinstance(first_seed, (int, np.integer)) or first_seed < 0:
@@ -171,10 +175,16 @@ def run(seeds: int, first_seed: int, options: Any = None, fault_free: bool = Fal
     opts = _options(options)
     if fault_free:
         opts["faults"] = [0, 0]
+    if monitor is not None and not isinstance(monitor, dict):
+        raise InputError(f"monitor: expected a dict of monitor options, got {type(monitor).__name__}")
     records = []
     for k in range(int(seeds)):
         seed = int(first_seed) + k
         scenario = Scenario.random_faults(seed, opts)
+        if monitor:
+            spec = scenario.to_dict()
+            spec["monitor"].update(monitor)
+            scenario = Scenario.from_dict(spec)
         records.append(score_run(seed, scenario, scenario.run(), opts))
         if progress is not None:
             progress(k + 1, seeds)
