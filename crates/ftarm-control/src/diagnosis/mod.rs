@@ -1122,6 +1122,7 @@ impl Monitor {
         let weighing = self.o.payload_max > 0.0 && self.o.identify_payload && !self.payload_applied;
         let mut worst: Option<(usize, f64)> = None;
         let mut likeliest: Option<(usize, f64)> = None;
+        let mut most_evidence: Option<(usize, f64)> = None;
         for i in 0..n {
             let (statistic, threshold) = (self.statistic[i], self.threshold[i]);
             let testable = !self.actuator_done[i] && self.kalman.sensor[i].is_none();
@@ -1133,11 +1134,14 @@ impl Monitor {
             if testable && self.alarm.as_ref().is_some_and(|a| !a.named) {
                 self.evidence[i] += z * z;
             }
+            if testable && most_evidence.is_none_or(|(_, e)| self.evidence[i] >= e) {
+                most_evidence = Some((i, self.evidence[i]));
+            }
             // No alarms until the baseline has seen a window's worth of residuals, and none
             // on the tick a payload still to be weighed would be (the detector then starts
             // over on the new model).
             let ready = self.baseline_count[i] > 2 * self.span && !weighing;
-            if ready && !self.actuator_done[i] && self.kalman.sensor[i].is_none() {
+            if ready && testable {
                 if statistic.abs() > threshold {
                     self.over[i] += 1;
                 } else {
@@ -1151,15 +1155,11 @@ impl Monitor {
         }
         // Until the type is named, the alarm's joint is the likeliest by the evidence since the
         // alarm (with `joint_test`, whose tests see a torque on one joint in the others' too).
-        if let (true, Some(a), Some(_)) = (self.o.joint_test, &mut self.alarm, likeliest) {
+        if let (true, Some(a), Some((joint, _))) =
+            (self.o.joint_test, &mut self.alarm, most_evidence)
+        {
             if !a.named {
-                let ev = &self.evidence;
-                if let Some(j) = (0..n)
-                    .filter(|&i| !self.actuator_done[i] && self.kalman.sensor[i].is_none())
-                    .max_by(|&x, &y| ev[x].total_cmp(&ev[y]))
-                {
-                    a.joint = j;
-                }
+                a.joint = joint;
             }
         }
         match &mut self.alarm {
